@@ -1,0 +1,20 @@
+//! RM-501 Teachbox: a teach pendant for the Mitsubishi RM-501 "Movemaster II".
+//!
+//! Layers (arrows point one way, see ARCHITECTURE.md):
+//! - pure core, sans-IO, f64 and radians: [`math`] (the task's ROBOTER_MATHE), [`kinematics`]
+//!   (Vorwärts-/Rückwärtsrechnung), [`correction`] (the Δ correction of an XYZ jog),
+//!   [`motion`] (synchronous point-to-point planner), [`teachbox`] (the pendant's state machine);
+//! - `render` (feature `render`): turns a teachbox snapshot into wgpu work, f32;
+//! - `web` (feature `web`, wasm32 only): the one wasm-bindgen handle the page talks to.
+
+pub mod correction;
+pub mod kinematics;
+pub mod math;
+pub mod motion;
+pub mod teachbox;
+
+#[cfg(feature = "render")]
+pub mod render;
+
+#[cfg(all(feature = "web", target_arch = "wasm32"))]
+pub mod web;
