@@ -1,1 +1,284 @@
-//! (in progress)
+//! The Δ correction of an XYZ jog (the task's *Orientierungsanpassung*, REFERENCE.md §5).
+//!
+//! A 5-axis RM-501 can only take poses with a⁰ ∥ p⁰ (a⁰, p⁰: the projections of the approach
+//! vector and of the TCP onto z = 0). After moving the TCP to `p_new` the old orientation RS
+//! generally breaks that, so the target orientation is turned about base z:
+//! RS' = Rz(Δ)·RS with Δ = α − α', α = atan2(p_y,new, p_x,new), α' = atan2(a_y, a_x).
+//! Only six elements of S change (n_x, n_y, o_x, o_y, a_x, a_y); the z row stays.
+//!
+//! Three traps of the literal formula are handled and reported as a [`CorrectionCase`]:
+//! tool vertical (α' undefined: no correction needed), target on the waist axis (α undefined),
+//! and a tool pointing back towards the axis (literal Δ near ±180°: Δ is taken modulo π).
+
+use crate::kinematics::{
+    degeneracy_residual_mm, forward, frame_rows, IkResult, Joints, Robot, A0_ZERO_TOL, P0_ZERO_TOL_MM,
+};
+use crate::math::{degrees, wrap_pi};
+use crate::refusal::Refusal;
+use glam::{DAffine3, DMat3, DVec2, DVec3};
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_2;
+
+/// A literal Δ within this many radians of −90° counts as +90° (the tie of a start on the axis).
+pub const TIE_TOL_RAD: f64 = 1e-9;
+
+/// The six (row, column) elements of the 3×4 frame that the correction changes (0-based):
+/// n_x, o_x, a_x, n_y, o_y, a_y.
+pub const CHANGED_ELEMENTS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)];
+
+/// A base-frame (BKS) axis to jog along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    /// The unit vector of the axis in the base frame.
+    pub fn unit(self) -> DVec3 {
+        match self {
+            Self::X => DVec3::X,
+            Self::Y => DVec3::Y,
+            Self::Z => DVec3::Z,
+        }
+    }
+
+    /// "x", "y" or "z".
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::X => "x",
+            Self::Y => "y",
+            Self::Z => "z",
+        }
+    }
+}
+
+/// Which rule decided Δ (precedence: tool vertical, on axis, antiparallel, normal).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CorrectionCase {
+    /// Δ = α − α' wrapped into (−90°, 90°]: the literal formula.
+    Normal,
+    /// The tool points back towards the waist axis: the literal Δ exceeds 90° in size, the applied
+    /// Δ is taken modulo π (otherwise the wrist would flip by 180°).
+    Antiparallel,
+    /// a⁰ ≈ 0: α' is undefined (ATAN2_ERROR); no correction is needed, Δ = 0, and θ5 absorbs the
+    /// waist turn so the orientation stays exactly.
+    ToolVertical,
+    /// p⁰_new ≈ 0: α is undefined and the 5-axis condition holds trivially; Δ = 0, θ1 comes from a⁰.
+    OnAxis,
+}
+
+impl CorrectionCase {
+    /// The CLI/JS name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Normal => "normal",
+            Self::Antiparallel => "antiparallel",
+            Self::ToolVertical => "tool_vertical",
+            Self::OnAxis => "on_axis",
+        }
+    }
+}
+
+/// Every number of one Δ correction, for the UI and the CLI. Radians inside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Correction {
+    /// p⁰ of the target: (p_x, p_y) after the jog, mm.
+    pub p0_new_mm: DVec2,
+    /// a⁰ before the correction: (a_x, a_y) of the start orientation.
+    pub a0_uncorrected: DVec2,
+    /// a⁰ after the correction: (a_x', a_y').
+    pub a0_corrected: DVec2,
+    /// α = atan2(p_y,new, p_x,new); `None` on the axis.
+    pub alpha_rad: Option<f64>,
+    /// α' = atan2(a_y, a_x); `None` with a vertical tool.
+    pub alpha_prime_rad: Option<f64>,
+    /// The task's literal Δ = α − α', wrapped into (−π, π]; `None` where α or α' is undefined.
+    pub delta_literal_rad: Option<f64>,
+    /// The Δ actually applied.
+    pub delta_rad: f64,
+    pub case: CorrectionCase,
+    /// S: the pose before the jog (result of the Vorwärtsrechnung).
+    pub frame_from: DAffine3,
+    /// [RS | p_new]: the orientation kept literally; usually not a pose of the RM-501.
+    pub frame_uncorrected: DAffine3,
+    /// S' = [Rz(Δ)·RS | p_new]: the input of the Rückwärtsrechnung.
+    pub frame_target: DAffine3,
+}
+
+impl Correction {
+    /// S(2,3)·S(1,4) − S(1,3)·S(2,4) of the uncorrected target, mm (≠ 0: not reachable as is).
+    pub fn residual_uncorrected_mm(&self) -> f64 {
+        degeneracy_residual_mm(&self.frame_uncorrected)
+    }
+
+    /// The same residual of the corrected target, mm (≈ 0).
+    pub fn residual_target_mm(&self) -> f64 {
+        degeneracy_residual_mm(&self.frame_target)
+    }
+
+    /// The report in degrees with the public (CLI/JS) names.
+    pub fn report(&self) -> CorrectionReport {
+        CorrectionReport {
+            alpha_deg: self.alpha_rad.map(degrees),
+            alpha_prime_deg: self.alpha_prime_rad.map(degrees),
+            delta_literal_deg: self.delta_literal_rad.map(degrees),
+            delta_deg: degrees(self.delta_rad),
+            case: self.case.name(),
+            p0_new_mm: self.p0_new_mm.to_array(),
+            a0_uncorrected: self.a0_uncorrected.to_array(),
+            a0_corrected: self.a0_corrected.to_array(),
+            frame_from: frame_rows(&self.frame_from),
+            frame_uncorrected: frame_rows(&self.frame_uncorrected),
+            frame_target: frame_rows(&self.frame_target),
+            changed_elements: CHANGED_ELEMENTS.map(|(r, c)| [r, c]),
+            residual_uncorrected_mm: self.residual_uncorrected_mm(),
+            residual_target_mm: self.residual_target_mm(),
+        }
+    }
+}
+
+/// [`Correction`] at the edge: degrees, 3×4 frames as rows, public names.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CorrectionReport {
+    pub alpha_deg: Option<f64>,
+    pub alpha_prime_deg: Option<f64>,
+    pub delta_literal_deg: Option<f64>,
+    pub delta_deg: f64,
+    pub case: &'static str,
+    pub p0_new_mm: [f64; 2],
+    pub a0_uncorrected: [f64; 2],
+    pub a0_corrected: [f64; 2],
+    pub frame_from: [[f64; 4]; 3],
+    pub frame_uncorrected: [[f64; 4]; 3],
+    pub frame_target: [[f64; 4]; 3],
+    /// (row, column), 0-based, of the six elements that Rz(Δ) changes.
+    pub changed_elements: [[usize; 2]; 6],
+    pub residual_uncorrected_mm: f64,
+    pub residual_target_mm: f64,
+}
+
+/// The Δ correction for moving the TCP of `frame_from` to `tcp_new_mm` with the orientation kept.
+///
+/// ```
+/// use rm501_teachbox::{correction::correct, kinematics::{forward, Geometry, Joints}};
+/// let start = Joints::from_deg([0.0, 60.0, -60.0, -60.0, 15.0]).unwrap();
+/// let s = forward(&Geometry::default(), &start);
+/// let c = correct(&s, s.translation + glam::DVec3::new(0.0, 20.0, 0.0));
+/// assert!((c.delta_rad.to_degrees() - 3.0327).abs() < 1e-4);
+/// assert!(c.residual_target_mm().abs() < 1e-9);
+/// ```
+pub fn correct(frame_from: &DAffine3, tcp_new_mm: DVec3) -> Correction {
+    let a = frame_from.matrix3.z_axis;
+    let a0_uncorrected = DVec2::new(a.x, a.y);
+    let p0_new_mm = DVec2::new(tcp_new_mm.x, tcp_new_mm.y);
+    let tool_vertical = a0_uncorrected.length() <= A0_ZERO_TOL;
+    let on_axis = p0_new_mm.length() <= P0_ZERO_TOL_MM;
+    let alpha_rad = (!on_axis).then(|| p0_new_mm.y.atan2(p0_new_mm.x));
+    let alpha_prime_rad = (!tool_vertical).then(|| a0_uncorrected.y.atan2(a0_uncorrected.x));
+    let delta_literal_rad = alpha_rad.zip(alpha_prime_rad).map(|(al, alp)| wrap_pi(al - alp));
+    let (case, delta_rad) = match delta_literal_rad {
+        _ if tool_vertical => (CorrectionCase::ToolVertical, 0.0),
+        None => (CorrectionCase::OnAxis, 0.0),
+        Some(d) if d > FRAC_PI_2 + TIE_TOL_RAD => (CorrectionCase::Antiparallel, d - std::f64::consts::PI),
+        Some(d) if d <= -FRAC_PI_2 + TIE_TOL_RAD => (CorrectionCase::Antiparallel, d + std::f64::consts::PI),
+        Some(d) => (CorrectionCase::Normal, d),
+    };
+    let frame_uncorrected = DAffine3 { matrix3: frame_from.matrix3, translation: tcp_new_mm };
+    let frame_target =
+        DAffine3 { matrix3: DMat3::from_rotation_z(delta_rad) * frame_from.matrix3, translation: tcp_new_mm };
+    let a_new = frame_target.matrix3.z_axis;
+    Correction {
+        p0_new_mm,
+        a0_uncorrected,
+        a0_corrected: DVec2::new(a_new.x, a_new.y),
+        alpha_rad,
+        alpha_prime_rad,
+        delta_literal_rad,
+        delta_rad,
+        case,
+        frame_from: *frame_from,
+        frame_uncorrected,
+        frame_target,
+    }
+}
+
+/// A planned XYZ jog: the correction, the IK of its target, and the chosen joint target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct XyzJog {
+    pub correction: Correction,
+    pub ik: IkResult,
+    /// The same-waist-branch solution nearest the start, within the joint limits.
+    pub target: Joints,
+}
+
+/// Plans an XYZ jog by `step_mm` along `axis` from `from`: Δ correction, IK, branch and limit checks.
+///
+/// The jog stays on the current waist branch: the solution whose θ1 is nearest θ1 + Δ. If that one
+/// is outside the limits the jog is refused even when the other branch (180° round) would be in
+/// range. θ5 is taken nearest the current roll (no full wrist turn across ±180°).
+///
+/// # Errors
+/// [`Refusal::NotFinite`], [`Refusal::StartOutOfLimit`], [`Refusal::Unreachable`],
+/// [`Refusal::JointOutOfLimit`], [`Refusal::OtherWaistBranchOnly`], [`Refusal::InvalidFrame`].
+pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> Result<XyzJog, Refusal> {
+    if !step_mm.is_finite() {
+        return Err(Refusal::NotFinite { what: "step_mm".into() });
+    }
+    robot.limits.check(from).map_err(|limit| Refusal::StartOutOfLimit { limit })?;
+    let frame_from = forward(&robot.geometry, from);
+    let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
+    let ik = robot.inverse(&correction.frame_target, Some(from))?;
+    let expected_waist = from.get(0) + correction.delta_rad;
+    let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist).abs();
+    let Some(chosen) = ik.solutions.iter().min_by(|x, y| {
+        waist_gap(&x.joints)
+            .total_cmp(&waist_gap(&y.joints))
+            .then(x.joints.distance_sq(from).total_cmp(&y.joints.distance_sq(from)))
+    }) else {
+        // No geometric solution at all: `inverse` always gives the reach as the reason then.
+        let reason = ik.reason.unwrap_or(crate::kinematics::NoSolution::Unreachable {
+            wrist_distance_mm: f64::NAN,
+            min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
+            max_reach_mm: robot.geometry.upper_arm_mm + robot.geometry.forearm_mm,
+        });
+        return Err(reason.into());
+    };
+    if let Some(limit) = chosen.violation {
+        return Err(match ik.best() {
+            Some(other) if other.branch != chosen.branch => {
+                Refusal::OtherWaistBranchOnly { limit, other_waist_deg: degrees(other.joints.get(0)) }
+            }
+            _ => Refusal::JointOutOfLimit { limit },
+        });
+    }
+    let target = chosen.joints;
+    Ok(XyzJog { correction, ik, target })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::Geometry;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn worked_figures_of_the_reference() {
+        let robot = Robot::default();
+        let mut j = Joints::from_deg([0.0, 60.0, -60.0, -60.0, 15.0]).unwrap();
+        let p = forward(&Geometry::default(), &j).translation;
+        assert!((p - DVec3::new(377.5, 0.0, 254.3301)).length() < 1e-3, "{p}");
+        for (delta_deg, waist_deg) in [(3.0327, 3.0327), (3.0158, 6.0485), (2.9826, 9.0311)] {
+            let jog = plan_xyz_jog(&robot, &j, Axis::Y, 20.0).unwrap();
+            assert_eq!(jog.correction.case, CorrectionCase::Normal);
+            assert!((degrees(jog.correction.delta_rad) - delta_deg).abs() < 1e-4);
+            assert!((jog.target.deg()[0] - waist_deg).abs() < 1e-4);
+            assert!((jog.target.deg()[4] - 15.0).abs() < 1e-9);
+            j = jog.target;
+        }
+    }
+}

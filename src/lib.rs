@@ -11,6 +11,7 @@ pub mod correction;
 pub mod kinematics;
 pub mod math;
 pub mod motion;
+pub mod refusal;
 pub mod teachbox;
 
 #[cfg(feature = "render")]

@@ -1,0 +1,1 @@
+//! 3D renderer (stub while building).
