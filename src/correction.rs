@@ -281,4 +281,69 @@ mod tests {
             j = jog.target;
         }
     }
+
+    #[test]
+    fn tool_pointing_back_is_corrected_modulo_pi() {
+        let robot = Robot::default();
+        // φ = 120°: the TCP is in front of the axis, the tool points up and back towards it.
+        let start = Joints::from_deg([0.0, 60.0, -30.0, 90.0, 0.0]).unwrap();
+        let jog = plan_xyz_jog(&robot, &start, Axis::Y, 20.0).unwrap();
+        let c = jog.correction;
+        assert_eq!(c.case, CorrectionCase::Antiparallel);
+        let literal = degrees(c.delta_literal_rad.unwrap());
+        assert!(literal < -90.0, "{literal}");
+        assert!((degrees(c.delta_rad) - (literal + 180.0)).abs() < 1e-9);
+        // Pitch and roll are kept: no wrist flip.
+        let (s, t) = (start.deg(), jog.target.deg());
+        assert!((s[1] + s[2] + s[3] - t[1] - t[2] - t[3]).abs() < 1e-9 && (s[4] - t[4]).abs() < 1e-9, "{t:?}");
+    }
+
+    #[test]
+    fn vertical_tool_keeps_its_orientation_exactly() {
+        let robot = Robot::default();
+        let start = Joints::from_deg([0.0, 50.0, -70.0, -70.0, 20.0]).unwrap();
+        let jog = plan_xyz_jog(&robot, &start, Axis::Y, 30.0).unwrap();
+        assert_eq!(jog.correction.case, CorrectionCase::ToolVertical);
+        assert_eq!(jog.correction.alpha_prime_rad, None);
+        assert_eq!(jog.correction.delta_rad, 0.0);
+        let before = forward(&robot.geometry, &start);
+        let after = forward(&robot.geometry, &jog.target);
+        assert!(after.matrix3.abs_diff_eq(before.matrix3, 1e-12));
+        // θ5 turns with θ1 so that the orientation stays.
+        let t = jog.target.deg();
+        assert!((t[4] - 20.0 - t[0]).abs() < 1e-9, "{t:?}");
+    }
+
+    #[test]
+    fn target_on_the_axis_and_the_tie_of_a_start_on_it() {
+        let robot = Robot::default();
+        let s = forward(&robot.geometry, &Joints::from_deg([0.0, 60.0, -60.0, -60.0, 0.0]).unwrap());
+        let on_axis = correct(&s, DVec3::new(0.0, 0.0, s.translation.z));
+        assert_eq!(on_axis.case, CorrectionCase::OnAxis);
+        assert_eq!((on_axis.alpha_rad, on_axis.delta_rad), (None, 0.0));
+        // From a start on the axis a ±y jog has a literal Δ of exactly ±90°: both give +90°.
+        let axis_start = DAffine3 { translation: DVec3::new(0.0, 0.0, 300.0), ..s };
+        let plus = correct(&axis_start, DVec3::new(0.0, 1.0, 300.0));
+        let minus = correct(&axis_start, DVec3::new(0.0, -1.0, 300.0));
+        assert_eq!(plus.case, CorrectionCase::Normal);
+        assert_eq!(minus.case, CorrectionCase::Antiparallel);
+        assert!((degrees(plus.delta_rad) - 90.0).abs() < 1e-9 && (degrees(minus.delta_rad) - 90.0).abs() < 1e-9);
+        assert!(minus.residual_target_mm().abs() < 1e-9 && plus.residual_target_mm().abs() < 1e-9);
+    }
+
+    #[test]
+    fn only_six_elements_change() {
+        let s = forward(&Geometry::default(), &Joints::from_deg([10.0, 50.0, -40.0, -30.0, 25.0]).unwrap());
+        let c = correct(&s, s.translation + DVec3::new(5.0, 30.0, -7.0));
+        let (before, after) = (frame_rows(&c.frame_uncorrected), frame_rows(&c.frame_target));
+        for r in 0..3 {
+            for col in 0..4 {
+                let changed = (before[r][col] - after[r][col]).abs() > 1e-15;
+                if changed {
+                    assert!(CHANGED_ELEMENTS.contains(&(r, col)), "({r},{col}) changed");
+                }
+            }
+        }
+        assert_eq!(before[2], after[2], "the z row stays");
+    }
 }

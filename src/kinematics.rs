@@ -175,6 +175,18 @@ impl Joints {
         }
     }
 
+    /// From radians in a `const` context; `None` if an entry is NaN or infinite.
+    pub const fn from_rad_const(rad: [f64; JOINT_COUNT]) -> Option<Self> {
+        let mut i = 0;
+        while i < JOINT_COUNT {
+            if !rad[i].is_finite() {
+                return None;
+            }
+            i += 1;
+        }
+        Some(Self { rad })
+    }
+
     /// From degrees (the UI/CLI edge).
     ///
     /// # Errors
@@ -474,6 +486,17 @@ impl IkResult {
     }
 }
 
+/// θ5 + k·360° nearest the current roll (a jog must not spin the wrist a full turn); on a tie,
+/// exactly 180° away, the representative within the J5 range.
+fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
+    let near = nearest_turn(t5, current_rad);
+    let other = if near > current_rad { near - 2.0 * std::f64::consts::PI } else { near + 2.0 * std::f64::consts::PI };
+    let tie = ((near - current_rad).abs() - std::f64::consts::PI).abs() <= 1e-9;
+    let slack = LIMIT_SLACK_DEG.to_radians();
+    let in_range = |v: f64| v >= limits.min_rad[4] - slack && v <= limits.max_rad[4] + slack;
+    if tie && !in_range(near) && in_range(other) { other } else { near }
+}
+
 /// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4).
 ///
 /// `current` picks θ5 ± 360° nearest the current roll, keeps θ1 in the reduction case, and orders
@@ -530,7 +553,7 @@ pub fn inverse(
         let t3_mag = c3.acos();
         let mut t5 = (s1 * n.x - c1 * n.y).atan2(s1 * o.x - c1 * o.y);
         if let Some(cur) = current {
-            t5 = nearest_turn(t5, cur.rad[4]);
+            t5 = nearest_roll(t5, cur.rad[4], limits);
         }
         let elbows: &[(Elbow, f64)] =
             if t3_mag == 0.0 { &[(Elbow::Down, 0.0)] } else { &[(Elbow::Down, -t3_mag), (Elbow::Up, t3_mag)] };

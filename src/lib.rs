@@ -19,3 +19,7 @@ pub mod render;
 
 #[cfg(all(feature = "web", target_arch = "wasm32"))]
 pub mod web;
+
+// The unit tests also run as wasm in headless Chromium (`cargo xtask test`).
+#[cfg(all(test, target_arch = "wasm32"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

@@ -1,1 +1,847 @@
-//! (in progress)
+//! The teach pendant as an explicit, sans-IO state machine.
+//!
+//! [`Teachbox::handle`] takes a [`Command`], [`Teachbox::step`] advances time by `dt_secs`,
+//! [`Teachbox::snapshot`] reads everything a UI needs. Nothing here reads a clock or the DOM.
+//!
+//! **Policy for commands during a move**: the running move always finishes (no jumps, no blending).
+//! A motion command given meanwhile is planned at once from the running move's target and waits;
+//! at most one waits — a newer one replaces it — so clicks never pile up into a queue that keeps
+//! the arm moving after the user stopped. A refused command sets its message at once and changes
+//! nothing. The emergency stop halts at the present position immediately and drops the waiting
+//! command and any hold-to-jog.
+//!
+//! **Hold-to-jog** (press and hold): moves at the jog speed (scaled by the override, ramped up by
+//! the acceleration) in small increments every `step`, each one an XYZ jog (Δ-corrected) or a joint
+//! increment within every joint's speed limit; it stops at the end of the control period in which
+//! [`Command::HoldStop`] arrives, i.e. at once.
+
+use crate::correction::{plan_xyz_jog, Axis, Correction};
+use crate::kinematics::{forward, frame_rows, IkResult, Joints, Robot, JOINT_COUNT};
+use crate::motion::{JointMove, MotionLimits, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT};
+use crate::refusal::{Lang, Refusal};
+use glam::{DAffine3, DVec3};
+use serde::Serialize;
+
+/// Jog mode of the pendant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Jog single joints (the earlier teachbox).
+    Joint,
+    /// Jog the TCP along the base-frame (BKS) axes with the orientation kept (*xyz-Modus*).
+    Xyz,
+}
+
+/// A jog key: a joint (0-based index) or a base axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JogKey {
+    Joint(usize),
+    Axis(Axis),
+}
+
+impl JogKey {
+    /// Parses "x+", "y-", "j1+", … "j5-" (the page's `data-jog` names) into a key and a sign.
+    pub fn parse(name: &str) -> Option<(Self, f64)> {
+        let name = name.trim().to_ascii_lowercase();
+        let (body, sign) = if let Some(b) = name.strip_suffix('+') {
+            (b, 1.0)
+        } else if let Some(b) = name.strip_suffix('-') {
+            (b, -1.0)
+        } else {
+            return None;
+        };
+        let key = match body {
+            "x" => Self::Axis(Axis::X),
+            "y" => Self::Axis(Axis::Y),
+            "z" => Self::Axis(Axis::Z),
+            _ => {
+                let n: usize = body.strip_prefix('j')?.parse().ok()?;
+                if !(1..=JOINT_COUNT).contains(&n) {
+                    return None;
+                }
+                Self::Joint(n - 1)
+            }
+        };
+        Some((key, sign))
+    }
+
+    /// The mode this key belongs to.
+    pub fn mode(self) -> Mode {
+        match self {
+            Self::Joint(_) => Mode::Joint,
+            Self::Axis(_) => Mode::Xyz,
+        }
+    }
+}
+
+/// Step sizes the pendant offers (mm in XYZ mode, degrees in joint mode).
+pub const STEP_CHOICES: [f64; 4] = [0.1, 1.0, 10.0, 50.0];
+/// Largest step accepted (mm or degrees).
+pub const MAX_STEP: f64 = 100.0;
+/// Longest stored position name, in characters.
+pub const MAX_NAME_CHARS: usize = 32;
+/// Most stored positions.
+pub const MAX_POSITIONS: usize = 100;
+/// Points sampled along a planned move's TCP path (for drawing).
+pub const PATH_SAMPLES: usize = 48;
+/// Points per planned move in the UI's joint-angle plot.
+pub const PLOT_SAMPLES: usize = 64;
+/// Longest TCP path kept for a hold-to-jog.
+pub const MAX_HOLD_PATH_POINTS: usize = 2000;
+/// Largest time step a hold-to-jog integrates at once (a stalled tab must not leap).
+pub const MAX_HOLD_DT_SECS: f64 = 0.1;
+
+/// Settings of a teachbox.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TeachboxConfig {
+    pub robot: Robot,
+    pub motion: MotionLimits,
+    /// The home position: from it ±10 mm jogs along every axis are reachable.
+    pub home: Joints,
+    /// TCP speed of an XYZ hold-to-jog at 100 % override, mm/s.
+    pub hold_speed_mm_s: f64,
+    /// TCP acceleration of an XYZ hold-to-jog at 100 %, mm/s².
+    pub hold_accel_mm_s2: f64,
+    /// Fraction of each joint's speed limit used by a joint hold-to-jog.
+    pub hold_joint_speed_fraction: f64,
+}
+
+impl Default for TeachboxConfig {
+    fn default() -> Self {
+        Self {
+            robot: Robot::default(),
+            motion: MotionLimits::default(),
+            home: HOME,
+            hold_speed_mm_s: 50.0,
+            hold_accel_mm_s2: 200.0,
+            hold_joint_speed_fraction: 0.5,
+        }
+    }
+}
+
+/// θ = (0, 60, −60, −60, 0)°: TCP at (377.5, 0, 254.3) mm with the tool pointing 60° down.
+pub const HOME: Joints = {
+    // const-evaluable degrees → radians
+    const D: f64 = std::f64::consts::PI / 180.0;
+    match Joints::from_rad_const([0.0, 60.0 * D, -60.0 * D, -60.0 * D, 0.0]) {
+        Some(j) => j,
+        None => Joints::ZERO,
+    }
+};
+
+/// A command to the pendant (the web adapter and tests send these).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    SetMode(Mode),
+    /// Step size, mm in XYZ mode and degrees in joint mode (the same number serves both).
+    SetStep(f64),
+    /// Speed override, percent (1…100).
+    SetOverride(f64),
+    SetLanguage(Lang),
+    /// Tool length d5 in mm (only at rest).
+    SetToolLength(f64),
+    /// One step of `key` in the direction of `sign` (switches to the key's mode).
+    Jog { key: JogKey, sign: f64 },
+    /// Press and hold: jog continuously until [`Command::HoldStop`].
+    HoldStart { key: JogKey, sign: f64 },
+    HoldStop,
+    /// Emergency stop: halt at once, drop what waits.
+    EmergencyStop,
+    /// Synchronous move to the home position.
+    Home,
+    /// Synchronous move to typed joint angles (degrees).
+    MoveToDeg([f64; JOINT_COUNT]),
+    /// Store the current position under a name (replaces one of the same name).
+    Store(String),
+    /// Synchronous move to a stored position.
+    GoTo(String),
+    Delete(String),
+    /// Clear the status message.
+    ClearMessage,
+}
+
+/// What started a move (shown in the UI and the plot).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MoveOrigin {
+    Jog { key: JogKey, sign: f64, step: f64 },
+    Hold { key: JogKey, sign: f64 },
+    Home,
+    MoveTo,
+    GoTo { name: String },
+}
+
+/// A planned move with everything drawn about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedMove {
+    pub plan: JointMove,
+    pub origin: MoveOrigin,
+    /// The Δ correction, for XYZ jogs.
+    pub correction: Option<Correction>,
+    pub ik: Option<IkResult>,
+    /// TCP positions along the move (joint-interpolated: not a straight line).
+    pub tcp_path_mm: Vec<DVec3>,
+}
+
+/// The running (or last) move and how far it got.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MoveState {
+    pub planned: PlannedMove,
+    pub elapsed_secs: f64,
+    pub finished: bool,
+    /// For a hold-to-jog (which has no plan): the joints as they went, (seconds, joints).
+    pub hold_trace: Vec<(f64, Joints)>,
+}
+
+impl MoveState {
+    fn new(planned: PlannedMove, finished: bool) -> Self {
+        Self { planned, elapsed_secs: 0.0, finished, hold_trace: Vec::new() }
+    }
+
+    /// Joint angles over time for a plot: `samples + 1` points of the plan, or a hold's trace.
+    pub fn joint_samples(&self, samples: usize) -> Vec<(f64, Joints)> {
+        if !self.hold_trace.is_empty() {
+            return self.hold_trace.clone();
+        }
+        let plan = &self.planned.plan;
+        let samples = samples.max(1);
+        (0..=samples)
+            .map(|k| {
+                let t = plan.duration_secs() * k as f64 / samples as f64;
+                (t, plan.sample(t))
+            })
+            .collect()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Hold {
+    key: JogKey,
+    sign: f64,
+    held_secs: f64,
+}
+
+/// A message in the status line: a refusal, or a note.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Status {
+    Refused { refusal: Refusal },
+    Stopped { joints_deg: [f64; JOINT_COUNT] },
+    HoldEnded { refusal: Refusal },
+}
+
+impl Status {
+    /// The status text in a language.
+    pub fn message(&self, lang: Lang) -> String {
+        match (self, lang) {
+            (Self::Refused { refusal }, _) => refusal.message(lang),
+            (Self::HoldEnded { refusal }, Lang::En) => format!("Hold-to-jog stopped. {}", refusal.message(lang)),
+            (Self::HoldEnded { refusal }, Lang::De) => {
+                format!("Dauerfahrt angehalten. {}", refusal.message(lang))
+            }
+            (Self::Stopped { joints_deg: j }, Lang::En) => format!(
+                "Emergency stop: halted at θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (Self::Stopped { joints_deg: j }, Lang::De) => format!(
+                "Not-Halt: angehalten bei θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+        }
+    }
+
+    /// Whether this is an error (a refusal) rather than a note.
+    pub fn is_error(&self) -> bool {
+        !matches!(self, Self::Stopped { .. })
+    }
+}
+
+/// The pendant state machine.
+#[derive(Debug, Clone)]
+pub struct Teachbox {
+    config: TeachboxConfig,
+    mode: Mode,
+    step: f64,
+    override_percent: f64,
+    lang: Lang,
+    joints: Joints,
+    current: Option<MoveState>,
+    waiting: Option<PlannedMove>,
+    hold: Option<Hold>,
+    waiting_hold: Option<(JogKey, f64)>,
+    last_correction: Option<Correction>,
+    last_ik: Option<IkResult>,
+    status: Option<Status>,
+    positions: Vec<(String, Joints)>,
+}
+
+impl Default for Teachbox {
+    fn default() -> Self {
+        Self::new(TeachboxConfig::default())
+    }
+}
+
+impl Teachbox {
+    /// A pendant at the home position, joint mode, step 10, override 100 %.
+    pub fn new(config: TeachboxConfig) -> Self {
+        Self {
+            joints: config.home,
+            config,
+            mode: Mode::Joint,
+            step: 10.0,
+            override_percent: MAX_OVERRIDE_PERCENT,
+            lang: Lang::En,
+            current: None,
+            waiting: None,
+            hold: None,
+            waiting_hold: None,
+            last_correction: None,
+            last_ik: None,
+            status: None,
+            positions: vec![("home".to_string(), config.home)],
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &TeachboxConfig {
+        &self.config
+    }
+
+    /// The present joint angles.
+    pub fn joints(&self) -> Joints {
+        self.joints
+    }
+
+    /// A move is running, waiting or a hold-to-jog is active.
+    pub fn is_moving(&self) -> bool {
+        self.current.as_ref().is_some_and(|m| !m.finished) || self.hold.is_some()
+    }
+
+    /// The joints the robot will be at when the running move ends.
+    fn plan_origin(&self) -> Joints {
+        match &self.current {
+            Some(m) if !m.finished => *m.planned.plan.target(),
+            _ => self.joints,
+        }
+    }
+
+    /// Applies a command. A refusal is also kept as the status message; nothing else changes.
+    ///
+    /// # Errors
+    /// The [`Refusal`] that says why the command was not carried out.
+    pub fn handle(&mut self, command: Command) -> Result<(), Refusal> {
+        let result = self.apply(command);
+        if let Err(refusal) = &result {
+            self.status = Some(Status::Refused { refusal: refusal.clone() });
+        }
+        result
+    }
+
+    fn apply(&mut self, command: Command) -> Result<(), Refusal> {
+        match command {
+            Command::SetMode(mode) => self.mode = mode,
+            Command::SetStep(step) => {
+                self.step = checked_range("step", step, f64::MIN_POSITIVE, MAX_STEP)?;
+            }
+            Command::SetOverride(percent) => {
+                self.override_percent =
+                    checked_range("override_percent", percent, MIN_OVERRIDE_PERCENT, MAX_OVERRIDE_PERCENT)?;
+            }
+            Command::SetLanguage(lang) => self.lang = lang,
+            Command::SetToolLength(mm) => {
+                let mm = checked_range("tool_mm", mm, 0.0, 1000.0)?;
+                if self.is_moving() || self.waiting.is_some() {
+                    return Err(Refusal::Busy { what: "tool length".into() });
+                }
+                self.config.robot.geometry.tool_mm = mm;
+                self.last_correction = None;
+                self.last_ik = None;
+            }
+            Command::Jog { key, sign } => {
+                let sign = checked_sign(sign)?;
+                self.mode = key.mode();
+                let from = self.plan_origin();
+                let planned = self.plan_jog(&from, key, sign * self.step)?;
+                self.enqueue(planned);
+            }
+            Command::HoldStart { key, sign } => {
+                let sign = checked_sign(sign)?;
+                self.mode = key.mode();
+                self.waiting = None;
+                if self.current.as_ref().is_some_and(|m| !m.finished) {
+                    self.waiting_hold = Some((key, sign));
+                } else {
+                    self.start_hold(key, sign);
+                }
+            }
+            Command::HoldStop => {
+                self.waiting_hold = None;
+                self.end_hold();
+            }
+            Command::EmergencyStop => {
+                self.waiting = None;
+                self.waiting_hold = None;
+                self.end_hold();
+                if let Some(m) = &mut self.current {
+                    m.finished = true;
+                }
+                self.status = Some(Status::Stopped { joints_deg: self.joints.deg() });
+            }
+            Command::Home => {
+                let target = self.config.home;
+                let planned = self.plan_joint_move(target, MoveOrigin::Home)?;
+                self.enqueue(planned);
+            }
+            Command::MoveToDeg(deg) => {
+                let target = Joints::from_deg(deg)
+                    .map_err(|e| Refusal::NotFinite { what: format!("J{}", e.joint) })?;
+                self.config.robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                let planned = self.plan_joint_move(target, MoveOrigin::MoveTo)?;
+                self.enqueue(planned);
+            }
+            Command::Store(name) => {
+                let name = checked_name(&name)?;
+                let here = self.joints;
+                if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
+                    slot.1 = here;
+                } else if self.positions.len() >= MAX_POSITIONS {
+                    return Err(Refusal::OutOfRange {
+                        what: "number of stored positions".into(),
+                        value: (self.positions.len() + 1) as f64,
+                        min: 0.0,
+                        max: MAX_POSITIONS as f64,
+                    });
+                } else {
+                    self.positions.push((name, here));
+                }
+            }
+            Command::GoTo(name) => {
+                let target = self.position(&name).ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
+                let planned = self.plan_joint_move(target, MoveOrigin::GoTo { name })?;
+                self.enqueue(planned);
+            }
+            Command::Delete(name) => {
+                let before = self.positions.len();
+                self.positions.retain(|(n, _)| *n != name);
+                if self.positions.len() == before {
+                    return Err(Refusal::UnknownPosition { name });
+                }
+            }
+            Command::ClearMessage => self.status = None,
+        }
+        Ok(())
+    }
+
+    /// A stored position by name.
+    pub fn position(&self, name: &str) -> Option<Joints> {
+        self.positions.iter().find(|(n, _)| n == name).map(|(_, j)| *j)
+    }
+
+    fn limits(&self) -> MotionLimits {
+        self.config.motion.scaled(self.override_percent)
+    }
+
+    fn plan_jog(&self, from: &Joints, key: JogKey, amount: f64) -> Result<PlannedMove, Refusal> {
+        let robot = &self.config.robot;
+        let (target, correction, ik) = match key {
+            JogKey::Axis(axis) => {
+                let jog = plan_xyz_jog(robot, from, axis, amount)?;
+                (jog.target, Some(jog.correction), Some(jog.ik))
+            }
+            JogKey::Joint(i) => {
+                let mut rad = from.rad();
+                rad[i] += amount.to_radians();
+                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: "step".into() })?;
+                robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                (target, None, None)
+            }
+        };
+        let origin = MoveOrigin::Jog { key, sign: amount.signum(), step: amount.abs() };
+        Ok(self.planned(from, target, origin, correction, ik))
+    }
+
+    fn plan_joint_move(&self, target: Joints, origin: MoveOrigin) -> Result<PlannedMove, Refusal> {
+        let from = self.plan_origin();
+        self.config.robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+        let ik = self.config.robot.inverse(&forward(&self.config.robot.geometry, &target), Some(&target)).ok();
+        Ok(self.planned(&from, target, origin, None, ik))
+    }
+
+    fn planned(
+        &self,
+        from: &Joints,
+        target: Joints,
+        origin: MoveOrigin,
+        correction: Option<Correction>,
+        ik: Option<IkResult>,
+    ) -> PlannedMove {
+        let plan = JointMove::plan(from, &target, &self.limits());
+        let geometry = &self.config.robot.geometry;
+        let tcp_path_mm = (0..=PATH_SAMPLES)
+            .map(|k| {
+                let t = plan.duration_secs() * k as f64 / PATH_SAMPLES as f64;
+                forward(geometry, &plan.sample(t)).translation
+            })
+            .collect();
+        PlannedMove { plan, origin, correction, ik, tcp_path_mm }
+    }
+
+    /// Starts a planned move now, or lets it wait (replacing what waited) behind the running one.
+    fn enqueue(&mut self, planned: PlannedMove) {
+        self.waiting_hold = None;
+        self.end_hold();
+        if self.current.as_ref().is_some_and(|m| !m.finished) {
+            self.waiting = Some(planned);
+        } else {
+            self.start(planned);
+        }
+    }
+
+    fn start(&mut self, planned: PlannedMove) {
+        if let Some(c) = planned.correction {
+            self.last_correction = Some(c);
+        }
+        if let Some(ik) = &planned.ik {
+            self.last_ik = Some(ik.clone());
+        }
+        if matches!(self.status, Some(Status::Refused { .. } | Status::HoldEnded { .. } | Status::Stopped { .. })) {
+            self.status = None;
+        }
+        let finished = planned.plan.duration_secs() <= 0.0;
+        if finished {
+            self.joints = *planned.plan.target();
+        }
+        self.current = Some(MoveState::new(planned, finished));
+    }
+
+    fn start_hold(&mut self, key: JogKey, sign: f64) {
+        self.status = None;
+        self.hold = Some(Hold { key, sign, held_secs: 0.0 });
+        let planned = PlannedMove {
+            plan: JointMove::plan(&self.joints, &self.joints, &self.limits()),
+            origin: MoveOrigin::Hold { key, sign },
+            correction: None,
+            ik: None,
+            tcp_path_mm: vec![forward(&self.config.robot.geometry, &self.joints).translation],
+        };
+        let mut state = MoveState::new(planned, false);
+        state.hold_trace.push((0.0, self.joints));
+        self.current = Some(state);
+    }
+
+    fn end_hold(&mut self) {
+        if self.hold.take().is_some() {
+            if let Some(m) = &mut self.current {
+                m.finished = true;
+            }
+        }
+    }
+
+    /// Advances time by `dt_secs` (negative, NaN or infinite steps are ignored).
+    pub fn step(&mut self, dt_secs: f64) {
+        if !(dt_secs.is_finite() && dt_secs > 0.0) {
+            return;
+        }
+        if self.hold.is_some() {
+            self.step_hold(dt_secs.min(MAX_HOLD_DT_SECS));
+            return;
+        }
+        let Some(m) = &mut self.current else { return };
+        if m.finished {
+            return;
+        }
+        m.elapsed_secs += dt_secs;
+        self.joints = m.planned.plan.sample(m.elapsed_secs);
+        if m.elapsed_secs >= m.planned.plan.duration_secs() {
+            m.elapsed_secs = m.planned.plan.duration_secs();
+            m.finished = true;
+            self.joints = *m.planned.plan.target();
+            if let Some(next) = self.waiting.take() {
+                self.start(next);
+            } else if let Some((key, sign)) = self.waiting_hold.take() {
+                self.start_hold(key, sign);
+            }
+        }
+    }
+
+    fn step_hold(&mut self, dt_secs: f64) {
+        let Some(mut hold) = self.hold else { return };
+        hold.held_secs += dt_secs;
+        let k = self.override_percent / 100.0;
+        let limits = self.limits();
+        let outcome = match hold.key {
+            JogKey::Axis(axis) => {
+                let speed = (self.config.hold_speed_mm_s * k).min(self.config.hold_accel_mm_s2 * k * k * hold.held_secs);
+                self.hold_xyz_increment(axis, hold.sign * speed * dt_secs, dt_secs, &limits)
+            }
+            JogKey::Joint(i) => {
+                let v_max = limits.max_speed_rad_s[i] * self.config.hold_joint_speed_fraction;
+                let speed = v_max.min(limits.max_accel_rad_s2[i] * hold.held_secs);
+                let mut rad = self.joints.rad();
+                rad[i] += hold.sign * speed * dt_secs;
+                Joints::from_rad(rad)
+                    .map_err(|_| Refusal::NotFinite { what: "hold speed".into() })
+                    .and_then(|j| {
+                        self.config.robot.limits.check(&j).map(|()| (j, None)).map_err(|limit| Refusal::JointOutOfLimit { limit })
+                    })
+            }
+        };
+        self.hold = Some(hold);
+        match outcome {
+            Ok((joints, correction)) => {
+                self.joints = joints;
+                if let Some(c) = correction {
+                    self.last_correction = Some(c);
+                }
+                let tcp = forward(&self.config.robot.geometry, &joints).translation;
+                if let Some(m) = &mut self.current {
+                    m.elapsed_secs += dt_secs;
+                    if m.hold_trace.len() < MAX_HOLD_PATH_POINTS {
+                        m.planned.tcp_path_mm.push(tcp);
+                        m.hold_trace.push((m.elapsed_secs, joints));
+                    }
+                }
+            }
+            Err(refusal) => {
+                self.end_hold();
+                self.status = Some(Status::HoldEnded { refusal });
+            }
+        }
+    }
+
+    /// One hold-to-jog increment along a base axis, shortened so no joint exceeds its speed limit.
+    fn hold_xyz_increment(
+        &self,
+        axis: Axis,
+        amount_mm: f64,
+        dt_secs: f64,
+        limits: &MotionLimits,
+    ) -> Result<(Joints, Option<Correction>), Refusal> {
+        let robot = &self.config.robot;
+        let mut jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm)?;
+        let (from, to) = (self.joints.rad(), jog.target.rad());
+        let worst = (0..JOINT_COUNT)
+            .map(|i| (to[i] - from[i]).abs() / (limits.max_speed_rad_s[i] * dt_secs))
+            .fold(0.0, f64::max);
+        if worst > 1.0 {
+            jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm / worst)?;
+        }
+        Ok((jog.target, Some(jog.correction)))
+    }
+
+    /// Everything a UI needs for one frame.
+    pub fn snapshot(&self) -> Snapshot {
+        let base_from_tool = forward(&self.config.robot.geometry, &self.joints);
+        Snapshot {
+            mode: self.mode,
+            step: self.step,
+            override_percent: self.override_percent,
+            lang: self.lang,
+            robot: self.config.robot,
+            joints: self.joints,
+            base_from_tool,
+            moving: self.is_moving(),
+            holding: self.hold.is_some(),
+            waiting: self.waiting.is_some() || self.waiting_hold.is_some(),
+            motion: self.current.clone(),
+            correction: self.last_correction,
+            ik: self.last_ik.clone(),
+            status: self.status.clone(),
+            positions: self.positions.clone(),
+        }
+    }
+}
+
+fn checked_range(what: &str, value: f64, min: f64, max: f64) -> Result<f64, Refusal> {
+    if !value.is_finite() {
+        return Err(Refusal::NotFinite { what: what.into() });
+    }
+    if !(min..=max).contains(&value) {
+        return Err(Refusal::OutOfRange { what: what.into(), value, min, max });
+    }
+    Ok(value)
+}
+
+fn checked_sign(sign: f64) -> Result<f64, Refusal> {
+    if !sign.is_finite() || sign == 0.0 {
+        return Err(Refusal::NotFinite { what: "jog direction".into() });
+    }
+    Ok(sign.signum())
+}
+
+fn checked_name(name: &str) -> Result<String, Refusal> {
+    let trimmed = name.trim();
+    if trimmed.is_empty() || trimmed.chars().count() > MAX_NAME_CHARS || trimmed.chars().any(char::is_control) {
+        return Err(Refusal::InvalidName { name: name.to_string() });
+    }
+    Ok(trimmed.to_string())
+}
+
+/// One frame's view of the pendant: the web layer renders this and never reaches inside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub mode: Mode,
+    pub step: f64,
+    pub override_percent: f64,
+    pub lang: Lang,
+    pub robot: Robot,
+    pub joints: Joints,
+    pub base_from_tool: DAffine3,
+    /// A move or hold-to-jog is running.
+    pub moving: bool,
+    pub holding: bool,
+    /// A command waits behind the running move.
+    pub waiting: bool,
+    /// The running or last move.
+    pub motion: Option<MoveState>,
+    /// The Δ correction of the last XYZ jog.
+    pub correction: Option<Correction>,
+    /// The IK result of the last move that had one.
+    pub ik: Option<IkResult>,
+    pub status: Option<Status>,
+    pub positions: Vec<(String, Joints)>,
+}
+
+impl Snapshot {
+    /// The target of the running move (drawn as a ghost), if one runs.
+    pub fn ghost(&self) -> Option<Joints> {
+        self.motion.as_ref().filter(|m| !m.finished && !self.holding).map(|m| *m.planned.plan.target())
+    }
+
+    /// The state at the UI edge: degrees, public names (the page's `state()` object).
+    pub fn ui_state(&self) -> UiState {
+        let error = self.status.as_ref().filter(|s| s.is_error()).map(|s| s.message(self.lang));
+        let message = self.status.as_ref().map(|s| s.message(self.lang));
+        UiState {
+            mode: match self.mode {
+                Mode::Joint => "joint",
+                Mode::Xyz => "xyz",
+            },
+            joints_deg: self.joints.deg(),
+            tcp_mm: self.base_from_tool.translation.to_array(),
+            frame: frame_rows(&self.base_from_tool),
+            degeneracy_residual_mm: crate::kinematics::degeneracy_residual_mm(&self.base_from_tool),
+            moving: self.moving,
+            holding: self.holding,
+            waiting: self.waiting,
+            step: self.step,
+            step_unit: match self.mode {
+                Mode::Joint => "deg",
+                Mode::Xyz => "mm",
+            },
+            override_percent: self.override_percent,
+            lang: match self.lang {
+                Lang::En => "en",
+                Lang::De => "de",
+            },
+            tool_mm: self.robot.geometry.tool_mm,
+            correction: self.correction.as_ref().map(Correction::report),
+            ik: self.ik.as_ref().map(IkReport::from),
+            plan: self.motion.as_ref().map(PlanReport::from),
+            error,
+            message,
+            positions: self
+                .positions
+                .iter()
+                .map(|(name, j)| PositionReport { name: name.clone(), joints_deg: j.deg() })
+                .collect(),
+        }
+    }
+}
+
+/// The IK result at the edge (the CLI's `ik` names).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IkReport {
+    pub kind: &'static str,
+    pub solutions_deg: Vec<[f64; JOINT_COUNT]>,
+    pub within_limits: Vec<bool>,
+    pub reason: Option<String>,
+}
+
+impl From<&IkResult> for IkReport {
+    fn from(ik: &IkResult) -> Self {
+        Self {
+            kind: ik.kind.name(),
+            solutions_deg: ik.solutions.iter().map(|s| s.joints.deg()).collect(),
+            within_limits: ik.solutions.iter().map(|s| s.within_limits()).collect(),
+            reason: ik.reason.map(|r| r.to_string()),
+        }
+    }
+}
+
+/// The running or last move at the edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlanReport {
+    pub origin: MoveOrigin,
+    pub start_deg: [f64; JOINT_COUNT],
+    pub target_deg: [f64; JOINT_COUNT],
+    pub duration_secs: f64,
+    pub elapsed_secs: f64,
+    /// s(t) ∈ [0, 1].
+    pub progress: f64,
+    pub leading_joint: Option<usize>,
+    pub finished: bool,
+    /// Joint angles over time for the plot: [t_secs, θ1…θ5 in degrees] rows.
+    pub samples: Vec<[f64; 6]>,
+}
+
+impl From<&MoveState> for PlanReport {
+    fn from(m: &MoveState) -> Self {
+        let plan = &m.planned.plan;
+        // A hold-to-jog has no plan: report what it did so far.
+        let (target, duration_secs) = match m.hold_trace.last() {
+            Some((_, last)) => (*last, m.elapsed_secs),
+            None => (*plan.target(), plan.duration_secs()),
+        };
+        Self {
+            origin: m.planned.origin.clone(),
+            start_deg: plan.start().deg(),
+            target_deg: target.deg(),
+            duration_secs,
+            elapsed_secs: m.elapsed_secs,
+            progress: if m.finished { 1.0 } else { plan.progress(m.elapsed_secs) },
+            leading_joint: plan.leading_joint(),
+            finished: m.finished,
+            samples: m
+                .joint_samples(PLOT_SAMPLES)
+                .into_iter()
+                .map(|(t, j)| {
+                    let d = j.deg();
+                    [t, d[0], d[1], d[2], d[3], d[4]]
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A stored position at the edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PositionReport {
+    pub name: String,
+    pub joints_deg: [f64; JOINT_COUNT],
+}
+
+/// The whole pendant state in degrees with public names (serialised for `window.teachbox.state()`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UiState {
+    pub mode: &'static str,
+    pub joints_deg: [f64; JOINT_COUNT],
+    pub tcp_mm: [f64; 3],
+    pub frame: [[f64; 4]; 3],
+    pub degeneracy_residual_mm: f64,
+    pub moving: bool,
+    pub holding: bool,
+    pub waiting: bool,
+    pub step: f64,
+    pub step_unit: &'static str,
+    pub override_percent: f64,
+    pub lang: &'static str,
+    pub tool_mm: f64,
+    pub correction: Option<crate::correction::CorrectionReport>,
+    pub ik: Option<IkReport>,
+    pub plan: Option<PlanReport>,
+    pub error: Option<String>,
+    pub message: Option<String>,
+    pub positions: Vec<PositionReport>,
+}

@@ -1,1 +1,314 @@
-fn main() {}
+//! `rm501`: the command-line twin of the teachbox — forward kinematics, inverse kinematics and one
+//! Δ-corrected XYZ jog, as JSON on stdout (the reference is docs/CLI.md).
+//!
+//! Exit status: 0 success, 1 a refused request (`{"error": …}` on stdout, the message on stderr),
+//! 2 bad usage (the message on stderr). Degrees and millimetres at this edge, radians inside.
+
+#[path = "rm501/args.rs"]
+mod args;
+
+use args::{Common, Invocation, Request, Subcommand, UsageError};
+use rm501_teachbox::correction::{plan_xyz_jog, CorrectionReport};
+use rm501_teachbox::kinematics::{
+    affine_from_rows, forward, frame_rows, Elbow, Joints, Robot, WaistBranch, JOINT_COUNT,
+};
+use rm501_teachbox::motion::{JointMove, MotionLimits};
+use rm501_teachbox::refusal::{Lang, Refusal};
+use serde::Serialize;
+use std::io::Write;
+use std::process::ExitCode;
+
+const MAIN_HELP: &str = "\
+rm501 — RM-501 kinematics and the Δ-corrected XYZ jog, as JSON
+
+Usage:
+  rm501 fk  --joints=θ1,θ2,θ3,θ4,θ5 [--tool-mm=D] [--pretty]
+  rm501 ik  --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
+  rm501 jog --from=θ1,…,θ5 --axis=x|y|z --delta-mm=D [--tool-mm=D] [--pretty]
+  rm501 --help | rm501 <subcommand> --help | rm501 --version
+
+Angles in degrees (θ2 elevation of the upper arm, θ3 elbow, θ4 pitch, all \"positive up\"),
+lengths in millimetres. Flags take --name=value or --name value.
+Exit status: 0 ok, 1 refused (JSON {\"error\": …} on stdout, message on stderr), 2 bad usage.
+";
+
+const FK_HELP: &str = "\
+rm501 fk — forward kinematics (Vorwärtsrechnung)
+
+Usage: rm501 fk --joints=θ1,θ2,θ3,θ4,θ5 [--tool-mm=D] [--pretty]
+
+  --joints    five joint angles in degrees
+  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
+  --pretty    indented JSON
+
+Prints {\"joints_deg\":[…], \"frame\":[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]],
+        \"tool_mm\":…, \"within_limits\":bool, \"violation\":null|\"…\"}
+Example: rm501 fk --joints=0,0,0,0,0   → p = (595, 0, 250), a = (1, 0, 0)
+";
+
+const IK_HELP: &str = "\
+rm501 ik — inverse kinematics (Rückwärtsrechnung)
+
+Usage: rm501 ik --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
+
+  --frame     the 3×4 frame as `rm501 fk` prints it (a 4×4 with bottom row [0,0,0,1], or the
+              whole JSON output of `rm501 fk`, is accepted too)
+  --current   current joints (degrees): θ5 is taken nearest the current roll, solutions are
+              ordered nearest first, a reduction solution keeps the current θ1
+  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
+  --pretty    indented JSON
+
+Prints {\"kind\":\"none\"|\"one\"|\"two\"|\"reduction\", \"solutions_deg\":[[…],…],
+        \"within_limits\":[bool,…], \"reason\":null|\"…\", \"branches\":[…], \"elbows\":[…], \"violations\":[…]}
+All geometric solutions are listed, in-limit first; `kind` counts the in-limit ones.
+An unreachable or out-of-limit pose is kind \"none\" with exit 0 and the reason.
+A frame that is not a pose of a 5-axis arm (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.
+";
+
+const JOG_HELP: &str = "\
+rm501 jog — one XYZ jog with the Δ correction (Orientierungsanpassung)
+
+Usage: rm501 jog --from=θ1,…,θ5 --axis=x|y|z --delta-mm=D [--tool-mm=D] [--pretty]
+
+  --from      start joints in degrees (must be within the joint ranges)
+  --axis      base-frame axis to move the TCP along
+  --delta-mm  signed step in millimetres, |D| ≤ 10000
+  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
+  --pretty    indented JSON
+
+Prints α, α', the literal Δ and the applied Δ (degrees; null where undefined), the case
+(normal | antiparallel | tool_vertical | on_axis), the frames S, [RS | p_new] and S', the joint
+target, and the synchronous move's duration_secs and leading_joint (null for a zero move).
+Refused (exit 1): unreachable, blocked by a joint limit, or a start outside the joint ranges.
+";
+
+fn main() -> ExitCode {
+    match args::parse(std::env::args_os().skip(1)) {
+        Ok(Invocation::Help(topic)) => {
+            let text = match topic {
+                None => MAIN_HELP,
+                Some(Subcommand::Fk) => FK_HELP,
+                Some(Subcommand::Ik) => IK_HELP,
+                Some(Subcommand::Jog) => JOG_HELP,
+            };
+            print_stdout(text.trim_end());
+            ExitCode::SUCCESS
+        }
+        Ok(Invocation::Version) => {
+            print_stdout(&format!("rm501 {}", env!("CARGO_PKG_VERSION")));
+            ExitCode::SUCCESS
+        }
+        Ok(Invocation::Run(request)) => run(&request),
+        Err(error) => usage_failure(&error),
+    }
+}
+
+/// Runs one subcommand and prints its JSON (or its refusal).
+fn run(request: &Request) -> ExitCode {
+    match request {
+        Request::Fk { joints_deg, common } => emit(fk(joints_deg, common), common.pretty),
+        Request::Ik { frame_rows, current_deg, common } => {
+            emit(ik(frame_rows, current_deg.as_ref(), common), common.pretty)
+        }
+        Request::Jog { from_deg, axis, delta_mm, common } => {
+            emit(jog(from_deg, *axis, *delta_mm, common), common.pretty)
+        }
+    }
+}
+
+/// Why a subcommand produced no output.
+enum Failure {
+    /// The request was refused (exit 1).
+    Refused(Refusal),
+    /// Cannot happen with valid inputs; reported (exit 3) rather than panicking.
+    Internal(String),
+}
+
+/// Prints the output (exit 0) or the refusal (exit 1). Fields keep their declaration order.
+fn emit<T: Serialize>(outcome: Result<T, Failure>, pretty: bool) -> ExitCode {
+    match outcome {
+        Ok(output) => match to_json(&output, pretty) {
+            Ok(text) => {
+                print_stdout(&text);
+                ExitCode::SUCCESS
+            }
+            Err(message) => internal_failure(&message),
+        },
+        Err(Failure::Internal(message)) => internal_failure(&message),
+        Err(Failure::Refused(refusal)) => {
+            let message = refusal.message(Lang::En);
+            let body = RefusalOutput { error: &message, refusal: &refusal };
+            match to_json(&body, pretty) {
+                Ok(text) => print_stdout(&text),
+                Err(e) => return internal_failure(&e),
+            }
+            print_stderr(&format!("rm501: {message}"));
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Output of a refused request.
+#[derive(Serialize)]
+struct RefusalOutput<'a> {
+    /// The message, as on stderr.
+    error: &'a str,
+    /// The same refusal as structured data (`kind` plus its fields).
+    refusal: &'a Refusal,
+}
+
+fn to_json<T: Serialize>(value: &T, pretty: bool) -> Result<String, String> {
+    let text = if pretty { serde_json::to_string_pretty(value) } else { serde_json::to_string(value) };
+    text.map_err(|e| e.to_string())
+}
+
+fn internal_failure(message: &str) -> ExitCode {
+    print_stderr(&format!("rm501: internal error: {message}"));
+    ExitCode::from(3)
+}
+
+fn usage_failure(error: &UsageError) -> ExitCode {
+    let hint = match error {
+        UsageError::NoSubcommand | UsageError::UnknownSubcommand { .. } => "Run 'rm501 --help' for usage.".to_owned(),
+        UsageError::UnexpectedArgument { subcommand: None, .. } => "Run 'rm501 --help' for usage.".to_owned(),
+        UsageError::UnknownFlag { subcommand, .. }
+        | UsageError::UnexpectedArgument { subcommand: Some(subcommand), .. }
+        | UsageError::MissingFlag { subcommand, .. } => {
+            format!("Run 'rm501 {} --help' for usage.", subcommand.name())
+        }
+        _ => "Run 'rm501 --help' for usage.".to_owned(),
+    };
+    print_stderr(&format!("rm501: error: {error}\n{hint}"));
+    ExitCode::from(2)
+}
+
+/// Writes a line to stdout; a closed pipe (`rm501 … | head -c0`) is not a panic.
+fn print_stdout(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}");
+    let _ = out.flush();
+}
+
+fn print_stderr(text: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
+}
+
+fn robot_for(common: &Common) -> Robot {
+    let mut robot = Robot::default();
+    if let Some(tool_mm) = common.tool_mm {
+        robot.geometry.tool_mm = tool_mm;
+    }
+    robot
+}
+
+/// Degrees from the command line → [`Joints`] (the parser already rejected NaN/∞).
+fn joints_from_deg(deg: &[f64; JOINT_COUNT]) -> Result<Joints, Failure> {
+    Joints::from_deg(*deg).map_err(|e| Failure::Refused(Refusal::NotFinite { what: e.to_string() }))
+}
+
+/// Output of `rm501 fk`.
+#[derive(Serialize)]
+struct FkOutput {
+    joints_deg: [f64; JOINT_COUNT],
+    frame: [[f64; 4]; 3],
+    tool_mm: f64,
+    within_limits: bool,
+    violation: Option<String>,
+}
+
+fn fk(joints_deg: &[f64; JOINT_COUNT], common: &Common) -> Result<FkOutput, Failure> {
+    let robot = robot_for(common);
+    let joints = joints_from_deg(joints_deg)?;
+    let violation = robot.limits.violation(&joints);
+    Ok(FkOutput {
+        joints_deg: *joints_deg,
+        frame: frame_rows(&forward(&robot.geometry, &joints)),
+        tool_mm: robot.geometry.tool_mm,
+        within_limits: violation.is_none(),
+        violation: violation.map(|v| v.to_string()),
+    })
+}
+
+/// Output of `rm501 ik`.
+#[derive(Serialize)]
+struct IkOutput {
+    kind: &'static str,
+    solutions_deg: Vec<[f64; JOINT_COUNT]>,
+    within_limits: Vec<bool>,
+    reason: Option<String>,
+    branches: Vec<WaistBranch>,
+    elbows: Vec<Elbow>,
+    violations: Vec<Option<String>>,
+    tool_mm: f64,
+}
+
+fn ik(rows: &[[f64; 4]; 3], current_deg: Option<&[f64; JOINT_COUNT]>, common: &Common) -> Result<IkOutput, Failure> {
+    let robot = robot_for(common);
+    let current = current_deg.map(joints_from_deg).transpose()?;
+    let base_from_tool = affine_from_rows(rows);
+    let result = robot
+        .inverse(&base_from_tool, current.as_ref())
+        .map_err(|reason| Failure::Refused(Refusal::InvalidFrame { reason }))?;
+    let s = &result.solutions;
+    Ok(IkOutput {
+        kind: result.kind.name(),
+        solutions_deg: s.iter().map(|x| x.joints.deg()).collect(),
+        within_limits: s.iter().map(|x| x.within_limits()).collect(),
+        reason: result.reason.map(|r| r.to_string()),
+        branches: s.iter().map(|x| x.branch).collect(),
+        elbows: s.iter().map(|x| x.elbow).collect(),
+        violations: s.iter().map(|x| x.violation.map(|v| v.to_string())).collect(),
+        tool_mm: robot.geometry.tool_mm,
+    })
+}
+
+/// Output of `rm501 jog`: the correction report (flattened) plus the move.
+#[derive(Serialize)]
+struct JogOutput {
+    from_deg: [f64; JOINT_COUNT],
+    axis: &'static str,
+    delta_mm: f64,
+    tool_mm: f64,
+    #[serde(flatten)]
+    correction: CorrectionReport,
+    ik_kind: &'static str,
+    target_deg: [f64; JOINT_COUNT],
+    /// FK of the target joints: equals `frame_target` up to rounding.
+    frame_reached: [[f64; 4]; 3],
+    /// |p(target) − p_new| in mm.
+    reached_position_error_mm: f64,
+    /// Largest |element| of R(target) − RS'.
+    reached_orientation_error: f64,
+    duration_secs: f64,
+    leading_joint: Option<usize>,
+}
+
+fn jog(from_deg: &[f64; JOINT_COUNT], axis: rm501_teachbox::correction::Axis, delta_mm: f64, common: &Common) -> Result<JogOutput, Failure> {
+    let robot = robot_for(common);
+    let from = joints_from_deg(from_deg)?;
+    let plan = plan_xyz_jog(&robot, &from, axis, delta_mm).map_err(Failure::Refused)?;
+    let reached = forward(&robot.geometry, &plan.target);
+    let target_frame = plan.correction.frame_target;
+    let orientation_error = (reached.matrix3 - target_frame.matrix3)
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let motion = JointMove::plan(&from, &plan.target, &MotionLimits::default());
+    if !motion.duration_secs().is_finite() {
+        return Err(Failure::Internal(format!("non-finite move duration {}", motion.duration_secs())));
+    }
+    Ok(JogOutput {
+        from_deg: *from_deg,
+        axis: axis.name(),
+        delta_mm,
+        tool_mm: robot.geometry.tool_mm,
+        correction: plan.correction.report(),
+        ik_kind: plan.ik.kind.name(),
+        target_deg: plan.target.deg(),
+        frame_reached: frame_rows(&reached),
+        reached_position_error_mm: (reached.translation - target_frame.translation).length(),
+        reached_orientation_error: orientation_error,
+        duration_secs: motion.duration_secs(),
+        leading_joint: motion.leading_joint(),
+    })
+}

@@ -1,1 +1,109 @@
-//! 3D renderer (stub while building).
+//! The wgpu 3D view of the RM-501 (feature `render`): turns a [`SceneInput`] into GPU work.
+//!
+//! What a frame shows, world = BKS (z up, mm):
+//! - the table (plane z = 0, a 1 m square with a 50 mm grid) and the BKS axes at the origin:
+//!   **x red, y green, z blue**;
+//! - the robot with its real link lengths, posed by [`crate::kinematics::link_frames`]: dark
+//!   base plate, cream base column and shoulder block, dark joint axles, cream upper arm and
+//!   forearm with orange stripes, blue wrist roll housing, two metal gripper fingers that end
+//!   at the TCP;
+//! - the tool frame at the TCP as three arrows: **n red, o green, a blue**, and a yellow TCP dot;
+//! - on the floor: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue arrow
+//!   from that floor point, 160 mm per unit of |a⁰|), a dashed drop line TCP → floor;
+//! - with a [`CorrectionOverlay`]: the uncorrected a⁰ (grey, dashed), the corrected a⁰ (bright
+//!   cyan), both from p⁰_new, and the Δ arc between them (yellow);
+//! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque;
+//! - the TCP path of the last move (orange tubes) and the straight start → target line (teal).
+//!
+//! Architecture: four unit meshes (box, cylinder, cone, sphere) + one instance vertex buffer
+//! (model matrix + colour per instance, rebuilt every frame on the CPU) + one camera uniform,
+//! and a line list for the grid; 4× MSAA, 24-bit depth. Nothing needs storage buffers or
+//! compute, so it runs within `wgpu::Limits::downlevel_webgl2_defaults()`. This module never
+//! touches the DOM: the web adapter creates surface, device and queue and calls
+//! [`Renderer::render`] once per frame.
+//!
+//! Kinematics stay f64; the conversion to f32 happens once, in the scene builder.
+
+mod camera;
+mod mesh;
+mod renderer;
+mod scene;
+
+pub use camera::{OrbitCamera, ViewPreset};
+pub use renderer::{DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba};
+pub use scene::{A0_ARROW_MM_PER_UNIT, palette};
+
+use crate::kinematics::{Geometry, Joints};
+use glam::{DVec2, DVec3};
+use std::fmt;
+
+/// Everything one frame draws, in domain types (f64, mm, radians). Decoupled from the teachbox.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneInput {
+    /// Link lengths (and tool length) of the robot.
+    pub geometry: Geometry,
+    /// The current pose.
+    pub joints: Joints,
+    /// Target of a running or planned move, drawn translucent.
+    pub ghost_joints: Option<Joints>,
+    /// Δ correction of the last/current XYZ jog.
+    pub correction: Option<CorrectionOverlay>,
+    /// TCP path of the last move (joint-interpolated: curved), BKS mm.
+    pub tcp_path_mm: Vec<DVec3>,
+    /// Start → target TCP straight line, BKS mm, for comparison with the path.
+    pub straight_line_mm: Option<(DVec3, DVec3)>,
+}
+
+impl SceneInput {
+    /// Just the robot at `joints`: no ghost, overlay or path.
+    pub fn new(geometry: Geometry, joints: Joints) -> Self {
+        Self { geometry, joints, ghost_joints: None, correction: None, tcp_path_mm: Vec::new(), straight_line_mm: None }
+    }
+}
+
+impl Default for SceneInput {
+    fn default() -> Self {
+        Self::new(Geometry::default(), Joints::ZERO)
+    }
+}
+
+/// The Δ correction of an XYZ jog, drawn on the floor around the new TCP floor point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorrectionOverlay {
+    /// p⁰ of the jog's target (x, y of the new TCP), mm.
+    pub p0_new_mm: DVec2,
+    /// a⁰ before the correction (projection of the unit approach vector: length ≤ 1).
+    pub a0_uncorrected: DVec2,
+    /// a⁰ after the correction, Rz(Δ)·a⁰.
+    pub a0_corrected: DVec2,
+    /// Δ, radians (the arc is drawn from the uncorrected a⁰ turning by Δ).
+    pub delta_rad: f64,
+}
+
+/// Why an offscreen frame could not be produced.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RenderError {
+    /// Width or height is zero.
+    EmptyViewport { width: u32, height: u32 },
+    /// Width or height exceeds the device's `max_texture_dimension_2d`.
+    TooLarge { width: u32, height: u32, max_px: u32 },
+    /// wgpu reported a validation error while rendering.
+    Gpu(String),
+    /// Mapping or polling the readback buffer failed.
+    Readback(String),
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::EmptyViewport { width, height } => write!(f, "cannot render an empty viewport of {width}×{height} px"),
+            Self::TooLarge { width, height, max_px } => {
+                write!(f, "viewport {width}×{height} px exceeds the device limit of {max_px} px")
+            }
+            Self::Gpu(message) => write!(f, "wgpu validation error: {message}"),
+            Self::Readback(message) => write!(f, "reading the frame back failed: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}

@@ -1,0 +1,545 @@
+//! GPU side: pipelines, unit-mesh buffers, the per-frame instance buffer, MSAA and depth
+//! targets, and the offscreen readback. Works with WebGPU, Vulkan and WebGL2 limits: one
+//! uniform buffer, vertex/instance buffers only, no storage buffers, no compute.
+
+use super::mesh::{MeshKind, MeshVertex, unit_mesh};
+use super::scene::{Instance, LineVertex, SceneInstances, grid_lines, palette};
+use super::{OrbitCamera, RenderError, SceneInput};
+use bytemuck::{Pod, Zeroable};
+use std::future::Future;
+use std::pin::Pin;
+use std::sync::{Arc, Mutex};
+use std::task::{Context, Poll, Waker};
+use wgpu::util::DeviceExt;
+
+/// Depth buffer format (WebGPU guarantees it, WebGL2 has it).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
+/// Colour format of [`render_offscreen_rgba`]'s target: bytes come back sRGB-encoded.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// MSAA sample count of [`render_offscreen_rgba`] (and the recommended one).
+pub const DEFAULT_SAMPLE_COUNT: u32 = 4;
+/// Direction towards the key light, world (front-right, high).
+const LIGHT_DIR: [f32; 3] = [0.36, -0.48, 0.80];
+
+/// The camera uniform, as the shader's `Camera` struct.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct CameraUniform {
+    clip_from_world: [[f32; 4]; 4],
+    light_dir: [f32; 4],
+    /// x: 1 when the shader must sRGB-encode (non-sRGB target).
+    params: [f32; 4],
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// MSAA colour (when sampling) and depth attachments of one size.
+struct FrameTargets {
+    size_px: (u32, u32),
+    msaa_color: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+/// Draws [`SceneInput`]s into a colour target of a fixed format.
+pub struct Renderer {
+    color_format: wgpu::TextureFormat,
+    sample_count: u32,
+    mesh_pipeline: wgpu::RenderPipeline,
+    ghost_pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
+    camera_buffer: wgpu::Buffer,
+    camera_bind_group: wgpu::BindGroup,
+    meshes: Vec<GpuMesh>,
+    grid_vertices: wgpu::Buffer,
+    grid_vertex_count: u32,
+    instance_buffer: wgpu::Buffer,
+    instance_capacity: usize,
+    targets: Option<FrameTargets>,
+    scene: SceneInstances,
+    packed: Vec<Instance>,
+}
+
+impl Renderer {
+    /// Creates pipelines and static buffers for targets of `color_format` with `sample_count`
+    /// samples (1 = no MSAA; any other value means 4×, the count WebGPU and WebGL2 guarantee).
+    pub fn new(device: &wgpu::Device, color_format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        let sample_count = if sample_count <= 1 { 1 } else { DEFAULT_SAMPLE_COUNT };
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("rm501 scene shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let camera_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("rm501 camera layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(size_of::<CameraUniform>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let camera_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("rm501 camera uniform"),
+            size: size_of::<CameraUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let camera_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("rm501 camera"),
+            layout: &camera_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera_buffer.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("rm501 layout"),
+            bind_group_layouts: &[Some(&camera_layout)],
+            immediate_size: 0,
+        });
+
+        let mesh_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attributes = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4
+        ];
+        let mesh_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &mesh_attributes,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<Instance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &instance_attributes,
+            }),
+        ];
+        let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+        let line_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<LineVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &line_attributes,
+        })];
+
+        let pipeline = |label: &str, ghost: bool, line: bool| {
+            let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) =
+                if line { ("vs_line", "fs_line", &line_buffers) } else { ("vs_mesh", "fs_mesh", &mesh_buffers) };
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: if line { wgpu::PrimitiveTopology::LineList } else { wgpu::PrimitiveTopology::TriangleList },
+                    cull_mode: if line { None } else { Some(wgpu::Face::Back) },
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(!ghost),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: color_format,
+                        blend: Some(if ghost { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mesh_pipeline = pipeline("rm501 opaque meshes", false, false);
+        let ghost_pipeline = pipeline("rm501 ghost meshes", true, false);
+        let line_pipeline = pipeline("rm501 grid lines", false, true);
+
+        let meshes = MeshKind::ALL
+            .iter()
+            .map(|&kind| {
+                let data = unit_mesh(kind);
+                GpuMesh {
+                    vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("rm501 mesh vertices"),
+                        contents: bytemuck::cast_slice(&data.vertices),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    }),
+                    indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("rm501 mesh indices"),
+                        contents: bytemuck::cast_slice(&padded_indices(&data.indices)),
+                        usage: wgpu::BufferUsages::INDEX,
+                    }),
+                    index_count: data.indices.len() as u32,
+                }
+            })
+            .collect();
+        let grid = grid_lines();
+        let grid_vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("rm501 grid"),
+            contents: bytemuck::cast_slice(&grid),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let instance_capacity = 1024;
+        let instance_buffer = create_instance_buffer(device, instance_capacity);
+        Self {
+            color_format,
+            sample_count,
+            mesh_pipeline,
+            ghost_pipeline,
+            line_pipeline,
+            camera_buffer,
+            camera_bind_group,
+            meshes,
+            grid_vertices,
+            grid_vertex_count: grid.len() as u32,
+            instance_buffer,
+            instance_capacity,
+            targets: None,
+            scene: SceneInstances::default(),
+            packed: Vec::new(),
+        }
+    }
+
+    /// The colour format this renderer draws into.
+    pub fn color_format(&self) -> wgpu::TextureFormat {
+        self.color_format
+    }
+
+    /// The MSAA sample count in use (1 or 4).
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    /// Encode and submit one frame into `target` (a view of a single-sample texture of
+    /// [`Self::color_format`] and exactly `size_px` physical pixels). An empty size draws
+    /// nothing; a size beyond the device's texture limit draws nothing either (size the
+    /// canvas within `device.limits().max_texture_dimension_2d`).
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &wgpu::TextureView,
+        size_px: (u32, u32),
+        scene: &SceneInput,
+        camera: &OrbitCamera,
+    ) {
+        let max_px = device.limits().max_texture_dimension_2d;
+        if size_px.0 == 0 || size_px.1 == 0 || size_px.0 > max_px || size_px.1 > max_px {
+            return;
+        }
+        self.ensure_targets(device, size_px);
+        let Some(targets) = &self.targets else { return };
+
+        // CPU part of the frame: instances for this scene, packed opaque first then ghost.
+        self.scene.build(scene);
+        self.packed.clear();
+        let mut draws: Vec<(bool, usize, std::ops::Range<u64>)> = Vec::with_capacity(8);
+        for (ghost, lists) in [(false, &self.scene.opaque), (true, &self.scene.ghost)] {
+            for (mesh_index, list) in lists.iter().enumerate() {
+                if list.is_empty() {
+                    continue;
+                }
+                let start = self.packed.len() as u64;
+                self.packed.extend_from_slice(list);
+                draws.push((ghost, mesh_index, start..self.packed.len() as u64));
+            }
+        }
+        if self.packed.len() > self.instance_capacity {
+            self.instance_capacity = self.packed.len().next_power_of_two();
+            self.instance_buffer = create_instance_buffer(device, self.instance_capacity);
+        }
+        if !self.packed.is_empty() {
+            queue.write_buffer(&self.instance_buffer, 0, bytemuck::cast_slice(&self.packed));
+        }
+        let aspect = size_px.0 as f32 / size_px.1 as f32;
+        let uniform = CameraUniform {
+            clip_from_world: camera.view_proj(aspect).to_cols_array_2d(),
+            light_dir: glam::Vec3::from(LIGHT_DIR).normalize().extend(0.0).to_array(),
+            params: [if self.color_format.is_srgb() { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0],
+        };
+        queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
+
+        let background = palette::BACKGROUND.map(|c| {
+            let c = f64::from(c);
+            if self.color_format.is_srgb() { srgb_to_linear(c) } else { c }
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rm501 frame") });
+        {
+            let (view, resolve_target) = match &targets.msaa_color {
+                Some(msaa) => (msaa, Some(target)),
+                None => (target, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("rm501 scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: background[0],
+                            g: background[1],
+                            b: background[2],
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.camera_bind_group, &[]);
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_vertex_buffer(0, self.grid_vertices.slice(..));
+            pass.draw(0..self.grid_vertex_count, 0..1);
+
+            let stride = size_of::<Instance>() as u64;
+            let mut current_ghost = None;
+            for (ghost, mesh_index, range) in draws {
+                if current_ghost != Some(ghost) {
+                    pass.set_pipeline(if ghost { &self.ghost_pipeline } else { &self.mesh_pipeline });
+                    current_ghost = Some(ghost);
+                }
+                let mesh = &self.meshes[mesh_index];
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                // Offsetting the buffer (instead of first_instance) works on WebGL2 too.
+                pass.set_vertex_buffer(1, self.instance_buffer.slice(range.start * stride..range.end * stride));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..(range.end - range.start) as u32);
+            }
+        }
+        queue.submit([encoder.finish()]);
+    }
+
+    /// Builds the instances of `scene` without touching the GPU (the CPU part of [`Self::render`]);
+    /// returns their number. For benchmarks and tests.
+    pub fn build_instances(&mut self, scene: &SceneInput) -> usize {
+        self.scene.build(scene);
+        self.scene.len()
+    }
+
+    /// (Re)creates MSAA colour and depth textures when the size changes.
+    fn ensure_targets(&mut self, device: &wgpu::Device, size_px: (u32, u32)) {
+        if self.targets.as_ref().is_some_and(|t| t.size_px == size_px) {
+            return;
+        }
+        let size = wgpu::Extent3d { width: size_px.0, height: size_px.1, depth_or_array_layers: 1 };
+        let attachment = |label: &str, format: wgpu::TextureFormat| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: self.sample_count,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let msaa_color = (self.sample_count > 1).then(|| attachment("rm501 msaa colour", self.color_format));
+        let depth = attachment("rm501 depth", DEPTH_FORMAT);
+        self.targets = Some(FrameTargets { size_px, msaa_color, depth });
+    }
+}
+
+/// Index data padded to a multiple of 4 bytes (wgpu's copy alignment).
+fn padded_indices(indices: &[u16]) -> Vec<u16> {
+    let mut padded = indices.to_vec();
+    if padded.len() % 2 == 1 {
+        padded.push(0);
+    }
+    padded
+}
+
+fn create_instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("rm501 instances"),
+        size: (capacity * size_of::<Instance>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Bytes per pixel of [`OFFSCREEN_FORMAT`].
+const BYTES_PER_PIXEL: u32 = 4;
+
+/// Offscreen render → tightly packed RGBA8 rows (sRGB, top row first), for tests on native
+/// and wasm. Creates its own [`Renderer`] with [`OFFSCREEN_FORMAT`] and 4× MSAA.
+///
+/// Natively the readback blocks in `device.poll`; in the browser (WebGPU) it awaits the
+/// buffer-mapping callback, so it must be awaited from an async context
+/// (`wasm_bindgen_futures::spawn_local` or an async `wasm_bindgen_test`).
+///
+/// # Errors
+/// [`RenderError::EmptyViewport`], [`RenderError::TooLarge`], [`RenderError::Gpu`] for a
+/// validation error, [`RenderError::Readback`] when mapping the buffer fails.
+pub async fn render_offscreen_rgba(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    size_px: (u32, u32),
+    scene: &SceneInput,
+    camera: &OrbitCamera,
+) -> Result<Vec<u8>, RenderError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let mut renderer = Renderer::new(device, OFFSCREEN_FORMAT, DEFAULT_SAMPLE_COUNT);
+    let result = renderer.render_offscreen_rgba(device, queue, size_px, scene, camera).await;
+    if let Some(error) = scope.pop().await {
+        return Err(RenderError::Gpu(error.to_string()));
+    }
+    result
+}
+
+impl Renderer {
+    /// Like the free [`render_offscreen_rgba`], reusing this renderer (its colour format must
+    /// be [`OFFSCREEN_FORMAT`] or another 4-byte RGBA format).
+    ///
+    /// # Errors
+    /// As [`render_offscreen_rgba`].
+    pub async fn render_offscreen_rgba(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        size_px: (u32, u32),
+        scene: &SceneInput,
+        camera: &OrbitCamera,
+    ) -> Result<Vec<u8>, RenderError> {
+        let (width, height) = size_px;
+        if width == 0 || height == 0 {
+            return Err(RenderError::EmptyViewport { width, height });
+        }
+        let max_px = device.limits().max_texture_dimension_2d;
+        if width > max_px || height > max_px {
+            return Err(RenderError::TooLarge { width, height, max_px });
+        }
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("rm501 offscreen"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.color_format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        self.render(device, queue, &view, size_px, scene, camera);
+
+        let unpadded_row = width * BYTES_PER_PIXEL;
+        let padded_row = unpadded_row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("rm501 readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rm501 readback") });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            size,
+        );
+        queue.submit([encoder.finish()]);
+
+        let mapped = MapFuture::default();
+        let slot = mapped.slot.clone();
+        readback.slice(..).map_async(wgpu::MapMode::Read, move |result| MapFuture::complete(&slot, result));
+        // Natively this runs the callback; on WebGPU it is a no-op and the browser calls back.
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+        mapped.await.map_err(|e| RenderError::Readback(e.to_string()))?;
+
+        let mut rgba = Vec::with_capacity((unpadded_row * height) as usize);
+        {
+            let bytes = readback.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            for row in bytes.chunks_exact(padded_row as usize) {
+                rgba.extend_from_slice(&row[..unpadded_row as usize]);
+            }
+        }
+        readback.unmap();
+        Ok(rgba)
+    }
+}
+
+/// Shared state of a buffer-mapping callback and the future awaiting it.
+#[derive(Default)]
+struct MapSlot {
+    result: Option<Result<(), wgpu::BufferAsyncError>>,
+    waker: Option<Waker>,
+}
+
+/// A oneshot future for `map_async` that works natively (already complete after
+/// `device.poll`) and in the browser (woken by the WebGPU promise's callback).
+#[derive(Default)]
+struct MapFuture {
+    slot: Arc<Mutex<MapSlot>>,
+}
+
+impl MapFuture {
+    fn complete(slot: &Mutex<MapSlot>, result: Result<(), wgpu::BufferAsyncError>) {
+        let waker = match slot.lock() {
+            Ok(mut slot) => {
+                slot.result = Some(result);
+                slot.waker.take()
+            }
+            Err(_) => None,
+        };
+        if let Some(waker) = waker {
+            waker.wake();
+        }
+    }
+}
+
+impl Future for MapFuture {
+    type Output = Result<(), wgpu::BufferAsyncError>;
+
+    fn poll(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<Self::Output> {
+        let Ok(mut slot) = self.slot.lock() else {
+            return Poll::Ready(Err(wgpu::BufferAsyncError));
+        };
+        match slot.result.take() {
+            Some(result) => Poll::Ready(result),
+            None => {
+                slot.waker = Some(cx.waker().clone());
+                Poll::Pending
+            }
+        }
+    }
+}

@@ -1,0 +1,438 @@
+//! CPU side of a frame: turns a [`SceneInput`] into instances of the unit meshes (one model
+//! matrix and one colour each), rebuilt every frame. Pure and GPU-free, so it is tested and
+//! timed without a device.
+//!
+//! Colours here are sRGB (as a person picks them); the shader converts them to linear light.
+//! Every link pose comes from [`crate::kinematics::link_frames`]; f64 → f32 happens once, here.
+
+use super::mesh::MeshKind;
+use super::{CorrectionOverlay, SceneInput};
+use crate::kinematics::{Geometry, Joints, link_frames};
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
+
+/// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm.
+pub const A0_ARROW_MM_PER_UNIT: f32 = 160.0;
+/// Length of each tool-frame arrow (n, o, a) at the TCP, mm.
+pub const TOOL_ARROW_MM: f32 = 75.0;
+/// Half the edge of the table square, mm (the grid spans ±this).
+pub const TABLE_HALF_MM: f32 = 500.0;
+/// Grid cell, mm.
+pub const GRID_CELL_MM: f32 = 50.0;
+/// At most this many TCP-path segments are drawn (longer paths are subsampled).
+pub const MAX_PATH_SEGMENTS: usize = 1024;
+
+/// sRGB colours of the scene (alpha 1 unless stated).
+pub mod palette {
+    /// Background (clear colour).
+    pub const BACKGROUND: [f32; 3] = [0.83, 0.86, 0.90];
+    /// The table top.
+    pub const TABLE: [f32; 3] = [0.52, 0.55, 0.58];
+    /// Grid lines on the table.
+    pub const GRID: [f32; 3] = [0.68, 0.70, 0.73];
+    /// Grid lines through the origin (x = 0, y = 0).
+    pub const GRID_AXIS: [f32; 3] = [0.36, 0.38, 0.41];
+    /// Light cream body (housings, upper arm, forearm), like the real robot.
+    pub const BODY: [f32; 3] = [0.93, 0.90, 0.80];
+    /// Dark joints, motors and the base plate.
+    pub const JOINT: [f32; 3] = [0.20, 0.21, 0.23];
+    /// Orange accent stripes.
+    pub const ACCENT: [f32; 3] = [0.95, 0.45, 0.08];
+    /// Blue accent (wrist roll housing).
+    pub const ACCENT_BLUE: [f32; 3] = [0.12, 0.32, 0.78];
+    /// Gripper fingers (metal).
+    pub const FINGER: [f32; 3] = [0.66, 0.68, 0.71];
+    /// BKS / tool-frame x = n: red.
+    pub const AXIS_X: [f32; 3] = [0.90, 0.10, 0.08];
+    /// BKS / tool-frame y = o: green.
+    pub const AXIS_Y: [f32; 3] = [0.10, 0.70, 0.15];
+    /// BKS / tool-frame z = a: blue.
+    pub const AXIS_Z: [f32; 3] = [0.12, 0.28, 0.95];
+    /// p⁰ (origin → TCP floor point) and the floor-point marker: magenta.
+    pub const P0: [f32; 3] = [0.85, 0.15, 0.75];
+    /// a⁰ of the current pose: blue like a.
+    pub const A0: [f32; 3] = [0.15, 0.40, 1.00];
+    /// Corrected a⁰ of the jog: bright cyan.
+    pub const A0_CORRECTED: [f32; 3] = [0.00, 0.92, 1.00];
+    /// Uncorrected a⁰ of the jog: grey, dashed.
+    pub const A0_UNCORRECTED: [f32; 3] = [0.45, 0.45, 0.47];
+    /// The Δ arc: yellow.
+    pub const DELTA_ARC: [f32; 3] = [1.00, 0.85, 0.00];
+    /// Drop line TCP → floor.
+    pub const DROP_LINE: [f32; 3] = [0.15, 0.15, 0.17];
+    /// TCP path of the last move (joint-interpolated, curved): orange.
+    pub const TCP_PATH: [f32; 3] = [1.00, 0.50, 0.05];
+    /// Straight start → target line for comparison: teal.
+    pub const STRAIGHT_LINE: [f32; 3] = [0.00, 0.55, 0.50];
+    /// The translucent ghost robot.
+    pub const GHOST: [f32; 4] = [0.55, 0.78, 1.00, 0.38];
+}
+
+/// One instance of a unit mesh: `world_from_mesh` columns and an sRGB colour with alpha.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Instance {
+    /// Columns of the model matrix `world_from_mesh` (rotation · positive scale + translation).
+    pub model: [[f32; 4]; 4],
+    /// sRGB colour, straight (not premultiplied) alpha.
+    pub color: [f32; 4],
+}
+
+/// Whether an instance is drawn opaque or in the translucent (ghost) pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layer {
+    Opaque,
+    Ghost,
+}
+
+/// One vertex of the grid line list (world position, sRGB colour).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct LineVertex {
+    pub position: [f32; 3],
+    pub color: [f32; 4],
+}
+
+/// The instances of a frame, grouped by layer and mesh (index = [`MeshKind::index`]).
+#[derive(Debug, Default, Clone)]
+pub struct SceneInstances {
+    pub opaque: [Vec<Instance>; 4],
+    pub ghost: [Vec<Instance>; 4],
+}
+
+impl SceneInstances {
+    /// Empties every list, keeping the allocations.
+    pub fn clear(&mut self) {
+        self.opaque.iter_mut().chain(self.ghost.iter_mut()).for_each(Vec::clear);
+    }
+
+    /// Number of instances in all lists.
+    pub fn len(&self) -> usize {
+        self.opaque.iter().chain(self.ghost.iter()).map(Vec::len).sum()
+    }
+
+    /// Rebuilds every instance for `scene` (clears first).
+    pub fn build(&mut self, scene: &SceneInput) {
+        self.clear();
+        self.table_and_axes();
+        let geometry = &scene.geometry;
+        self.robot(geometry, &scene.joints, Layer::Opaque);
+        if let Some(ghost) = &scene.ghost_joints {
+            self.robot(geometry, ghost, Layer::Ghost);
+        }
+        self.tool_frame_and_floor(geometry, &scene.joints);
+        if let Some(correction) = &scene.correction {
+            self.correction(correction);
+        }
+        self.polyline(&scene.tcp_path_mm, 2.6, palette::TCP_PATH);
+        if let Some((start_mm, target_mm)) = scene.straight_line_mm {
+            self.polyline(&[start_mm, target_mm], 2.0, palette::STRAIGHT_LINE);
+        }
+    }
+
+    fn push(&mut self, layer: Layer, mesh: MeshKind, world_from_mesh: Mat4, color: [f32; 4]) {
+        if !world_from_mesh.is_finite() {
+            return; // never hand NaN to the GPU; a bad input just loses one shape
+        }
+        let list = match layer {
+            Layer::Opaque => &mut self.opaque[mesh.index()],
+            Layer::Ghost => &mut self.ghost[mesh.index()],
+        };
+        list.push(Instance { model: world_from_mesh.to_cols_array_2d(), color });
+    }
+
+    /// A box of `size` centred at `centre` in the frame `world_from_frame`.
+    fn frame_box(&mut self, layer: Layer, world_from_frame: &Mat4, centre: Vec3, size: Vec3, color: [f32; 4]) {
+        let model = *world_from_frame * Mat4::from_translation(centre) * Mat4::from_scale(size);
+        self.push(layer, MeshKind::Box, model, color);
+    }
+
+    /// A cylinder (or cone) of `radius` from `start` to `end` (world points).
+    fn between(&mut self, layer: Layer, mesh: MeshKind, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
+        let axis = end - start;
+        let length = axis.length();
+        if !(length > 1e-4) {
+            return;
+        }
+        let w = axis / length;
+        let (u, v) = w.any_orthonormal_pair();
+        let model = Mat4::from_cols(
+            (u * radius).extend(0.0),
+            (v * radius).extend(0.0),
+            axis.extend(0.0),
+            start.extend(1.0),
+        );
+        self.push(layer, mesh, model, color);
+    }
+
+    /// A cylinder between two points given in the frame `world_from_frame`.
+    fn frame_cylinder(&mut self, layer: Layer, world_from_frame: &Mat4, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
+        let (start, end) = (world_from_frame.transform_point3(start), world_from_frame.transform_point3(end));
+        self.between(layer, MeshKind::Cylinder, start, end, radius, color);
+    }
+
+    fn sphere(&mut self, layer: Layer, centre: Vec3, radius: f32, color: [f32; 4]) {
+        let model = Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(radius));
+        self.push(layer, MeshKind::Sphere, model, color);
+    }
+
+    /// A shaft and a cone head from `start` to `end`; the head is at most a third of the length.
+    fn arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
+        let length = (end - start).length();
+        if !(length > 1e-3) {
+            return;
+        }
+        let head = (radius * 4.5).min(length / 3.0);
+        let neck = end + (start - end) * (head / length);
+        let color = opaque(color);
+        self.between(Layer::Opaque, MeshKind::Cylinder, start, neck, radius, color);
+        self.between(Layer::Opaque, MeshKind::Cone, neck, end, radius * 2.4, color);
+    }
+
+    /// Like [`Self::arrow`] with a dashed shaft.
+    fn dashed_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
+        let length = (end - start).length();
+        if !(length > 1e-3) {
+            return;
+        }
+        let head = (radius * 4.5).min(length / 3.0);
+        let shaft = length - head;
+        let dir = (end - start) / length;
+        let (dash_mm, gap_mm) = (9.0, 6.0);
+        let mut at = 0.0;
+        while at < shaft {
+            let stop = (at + dash_mm).min(shaft);
+            self.between(Layer::Opaque, MeshKind::Cylinder, start + dir * at, start + dir * stop, radius, opaque(color));
+            at += dash_mm + gap_mm;
+        }
+        let neck = start + dir * shaft;
+        self.between(Layer::Opaque, MeshKind::Cone, neck, end, radius * 2.4, opaque(color));
+    }
+
+    /// Table top (its upper face is z = 0) and the BKS axes at the origin.
+    fn table_and_axes(&mut self) {
+        let size = Vec3::new(2.0 * TABLE_HALF_MM + 60.0, 2.0 * TABLE_HALF_MM + 60.0, 8.0);
+        self.frame_box(Layer::Opaque, &Mat4::IDENTITY, Vec3::new(0.0, 0.0, -4.0), size, opaque(palette::TABLE));
+        let lift = Vec3::new(0.0, 0.0, 4.0);
+        self.arrow(lift, lift + Vec3::X * 330.0, 4.0, palette::AXIS_X);
+        self.arrow(lift, lift + Vec3::Y * 330.0, 4.0, palette::AXIS_Y);
+        self.arrow(Vec3::ZERO, Vec3::Z * 430.0, 4.0, palette::AXIS_Z);
+    }
+
+    /// The RM-501 (opaque) or its ghost (translucent, without the fixed base).
+    fn robot(&mut self, geometry: &Geometry, joints: &Joints, layer: Layer) {
+        let frames = link_frames(geometry, joints);
+        let mat = |frame: glam::DAffine3| Mat4::from(frame.as_affine3a());
+        let (waist, shoulder, elbow) = (mat(frames.waist), mat(frames.shoulder), mat(frames.elbow));
+        let (wrist, flange) = (mat(frames.wrist), mat(frames.flange));
+        let d1 = geometry.base_to_shoulder_mm as f32;
+        let a2 = geometry.upper_arm_mm as f32;
+        let a3 = geometry.forearm_mm as f32;
+        // Fingers end at the TCP: tool length beyond the flange.
+        let finger_end = (geometry.tool_mm - geometry.wrist_to_flange_mm) as f32;
+
+        let color = |c: [f32; 3]| match layer {
+            Layer::Opaque => opaque(c),
+            Layer::Ghost => palette::GHOST,
+        };
+        let (body, dark, accent) = (color(palette::BODY), color(palette::JOINT), color(palette::ACCENT));
+        let (blue, finger) = (color(palette::ACCENT_BLUE), color(palette::FINGER));
+        let world = Mat4::IDENTITY;
+
+        if layer == Layer::Opaque {
+            // Fixed base: a dark plate and a cream column.
+            self.frame_box(layer, &world, Vec3::new(-30.0, 0.0, 14.0), Vec3::new(300.0, 250.0, 28.0), dark);
+            self.frame_cylinder(layer, &world, Vec3::new(0.0, 0.0, 28.0), Vec3::new(0.0, 0.0, 118.0), 100.0, body);
+            self.frame_cylinder(layer, &world, Vec3::new(0.0, 0.0, 118.0), Vec3::new(0.0, 0.0, 128.0), 101.0, accent);
+        }
+        // Waist: the turning housing and the shoulder block on it.
+        self.frame_cylinder(layer, &waist, Vec3::new(0.0, 0.0, 128.0), Vec3::new(0.0, 0.0, 170.0), 92.0, dark);
+        let block_top = d1 - 10.0;
+        self.frame_box(layer, &waist, Vec3::new(-25.0, 0.0, (170.0 + block_top) * 0.5), Vec3::new(150.0, 150.0, block_top - 170.0), body);
+        // Shoulder clevis plates either side of the upper arm, and the J2 axle.
+        for side in [-1.0, 1.0] {
+            self.frame_box(layer, &waist, Vec3::new(0.0, side * 62.0, d1), Vec3::new(96.0, 22.0, 96.0), body);
+        }
+        self.frame_cylinder(layer, &waist, Vec3::new(0.0, -80.0, d1), Vec3::new(0.0, 80.0, d1), 36.0, dark);
+        // J1 motor at the back of the waist.
+        self.frame_cylinder(layer, &waist, Vec3::new(-100.0, 0.0, 150.0), Vec3::new(-160.0, 0.0, 150.0), 34.0, dark);
+
+        // Upper arm (shoulder frame: x along the arm, y the J2 axis) with a counterweight motor.
+        self.frame_box(layer, &shoulder, Vec3::new(a2 * 0.5, 0.0, 0.0), Vec3::new(a2 + 40.0, 82.0, 68.0), body);
+        for side in [-1.0, 1.0] {
+            self.frame_box(layer, &shoulder, Vec3::new(a2 * 0.5, side * 41.5, 0.0), Vec3::new(a2 - 40.0, 2.0, 14.0), accent);
+        }
+        self.frame_cylinder(layer, &shoulder, Vec3::new(-20.0, 0.0, 0.0), Vec3::new(-95.0, 0.0, 0.0), 30.0, dark);
+
+        // Elbow (J3 axle) and forearm.
+        self.frame_cylinder(layer, &elbow, Vec3::new(0.0, -50.0, 0.0), Vec3::new(0.0, 50.0, 0.0), 32.0, dark);
+        self.frame_box(layer, &elbow, Vec3::new(a3 * 0.5, 0.0, 0.0), Vec3::new(a3 + 30.0, 60.0, 50.0), body);
+        for side in [-1.0, 1.0] {
+            self.frame_box(layer, &elbow, Vec3::new(a3 * 0.5, side * 30.5, 0.0), Vec3::new(a3 - 50.0, 2.0, 10.0), accent);
+        }
+
+        // Wrist: J4 axle, a short dark neck along a, then the blue roll housing (flange frame:
+        // x = n, y = o, z = a) carrying the two-finger gripper.
+        self.frame_cylinder(layer, &wrist, Vec3::new(0.0, -38.0, 0.0), Vec3::new(0.0, 38.0, 0.0), 25.0, dark);
+        let flange_at = geometry.wrist_to_flange_mm as f32;
+        self.frame_cylinder(layer, &wrist, Vec3::ZERO, Vec3::new(flange_at - 28.0, 0.0, 0.0), 22.0, dark);
+        self.frame_cylinder(layer, &flange, Vec3::new(0.0, 0.0, -28.0), Vec3::ZERO, 27.0, blue);
+        self.frame_box(layer, &flange, Vec3::new(0.0, 0.0, 14.0), Vec3::new(34.0, 84.0, 28.0), dark);
+        let finger_len = (finger_end - 28.0).max(10.0);
+        for side in [-1.0, 1.0] {
+            let centre = Vec3::new(0.0, side * 17.0, 28.0 + finger_len * 0.5);
+            self.frame_box(layer, &flange, centre, Vec3::new(22.0, 9.0, finger_len), finger);
+        }
+    }
+
+    /// Tool frame arrows at the TCP, the drop line, p⁰ and a⁰ on the floor.
+    fn tool_frame_and_floor(&mut self, geometry: &Geometry, joints: &Joints) {
+        let tool = link_frames(geometry, joints).tool.as_affine3a();
+        let tcp = Vec3::from(tool.translation);
+        let (n, o, a) = (Vec3::from(tool.matrix3.x_axis), Vec3::from(tool.matrix3.y_axis), Vec3::from(tool.matrix3.z_axis));
+        self.sphere(Layer::Opaque, tcp, 5.0, opaque(palette::DELTA_ARC));
+        self.arrow(tcp, tcp + n * TOOL_ARROW_MM, 2.5, palette::AXIS_X);
+        self.arrow(tcp, tcp + o * TOOL_ARROW_MM, 2.5, palette::AXIS_Y);
+        self.arrow(tcp, tcp + a * TOOL_ARROW_MM, 2.5, palette::AXIS_Z);
+
+        let floor = Vec3::new(tcp.x, tcp.y, 0.0);
+        // Dashed drop line from the TCP down to its floor point.
+        let (dash_mm, gap_mm) = (10.0, 7.0);
+        let mut z = 0.0;
+        while z < tcp.z {
+            let top = (z + dash_mm).min(tcp.z);
+            self.between(Layer::Opaque, MeshKind::Cylinder, floor + Vec3::Z * z, floor + Vec3::Z * top, 1.6, opaque(palette::DROP_LINE));
+            z += dash_mm + gap_mm;
+        }
+        let on_floor = Vec3::Z * 3.0; // floor arrows are tubes lying on the table
+        self.floor_marker(floor, palette::P0);
+        self.arrow(on_floor, floor + on_floor, 3.0, palette::P0);
+        let a0 = Vec3::new(a.x, a.y, 0.0) * A0_ARROW_MM_PER_UNIT;
+        self.arrow(floor + on_floor, floor + on_floor + a0, 3.5, palette::A0);
+    }
+
+    fn floor_marker(&mut self, at_floor: Vec3, color: [f32; 3]) {
+        self.between(Layer::Opaque, MeshKind::Cylinder, at_floor, at_floor + Vec3::Z * 1.5, 9.0, opaque(color));
+    }
+
+    /// Uncorrected (dashed grey) and corrected (bright) a⁰ at p⁰_new, and the Δ arc between them.
+    fn correction(&mut self, overlay: &CorrectionOverlay) {
+        let lift = 3.0;
+        let at = |v: DVec2| Vec3::new(v.x as f32, v.y as f32, lift);
+        let centre = at(overlay.p0_new_mm);
+        let uncorrected = overlay.a0_uncorrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
+        let corrected = overlay.a0_corrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
+        self.floor_marker(Vec3::new(centre.x, centre.y, 0.0), palette::P0);
+        self.dashed_arrow(centre, centre + uncorrected.extend(0.0), 3.0, palette::A0_UNCORRECTED);
+        self.arrow(centre, centre + corrected.extend(0.0), 3.8, palette::A0_CORRECTED);
+
+        let delta = overlay.delta_rad as f32;
+        if !(delta.is_finite() && uncorrected.length() > 1e-3 && delta.abs() > 1e-5) {
+            return;
+        }
+        let radius = (0.72 * uncorrected.length().min(corrected.length())).max(40.0);
+        let start_angle = uncorrected.y.atan2(uncorrected.x);
+        let steps = ((delta.abs() / 2f32.to_radians()).ceil() as usize).clamp(2, 90);
+        let point = |k: usize| {
+            let angle = start_angle + delta * k as f32 / steps as f32;
+            centre + (Vec2::from_angle(angle) * radius).extend(0.0)
+        };
+        let arc_color = opaque(palette::DELTA_ARC);
+        for k in 0..steps {
+            self.between(Layer::Opaque, MeshKind::Cylinder, point(k), point(k + 1), 2.4, arc_color);
+        }
+        for k in [0, steps] {
+            self.sphere(Layer::Opaque, point(k), 4.0, arc_color);
+        }
+    }
+
+    /// A polyline of thin tubes with round joints (subsampled above [`MAX_PATH_SEGMENTS`]).
+    fn polyline(&mut self, points_mm: &[DVec3], radius: f32, color: [f32; 3]) {
+        if points_mm.len() < 2 {
+            return;
+        }
+        let stride = points_mm.len().div_ceil(MAX_PATH_SEGMENTS).max(1);
+        let color = opaque(color);
+        let mut previous = points_mm[0].as_vec3();
+        self.sphere(Layer::Opaque, previous, radius, color);
+        let last = points_mm.len() - 1;
+        for index in (stride..last).step_by(stride).chain(std::iter::once(last)) {
+            let point = points_mm[index].as_vec3();
+            self.between(Layer::Opaque, MeshKind::Cylinder, previous, point, radius, color);
+            self.sphere(Layer::Opaque, point, radius, color);
+            previous = point;
+        }
+    }
+}
+
+fn opaque(rgb: [f32; 3]) -> [f32; 4] {
+    [rgb[0], rgb[1], rgb[2], 1.0]
+}
+
+/// The grid of the table: a line list on z = 0.4 mm, [`GRID_CELL_MM`] cells over ±[`TABLE_HALF_MM`].
+pub fn grid_lines() -> Vec<LineVertex> {
+    let cells = (2.0 * TABLE_HALF_MM / GRID_CELL_MM).round() as i32;
+    let z = 0.4;
+    let mut vertices = Vec::with_capacity(4 * (cells as usize + 1));
+    for i in 0..=cells {
+        let c = -TABLE_HALF_MM + i as f32 * GRID_CELL_MM;
+        let rgb = if c.abs() < 1e-3 { palette::GRID_AXIS } else { palette::GRID };
+        let color = Vec4::from((Vec3::from(rgb), 1.0)).to_array();
+        for (a, b) in [
+            (Vec3::new(c, -TABLE_HALF_MM, z), Vec3::new(c, TABLE_HALF_MM, z)),
+            (Vec3::new(-TABLE_HALF_MM, c, z), Vec3::new(TABLE_HALF_MM, c, z)),
+        ] {
+            vertices.push(LineVertex { position: a.to_array(), color });
+            vertices.push(LineVertex { position: b.to_array(), color });
+        }
+    }
+    vertices
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    fn scene(deg: [f64; 5]) -> SceneInput {
+        SceneInput::new(Geometry::default(), Joints::from_deg(deg).expect("finite"))
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn gripper_fingers_reach_the_tcp() {
+        let input = scene([0.0, 60.0, -60.0, -60.0, 0.0]);
+        let mut instances = SceneInstances::default();
+        instances.build(&input);
+        let tcp = crate::kinematics::forward(&input.geometry, &input.joints).translation.as_vec3();
+        // Some box corner (a fingertip) lies within a few mm of the TCP.
+        let nearest = instances.opaque[MeshKind::Box.index()]
+            .iter()
+            .flat_map(|inst| {
+                let m = Mat4::from_cols_array_2d(&inst.model);
+                [-0.5f32, 0.5].into_iter().flat_map(move |x| {
+                    [-0.5f32, 0.5].into_iter().flat_map(move |y| {
+                        [-0.5f32, 0.5].into_iter().map(move |z| m.transform_point3(Vec3::new(x, y, z)))
+                    })
+                })
+            })
+            .map(|p| (p - tcp).length())
+            .fold(f32::INFINITY, f32::min);
+        assert!(nearest < 25.0, "nearest box corner {nearest} mm from the TCP");
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn ghost_goes_to_the_translucent_layer_and_long_paths_are_capped() {
+        let mut input = scene([0.0; 5]);
+        input.ghost_joints = Some(Joints::from_deg([30.0, 20.0, -30.0, 0.0, 0.0]).expect("finite"));
+        input.tcp_path_mm = (0..10_000).map(|i| DVec3::new(i as f64 * 0.1, 0.0, 300.0)).collect();
+        let mut instances = SceneInstances::default();
+        instances.build(&input);
+        assert!(instances.ghost.iter().map(Vec::len).sum::<usize>() > 10);
+        assert!(instances.ghost.iter().flatten().all(|i| i.color[3] < 1.0));
+        assert!(instances.opaque.iter().flatten().all(|i| i.color[3] == 1.0));
+        assert!(instances.len() < 2 * MAX_PATH_SEGMENTS + 400, "{} instances", instances.len());
+    }
+}

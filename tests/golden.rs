@@ -1,0 +1,384 @@
+//! Golden-image tests of the 3D renderer (native, wgpu Vulkan backend: lavapipe on CPU).
+//!
+//! Fixed poses are rendered offscreen at 256×192 and compared with `tests/golden/*.png`
+//! (mean absolute difference per channel < [`MAX_MEAN_ABS_DIFF`], fewer than
+//! [`MAX_OUTLIER_FRACTION`] of the pixels off by more than [`OUTLIER_THRESHOLD`]). Regenerate
+//! with `RM501_UPDATE_GOLDEN=1 cargo test --features render --test golden`; on a mismatch the
+//! actual frame is written next to the golden as `*.actual.png`. Pixel properties that a
+//! broken scene cannot pass sit beside the comparisons. No adapter → the tests fail.
+#![cfg(all(feature = "render", not(target_arch = "wasm32")))]
+
+use glam::{DAffine3, DMat3, DVec2, DVec3, Vec2};
+use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
+use rm501_teachbox::render::{
+    CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette, render_offscreen_rgba,
+};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+use std::time::Instant;
+
+const SIZE_PX: (u32, u32) = (256, 192);
+const MAX_MEAN_ABS_DIFF: f64 = 2.0;
+const OUTLIER_THRESHOLD: u8 = 32;
+const MAX_OUTLIER_FRACTION: f64 = 0.01;
+/// The renderer's CPU budget per frame (the brief: far below 2 ms).
+const CPU_BUDGET_SECS: f64 = 2e-3;
+
+struct Gpu {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter_name: String,
+}
+
+/// One device for all tests, restricted to WebGL2's limits so that anything the browser
+/// fallback could not do fails here as a validation error.
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let request = |force_fallback_adapter| {
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                force_fallback_adapter,
+                ..Default::default()
+            }))
+        };
+        // Prefer the CPU adapter (lavapipe): the golden images were made with it.
+        let adapter = request(true).or_else(|_| request(false)).unwrap_or_else(|error| {
+            panic!(
+                "no wgpu Vulkan adapter found ({error}); the golden tests need one: install Mesa's \
+                 lavapipe (Debian package mesa-vulkan-drivers)"
+            )
+        });
+        let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("golden tests"),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .unwrap_or_else(|error| panic!("requesting a device with WebGL2 limits failed: {error}"));
+        Gpu { device, queue, adapter_name: adapter.get_info().name }
+    })
+}
+
+fn render(scene: &SceneInput, camera: &OrbitCamera) -> Vec<u8> {
+    let gpu = gpu();
+    pollster::block_on(render_offscreen_rgba(&gpu.device, &gpu.queue, SIZE_PX, scene, camera))
+        .unwrap_or_else(|error| panic!("offscreen render on {} failed: {error}", gpu.adapter_name))
+}
+
+fn joints(deg: [f64; 5]) -> Joints {
+    Joints::from_deg(deg).expect("finite test angles")
+}
+
+fn home() -> SceneInput {
+    SceneInput::new(Geometry::default(), joints([0.0, 60.0, -60.0, -60.0, 0.0]))
+}
+
+/// A +y XYZ jog with the Δ correction (REFERENCE.md §5), computed here from FK/IK so the test
+/// does not depend on the teachbox: the robot is 60 % along the joint-interpolated move, the
+/// ghost is at the target, the path is curved, the straight line and the overlay are drawn.
+fn jog_scene() -> SceneInput {
+    let geometry = Geometry::default();
+    let start = joints([25.0, 45.0, -70.0, -30.0, 15.0]);
+    let start_pose = forward(&geometry, &start);
+    let p_new = start_pose.translation + DVec3::new(0.0, 160.0, 0.0);
+    let a = start_pose.matrix3.z_axis;
+    let delta_rad = p_new.y.atan2(p_new.x) - a.y.atan2(a.x);
+    let target_pose = DAffine3 {
+        matrix3: DMat3::from_rotation_z(delta_rad) * start_pose.matrix3,
+        translation: p_new,
+    };
+    let ik = inverse(&geometry, &JointLimits::default(), &target_pose, Some(&start)).expect("valid frame");
+    let target = ik.best().expect("the jog target is reachable").joints;
+    let lerp = |s: f64| {
+        let (from, to) = (start.rad(), target.rad());
+        Joints::from_rad(std::array::from_fn(|i| from[i] + (to[i] - from[i]) * s)).expect("finite")
+    };
+    let a0 = DVec2::new(a.x, a.y);
+    SceneInput {
+        geometry,
+        joints: lerp(0.6),
+        ghost_joints: Some(target),
+        correction: Some(CorrectionOverlay {
+            p0_new_mm: p_new.truncate(),
+            a0_uncorrected: a0,
+            a0_corrected: DVec2::from_angle(delta_rad).rotate(a0),
+            delta_rad,
+        }),
+        tcp_path_mm: (0..=40).map(|k| forward(&geometry, &lerp(f64::from(k) / 40.0)).translation).collect(),
+        straight_line_mm: Some((start_pose.translation, p_new)),
+    }
+}
+
+fn perspective() -> OrbitCamera {
+    OrbitCamera::from_preset(ViewPreset::Perspective)
+}
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
+}
+
+fn write_png(path: &Path, rgba: &[u8]) {
+    let file = std::fs::File::create(path).unwrap_or_else(|e| panic!("create {}: {e}", path.display()));
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE_PX.0, SIZE_PX.1);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut writer = encoder.write_header().expect("png header");
+    writer.write_image_data(rgba).expect("png data");
+}
+
+fn read_png(path: &Path) -> Option<Vec<u8>> {
+    let file = std::fs::File::open(path).ok()?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().ok()?;
+    let mut buf = vec![0; reader.output_buffer_size()?];
+    let info = reader.next_frame(&mut buf).ok()?;
+    let expected = (info.width, info.height, png::ColorType::Rgba, png::BitDepth::Eight);
+    ((info.width, info.height, info.color_type, info.bit_depth) == expected).then(|| {
+        buf.truncate(info.buffer_size());
+        buf
+    })
+}
+
+/// (mean absolute difference per channel, fraction of pixels with a channel off by more than
+/// [`OUTLIER_THRESHOLD`]).
+fn difference(a: &[u8], b: &[u8]) -> (f64, f64) {
+    let total: u64 = a.iter().zip(b).map(|(x, y)| u64::from(x.abs_diff(*y))).sum();
+    let outliers = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > OUTLIER_THRESHOLD))
+        .count();
+    (total as f64 / a.len() as f64, outliers as f64 / (a.len() / 4) as f64)
+}
+
+#[track_caller]
+fn check_golden(name: &str, rgba: &[u8]) {
+    let dir = golden_dir();
+    let golden_path = dir.join(format!("{name}.png"));
+    let actual_path = dir.join(format!("{name}.actual.png"));
+    if std::env::var_os("RM501_UPDATE_GOLDEN").is_some_and(|v| v == "1") {
+        std::fs::create_dir_all(&dir).expect("create tests/golden");
+        write_png(&golden_path, rgba);
+        let _ = std::fs::remove_file(&actual_path);
+        return;
+    }
+    let Some(golden) = read_png(&golden_path) else {
+        write_png(&actual_path, rgba);
+        panic!(
+            "golden image {} is missing or not {}×{} RGBA8; the actual frame is in {}; \
+             regenerate with RM501_UPDATE_GOLDEN=1",
+            golden_path.display(),
+            SIZE_PX.0,
+            SIZE_PX.1,
+            actual_path.display()
+        );
+    };
+    let (mean, outliers) = difference(&golden, rgba);
+    if mean >= MAX_MEAN_ABS_DIFF || outliers >= MAX_OUTLIER_FRACTION {
+        write_png(&actual_path, rgba);
+        panic!(
+            "{name}: differs from {} (mean |Δ| {mean:.3} per channel, limit {MAX_MEAN_ABS_DIFF}; \
+             {:.2} % of pixels off by > {OUTLIER_THRESHOLD}, limit {:.0} %); actual frame in {}",
+            golden_path.display(),
+            outliers * 100.0,
+            MAX_OUTLIER_FRACTION * 100.0,
+            actual_path.display()
+        );
+    }
+    let _ = std::fs::remove_file(&actual_path);
+}
+
+fn pixel(rgba: &[u8], x: i64, y: i64) -> Option<[u8; 3]> {
+    let (w, h) = (i64::from(SIZE_PX.0), i64::from(SIZE_PX.1));
+    ((0..w).contains(&x) && (0..h).contains(&y)).then(|| {
+        let i = ((y * w + x) * 4) as usize;
+        [rgba[i], rgba[i + 1], rgba[i + 2]]
+    })
+}
+
+/// Pixels within `radius_px` (a square) of `centre`.
+fn window(rgba: &[u8], centre: Vec2, radius_px: i64) -> Vec<[u8; 3]> {
+    let (cx, cy) = (centre.x.round() as i64, centre.y.round() as i64);
+    (cy - radius_px..=cy + radius_px)
+        .flat_map(|y| (cx - radius_px..=cx + radius_px).map(move |x| (x, y)))
+        .filter_map(|(x, y)| pixel(rgba, x, y))
+        .collect()
+}
+
+fn background_rgb() -> [u8; 3] {
+    palette::BACKGROUND.map(|c| (c * 255.0).round() as u8)
+}
+
+fn is_background(p: [u8; 3]) -> bool {
+    p.iter().zip(background_rgb()).all(|(a, b)| a.abs_diff(b) <= 3)
+}
+
+/// The cream body colour, lit from any side: warm (r ≥ g ≥ b, b clearly lower), bright.
+fn is_body(p: [u8; 3]) -> bool {
+    let [r, g, b] = p.map(i32::from);
+    r >= 120 && r >= g - 4 && g >= b + 6 && r - b >= 12 && r - b <= 70 && r - g <= 24
+}
+
+fn is_axis_red(p: [u8; 3]) -> bool {
+    let [r, g, b] = p.map(i32::from);
+    r >= 120 && g <= 80 && b <= 80
+}
+
+fn fraction(rgba: &[u8], predicate: impl Fn([u8; 3]) -> bool) -> f64 {
+    let count = rgba.chunks_exact(4).filter(|p| predicate([p[0], p[1], p[2]])).count();
+    count as f64 / (rgba.len() / 4) as f64
+}
+
+#[track_caller]
+fn assert_body_at(rgba: &[u8], camera: &OrbitCamera, point_mm: DVec3, what: &str) {
+    let at = camera.project_to_px(point_mm, SIZE_PX).unwrap_or_else(|| panic!("{what} is behind the camera"));
+    let pixels = window(rgba, at, 3);
+    assert!(
+        pixels.iter().any(|&p| is_body(p)),
+        "{what}: no body-coloured pixel near {at} (found {:?})",
+        &pixels[..pixels.len().min(6)]
+    );
+}
+
+/// Checks every picture must pass: not just background, some sky, body colour on the arm.
+#[track_caller]
+fn assert_scene_basics(rgba: &[u8], scene: &SceneInput, camera: &OrbitCamera) {
+    assert_eq!(rgba.len(), (SIZE_PX.0 * SIZE_PX.1 * 4) as usize);
+    let background = fraction(rgba, is_background);
+    assert!(background < 0.85, "{:.1} % of the frame is background", background * 100.0);
+    let frames = link_frames(&scene.geometry, &scene.joints);
+    let a2 = scene.geometry.upper_arm_mm;
+    let a3 = scene.geometry.forearm_mm;
+    assert_body_at(rgba, camera, frames.shoulder.transform_point3(DVec3::new(0.5 * a2, 0.0, 0.0)), "upper arm");
+    assert_body_at(rgba, camera, frames.elbow.transform_point3(DVec3::new(0.5 * a3, 0.0, 0.0)), "forearm");
+    let tcp = frames.tool.translation;
+    let tcp_px = camera.project_to_px(tcp, SIZE_PX).expect("TCP in front of the camera");
+    let not_background = window(rgba, tcp_px, 3).into_iter().filter(|&p| !is_background(p)).count();
+    assert!(not_background > 10, "nothing drawn at the TCP ({tcp_px})");
+}
+
+#[test]
+fn home_pose() {
+    let (scene, camera) = (home(), perspective());
+    let rgba = render(&scene, &camera);
+    assert_scene_basics(&rgba, &scene, &camera);
+    // The BKS x axis (red) sticks out of the base towards +x.
+    let axis_px = camera.project_to_px(DVec3::new(250.0, 0.0, 4.0), SIZE_PX).expect("visible");
+    let red = window(&rgba, axis_px, 4).into_iter().filter(|&p| is_axis_red(p)).count();
+    assert!(red >= 3, "no red x-axis pixels near {axis_px}");
+    check_golden("home", &rgba);
+}
+
+#[test]
+fn zero_pose() {
+    let (scene, camera) = (SceneInput::new(Geometry::default(), Joints::ZERO), perspective());
+    let rgba = render(&scene, &camera);
+    assert_scene_basics(&rgba, &scene, &camera);
+    check_golden("zero", &rgba);
+}
+
+#[test]
+fn jog_with_correction_and_ghost() {
+    let (scene, camera) = (jog_scene(), perspective());
+    let rgba = render(&scene, &camera);
+    assert_scene_basics(&rgba, &scene, &camera);
+    check_golden("jog", &rgba);
+}
+
+#[test]
+fn jog_top_view_shows_p0_a0_and_the_delta_arc() {
+    let (scene, camera) = (jog_scene(), OrbitCamera::from_preset(ViewPreset::Top));
+    let rgba = render(&scene, &camera);
+    let background = fraction(&rgba, is_background);
+    assert!(background < 0.85, "{:.1} % background", background * 100.0);
+    let overlay = scene.correction.expect("jog has an overlay");
+    // The corrected a⁰ arrow (cyan) is visible half-way along it.
+    let half = overlay.p0_new_mm + overlay.a0_corrected * 0.5 * f64::from(rm501_teachbox::render::A0_ARROW_MM_PER_UNIT);
+    let at = camera.project_to_px(half.extend(3.0), SIZE_PX).expect("visible");
+    let cyan = window(&rgba, at, 3)
+        .into_iter()
+        .filter(|&[r, g, b]| r < 90 && g > 150 && b > 170)
+        .count();
+    assert!(cyan >= 2, "no corrected-a⁰ cyan near {at}");
+    check_golden("jog_top", &rgba);
+}
+
+#[test]
+fn turning_the_waist_moves_the_robot() {
+    let camera = perspective();
+    let home = home();
+    let mut turned = home.clone();
+    let mut deg = home.joints.deg();
+    deg[0] += 90.0;
+    turned.joints = joints(deg);
+    let (a, b) = (render(&home, &camera), render(&turned, &camera));
+    let (_, changed) = difference(&a, &b);
+    assert!(changed > 0.04, "θ1 + 90° changed only {:.2} % of the pixels", changed * 100.0);
+    assert_scene_basics(&b, &turned, &camera);
+}
+
+#[test]
+fn resize_and_reuse_a_renderer() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, 4);
+    let (scene, camera) = (home(), perspective());
+    for size in [(128, 96), SIZE_PX, (64, 64)] {
+        let rgba = pollster::block_on(renderer.render_offscreen_rgba(&gpu.device, &gpu.queue, size, &scene, &camera))
+            .expect("render");
+        assert_eq!(rgba.len(), (size.0 * size.1 * 4) as usize);
+        assert!(rgba.chunks_exact(4).any(|p| !is_background([p[0], p[1], p[2]])));
+    }
+    let empty = pollster::block_on(renderer.render_offscreen_rgba(&gpu.device, &gpu.queue, (0, 10), &scene, &camera));
+    assert!(empty.is_err());
+}
+
+/// CPU time per frame: the instance build alone, and build + encode + submit. Prints the numbers
+/// (`cargo test --features render --test golden cpu_time -- --nocapture`).
+#[test]
+fn cpu_time_per_frame_is_far_below_two_ms() {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, 4);
+    let scene = jog_scene();
+    let camera = perspective();
+    let iterations = 500;
+    let start = Instant::now();
+    let mut instances = 0;
+    for _ in 0..iterations {
+        instances = renderer.build_instances(std::hint::black_box(&scene));
+    }
+    let build_secs = start.elapsed().as_secs_f64() / f64::from(iterations);
+
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("cpu timing target"),
+        size: wgpu::Extent3d { width: SIZE_PX.0, height: SIZE_PX.1, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: OFFSCREEN_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
+    let frames = 50;
+    let mut render_secs = 0.0;
+    for _ in 0..frames {
+        let start = Instant::now();
+        renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
+        render_secs += start.elapsed().as_secs_f64();
+        // Wait outside the timed part so the GPU (lavapipe, on the same CPU) does not pile up.
+        gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
+    }
+    render_secs /= f64::from(frames);
+    println!(
+        "renderer CPU per frame: build {:.1} µs ({instances} instances), build + encode + submit {:.1} µs",
+        build_secs * 1e6,
+        render_secs * 1e6
+    );
+    assert!(build_secs < CPU_BUDGET_SECS / 10.0, "instance build takes {:.3} ms", build_secs * 1e3);
+    assert!(render_secs < CPU_BUDGET_SECS, "build + encode + submit takes {:.3} ms", render_secs * 1e3);
+}

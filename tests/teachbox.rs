@@ -1,0 +1,233 @@
+//! The teachbox state machine: jogs, waiting policy, emergency stop, refusals, stored positions,
+//! hold-to-jog. Runs natively and as wasm in Chromium.
+
+mod support;
+
+use glam::DVec3;
+use rm501_teachbox::correction::Axis;
+use rm501_teachbox::kinematics::{forward, Joints};
+use rm501_teachbox::refusal::{Lang, Refusal};
+use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox, HOME};
+use support::{deg, joint_gap};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+/// Control period used by the tests (60 Hz).
+const DT_SECS: f64 = 1.0 / 60.0;
+
+fn run_until_still(tb: &mut Teachbox) -> usize {
+    let mut frames = 0;
+    while tb.is_moving() && frames < 100_000 {
+        tb.step(DT_SECS);
+        frames += 1;
+    }
+    frames
+}
+
+fn tcp(tb: &Teachbox) -> DVec3 {
+    forward(&tb.config().robot.geometry, &tb.joints()).translation
+}
+
+#[test]
+fn home_allows_10_mm_jogs_along_every_axis() {
+    for axis in [Axis::X, Axis::Y, Axis::Z] {
+        for sign in [1.0, -1.0] {
+            let mut tb = Teachbox::default();
+            tb.handle(Command::SetStep(10.0)).unwrap();
+            let before = tcp(&tb);
+            tb.handle(Command::Jog { key: JogKey::Axis(axis), sign }).unwrap();
+            run_until_still(&mut tb);
+            let moved = tcp(&tb) - before;
+            assert!((moved - axis.unit() * 10.0 * sign).length() < 1e-9, "{axis:?}{sign}: {moved}");
+        }
+    }
+}
+
+#[test]
+fn xyz_jog_keeps_pitch_and_roll_and_ends_exactly_on_target() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetStep(20.0)).unwrap();
+    let start = tb.joints();
+    tb.handle(Command::Jog { key: JogKey::Axis(Axis::Y), sign: 1.0 }).unwrap();
+    // The command takes effect at once.
+    let snap = tb.snapshot();
+    assert!(snap.moving);
+    assert_eq!(snap.mode, Mode::Xyz);
+    let target = *snap.motion.as_ref().unwrap().planned.plan.target();
+    let correction = snap.correction.expect("an XYZ jog has a correction");
+    assert!(correction.residual_uncorrected_mm().abs() > 1.0);
+    assert!(correction.residual_target_mm().abs() < 1e-9);
+    run_until_still(&mut tb);
+    assert_eq!(tb.joints(), target, "a finished move ends exactly on its target");
+    let (s, t) = (start.deg(), target.deg());
+    assert!((s[1] + s[2] + s[3] - (t[1] + t[2] + t[3])).abs() < 1e-9, "pitch φ kept");
+    assert!((s[4] - t[4]).abs() < 1e-9, "roll θ5 kept");
+    assert!((t[0] - s[0] - correction.delta_rad.to_degrees()).abs() < 1e-9, "θ1 turns by Δ");
+}
+
+#[test]
+fn all_joints_start_and_stop_together() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg([40.0, 30.0, -80.0, 20.0, 90.0])).unwrap();
+    let duration = tb.snapshot().ui_state().plan.unwrap().duration_secs;
+    let (start, target) = (HOME.rad(), deg([40.0, 30.0, -80.0, 20.0, 90.0]).rad());
+    let mut t = 0.0;
+    while tb.is_moving() {
+        tb.step(DT_SECS);
+        t += DT_SECS;
+        let now = tb.joints().rad();
+        for i in 0..5 {
+            if t < duration - DT_SECS / 2.0 {
+                // Every joint has left its start after the first period and is still short of
+                // its target one period before the end.
+                assert!((now[i] - start[i]).abs() > 0.0, "J{} not yet started at {t}", i + 1);
+                assert!((now[i] - target[i]).abs() > 1e-9, "J{} already stopped at {t} of {duration}", i + 1);
+            }
+        }
+    }
+    assert!((t - duration).abs() <= DT_SECS, "{t} vs {duration}");
+    assert_eq!(tb.joints().rad(), target);
+}
+
+#[test]
+fn at_most_one_command_waits() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetStep(10.0)).unwrap();
+    for _ in 0..5 {
+        tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+        tb.step(DT_SECS);
+    }
+    assert!(tb.snapshot().waiting);
+    run_until_still(&mut tb);
+    // The running jog finished and the last click waited: two steps, not five.
+    assert!((tb.joints().deg()[0] - 20.0).abs() < 1e-9, "{:?}", tb.joints().deg());
+}
+
+#[test]
+fn emergency_stop_halts_at_once_and_drops_what_waits() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0])).unwrap();
+    tb.handle(Command::Home).unwrap();
+    for _ in 0..20 {
+        tb.step(DT_SECS);
+    }
+    tb.handle(Command::EmergencyStop).unwrap();
+    let halted = tb.joints();
+    assert!(!tb.is_moving());
+    assert!(halted.deg()[0] > 0.0 && halted.deg()[0] < 100.0);
+    for _ in 0..100 {
+        tb.step(DT_SECS);
+    }
+    assert_eq!(tb.joints(), halted);
+    assert!(tb.snapshot().ui_state().message.unwrap().contains("Emergency stop"));
+}
+
+#[test]
+fn refusals_leave_the_robot_where_it_was_and_name_the_limit() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetStep(50.0)).unwrap();
+    let before = tb.joints();
+    // J2 at 60° + 50° = 110° > 100°.
+    let err = tb.handle(Command::Jog { key: JogKey::Joint(1), sign: 1.0 }).unwrap_err();
+    assert!(matches!(&err, Refusal::JointOutOfLimit { limit } if limit.joint == 2));
+    let state = tb.snapshot().ui_state();
+    let msg = state.error.expect("a message");
+    assert!(msg.contains("J2") && msg.contains("100.0") && msg.contains("10.000"), "{msg}");
+    assert_eq!(tb.joints(), before);
+    assert!(!state.moving);
+    // German too.
+    tb.handle(Command::SetLanguage(Lang::De)).unwrap();
+    assert!(tb.snapshot().ui_state().error.unwrap().contains("über dem Maximum"));
+    // Typed angles outside a range, NaN, a bad override: refused, nothing moves.
+    assert!(tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0])).is_err());
+    assert!(tb.handle(Command::MoveToDeg([f64::NAN, 0.0, 0.0, 0.0, 0.0])).is_err());
+    assert!(tb.handle(Command::SetOverride(0.0)).is_err());
+    assert!(tb.handle(Command::SetStep(f64::INFINITY)).is_err());
+    assert!(tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: f64::NAN }).is_err());
+    assert_eq!(tb.joints(), before);
+    assert!(!tb.is_moving());
+}
+
+#[test]
+fn unreachable_xyz_jog_is_refused_with_the_reach() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg([0.0, 0.0, 0.0, 0.0, 0.0])).unwrap();
+    run_until_still(&mut tb);
+    tb.handle(Command::SetStep(1.0)).unwrap();
+    let err = tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: 1.0 }).unwrap_err();
+    assert!(matches!(err, Refusal::Unreachable { .. }), "{err:?}");
+    assert!(err.to_string().contains("reaches"), "{err}");
+    assert_eq!(tb.joints(), Joints::ZERO);
+}
+
+#[test]
+fn stored_positions_store_go_to_delete() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg([30.0, 20.0, -40.0, 10.0, 45.0])).unwrap();
+    run_until_still(&mut tb);
+    tb.handle(Command::Store("P1".into())).unwrap();
+    tb.handle(Command::Home).unwrap();
+    run_until_still(&mut tb);
+    assert_eq!(tb.joints(), HOME);
+    tb.handle(Command::GoTo("P1".into())).unwrap();
+    run_until_still(&mut tb);
+    assert_eq!(tb.joints(), deg([30.0, 20.0, -40.0, 10.0, 45.0]));
+    let names: Vec<_> = tb.snapshot().positions.iter().map(|(n, _)| n.clone()).collect();
+    assert_eq!(names, ["home", "P1"]);
+    tb.handle(Command::Delete("P1".into())).unwrap();
+    assert!(matches!(tb.handle(Command::GoTo("P1".into())), Err(Refusal::UnknownPosition { .. })));
+    assert!(matches!(tb.handle(Command::Store("   ".into())), Err(Refusal::InvalidName { .. })));
+}
+
+#[test]
+fn hold_to_jog_moves_while_held_and_stops_on_release() {
+    let mut tb = Teachbox::default();
+    let before = tcp(&tb);
+    tb.handle(Command::HoldStart { key: JogKey::Axis(Axis::Z), sign: 1.0 }).unwrap();
+    assert!(tb.is_moving());
+    for _ in 0..60 {
+        tb.step(DT_SECS);
+    }
+    tb.handle(Command::HoldStop).unwrap();
+    assert!(!tb.is_moving(), "stops within the control period of the release");
+    let after = tcp(&tb);
+    let rise = after.z - before.z;
+    // 1 s at up to 50 mm/s with a 200 mm/s² ramp: between 30 and 50 mm, straight up.
+    assert!(rise > 30.0 && rise <= 50.0 + 1e-9, "{rise}");
+    assert!((after.x - before.x).abs() < 1e-6 && (after.y - before.y).abs() < 1e-6);
+    let held = tb.joints();
+    for _ in 0..30 {
+        tb.step(DT_SECS);
+    }
+    assert_eq!(tb.joints(), held);
+    // The plot has the trace of the hold.
+    let plan = tb.snapshot().ui_state().plan.unwrap();
+    assert!(plan.samples.len() > 50 && plan.finished);
+}
+
+#[test]
+fn hold_to_jog_stops_at_a_joint_limit_with_a_message() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::HoldStart { key: JogKey::Joint(3), sign: 1.0 }).unwrap();
+    for _ in 0..60 * 20 {
+        tb.step(DT_SECS);
+    }
+    assert!(!tb.is_moving());
+    let j4 = tb.joints().deg()[3];
+    assert!(j4 <= 90.0 && j4 > 85.0, "{j4}");
+    assert!(tb.snapshot().ui_state().error.unwrap().contains("J4"));
+}
+
+#[test]
+fn bad_time_steps_are_ignored() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    for dt in [f64::NAN, -1.0, f64::INFINITY, 0.0] {
+        tb.step(dt);
+    }
+    assert_eq!(tb.joints(), HOME);
+    tb.step(1e9);
+    assert!(joint_gap(&tb.joints(), &deg([10.0, 60.0, -60.0, -60.0, 0.0])) < 1e-12);
+}
