@@ -206,7 +206,7 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Invocation, Usa
     }
     let flags = Flags::collect(subcommand, rest)?;
     let common = Common {
-        tool_mm: flags.get("tool-mm").map(|t| parse_tool_mm(t)).transpose()?,
+        tool_mm: flags.get("tool-mm").map(parse_tool_mm).transpose()?,
         pretty: flags.has("pretty"),
     };
     let request = match subcommand {
@@ -314,7 +314,7 @@ fn parse_list<const N: usize>(flag: &'static str, text: &str) -> Result<[f64; N]
 /// θ1…θ5 in degrees.
 fn parse_joints(flag: &'static str, text: &str) -> Result<[f64; JOINT_COUNT], UsageError> {
     let joints_deg = parse_list::<JOINT_COUNT>(flag, text)?;
-    match joints_deg.iter().find(|v| !(v.abs() <= MAX_ABS_ANGLE_DEG)) {
+    match joints_deg.iter().find(|v| v.abs() > MAX_ABS_ANGLE_DEG) {
         Some(&value) => Err(UsageError::OutOfRange { flag, value, range: "|angle| ≤ 1e6°" }),
         None => Ok(joints_deg),
     }
@@ -380,7 +380,7 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
             let Some(value) = cell.as_f64().filter(|v| v.is_finite()) else {
                 return Err(shape(format!("element [{}][{}] is {}, not a number", r + 1, c + 1, json_kind(cell))));
             };
-            if !(value.abs() <= MAX_ABS_FRAME_ELEMENT) {
+            if value.abs() > MAX_ABS_FRAME_ELEMENT {
                 return Err(UsageError::OutOfRange { flag: "frame", value, range: "|element| ≤ 1e6" });
             }
             numbers[r][c] = value;
