@@ -360,6 +360,7 @@ impl Teachbox {
             }
             Command::Jog { key, sign } => {
                 let sign = checked_sign(sign)?;
+                checked_key(key)?;
                 self.mode = key.mode();
                 let from = self.plan_origin();
                 let planned = self.plan_jog(&from, key, sign * self.step)?;
@@ -367,6 +368,7 @@ impl Teachbox {
             }
             Command::HoldStart { key, sign } => {
                 let sign = checked_sign(sign)?;
+                checked_key(key)?;
                 self.mode = key.mode();
                 self.waiting = None;
                 if self.current.as_ref().is_some_and(|m| !m.finished) {
@@ -668,6 +670,18 @@ fn checked_sign(sign: f64) -> Result<f64, Refusal> {
         return Err(Refusal::NotFinite { what: "jog direction".into() });
     }
     Ok(sign.signum())
+}
+
+fn checked_key(key: JogKey) -> Result<(), Refusal> {
+    match key {
+        JogKey::Joint(i) if i >= JOINT_COUNT => Err(Refusal::OutOfRange {
+            what: "joint number".into(),
+            value: (i + 1) as f64,
+            min: 1.0,
+            max: JOINT_COUNT as f64,
+        }),
+        _ => Ok(()),
+    }
 }
 
 fn checked_name(name: &str) -> Result<String, Refusal> {

@@ -146,6 +146,10 @@ fn refusals_leave_the_robot_where_it_was_and_name_the_limit() {
     assert!(tb.handle(Command::SetOverride(0.0)).is_err());
     assert!(tb.handle(Command::SetStep(f64::INFINITY)).is_err());
     assert!(tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: f64::NAN }).is_err());
+    assert!(tb.handle(Command::Jog { key: JogKey::Joint(7), sign: 1.0 }).is_err());
+    assert!(tb.handle(Command::HoldStart { key: JogKey::Joint(5), sign: 1.0 }).is_err());
+    assert_eq!(JogKey::parse("j6+"), None);
+    assert_eq!(JogKey::parse("Y-"), Some((JogKey::Axis(Axis::Y), -1.0)));
     assert_eq!(tb.joints(), before);
     assert!(!tb.is_moving());
 }
