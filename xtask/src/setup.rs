@@ -1,0 +1,250 @@
+//! `cargo xtask setup`: make a fresh machine of this kind (Debian, Rust via rustup, no GPU)
+//! ready to build and test. Every step checks first and only installs what is missing.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::process::{self, find_on_path};
+use crate::{Result, repo_root};
+
+/// The wasm target everything browser-side builds for.
+pub const WASM_TARGET: &str = "wasm32-unknown-unknown";
+
+/// Debian packages: headless Chromium + its WebDriver (wasm tests, e2e) and lavapipe (native
+/// golden images on the CPU).
+const APT_PACKAGES: [&str; 3] = ["chromium", "chromium-driver", "mesa-vulkan-drivers"];
+
+/// npm packages pinned in `tests/e2e/package.json`: binaryen (wasm-opt; Debian's binaryen 108
+/// writes modules that fail to load) and playwright-core (drives the system Chromium).
+const NPM_PACKAGES: [&str; 2] = ["binaryen", "playwright-core"];
+
+/// Runs every setup step.
+pub fn run() -> Result<()> {
+    println!("== setup");
+    wasm_target()?;
+    wasm_bindgen_cli()?;
+    apt_packages()?;
+    npm_packages()?;
+    println!("== setup: ready");
+    Ok(())
+}
+
+fn wasm_target() -> Result<()> {
+    let installed = process::output(Command::new("rustup").args(["target", "list", "--installed"]));
+    match installed {
+        Some(list) if list.lines().any(|line| line.trim() == WASM_TARGET) => {
+            println!("setup: rust target {WASM_TARGET}: installed");
+            Ok(())
+        }
+        Some(_) => {
+            println!("setup: rust target {WASM_TARGET}: adding");
+            process::run(Command::new("rustup").args(["target", "add", WASM_TARGET]))
+        }
+        None => {
+            // No rustup: accept a toolchain that ships the target's standard library.
+            let sysroot = process::output(Command::new("rustc").args(["--print", "sysroot"]))
+                .ok_or("neither rustup nor rustc answered")?;
+            let std_dir = Path::new(sysroot.trim()).join("lib/rustlib").join(WASM_TARGET);
+            if std_dir.is_dir() {
+                println!("setup: rust target {WASM_TARGET}: present (no rustup)");
+                Ok(())
+            } else {
+                Err(format!("no rustup and no {WASM_TARGET} std in {}", std_dir.display()).into())
+            }
+        }
+    }
+}
+
+/// The wasm-bindgen version that `Cargo.lock` resolves (the CLI must match it exactly).
+pub fn locked_wasm_bindgen_version() -> Result<String> {
+    let lock_path = repo_root().join("Cargo.lock");
+    let lock = std::fs::read_to_string(&lock_path)
+        .map_err(|error| format!("cannot read {}: {error}", lock_path.display()))?;
+    locked_version(&lock, "wasm-bindgen")
+        .ok_or_else(|| format!("no wasm-bindgen package in {}", lock_path.display()).into())
+}
+
+/// Finds `version = "..."` of the `[[package]]` named `name` in a Cargo.lock text.
+fn locked_version(lock: &str, name: &str) -> Option<String> {
+    let wanted = format!("name = \"{name}\"");
+    lock.split("[[package]]").find_map(|block| {
+        let mut lines = block.lines().map(str::trim);
+        if !lines.clone().any(|line| line == wanted) {
+            return None;
+        }
+        lines.find_map(|line| {
+            line.strip_prefix("version = \"")
+                .and_then(|rest| rest.strip_suffix('"'))
+                .map(str::to_owned)
+        })
+    })
+}
+
+/// `$CARGO_HOME/bin` (default `~/.cargo/bin`), where `cargo install` puts binaries.
+fn cargo_bin_dir() -> Option<PathBuf> {
+    let home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|home| PathBuf::from(home).join(".cargo")))?;
+    Some(home.join("bin"))
+}
+
+/// Path of a tool on `PATH` or in `$CARGO_HOME/bin`.
+pub fn tool(program: &str) -> Option<PathBuf> {
+    find_on_path(program).or_else(|| {
+        cargo_bin_dir()
+            .map(|dir| dir.join(program))
+            .filter(|path| path.is_file())
+    })
+}
+
+/// `wasm-bindgen`, failing with a hint when it is missing.
+pub fn wasm_bindgen() -> Result<PathBuf> {
+    tool("wasm-bindgen").ok_or_else(|| "wasm-bindgen not found: run `cargo xtask setup`".into())
+}
+
+/// `wasm-bindgen-test-runner`, failing with a hint when it is missing.
+pub fn wasm_bindgen_test_runner() -> Result<PathBuf> {
+    tool("wasm-bindgen-test-runner")
+        .ok_or_else(|| "wasm-bindgen-test-runner not found: run `cargo xtask setup`".into())
+}
+
+/// The npm binaryen `wasm-opt` in `tests/e2e/node_modules`.
+pub fn wasm_opt() -> Result<PathBuf> {
+    let path = e2e_dir().join("node_modules/.bin/wasm-opt");
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(format!("{} not found: run `cargo xtask setup`", path.display()).into())
+    }
+}
+
+/// `tests/e2e`, home of the npm packages and the browser scripts.
+pub fn e2e_dir() -> PathBuf {
+    repo_root().join("tests/e2e")
+}
+
+fn wasm_bindgen_cli() -> Result<()> {
+    let version = locked_wasm_bindgen_version()?;
+    // Each prints `<program> <version>`.
+    let have = |program: &str| {
+        tool(program)
+            .and_then(|path| process::output(Command::new(path).arg("--version")))
+            .is_some_and(|output| output.trim() == format!("{program} {version}"))
+    };
+    if have("wasm-bindgen") && have("wasm-bindgen-test-runner") {
+        println!("setup: wasm-bindgen-cli {version}: installed");
+        return Ok(());
+    }
+    println!("setup: wasm-bindgen-cli {version}: installing (takes a few minutes)");
+    // Not `--locked`: the CLI's lock file names a crate version this registry does not serve.
+    process::run(crate::cargo().args(["install", "wasm-bindgen-cli", "--version", &version]))
+}
+
+fn is_root() -> bool {
+    process::output(Command::new("id").arg("-u")).is_some_and(|uid| uid.trim() == "0")
+}
+
+fn dpkg_installed(package: &str) -> bool {
+    process::output(Command::new("dpkg-query").args(["-W", "-f=${Status}", package]))
+        .is_some_and(|status| status.contains("install ok installed"))
+}
+
+fn apt_packages() -> Result<()> {
+    let mut missing: Vec<&str> = APT_PACKAGES
+        .into_iter()
+        .filter(|package| !dpkg_installed(package))
+        .collect();
+    if find_on_path("npm").is_none() {
+        missing.extend(["nodejs", "npm"]);
+    }
+    if missing.is_empty() {
+        println!("setup: apt {}: installed", APT_PACKAGES.join(" "));
+        return Ok(());
+    }
+    if find_on_path("apt-get").is_none() {
+        return Err(format!("missing {} and no apt-get to install them", missing.join(" ")).into());
+    }
+    println!("setup: apt: installing {}", missing.join(" "));
+    let apt = |args: &[&str]| {
+        let mut command = if is_root() || find_on_path("sudo").is_none() {
+            Command::new("apt-get")
+        } else {
+            let mut sudo = Command::new("sudo");
+            sudo.arg("apt-get");
+            sudo
+        };
+        command.env("DEBIAN_FRONTEND", "noninteractive").args(args);
+        command
+    };
+    process::run(&mut apt(&["update"]))?;
+    let mut install = apt(&["install", "-y", "--no-install-recommends"]);
+    install.args(&missing);
+    process::run(&mut install)
+}
+
+/// Reads `"key": "value"` from a small, known JSON text (package.json); enough for our pins.
+fn json_string(text: &str, key: &str) -> Option<String> {
+    let quoted = format!("\"{key}\"");
+    let after = &text[text.find(&quoted)? + quoted.len()..];
+    let after = after.trim_start().strip_prefix(':')?.trim_start().strip_prefix('"')?;
+    Some(after[..after.find('"')?].to_owned())
+}
+
+fn npm_packages() -> Result<()> {
+    let dir = e2e_dir();
+    let manifest = std::fs::read_to_string(dir.join("package.json"))
+        .map_err(|error| format!("cannot read tests/e2e/package.json: {error}"))?;
+    let stale: Vec<&str> = NPM_PACKAGES
+        .into_iter()
+        .filter(|package| {
+            let pinned = json_string(&manifest, package);
+            let installed = std::fs::read_to_string(dir.join("node_modules").join(package).join("package.json"))
+                .ok()
+                .and_then(|text| json_string(&text, "version"));
+            pinned.is_none() || pinned != installed
+        })
+        .collect();
+    if stale.is_empty() {
+        println!("setup: npm {} (tests/e2e/node_modules): installed", NPM_PACKAGES.join(" "));
+        return Ok(());
+    }
+    let npm = find_on_path("npm").ok_or("npm not found")?;
+    let verb = if dir.join("package-lock.json").is_file() { "ci" } else { "install" };
+    println!("setup: npm {}: {verb} in tests/e2e", stale.join(" "));
+    process::run(Command::new(npm).current_dir(&dir).args([verb, "--no-audit", "--no-fund"]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_the_locked_version_of_a_package() {
+        let lock = "\
+[[package]]
+name = \"wasm-bindgen-shared\"
+version = \"0.2.130\"
+
+[[package]]
+name = \"wasm-bindgen\"
+version = \"0.2.999\"
+source = \"registry+https://github.com/rust-lang/crates.io-index\"
+";
+        assert_eq!(locked_version(lock, "wasm-bindgen").as_deref(), Some("0.2.999"));
+        assert_eq!(locked_version(lock, "wgpu"), None);
+    }
+
+    #[test]
+    fn the_repository_lock_pins_wasm_bindgen() {
+        let version = locked_wasm_bindgen_version().expect("Cargo.lock names wasm-bindgen");
+        assert!(version.starts_with("0.2."), "{version}");
+    }
+
+    #[test]
+    fn reads_package_json_pins() {
+        let manifest = r#"{ "devDependencies": { "binaryen": "132.0.0", "playwright-core" : "1.65.2" } }"#;
+        assert_eq!(json_string(manifest, "binaryen").as_deref(), Some("132.0.0"));
+        assert_eq!(json_string(manifest, "playwright-core").as_deref(), Some("1.65.2"));
+        assert_eq!(json_string(manifest, "version"), None);
+    }
+}
