@@ -65,6 +65,14 @@ fn gpu() -> &'static Gpu {
 
 fn render(scene: &SceneInput, camera: &OrbitCamera) -> Vec<u8> {
     let gpu = gpu();
+    if let Some(dir) = std::env::var_os("RM501_GOLDEN_PREVIEW") {
+        // A large frame of the same scene, for a person to look at (not compared).
+        let size = (4 * SIZE_PX.0, 4 * SIZE_PX.1);
+        let rgba = pollster::block_on(render_offscreen_rgba(&gpu.device, &gpu.queue, size, scene, camera))
+            .expect("preview render");
+        let name = format!("{:016x}.png", rgba.iter().fold(0xcbf29ce484222325_u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100000001b3)));
+        write_png_sized(&Path::new(&dir).join(name), &rgba, size);
+    }
     pollster::block_on(render_offscreen_rgba(&gpu.device, &gpu.queue, SIZE_PX, scene, camera))
         .unwrap_or_else(|error| panic!("offscreen render on {} failed: {error}", gpu.adapter_name))
 }
@@ -82,9 +90,9 @@ fn home() -> SceneInput {
 /// ghost is at the target, the path is curved, the straight line and the overlay are drawn.
 fn jog_scene() -> SceneInput {
     let geometry = Geometry::default();
-    let start = joints([25.0, 45.0, -70.0, -30.0, 15.0]);
+    let start = joints([-20.0, 60.0, -60.0, -60.0, 15.0]);
     let start_pose = forward(&geometry, &start);
-    let p_new = start_pose.translation + DVec3::new(0.0, 160.0, 0.0);
+    let p_new = start_pose.translation + DVec3::new(0.0, 200.0, 0.0);
     let a = start_pose.matrix3.z_axis;
     let delta_rad = p_new.y.atan2(p_new.x) - a.y.atan2(a.x);
     let target_pose = DAffine3 {
@@ -122,8 +130,12 @@ fn golden_dir() -> PathBuf {
 }
 
 fn write_png(path: &Path, rgba: &[u8]) {
+    write_png_sized(path, rgba, SIZE_PX);
+}
+
+fn write_png_sized(path: &Path, rgba: &[u8], size_px: (u32, u32)) {
     let file = std::fs::File::create(path).unwrap_or_else(|e| panic!("create {}: {e}", path.display()));
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE_PX.0, SIZE_PX.1);
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size_px.0, size_px.1);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
@@ -266,10 +278,6 @@ fn home_pose() {
     let (scene, camera) = (home(), perspective());
     let rgba = render(&scene, &camera);
     assert_scene_basics(&rgba, &scene, &camera);
-    // The BKS x axis (red) sticks out of the base towards +x.
-    let axis_px = camera.project_to_px(DVec3::new(250.0, 0.0, 4.0), SIZE_PX).expect("visible");
-    let red = window(&rgba, axis_px, 4).into_iter().filter(|&p| is_axis_red(p)).count();
-    assert!(red >= 3, "no red x-axis pixels near {axis_px}");
     check_golden("home", &rgba);
 }
 
@@ -307,6 +315,25 @@ fn jog_top_view_shows_p0_a0_and_the_delta_arc() {
     check_golden("jog_top", &rgba);
 }
 
+/// In the front view (x right, z up) the home pose shows the convention: θ2 > 0 lifts the upper
+/// arm, θ3 < 0 bends the elbow down (forearm level at θ2 + θ3 = 0), the gripper points down-forward.
+#[test]
+fn front_view_shows_the_joint_convention() {
+    let (scene, camera) = (home(), OrbitCamera::from_preset(ViewPreset::Front));
+    let rgba = render(&scene, &camera);
+    assert_scene_basics(&rgba, &scene, &camera);
+    let frames = link_frames(&scene.geometry, &scene.joints);
+    let px = |p: DVec3| camera.project_to_px(p, SIZE_PX).expect("visible");
+    let (shoulder, elbow) = (px(frames.shoulder.translation), px(frames.elbow.translation));
+    let (wrist, tcp) = (px(frames.wrist.translation), px(frames.tool.translation));
+    assert!(elbow.y < shoulder.y - 20.0 && elbow.x > shoulder.x, "upper arm up and forward");
+    assert!((wrist.y - elbow.y).abs() < 3.0 && wrist.x > elbow.x + 20.0, "forearm level");
+    assert!(tcp.y > wrist.y + 20.0 && tcp.x > wrist.x, "gripper down and forward");
+    // Along the gripper, between wrist and TCP, something is drawn.
+    let mid = (wrist + tcp) * 0.5;
+    assert!(window(&rgba, mid, 2).into_iter().any(|p| !is_background(p)), "gripper missing at {mid}");
+}
+
 #[test]
 fn turning_the_waist_moves_the_robot() {
     let camera = perspective();
@@ -319,6 +346,11 @@ fn turning_the_waist_moves_the_robot() {
     let (_, changed) = difference(&a, &b);
     assert!(changed > 0.04, "θ1 + 90° changed only {:.2} % of the pixels", changed * 100.0);
     assert_scene_basics(&b, &turned, &camera);
+    // With p⁰ along +y, the red BKS x axis is visible from the origin out along +x (at θ1 = 0
+    // p⁰ lies on top of it).
+    let axis_px = camera.project_to_px(DVec3::new(250.0, 0.0, 4.0), SIZE_PX).expect("visible");
+    let red = window(&b, axis_px, 4).into_iter().filter(|&p| is_axis_red(p)).count();
+    assert!(red >= 3, "no red x-axis pixels near {axis_px}");
 }
 
 #[test]
@@ -364,21 +396,26 @@ fn cpu_time_per_frame_is_far_below_two_ms() {
     });
     let view = texture.create_view(&Default::default());
     renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
-    let frames = 50;
-    let mut render_secs = 0.0;
-    for _ in 0..frames {
-        let start = Instant::now();
-        renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
-        render_secs += start.elapsed().as_secs_f64();
-        // Wait outside the timed part so the GPU (lavapipe, on the same CPU) does not pile up.
-        gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
-    }
-    render_secs /= f64::from(frames);
+    let mut render_secs: Vec<f64> = (0..60)
+        .map(|_| {
+            let start = Instant::now();
+            renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
+            let secs = start.elapsed().as_secs_f64();
+            // Wait outside the timed part so the GPU (lavapipe, on the same CPU) does not pile up.
+            gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
+            secs
+        })
+        .collect();
+    render_secs.sort_by(f64::total_cmp);
+    let median_secs = render_secs[render_secs.len() / 2];
+    let p90_secs = render_secs[render_secs.len() * 9 / 10];
     println!(
-        "renderer CPU per frame: build {:.1} µs ({instances} instances), build + encode + submit {:.1} µs",
+        "renderer CPU per frame: build {:.1} µs ({instances} instances); build + encode + submit \
+         median {:.0} µs, p90 {:.0} µs (lavapipe's submit included)",
         build_secs * 1e6,
-        render_secs * 1e6
+        median_secs * 1e6,
+        p90_secs * 1e6
     );
     assert!(build_secs < CPU_BUDGET_SECS / 10.0, "instance build takes {:.3} ms", build_secs * 1e3);
-    assert!(render_secs < CPU_BUDGET_SECS, "build + encode + submit takes {:.3} ms", render_secs * 1e3);
+    assert!(median_secs < CPU_BUDGET_SECS / 2.0, "build + encode + submit takes {:.3} ms", median_secs * 1e3);
 }

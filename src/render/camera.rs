@@ -70,10 +70,10 @@ impl OrbitCamera {
     pub fn preset(&mut self, preset: ViewPreset) {
         let deg = f32::to_radians;
         let (target_mm, yaw_rad, pitch_rad, distance_mm) = match preset {
-            ViewPreset::Perspective => (Vec3::new(170.0, 0.0, 180.0), deg(-55.0), deg(24.0), 1500.0),
-            ViewPreset::Top => (Vec3::new(150.0, 0.0, 0.0), deg(-90.0), MAX_PITCH_RAD, 1900.0),
-            ViewPreset::Front => (Vec3::new(170.0, 0.0, 260.0), deg(-90.0), 0.0, 1650.0),
-            ViewPreset::Side => (Vec3::new(0.0, 0.0, 260.0), 0.0, 0.0, 1650.0),
+            ViewPreset::Perspective => (Vec3::new(190.0, 0.0, 170.0), deg(-55.0), deg(24.0), 1250.0),
+            ViewPreset::Top => (Vec3::new(150.0, 0.0, 0.0), deg(-90.0), MAX_PITCH_RAD, 1500.0),
+            ViewPreset::Front => (Vec3::new(170.0, 0.0, 260.0), deg(-90.0), 0.0, 1500.0),
+            ViewPreset::Side => (Vec3::new(0.0, 0.0, 260.0), 0.0, 0.0, 1500.0),
         };
         *self = Self { target_mm, yaw_rad, pitch_rad, distance_mm, ..*self };
     }

@@ -9,7 +9,7 @@
 //!   at the TCP;
 //! - the tool frame at the TCP as three arrows: **n red, o green, a blue**, and a yellow TCP dot;
 //! - on the floor: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue arrow
-//!   from that floor point, 160 mm per unit of |a⁰|), a dashed drop line TCP → floor;
+//!   from that floor point, 200 mm per unit of |a⁰|), a dashed drop line TCP → floor;
 //! - with a [`CorrectionOverlay`]: the uncorrected a⁰ (grey, dashed), the corrected a⁰ (bright
 //!   cyan), both from p⁰_new, and the Δ arc between them (yellow);
 //! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque;

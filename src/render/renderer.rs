@@ -3,7 +3,7 @@
 //! uniform buffer, vertex/instance buffers only, no storage buffers, no compute.
 
 use super::mesh::{MeshKind, MeshVertex, unit_mesh};
-use super::scene::{Instance, LineVertex, SceneInstances, grid_lines, palette};
+use super::scene::{Instance, Layer, LineVertex, SceneInstances, grid_lines, palette};
 use super::{OrbitCamera, RenderError, SceneInput};
 use bytemuck::{Pod, Zeroable};
 use std::future::Future;
@@ -50,6 +50,7 @@ pub struct Renderer {
     sample_count: u32,
     mesh_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
+    xray_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     camera_buffer: wgpu::Buffer,
     camera_bind_group: wgpu::BindGroup,
@@ -125,7 +126,8 @@ impl Renderer {
             attributes: &line_attributes,
         })];
 
-        let pipeline = |label: &str, ghost: bool, line: bool| {
+        // `blended`: translucent, no depth writes; `xray`: also no depth test.
+        let pipeline = |label: &str, blended: bool, xray: bool, line: bool| {
             let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) =
                 if line { ("vs_line", "fs_line", &line_buffers) } else { ("vs_mesh", "fs_mesh", &mesh_buffers) };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -144,8 +146,8 @@ impl Renderer {
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(!ghost),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    depth_write_enabled: Some(!blended),
+                    depth_compare: Some(if xray { wgpu::CompareFunction::Always } else { wgpu::CompareFunction::Less }),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -156,7 +158,7 @@ impl Renderer {
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
-                        blend: Some(if ghost { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
+                        blend: Some(if blended { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -164,9 +166,10 @@ impl Renderer {
                 cache: None,
             })
         };
-        let mesh_pipeline = pipeline("rm501 opaque meshes", false, false);
-        let ghost_pipeline = pipeline("rm501 ghost meshes", true, false);
-        let line_pipeline = pipeline("rm501 grid lines", false, true);
+        let mesh_pipeline = pipeline("rm501 opaque meshes", false, false, false);
+        let ghost_pipeline = pipeline("rm501 ghost meshes", true, false, false);
+        let xray_pipeline = pipeline("rm501 x-ray meshes", true, true, false);
+        let line_pipeline = pipeline("rm501 grid lines", false, false, true);
 
         let meshes = MeshKind::ALL
             .iter()
@@ -200,6 +203,7 @@ impl Renderer {
             sample_count,
             mesh_pipeline,
             ghost_pipeline,
+            xray_pipeline,
             line_pipeline,
             camera_buffer,
             camera_bind_group,
@@ -244,18 +248,19 @@ impl Renderer {
         self.ensure_targets(device, size_px);
         let Some(targets) = &self.targets else { return };
 
-        // CPU part of the frame: instances for this scene, packed opaque first then ghost.
+        // CPU part of the frame: instances for this scene, packed opaque, then ghost, then x-ray.
         self.scene.build(scene);
         self.packed.clear();
-        let mut draws: Vec<(bool, usize, std::ops::Range<u64>)> = Vec::with_capacity(8);
-        for (ghost, lists) in [(false, &self.scene.opaque), (true, &self.scene.ghost)] {
+        let mut draws: Vec<(Layer, usize, std::ops::Range<u64>)> = Vec::with_capacity(12);
+        let layers = [(Layer::Opaque, &self.scene.opaque), (Layer::Ghost, &self.scene.ghost), (Layer::Xray, &self.scene.xray)];
+        for (layer, lists) in layers {
             for (mesh_index, list) in lists.iter().enumerate() {
                 if list.is_empty() {
                     continue;
                 }
                 let start = self.packed.len() as u64;
                 self.packed.extend_from_slice(list);
-                draws.push((ghost, mesh_index, start..self.packed.len() as u64));
+                draws.push((layer, mesh_index, start..self.packed.len() as u64));
             }
         }
         if self.packed.len() > self.instance_capacity {
@@ -314,11 +319,15 @@ impl Renderer {
             pass.draw(0..self.grid_vertex_count, 0..1);
 
             let stride = size_of::<Instance>() as u64;
-            let mut current_ghost = None;
-            for (ghost, mesh_index, range) in draws {
-                if current_ghost != Some(ghost) {
-                    pass.set_pipeline(if ghost { &self.ghost_pipeline } else { &self.mesh_pipeline });
-                    current_ghost = Some(ghost);
+            let mut current_layer = None;
+            for (layer, mesh_index, range) in draws {
+                if current_layer != Some(layer) {
+                    pass.set_pipeline(match layer {
+                        Layer::Opaque => &self.mesh_pipeline,
+                        Layer::Ghost => &self.ghost_pipeline,
+                        Layer::Xray => &self.xray_pipeline,
+                    });
+                    current_layer = Some(layer);
                 }
                 let mesh = &self.meshes[mesh_index];
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));

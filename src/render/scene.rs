@@ -12,7 +12,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
 
 /// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm.
-pub const A0_ARROW_MM_PER_UNIT: f32 = 160.0;
+pub const A0_ARROW_MM_PER_UNIT: f32 = 200.0;
 /// Length of each tool-frame arrow (n, o, a) at the TCP, mm.
 pub const TOOL_ARROW_MM: f32 = 75.0;
 /// Half the edge of the table square, mm (the grid spans ±this).
@@ -78,12 +78,20 @@ pub struct Instance {
     pub color: [f32; 4],
 }
 
-/// Whether an instance is drawn opaque or in the translucent (ghost) pass.
+/// The pass an instance is drawn in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layer {
+    /// Depth-tested and depth-writing.
     Opaque,
+    /// Translucent, depth-tested, after the opaque pass (the ghost robot).
     Ghost,
+    /// Translucent, not depth-tested, last: a faint see-through copy of the BKS axes and p⁰ so
+    /// they stay readable where the robot's base hides them.
+    Xray,
 }
+
+/// Alpha of the see-through copies in [`Layer::Xray`].
+const XRAY_ALPHA: f32 = 0.32;
 
 /// One vertex of the grid line list (world position, sRGB colour).
 #[repr(C)]
@@ -98,17 +106,18 @@ pub struct LineVertex {
 pub struct SceneInstances {
     pub opaque: [Vec<Instance>; 4],
     pub ghost: [Vec<Instance>; 4],
+    pub xray: [Vec<Instance>; 4],
 }
 
 impl SceneInstances {
     /// Empties every list, keeping the allocations.
     pub fn clear(&mut self) {
-        self.opaque.iter_mut().chain(self.ghost.iter_mut()).for_each(Vec::clear);
+        self.opaque.iter_mut().chain(self.ghost.iter_mut()).chain(self.xray.iter_mut()).for_each(Vec::clear);
     }
 
     /// Number of instances in all lists.
     pub fn len(&self) -> usize {
-        self.opaque.iter().chain(self.ghost.iter()).map(Vec::len).sum()
+        self.opaque.iter().chain(self.ghost.iter()).chain(self.xray.iter()).map(Vec::len).sum()
     }
 
     /// Rebuilds every instance for `scene` (clears first).
@@ -137,6 +146,7 @@ impl SceneInstances {
         let list = match layer {
             Layer::Opaque => &mut self.opaque[mesh.index()],
             Layer::Ghost => &mut self.ghost[mesh.index()],
+            Layer::Xray => &mut self.xray[mesh.index()],
         };
         list.push(Instance { model: world_from_mesh.to_cols_array_2d(), color });
     }
@@ -178,15 +188,24 @@ impl SceneInstances {
 
     /// A shaft and a cone head from `start` to `end`; the head is at most a third of the length.
     fn arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
+        self.arrow_in(Layer::Opaque, start, end, radius, opaque(color));
+    }
+
+    /// [`Self::arrow`], and again faintly in [`Layer::Xray`] so it shows through the robot.
+    fn see_through_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
+        self.arrow_in(Layer::Opaque, start, end, radius, opaque(color));
+        self.arrow_in(Layer::Xray, start, end, radius, [color[0], color[1], color[2], XRAY_ALPHA]);
+    }
+
+    fn arrow_in(&mut self, layer: Layer, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
         let length = (end - start).length();
         if !(length > 1e-3) {
             return;
         }
         let head = (radius * 4.5).min(length / 3.0);
         let neck = end + (start - end) * (head / length);
-        let color = opaque(color);
-        self.between(Layer::Opaque, MeshKind::Cylinder, start, neck, radius, color);
-        self.between(Layer::Opaque, MeshKind::Cone, neck, end, radius * 2.4, color);
+        self.between(layer, MeshKind::Cylinder, start, neck, radius, color);
+        self.between(layer, MeshKind::Cone, neck, end, radius * 2.4, color);
     }
 
     /// Like [`Self::arrow`] with a dashed shaft.
@@ -214,9 +233,9 @@ impl SceneInstances {
         let size = Vec3::new(2.0 * TABLE_HALF_MM + 60.0, 2.0 * TABLE_HALF_MM + 60.0, 8.0);
         self.frame_box(Layer::Opaque, &Mat4::IDENTITY, Vec3::new(0.0, 0.0, -4.0), size, opaque(palette::TABLE));
         let lift = Vec3::new(0.0, 0.0, 4.0);
-        self.arrow(lift, lift + Vec3::X * 330.0, 4.0, palette::AXIS_X);
-        self.arrow(lift, lift + Vec3::Y * 330.0, 4.0, palette::AXIS_Y);
-        self.arrow(Vec3::ZERO, Vec3::Z * 430.0, 4.0, palette::AXIS_Z);
+        self.see_through_arrow(lift, lift + Vec3::X * 330.0, 4.0, palette::AXIS_X);
+        self.see_through_arrow(lift, lift + Vec3::Y * 330.0, 4.0, palette::AXIS_Y);
+        self.see_through_arrow(Vec3::ZERO, Vec3::Z * 430.0, 4.0, palette::AXIS_Z);
     }
 
     /// The RM-501 (opaque) or its ghost (translucent, without the fixed base).
@@ -233,7 +252,7 @@ impl SceneInstances {
 
         let color = |c: [f32; 3]| match layer {
             Layer::Opaque => opaque(c),
-            Layer::Ghost => palette::GHOST,
+            Layer::Ghost | Layer::Xray => palette::GHOST,
         };
         let (body, dark, accent) = (color(palette::BODY), color(palette::JOINT), color(palette::ACCENT));
         let (blue, finger) = (color(palette::ACCENT_BLUE), color(palette::FINGER));
@@ -254,8 +273,6 @@ impl SceneInstances {
             self.frame_box(layer, &waist, Vec3::new(0.0, side * 62.0, d1), Vec3::new(96.0, 22.0, 96.0), body);
         }
         self.frame_cylinder(layer, &waist, Vec3::new(0.0, -80.0, d1), Vec3::new(0.0, 80.0, d1), 36.0, dark);
-        // J1 motor at the back of the waist.
-        self.frame_cylinder(layer, &waist, Vec3::new(-100.0, 0.0, 150.0), Vec3::new(-160.0, 0.0, 150.0), 34.0, dark);
 
         // Upper arm (shoulder frame: x along the arm, y the J2 axis) with a counterweight motor.
         self.frame_box(layer, &shoulder, Vec3::new(a2 * 0.5, 0.0, 0.0), Vec3::new(a2 + 40.0, 82.0, 68.0), body);
@@ -304,11 +321,13 @@ impl SceneInstances {
             self.between(Layer::Opaque, MeshKind::Cylinder, floor + Vec3::Z * z, floor + Vec3::Z * top, 1.6, opaque(palette::DROP_LINE));
             z += dash_mm + gap_mm;
         }
-        let on_floor = Vec3::Z * 3.0; // floor arrows are tubes lying on the table
+        // Floor arrows are tubes lying on the table; p⁰ lies a little above the BKS x/y axes.
         self.floor_marker(floor, palette::P0);
-        self.arrow(on_floor, floor + on_floor, 3.0, palette::P0);
+        let p0_lift = Vec3::Z * 5.5;
+        self.see_through_arrow(p0_lift, floor + p0_lift, 4.5, palette::P0);
+        let a0_lift = Vec3::Z * 3.5;
         let a0 = Vec3::new(a.x, a.y, 0.0) * A0_ARROW_MM_PER_UNIT;
-        self.arrow(floor + on_floor, floor + on_floor + a0, 3.5, palette::A0);
+        self.arrow(floor + a0_lift, floor + a0_lift + a0, 3.5, palette::A0);
     }
 
     fn floor_marker(&mut self, at_floor: Vec3, color: [f32; 3]) {
