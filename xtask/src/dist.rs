@@ -43,8 +43,14 @@ pub struct Variant {
 
 /// The two bundles, small first.
 pub const VARIANTS: [Variant; 2] = [
-    Variant { name: "webgpu", feature: "web" },
-    Variant { name: "webgl", feature: "webgl" },
+    Variant {
+        name: "webgpu",
+        feature: "web",
+    },
+    Variant {
+        name: "webgl",
+        feature: "webgl",
+    },
 ];
 
 /// Byte sizes of one bundle.
@@ -100,8 +106,18 @@ fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo_root().join("target"), PathBuf::from)
 }
 
-fn build_variant(variant: Variant, wasm_bindgen: &Path, wasm_opt: &Path, out_dir: &Path) -> Result<()> {
-    println!("dist: {} (features `{}`) → {}", variant.name, variant.feature, out_dir.display());
+fn build_variant(
+    variant: Variant,
+    wasm_bindgen: &Path,
+    wasm_opt: &Path,
+    out_dir: &Path,
+) -> Result<()> {
+    println!(
+        "dist: {} (features `{}`) → {}",
+        variant.name,
+        variant.feature,
+        out_dir.display()
+    );
     process::run(crate::cargo().args([
         "rustc",
         "--package",
@@ -122,7 +138,14 @@ fn build_variant(variant: Variant, wasm_bindgen: &Path, wasm_opt: &Path, out_dir
         .join(format!("{}.wasm", OUT_NAME));
     process::run(
         Command::new(wasm_bindgen)
-            .args(["--target", "web", "--no-typescript", "--out-name", OUT_NAME, "--out-dir"])
+            .args([
+                "--target",
+                "web",
+                "--no-typescript",
+                "--out-name",
+                OUT_NAME,
+                "--out-dir",
+            ])
             .arg(out_dir)
             .arg(&wasm),
     )?;
@@ -141,10 +164,16 @@ fn build_variant(variant: Variant, wasm_bindgen: &Path, wasm_opt: &Path, out_dir
 /// Checks the optimised module with V8 (node), when node is there, so a wasm-opt feature
 /// mismatch fails the build instead of the page. The e2e smoke test also instantiates it.
 fn validate(wasm: &Path) -> Result<()> {
-    let Some(node) = process::find_on_path("node") else { return Ok(()) };
+    let Some(node) = process::find_on_path("node") else {
+        return Ok(());
+    };
     let script = "const b=require('fs').readFileSync(process.argv[1]);\
                   if(!WebAssembly.validate(b)){console.error('invalid wasm');process.exit(1)}";
-    let valid = Command::new(node).args(["-e", script]).arg(wasm).status()?.success();
+    let valid = Command::new(node)
+        .args(["-e", script])
+        .arg(wasm)
+        .status()?
+        .success();
     if valid {
         Ok(())
     } else {
@@ -235,10 +264,21 @@ mod tests {
 
     #[test]
     fn sizes_json_lists_both_variants_with_totals() {
-        let size = BundleSizes { wasm_bytes: 100, wasm_gzip_bytes: 40, js_bytes: 20, js_gzip_bytes: 5 };
+        let size = BundleSizes {
+            wasm_bytes: 100,
+            wasm_gzip_bytes: 40,
+            js_bytes: 20,
+            js_gzip_bytes: 5,
+        };
         let json = sizes_json(&[(VARIANTS[0], size), (VARIANTS[1], size)]);
-        assert!(json.contains("\"webgpu\": { \"feature\": \"web\", \"wasm_bytes\": 100"), "{json}");
-        assert!(json.contains("\"webgl\": { \"feature\": \"webgl\""), "{json}");
+        assert!(
+            json.contains("\"webgpu\": { \"feature\": \"web\", \"wasm_bytes\": 100"),
+            "{json}"
+        );
+        assert!(
+            json.contains("\"webgl\": { \"feature\": \"webgl\""),
+            "{json}"
+        );
         assert!(json.contains("\"total_gzip_bytes\": 45 }\n}"), "{json}");
     }
 }

@@ -130,7 +130,13 @@ fn handle(stream: TcpStream, root: &Path) -> std::io::Result<()> {
 
 fn respond_text(stream: TcpStream, status: &str, with_body: bool) -> std::io::Result<()> {
     let body = format!("{status}\n");
-    respond(stream, status, "text/plain; charset=utf-8", body.as_bytes(), with_body)
+    respond(
+        stream,
+        status,
+        "text/plain; charset=utf-8",
+        body.as_bytes(),
+        with_body,
+    )
 }
 
 fn respond(
@@ -140,7 +146,11 @@ fn respond(
     body: &[u8],
     with_body: bool,
 ) -> std::io::Result<()> {
-    let allow = if status.starts_with("405") { "Allow: GET, HEAD\r\n" } else { "" };
+    let allow = if status.starts_with("405") {
+        "Allow: GET, HEAD\r\n"
+    } else {
+        ""
+    };
     let head = format!(
         "HTTP/1.1 {status}\r\nContent-Type: {content_type}\r\nContent-Length: {}\r\n\
          Cache-Control: no-cache\r\nX-Content-Type-Options: nosniff\r\n{allow}Connection: close\r\n\r\n",
@@ -176,7 +186,10 @@ mod tests {
 
     #[test]
     fn mime_types_follow_the_extension() {
-        assert_eq!(mime_type(Path::new("x/rm501_teachbox_bg.wasm")), "application/wasm");
+        assert_eq!(
+            mime_type(Path::new("x/rm501_teachbox_bg.wasm")),
+            "application/wasm"
+        );
         assert!(mime_type(Path::new("a.js")).starts_with("text/javascript"));
         assert!(mime_type(Path::new("a.mjs")).starts_with("text/javascript"));
         assert!(mime_type(Path::new("a.css")).starts_with("text/css"));
@@ -207,12 +220,21 @@ mod tests {
         assert!(index.ends_with("<p>hi</p>"), "{index}");
 
         let wasm_head = request(address, "HEAD /pkg/a.wasm HTTP/1.1\r\n\r\n");
-        assert!(wasm_head.contains("Content-Type: application/wasm\r\n"), "{wasm_head}");
+        assert!(
+            wasm_head.contains("Content-Type: application/wasm\r\n"),
+            "{wasm_head}"
+        );
         assert!(wasm_head.contains("Content-Length: 8\r\n"), "{wasm_head}");
-        assert!(wasm_head.ends_with("\r\n\r\n"), "HEAD has no body: {wasm_head}");
+        assert!(
+            wasm_head.ends_with("\r\n\r\n"),
+            "HEAD has no body: {wasm_head}"
+        );
 
         let missing = request(address, "GET /nope.js HTTP/1.1\r\n\r\n");
-        assert!(missing.starts_with("HTTP/1.1 404 Not Found\r\n"), "{missing}");
+        assert!(
+            missing.starts_with("HTTP/1.1 404 Not Found\r\n"),
+            "{missing}"
+        );
 
         let post = request(address, "POST / HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
         assert!(post.starts_with("HTTP/1.1 405"), "{post}");

@@ -77,6 +77,12 @@ pub fn cargo() -> std::process::Command {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = std::process::Command::new(cargo);
     command.current_dir(repo_root());
+    // Its output reaches the terminal through our pipe: keep cargo's colours for a person.
+    if std::io::IsTerminal::is_terminal(&std::io::stdout())
+        && std::env::var_os("CARGO_TERM_COLOR").is_none()
+    {
+        command.env("CARGO_TERM_COLOR", "always");
+    }
     command
 }
 
@@ -98,7 +104,9 @@ fn port_option(rest: &[String]) -> Result<u16> {
                 None => return Err(format!("unexpected argument `{other}`").into()),
             },
         };
-        port = value.parse().map_err(|_| format!("`{value}` is not a port number"))?;
+        port = value
+            .parse()
+            .map_err(|_| format!("`{value}` is not a port number"))?;
     }
     Ok(port)
 }
@@ -108,7 +116,10 @@ fn serve(port: u16) -> Result<()> {
     let root = repo_root().join("dist");
     let listener = std::net::TcpListener::bind(("127.0.0.1", port))
         .map_err(|error| format!("cannot listen on 127.0.0.1:{port}: {error}"))?;
-    println!("\nserving {} on http://127.0.0.1:{port}/  (Ctrl-C stops)", root.display());
+    println!(
+        "\nserving {} on http://127.0.0.1:{port}/  (Ctrl-C stops)",
+        root.display()
+    );
     http::serve(listener, root)?;
     Ok(())
 }
@@ -119,7 +130,13 @@ fn bench(rest: &[String]) -> Result<()> {
         _ => rest,
     };
     let mut command = cargo();
-    command.args(["bench", "--package", "rm501-teachbox", "--bench", "kinematics"]);
+    command.args([
+        "bench",
+        "--package",
+        "rm501-teachbox",
+        "--bench",
+        "kinematics",
+    ]);
     if !bench_args.is_empty() {
         command.arg("--").args(bench_args);
     }

@@ -41,7 +41,11 @@ pub fn display(command: &Command) -> String {
     let mut line = String::new();
     for (key, value) in command.get_envs() {
         if let Some(value) = value {
-            line.push_str(&format!("{}={} ", key.to_string_lossy(), value.to_string_lossy()));
+            line.push_str(&format!(
+                "{}={} ",
+                key.to_string_lossy(),
+                value.to_string_lossy()
+            ));
         }
     }
     line.push_str(&command.get_program().to_string_lossy());
@@ -73,8 +77,15 @@ pub fn run(command: &mut Command) -> Result<()> {
 
 /// Runs the command quietly and returns its stdout when it exits with 0.
 pub fn output(command: &mut Command) -> Option<String> {
-    let output = command.stdin(Stdio::null()).stderr(Stdio::null()).output().ok()?;
-    output.status.success().then(|| String::from_utf8_lossy(&output.stdout).into_owned())
+    let output = command
+        .stdin(Stdio::null())
+        .stderr(Stdio::null())
+        .output()
+        .ok()?;
+    output
+        .status
+        .success()
+        .then(|| String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
 /// Finds an executable on `PATH`.
@@ -113,7 +124,14 @@ pub fn run_counted_watching(
         Ok(child) => child,
         Err(error) => {
             let failure = Some(format!("cannot start: {error}"));
-            return (Counted { tally: Tally::default(), result_lines: 0, failure }, 0);
+            return (
+                Counted {
+                    tally: Tally::default(),
+                    result_lines: 0,
+                    failure,
+                },
+                0,
+            );
         }
     };
     let counts = Arc::new(Mutex::new(Counts::default()));
@@ -142,13 +160,19 @@ pub fn run_counted_watching(
     for reader in readers {
         let _ = reader.join();
     }
-    let counts = counts.lock().map_or_else(|_| Counts::default(), |counts| *counts);
+    let counts = counts
+        .lock()
+        .map_or_else(|_| Counts::default(), |counts| *counts);
     let failure = match status {
         Ok(status) if status.success() => None,
         Ok(status) => Some(format!("exited with {status}")),
         Err(reason) => Some(reason),
     };
-    let counted = Counted { tally: counts.tally, result_lines: counts.result_lines, failure };
+    let counted = Counted {
+        tally: counts.tally,
+        result_lines: counts.result_lines,
+        failure,
+    };
     (counted, counts.marker_lines)
 }
 
@@ -208,8 +232,12 @@ pub fn parse_test_result(line: &str) -> Option<Tally> {
     let mut seen = false;
     for part in summary.split([';', ',', '.']) {
         let mut words = part.split_whitespace();
-        let (Some(number), Some(word)) = (words.next(), words.next()) else { continue };
-        let Ok(number) = number.parse::<u64>() else { continue };
+        let (Some(number), Some(word)) = (words.next(), words.next()) else {
+            continue;
+        };
+        let Ok(number) = number.parse::<u64>() else {
+            continue;
+        };
         match word {
             "passed" => {
                 tally.passed = number;
@@ -263,8 +291,14 @@ mod tests {
             "test result: FAILED. 3 passed; 2 failed; 0 ignored; 0 measured; 0 filtered out",
             Some((3, 2)),
         );
-        check("\u{1b}[32mtest result: ok.\u{1b}[0m 5 passed; 0 failed", Some((5, 0)));
-        check("test result: ok. 0 passed; 0 failed; 0 ignored", Some((0, 0)));
+        check(
+            "\u{1b}[32mtest result: ok.\u{1b}[0m 5 passed; 0 failed",
+            Some((5, 0)),
+        );
+        check(
+            "test result: ok. 0 passed; 0 failed; 0 ignored",
+            Some((0, 0)),
+        );
         check("test result: ok. 4 passed; 1 failed", Some((4, 1)));
     }
 
@@ -278,8 +312,20 @@ mod tests {
 
     #[test]
     fn tallies_add_up() {
-        let mut total = Tally { passed: 1, failed: 2 };
-        total.add(Tally { passed: 10, failed: 20 });
-        assert_eq!(total, Tally { passed: 11, failed: 22 });
+        let mut total = Tally {
+            passed: 1,
+            failed: 2,
+        };
+        total.add(Tally {
+            passed: 10,
+            failed: 20,
+        });
+        assert_eq!(
+            total,
+            Tally {
+                passed: 11,
+                failed: 22
+            }
+        );
     }
 }

@@ -44,12 +44,18 @@ fn wasm_target() -> Result<()> {
             // No rustup: accept a toolchain that ships the target's standard library.
             let sysroot = process::output(Command::new("rustc").args(["--print", "sysroot"]))
                 .ok_or("neither rustup nor rustc answered")?;
-            let std_dir = Path::new(sysroot.trim()).join("lib/rustlib").join(WASM_TARGET);
+            let std_dir = Path::new(sysroot.trim())
+                .join("lib/rustlib")
+                .join(WASM_TARGET);
             if std_dir.is_dir() {
                 println!("setup: rust target {WASM_TARGET}: present (no rustup)");
                 Ok(())
             } else {
-                Err(format!("no rustup and no {WASM_TARGET} std in {}", std_dir.display()).into())
+                Err(format!(
+                    "no rustup and no {WASM_TARGET} std in {}",
+                    std_dir.display()
+                )
+                .into())
             }
         }
     }
@@ -162,7 +168,11 @@ fn apt_packages() -> Result<()> {
         return Ok(());
     }
     if find_on_path("apt-get").is_none() {
-        return Err(format!("missing {} and no apt-get to install them", missing.join(" ")).into());
+        return Err(format!(
+            "missing {} and no apt-get to install them",
+            missing.join(" ")
+        )
+        .into());
     }
     println!("setup: apt: installing {}", missing.join(" "));
     let apt = |args: &[&str]| {
@@ -186,7 +196,11 @@ fn apt_packages() -> Result<()> {
 fn json_string(text: &str, key: &str) -> Option<String> {
     let quoted = format!("\"{key}\"");
     let after = &text[text.find(&quoted)? + quoted.len()..];
-    let after = after.trim_start().strip_prefix(':')?.trim_start().strip_prefix('"')?;
+    let after = after
+        .trim_start()
+        .strip_prefix(':')?
+        .trim_start()
+        .strip_prefix('"')?;
     Some(after[..after.find('"')?].to_owned())
 }
 
@@ -198,20 +212,33 @@ fn npm_packages() -> Result<()> {
         .into_iter()
         .filter(|package| {
             let pinned = json_string(&manifest, package);
-            let installed = std::fs::read_to_string(dir.join("node_modules").join(package).join("package.json"))
-                .ok()
-                .and_then(|text| json_string(&text, "version"));
+            let installed = std::fs::read_to_string(
+                dir.join("node_modules").join(package).join("package.json"),
+            )
+            .ok()
+            .and_then(|text| json_string(&text, "version"));
             pinned.is_none() || pinned != installed
         })
         .collect();
     if stale.is_empty() {
-        println!("setup: npm {} (tests/e2e/node_modules): installed", NPM_PACKAGES.join(" "));
+        println!(
+            "setup: npm {} (tests/e2e/node_modules): installed",
+            NPM_PACKAGES.join(" ")
+        );
         return Ok(());
     }
     let npm = find_on_path("npm").ok_or("npm not found")?;
-    let verb = if dir.join("package-lock.json").is_file() { "ci" } else { "install" };
+    let verb = if dir.join("package-lock.json").is_file() {
+        "ci"
+    } else {
+        "install"
+    };
     println!("setup: npm {}: {verb} in tests/e2e", stale.join(" "));
-    process::run(Command::new(npm).current_dir(&dir).args([verb, "--no-audit", "--no-fund"]))
+    process::run(
+        Command::new(npm)
+            .current_dir(&dir)
+            .args([verb, "--no-audit", "--no-fund"]),
+    )
 }
 
 #[cfg(test)]
@@ -230,7 +257,10 @@ name = \"wasm-bindgen\"
 version = \"0.2.999\"
 source = \"registry+https://github.com/rust-lang/crates.io-index\"
 ";
-        assert_eq!(locked_version(lock, "wasm-bindgen").as_deref(), Some("0.2.999"));
+        assert_eq!(
+            locked_version(lock, "wasm-bindgen").as_deref(),
+            Some("0.2.999")
+        );
         assert_eq!(locked_version(lock, "wgpu"), None);
     }
 
@@ -242,9 +272,16 @@ source = \"registry+https://github.com/rust-lang/crates.io-index\"
 
     #[test]
     fn reads_package_json_pins() {
-        let manifest = r#"{ "devDependencies": { "binaryen": "132.0.0", "playwright-core" : "1.65.2" } }"#;
-        assert_eq!(json_string(manifest, "binaryen").as_deref(), Some("132.0.0"));
-        assert_eq!(json_string(manifest, "playwright-core").as_deref(), Some("1.65.2"));
+        let manifest =
+            r#"{ "devDependencies": { "binaryen": "132.0.0", "playwright-core" : "1.65.2" } }"#;
+        assert_eq!(
+            json_string(manifest, "binaryen").as_deref(),
+            Some("132.0.0")
+        );
+        assert_eq!(
+            json_string(manifest, "playwright-core").as_deref(),
+            Some("1.65.2")
+        );
         assert_eq!(json_string(manifest, "version"), None);
     }
 }

@@ -45,17 +45,36 @@ impl Selection {
     /// # Errors
     /// On an unknown argument.
     pub fn from_args(args: &[String]) -> Result<Selection> {
-        let mut selection = Selection { native: false, wasm: false, e2e: false };
+        let mut selection = Selection {
+            native: false,
+            wasm: false,
+            e2e: false,
+        };
         for arg in args {
             match arg.as_str() {
                 "--native" => selection.native = true,
                 "--wasm" => selection.wasm = true,
                 "--e2e" => selection.e2e = true,
-                other => return Err(format!("unexpected argument `{other}` (use --native, --wasm, --e2e)").into()),
+                other => {
+                    return Err(format!(
+                        "unexpected argument `{other}` (use --native, --wasm, --e2e)"
+                    )
+                    .into());
+                }
             }
         }
-        if selection == (Selection { native: false, wasm: false, e2e: false }) {
-            selection = Selection { native: true, wasm: true, e2e: true };
+        if selection
+            == (Selection {
+                native: false,
+                wasm: false,
+                e2e: false,
+            })
+        {
+            selection = Selection {
+                native: true,
+                wasm: true,
+                e2e: true,
+            };
         }
         Ok(selection)
     }
@@ -82,7 +101,10 @@ pub fn run(selection: Selection) -> Result<()> {
         println!("setup failed: {error}");
         results.push(SuiteResult {
             name: "setup",
-            tally: Tally { passed: 0, failed: 1 },
+            tally: Tally {
+                passed: 0,
+                failed: 1,
+            },
             elapsed: setup_started.elapsed(),
             notes: vec![error.to_string()],
         });
@@ -107,7 +129,11 @@ pub fn run(selection: Selection) -> Result<()> {
             result.tally.passed,
             result.tally.failed,
             result.elapsed.as_secs_f64(),
-            if result.notes.is_empty() { String::new() } else { format!("   ({})", result.notes.join("; ")) }
+            if result.notes.is_empty() {
+                String::new()
+            } else {
+                format!("   ({})", result.notes.join("; "))
+            }
         );
     }
     println!("{} passed, {} failed", total.passed, total.failed);
@@ -137,8 +163,18 @@ fn timed(name: &'static str, suite: fn() -> (Tally, Vec<String>)) -> SuiteResult
     let started = Instant::now();
     let (tally, notes) = suite();
     let elapsed = started.elapsed();
-    println!("== test: {name}: {} passed, {} failed in {:.1} s", tally.passed, tally.failed, elapsed.as_secs_f64());
-    SuiteResult { name, tally, elapsed, notes }
+    println!(
+        "== test: {name}: {} passed, {} failed in {:.1} s",
+        tally.passed,
+        tally.failed,
+        elapsed.as_secs_f64()
+    );
+    SuiteResult {
+        name,
+        tally,
+        elapsed,
+        notes,
+    }
 }
 
 /// Turns a counted run into a tally: a run that failed without a failed test, or printed no
@@ -159,7 +195,13 @@ fn judge(label: &str, counted: &Counted, notes: &mut Vec<String>) -> Tally {
 
 fn native() -> (Tally, Vec<String>) {
     let mut command = crate::cargo();
-    command.args(["test", "--workspace", "--features", "rm501-teachbox/render", "--no-fail-fast"]);
+    command.args([
+        "test",
+        "--workspace",
+        "--features",
+        "rm501-teachbox/render",
+        "--no-fail-fast",
+    ]);
     let counted = process::run_counted(&mut command, None);
     let mut notes = Vec::new();
     let tally = judge("cargo test", &counted, &mut notes);
@@ -168,17 +210,35 @@ fn native() -> (Tally, Vec<String>) {
 
 fn chromedriver() -> Option<PathBuf> {
     let debian = PathBuf::from("/usr/bin/chromedriver");
-    if debian.is_file() { Some(debian) } else { process::find_on_path("chromedriver") }
+    if debian.is_file() {
+        Some(debian)
+    } else {
+        process::find_on_path("chromedriver")
+    }
 }
 
 fn wasm() -> (Tally, Vec<String>) {
     let mut notes = Vec::new();
     let runner = match setup::wasm_bindgen_test_runner() {
         Ok(runner) => runner,
-        Err(error) => return (Tally { passed: 0, failed: 1 }, vec![error.to_string()]),
+        Err(error) => {
+            return (
+                Tally {
+                    passed: 0,
+                    failed: 1,
+                },
+                vec![error.to_string()],
+            );
+        }
     };
     let Some(chromedriver) = chromedriver() else {
-        return (Tally { passed: 0, failed: 1 }, vec!["chromedriver not found".into()]);
+        return (
+            Tally {
+                passed: 0,
+                failed: 1,
+            },
+            vec!["chromedriver not found".into()],
+        );
     };
     let mut command = crate::cargo();
     command
@@ -186,11 +246,20 @@ fn wasm() -> (Tally, Vec<String>) {
         .env("CHROMEDRIVER", &chromedriver)
         // Browser, not Node, for every test binary without its own `wasm_bindgen_test_configure!`.
         .env("WASM_BINDGEN_USE_BROWSER", "1")
-        .env("WASM_BINDGEN_TEST_WEBDRIVER_JSON", repo_root().join("webdriver.json"))
+        .env(
+            "WASM_BINDGEN_TEST_WEBDRIVER_JSON",
+            repo_root().join("webdriver.json"),
+        )
         .env("WASM_BINDGEN_TEST_TIMEOUT", WASM_TEST_TIMEOUT_SECS)
         // `--lib --tests`: no doc tests and no benches in wasm; native-only integration tests
         // carry `#![cfg(not(target_arch = "wasm32"))]` and compile to nothing.
-        .args(["test", "--package", "rm501-teachbox", "--target", WASM_TARGET])
+        .args([
+            "test",
+            "--package",
+            "rm501-teachbox",
+            "--target",
+            WASM_TARGET,
+        ])
         .args(["--features", "webgl", "--lib", "--tests", "--no-fail-fast"]);
     let counted = process::run_counted_watching(&mut command, None, BROWSER_MARKER);
     let mut tally = judge("cargo test (wasm)", &counted.0, &mut notes);
@@ -205,28 +274,55 @@ fn wasm() -> (Tally, Vec<String>) {
 fn e2e() -> (Tally, Vec<String>) {
     let mut notes = Vec::new();
     if let Err(error) = dist::build() {
-        return (Tally { passed: 0, failed: 1 }, vec![format!("dist: {error}")]);
+        return (
+            Tally {
+                passed: 0,
+                failed: 1,
+            },
+            vec![format!("dist: {error}")],
+        );
     }
     let root = repo_root();
     let address = match http::spawn(root.join("dist")) {
         Ok(address) => address,
-        Err(error) => return (Tally { passed: 0, failed: 1 }, vec![format!("server: {error}")]),
+        Err(error) => {
+            return (
+                Tally {
+                    passed: 0,
+                    failed: 1,
+                },
+                vec![format!("server: {error}")],
+            );
+        }
     };
     let url = format!("http://{address}/");
     println!("e2e: serving dist/ on {url}");
     let Some(node) = process::find_on_path("node") else {
-        return (Tally { passed: 0, failed: 1 }, vec!["node not found".into()]);
+        return (
+            Tally {
+                passed: 0,
+                failed: 1,
+            },
+            vec!["node not found".into()],
+        );
     };
     let out_dir = setup::e2e_dir().join("out");
     if let Err(error) = std::fs::create_dir_all(&out_dir) {
-        return (Tally { passed: 0, failed: 1 }, vec![format!("cannot create {}: {error}", out_dir.display())]);
+        return (
+            Tally {
+                passed: 0,
+                failed: 1,
+            },
+            vec![format!("cannot create {}: {error}", out_dir.display())],
+        );
     }
 
     let mut tally = Tally::default();
     for script in e2e_scripts() {
-        let label = script
-            .file_name()
-            .map_or_else(|| script.display().to_string(), |name| name.to_string_lossy().into_owned());
+        let label = script.file_name().map_or_else(
+            || script.display().to_string(),
+            |name| name.to_string_lossy().into_owned(),
+        );
         let mut command = Command::new(&node);
         command
             .current_dir(setup::e2e_dir())
@@ -267,10 +363,21 @@ mod tests {
 
     #[test]
     fn no_flag_selects_every_suite() {
-        let all = Selection { native: true, wasm: true, e2e: true };
+        let all = Selection {
+            native: true,
+            wasm: true,
+            e2e: true,
+        };
         assert_eq!(Selection::from_args(&[]).ok(), Some(all));
-        let wasm_only = Selection { native: false, wasm: true, e2e: false };
-        assert_eq!(Selection::from_args(&args(&["--wasm"])).ok(), Some(wasm_only));
+        let wasm_only = Selection {
+            native: false,
+            wasm: true,
+            e2e: false,
+        };
+        assert_eq!(
+            Selection::from_args(&args(&["--wasm"])).ok(),
+            Some(wasm_only)
+        );
         assert!(Selection::from_args(&args(&["--fast"])).is_err());
     }
 
@@ -278,19 +385,47 @@ mod tests {
     fn a_crashed_suite_counts_as_one_failure() {
         let mut notes = Vec::new();
         let crashed = Counted {
-            tally: Tally { passed: 7, failed: 0 },
+            tally: Tally {
+                passed: 7,
+                failed: 0,
+            },
             result_lines: 1,
             failure: Some("exited with signal 11".into()),
         };
-        assert_eq!(judge("x", &crashed, &mut notes), Tally { passed: 7, failed: 1 });
+        assert_eq!(
+            judge("x", &crashed, &mut notes),
+            Tally {
+                passed: 7,
+                failed: 1
+            }
+        );
         let failed_tests = Counted {
-            tally: Tally { passed: 7, failed: 2 },
+            tally: Tally {
+                passed: 7,
+                failed: 2,
+            },
             result_lines: 1,
             failure: Some("exited with 101".into()),
         };
-        assert_eq!(judge("x", &failed_tests, &mut notes), Tally { passed: 7, failed: 2 });
-        let silent = Counted { tally: Tally::default(), result_lines: 0, failure: None };
-        assert_eq!(judge("x", &silent, &mut notes), Tally { passed: 0, failed: 1 });
+        assert_eq!(
+            judge("x", &failed_tests, &mut notes),
+            Tally {
+                passed: 7,
+                failed: 2
+            }
+        );
+        let silent = Counted {
+            tally: Tally::default(),
+            result_lines: 0,
+            failure: None,
+        };
+        assert_eq!(
+            judge("x", &silent, &mut notes),
+            Tally {
+                passed: 0,
+                failed: 1
+            }
+        );
         assert_eq!(notes.len(), 3);
     }
 }
