@@ -1,0 +1,803 @@
+//! The browser adapter (feature `web`, wasm32 only): the one `#[wasm_bindgen]` handle the page
+//! talks to, JS name `Teachbox`.
+//!
+//! Data flow: page event → intent method → [`Command`] → [`Teachbox`] → [`Snapshot`] →
+//! [`scene_input`] → [`Renderer`] → canvas. The handle owns a core teachbox, an orbit camera and
+//! the GPU ([`gpu`]); it never reaches into the core's insides, it only sends commands and reads
+//! snapshots. Intent methods never throw for bad input: they return `null` or the error message
+//! (which `state().error` shows too) and leave the robot where it was.
+//!
+//! A lost device is noticed in `frame()`; the GPU is then re-created asynchronously on the same
+//! canvas and backend while the teachbox keeps running. After a Rust panic every method is a no-op
+//! that returns an error string (`hasPanicked()` tells).
+
+mod context_loss;
+mod gpu;
+mod stats;
+
+pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
+pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
+
+use crate::kinematics::JOINT_COUNT;
+use crate::refusal::Lang;
+use crate::render::{A0_ARROW_MM_PER_UNIT, CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
+use crate::teachbox::{Command, JogKey, Mode, MoveOrigin, Snapshot, Teachbox};
+use glam::{DVec2, DVec3};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+/// Largest time step one `frame()` advances the teachbox by, seconds (a stalled tab must not leap).
+pub const MAX_FRAME_DT_SECS: f64 = 0.1;
+/// Orbit speed: radians per physical pixel of drag, times the canvas height (a drag over the
+/// full height turns the view by half a turn).
+pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
+/// How long `loseDeviceForTest` keeps a WebGL2 context lost, milliseconds.
+const SIMULATED_CONTEXT_LOSS_MS: i32 = 100;
+/// Wait after a failed GPU re-creation before the next try, milliseconds.
+pub const RECOVERY_RETRY_MS: f64 = 2000.0;
+/// Height of the Δ arc above the floor in the renderer, mm (the label sits at its end).
+const DELTA_ARC_LIFT_MM: f64 = 3.0;
+/// The renderer's Δ arc radius: this fraction of the shorter a⁰ arrow, at least the minimum.
+const DELTA_ARC_RADIUS_FRACTION: f64 = 0.72;
+const DELTA_ARC_MIN_RADIUS_MM: f64 = 40.0;
+
+/// Set by the panic hook; checked first by every method.
+static PANICKED: AtomicBool = AtomicBool::new(false);
+/// The first panic's message, for the error every method then returns.
+static PANIC_MESSAGE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Chains a hook in front of the present one (in the page: std's; in tests: the harness'),
+/// once. After a caught panic (a test failure) std refuses to change hooks, so none is installed.
+fn install_panic_hook() {
+    static INSTALLED: AtomicBool = AtomicBool::new(false);
+    if std::thread::panicking() || INSTALLED.swap(true, Ordering::SeqCst) {
+        return;
+    }
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        PANICKED.store(true, Ordering::SeqCst);
+        if let Ok(mut message) = PANIC_MESSAGE.try_lock() {
+            message.get_or_insert_with(|| info.to_string());
+        }
+        console_error_panic_hook::hook(info);
+        previous(info);
+    }));
+}
+
+fn panicked_error() -> JsValue {
+    let cause = PANIC_MESSAGE.try_lock().ok().and_then(|m| m.clone()).unwrap_or_else(|| "see the console".into());
+    JsValue::from_str(&format!("the teachbox crashed (Rust panic: {cause}): reload the page"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Snapshot → scene
+
+/// The Δ overlay of a snapshot: shown while the last move was an XYZ jog (single step or hold).
+pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
+    let last_move_was_xyz = snapshot.motion.as_ref().is_some_and(|m| {
+        matches!(
+            m.planned.origin,
+            MoveOrigin::Jog { key: JogKey::Axis(_), .. } | MoveOrigin::Hold { key: JogKey::Axis(_), .. }
+        )
+    });
+    let correction = snapshot.correction.as_ref().filter(|_| last_move_was_xyz)?;
+    Some(CorrectionOverlay {
+        p0_new_mm: correction.p0_new_mm,
+        a0_uncorrected: correction.a0_uncorrected,
+        a0_corrected: correction.a0_corrected,
+        delta_rad: correction.delta_rad,
+    })
+}
+
+/// Everything the renderer draws for one snapshot: the pose, the ghost at the running move's
+/// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line.
+pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
+    let tcp_path_mm = snapshot.motion.as_ref().map(|m| m.planned.tcp_path_mm.clone()).unwrap_or_default();
+    let straight_line_mm = match (tcp_path_mm.first(), tcp_path_mm.last()) {
+        (Some(&first), Some(&last)) if tcp_path_mm.len() >= 2 => Some((first, last)),
+        _ => None,
+    };
+    SceneInput {
+        geometry: snapshot.robot.geometry,
+        joints: snapshot.joints,
+        ghost_joints: snapshot.ghost(),
+        correction: correction_overlay(snapshot),
+        tcp_path_mm,
+        straight_line_mm,
+    }
+}
+
+/// Where the renderer's Δ arc ends (BKS mm, just above the floor): the place of the Δ label.
+pub fn delta_label_mm(overlay: &CorrectionOverlay) -> DVec3 {
+    let scale = f64::from(A0_ARROW_MM_PER_UNIT);
+    let uncorrected = overlay.a0_uncorrected * scale;
+    let corrected = overlay.a0_corrected * scale;
+    let centre = overlay.p0_new_mm.extend(DELTA_ARC_LIFT_MM);
+    if !(uncorrected.is_finite() && uncorrected.length() > 1e-3) {
+        return centre;
+    }
+    let radius =
+        (DELTA_ARC_RADIUS_FRACTION * uncorrected.length().min(corrected.length())).max(DELTA_ARC_MIN_RADIUS_MM);
+    let delta = if overlay.delta_rad.is_finite() { overlay.delta_rad } else { 0.0 };
+    let angle = uncorrected.y.atan2(uncorrected.x) + delta;
+    centre + (DVec2::from_angle(angle) * radius).extend(0.0)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The handle
+
+/// What the renderer draws into: the GPU, its canvas surface and configuration, the renderer.
+struct View {
+    gpu: GpuContext,
+    surface: wgpu::Surface<'static>,
+    setup: SurfaceSetup,
+    renderer: Renderer,
+}
+
+impl View {
+    async fn create(
+        canvas: &HtmlCanvasElement,
+        backends: wgpu::Backends,
+        size_px: (u32, u32),
+    ) -> Result<Self, GpuError> {
+        let mut gpu = GpuContext::on_canvas(canvas, backends).await?;
+        let backend = gpu.backend;
+        let surface = gpu.surface.take().ok_or(GpuError::Configuration { backend })?;
+        let setup = SurfaceSetup::choose(&gpu, &surface, size_px)?;
+        surface.configure(&gpu.device, &setup.config);
+        let renderer = Renderer::new(&gpu.device, setup.render_format, crate::render::DEFAULT_SAMPLE_COUNT);
+        Ok(Self { gpu, surface, setup, renderer })
+    }
+
+    fn max_texture_px(&self) -> u32 {
+        self.gpu.device.limits().max_texture_dimension_2d
+    }
+
+    /// Draws one frame into the canvas; `false` when the frame was skipped.
+    fn draw(&mut self, scene: &SceneInput, camera: &OrbitCamera) -> bool {
+        use wgpu::CurrentSurfaceTexture as Current;
+        let (frame, suboptimal) = match self.surface.get_current_texture() {
+            Current::Success(frame) => (frame, false),
+            Current::Suboptimal(frame) => (frame, true),
+            Current::Timeout | Current::Occluded | Current::Validation => return false,
+            Current::Outdated | Current::Lost => {
+                self.surface.configure(&self.gpu.device, &self.setup.config);
+                return false;
+            }
+        };
+        let target = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor { format: Some(self.setup.render_format), ..Default::default() });
+        let size_px = (frame.texture.width(), frame.texture.height());
+        self.renderer.render(&self.gpu.device, &self.gpu.queue, &target, size_px, scene, camera);
+        self.gpu.queue.present(frame);
+        if suboptimal {
+            self.surface.configure(&self.gpu.device, &self.setup.config);
+        }
+        true
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Recovery {
+    /// The view works (or was never lost).
+    Idle,
+    /// A re-creation is on its way.
+    Running,
+    /// The last re-creation failed; try again at this `performance.now()` time.
+    RetryAt(f64),
+    /// The WebGL2 context is lost: wait for the browser's `webglcontextrestored`.
+    WaitForContext,
+}
+
+struct Inner {
+    canvas: HtmlCanvasElement,
+    backend: WebBackend,
+    view: Option<View>,
+    recovery: Recovery,
+    recoveries: u32,
+    /// WebGL2 only: the canvas' context-loss events.
+    context_loss: Option<context_loss::ContextLossWatch>,
+    teachbox: Teachbox,
+    /// The language of adapter-made messages (mirrors the teachbox's).
+    lang: Lang,
+    /// An error the adapter found before the core saw the input (unknown key, bad array, …).
+    adapter_error: Option<String>,
+    camera: OrbitCamera,
+    /// The canvas' drawing-buffer size, physical pixels (clamped to the device limit).
+    size_px: (u32, u32),
+    max_texture_px: u32,
+    last_time_ms: Option<f64>,
+    times: FrameTimes,
+    skipped_frames: u64,
+    performance: Option<web_sys::Performance>,
+}
+
+impl Inner {
+    fn now_ms(&self) -> f64 {
+        self.performance.as_ref().map_or(0.0, web_sys::Performance::now)
+    }
+
+    /// Sends a command to the core: `null` or the refusal in the current language.
+    fn command(&mut self, command: Command) -> JsValue {
+        self.adapter_error = None;
+        let language = match command {
+            Command::SetLanguage(lang) => Some(lang),
+            _ => None,
+        };
+        match self.teachbox.handle(command) {
+            Ok(()) => {
+                if let Some(lang) = language {
+                    self.lang = lang;
+                }
+                JsValue::NULL
+            }
+            Err(refusal) => JsValue::from_str(&refusal.message(self.lang)),
+        }
+    }
+
+    /// An input the adapter itself refuses: kept for `state().error`, returned as the message.
+    fn refuse(&mut self, english: String, german: String) -> JsValue {
+        let message = match self.lang {
+            Lang::En => english,
+            Lang::De => german,
+        };
+        self.adapter_error = Some(message.clone());
+        JsValue::from_str(&message)
+    }
+
+    /// Advances the teachbox and draws; returns whether a GPU re-creation should start now.
+    fn frame(&mut self, time_ms: f64) -> bool {
+        let start_ms = self.now_ms();
+        let dt_secs = match self.last_time_ms {
+            Some(last) if time_ms.is_finite() => ((time_ms - last) / 1000.0).clamp(0.0, MAX_FRAME_DT_SECS),
+            _ => 0.0,
+        };
+        if time_ms.is_finite() {
+            self.last_time_ms = Some(time_ms);
+        }
+        self.teachbox.step(dt_secs);
+        let snapshot = self.teachbox.snapshot();
+        let scene = scene_input(&snapshot);
+        let mut start_recovery = false;
+        let context_lost = self.context_loss.as_ref().is_some_and(context_loss::ContextLossWatch::is_lost);
+        if self.view.is_some() && context_lost {
+            self.view = None;
+            self.recovery = Recovery::WaitForContext;
+        } else if self.view.as_ref().is_some_and(|v| v.gpu.is_lost()) {
+            self.view = None;
+            self.recovery = Recovery::Idle;
+        }
+        match &mut self.view {
+            Some(view) => {
+                // wgpu-core backends (WebGL2) run callbacks and notice a destroyed device here;
+                // on WebGPU this is a no-op.
+                let _ = view.gpu.device.poll(wgpu::PollType::Poll);
+                if !view.draw(&scene, &self.camera) {
+                    self.skipped_frames += 1;
+                }
+            }
+            None => {
+                self.skipped_frames += 1;
+                let due = match self.recovery {
+                    Recovery::Idle => true,
+                    Recovery::Running => false,
+                    Recovery::RetryAt(at_ms) => start_ms >= at_ms,
+                    Recovery::WaitForContext => {
+                        self.context_loss.as_ref().is_none_or(context_loss::ContextLossWatch::is_restored)
+                    }
+                };
+                if due {
+                    if let Some(watch) = &self.context_loss {
+                        watch.reset();
+                    }
+                    self.recovery = Recovery::Running;
+                    start_recovery = true;
+                }
+            }
+        }
+        self.times.push(self.now_ms() - start_ms);
+        start_recovery
+    }
+
+    fn resize(&mut self, width_px: f64, height_px: f64) {
+        let side = |v: f64| if v.is_finite() { v.round().clamp(1.0, f64::from(u32::MAX)) as u32 } else { 1 };
+        let size_px = clamp_size((side(width_px), side(height_px)), self.max_texture_px);
+        if size_px == self.size_px {
+            return;
+        }
+        self.size_px = size_px;
+        self.canvas.set_width(size_px.0);
+        self.canvas.set_height(size_px.1);
+        if let Some(view) = &mut self.view {
+            let max_px = view.max_texture_px();
+            view.setup.resize(size_px, max_px);
+            view.surface.configure(&view.gpu.device, &view.setup.config);
+        }
+    }
+
+    fn state(&self) -> Result<JsValue, String> {
+        let snapshot = self.teachbox.snapshot();
+        let mut ui = snapshot.ui_state();
+        if let Some(error) = &self.adapter_error {
+            ui.error = Some(error.clone());
+            ui.message = Some(error.clone());
+        }
+        let mut value = serde_json::to_value(&ui).map_err(|e| e.to_string())?;
+        let project = |point_mm: DVec3| {
+            self.camera.project_to_px(point_mm, self.size_px).filter(|p| p.is_finite()).map(|p| [p.x, p.y])
+        };
+        let delta_label_px = correction_overlay(&snapshot).and_then(|overlay| project(delta_label_mm(&overlay)));
+        let tcp_px = project(snapshot.base_from_tool.translation);
+        if let serde_json::Value::Object(map) = &mut value {
+            map.insert("backend".into(), self.backend.name().into());
+            map.insert("overlay".into(), serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }));
+        }
+        let text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
+        js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
+    }
+}
+
+/// The page's handle on the teachbox and its 3D view (JS name `Teachbox`).
+#[wasm_bindgen(js_name = Teachbox)]
+pub struct TeachboxHandle {
+    inner: Rc<RefCell<Inner>>,
+    backend: WebBackend,
+}
+
+/// Runs `body` on the handle's state unless the module panicked or the state is in use.
+fn with_inner(inner: &Rc<RefCell<Inner>>, body: impl FnOnce(&mut Inner) -> JsValue) -> JsValue {
+    if PANICKED.load(Ordering::SeqCst) {
+        return panicked_error();
+    }
+    match inner.try_borrow_mut() {
+        Ok(mut inner) => body(&mut inner),
+        Err(_) => JsValue::from_str("the teachbox is busy (re-entrant call): try again"),
+    }
+}
+
+fn string_arg(value: &JsValue) -> Option<String> {
+    value.as_string()
+}
+
+fn number_arg(value: &JsValue) -> Option<f64> {
+    value.as_f64()
+}
+
+fn describe(value: &JsValue) -> String {
+    value.as_string().map_or_else(|| format!("{value:?}"), |s| format!("\"{s}\""))
+}
+
+#[wasm_bindgen(js_class = Teachbox)]
+impl TeachboxHandle {
+    /// Sets up the GPU on `canvas` (WebGPU, else WebGL2 in the webgl bundle) and a teachbox at
+    /// the home position. Rejects with a sentence when no GPU backend can be used.
+    pub async fn create(canvas: JsValue) -> Result<TeachboxHandle, JsValue> {
+        Self::create_with_backends(canvas, wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL).await
+    }
+
+    /// Advances the teachbox by the time since the last call (clamped to 0.1 s, 0 on the first
+    /// call) and draws one frame. `time_ms` is the `requestAnimationFrame` timestamp.
+    pub fn frame(&self, time_ms: f64) -> JsValue {
+        let mut start_recovery = false;
+        let result = with_inner(&self.inner, |inner| {
+            start_recovery = inner.frame(time_ms);
+            JsValue::NULL
+        });
+        if start_recovery {
+            wasm_bindgen_futures::spawn_local(recover(self.inner.clone()));
+        }
+        result
+    }
+
+    /// Sets the drawing-buffer size in physical pixels (CSS size × devicePixelRatio), clamped to
+    /// 1…the device's largest texture.
+    pub fn resize(&self, width_px: f64, height_px: f64) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            inner.resize(width_px, height_px);
+            JsValue::NULL
+        })
+    }
+
+    /// "joint" or "xyz".
+    #[wasm_bindgen(js_name = setMode)]
+    pub fn set_mode(&self, mode: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&mode).as_deref().map(str::trim) {
+            Some("joint") => inner.command(Command::SetMode(Mode::Joint)),
+            Some("xyz") => inner.command(Command::SetMode(Mode::Xyz)),
+            _ => inner.refuse(
+                format!("unknown mode {}: expected \"joint\" or \"xyz\"", describe(&mode)),
+                format!("unbekannter Modus {}: erwartet \"joint\" oder \"xyz\"", describe(&mode)),
+            ),
+        })
+    }
+
+    /// Step size: mm in XYZ mode, degrees in joint mode.
+    #[wasm_bindgen(js_name = setStep)]
+    pub fn set_step(&self, step: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match number_arg(&step) {
+            Some(step) => inner.command(Command::SetStep(step)),
+            None => not_a_number(inner, "step", &step),
+        })
+    }
+
+    /// Speed override, percent (1…100).
+    #[wasm_bindgen(js_name = setOverride)]
+    pub fn set_override(&self, percent: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match number_arg(&percent) {
+            Some(percent) => inner.command(Command::SetOverride(percent)),
+            None => not_a_number(inner, "override", &percent),
+        })
+    }
+
+    /// "de" or "en".
+    #[wasm_bindgen(js_name = setLanguage)]
+    pub fn set_language(&self, lang: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&lang).map(|s| s.trim().to_ascii_lowercase()).as_deref() {
+            Some("en") => inner.command(Command::SetLanguage(Lang::En)),
+            Some("de") => inner.command(Command::SetLanguage(Lang::De)),
+            _ => inner.refuse(
+                format!("unknown language {}: expected \"de\" or \"en\"", describe(&lang)),
+                format!("unbekannte Sprache {}: erwartet \"de\" oder \"en\"", describe(&lang)),
+            ),
+        })
+    }
+
+    /// Tool length d5, mm (only at rest).
+    #[wasm_bindgen(js_name = setTool)]
+    pub fn set_tool(&self, tool_mm: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match number_arg(&tool_mm) {
+            Some(mm) => inner.command(Command::SetToolLength(mm)),
+            None => not_a_number(inner, "tool length", &tool_mm),
+        })
+    }
+
+    /// One step of a jog key: "x+", "x-", "y±", "z±", "j1+" … "j5-".
+    pub fn jog(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match parse_key(&name) {
+            Some((key, sign)) => inner.command(Command::Jog { key, sign }),
+            None => unknown_key(inner, &name),
+        })
+    }
+
+    /// Press and hold a jog key: moves until `holdStop()`.
+    #[wasm_bindgen(js_name = holdStart)]
+    pub fn hold_start(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match parse_key(&name) {
+            Some((key, sign)) => inner.command(Command::HoldStart { key, sign }),
+            None => unknown_key(inner, &name),
+        })
+    }
+
+    /// Release the held jog key.
+    #[wasm_bindgen(js_name = holdStop)]
+    pub fn hold_stop(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::HoldStop))
+    }
+
+    /// Emergency stop: halt at once and drop what waits.
+    pub fn stop(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::EmergencyStop))
+    }
+
+    /// Synchronous move to the home position.
+    pub fn home(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::Home))
+    }
+
+    /// Synchronous move to five joint angles in degrees (a JS array).
+    #[wasm_bindgen(js_name = moveToJoints)]
+    pub fn move_to_joints(&self, joints_deg: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
+            Some(deg) => inner.command(Command::MoveToDeg(deg)),
+            None => inner.refuse(
+                format!(
+                    "moveToJoints needs an array of {JOINT_COUNT} numbers (degrees), got {}",
+                    describe(&joints_deg)
+                ),
+                format!(
+                    "moveToJoints braucht ein Feld aus {JOINT_COUNT} Zahlen (Grad), erhalten: {}",
+                    describe(&joints_deg)
+                ),
+            ),
+        })
+    }
+
+    /// Store the present position under a name (replacing one of the same name).
+    pub fn store(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&name) {
+            Some(name) => inner.command(Command::Store(name)),
+            None => not_a_name(inner, &name),
+        })
+    }
+
+    /// Synchronous move to a stored position.
+    #[wasm_bindgen(js_name = goTo)]
+    pub fn go_to(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&name) {
+            Some(name) => inner.command(Command::GoTo(name)),
+            None => not_a_name(inner, &name),
+        })
+    }
+
+    /// Delete a stored position.
+    pub fn delete(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&name) {
+            Some(name) => inner.command(Command::Delete(name)),
+            None => not_a_name(inner, &name),
+        })
+    }
+
+    /// Clear the status message (and error).
+    #[wasm_bindgen(js_name = clearMessage)]
+    pub fn clear_message(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::ClearMessage))
+    }
+
+    /// Jump to a view: "perspective", "top", "front" or "side".
+    #[wasm_bindgen(js_name = setView)]
+    pub fn set_view(&self, view: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let preset = match string_arg(&view).map(|s| s.trim().to_ascii_lowercase()).as_deref() {
+                Some("perspective") => ViewPreset::Perspective,
+                Some("top") => ViewPreset::Top,
+                Some("front") => ViewPreset::Front,
+                Some("side") => ViewPreset::Side,
+                _ => {
+                    return inner.refuse(
+                        format!(
+                            "unknown view {}: expected \"perspective\", \"top\", \"front\" or \"side\"",
+                            describe(&view)
+                        ),
+                        format!(
+                            "unbekannte Ansicht {}: erwartet \"perspective\", \"top\", \"front\" oder \"side\"",
+                            describe(&view)
+                        ),
+                    );
+                }
+            };
+            inner.camera.preset(preset);
+            JsValue::NULL
+        })
+    }
+
+    /// Orbit the camera by a drag of (dx, dy) physical pixels (right turns the scene right,
+    /// down looks from higher up).
+    pub fn orbit(&self, dx_px: f64, dy_px: f64) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let rad_per_px = ORBIT_RAD_PER_CANVAS_HEIGHT / inner.size_px.1.max(1) as f32;
+            inner.camera.orbit(-(dx_px as f32) * rad_per_px, dy_px as f32 * rad_per_px);
+            JsValue::NULL
+        })
+    }
+
+    /// Zoom: factor > 1 brings the camera closer.
+    pub fn zoom(&self, factor: f64) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            inner.camera.zoom(factor as f32);
+            JsValue::NULL
+        })
+    }
+
+    /// Pan by a drag of (dx, dy) physical pixels: the scene follows the pointer.
+    pub fn pan(&self, dx_px: f64, dy_px: f64) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let size_px = inner.size_px;
+            inner.camera.pan(dx_px as f32, dy_px as f32, size_px);
+            JsValue::NULL
+        })
+    }
+
+    /// The whole pendant state as a plain object (see the contract), plus `backend` and
+    /// `overlay` (Δ label and TCP positions in canvas pixels).
+    pub fn state(&self) -> JsValue {
+        with_inner(&self.inner, |inner| match inner.state() {
+            Ok(state) => state,
+            Err(error) => JsValue::from_str(&format!("cannot build the state object: {error}")),
+        })
+    }
+
+    /// CPU time per `frame()`: `{ frames, median_ms, p99_ms, max_ms }` over the last 600 frames.
+    #[wasm_bindgen(js_name = frameStats)]
+    pub fn frame_stats(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let stats = inner.times.stats();
+            let value = serde_json::json!({
+                "frames": stats.frames,
+                "median_ms": stats.median_ms,
+                "p99_ms": stats.p99_ms,
+                "max_ms": stats.max_ms,
+                "skipped_frames": inner.skipped_frames,
+                "recoveries": inner.recoveries,
+            });
+            js_sys::JSON::parse(&value.to_string()).unwrap_or_else(|_| JsValue::from_str("cannot build frame stats"))
+        })
+    }
+
+    /// Whether a Rust panic happened (every method is then a no-op).
+    #[wasm_bindgen(js_name = hasPanicked)]
+    pub fn has_panicked(&self) -> bool {
+        PANICKED.load(Ordering::SeqCst)
+    }
+
+    /// "webgpu" or "webgl2".
+    #[wasm_bindgen(getter)]
+    pub fn backend(&self) -> String {
+        self.backend.name().to_string()
+    }
+
+    /// Loses the GPU as a browser would, to exercise the recovery (tests and debugging):
+    /// WebGPU destroys the device; WebGL2 loses the context (`WEBGL_lose_context`) and
+    /// restores it 100 ms later. The following `frame()` calls notice and re-create the view.
+    #[wasm_bindgen(js_name = loseDeviceForTest)]
+    pub fn lose_device_for_test(&self) -> JsValue {
+        with_inner(&self.inner, |inner| match (inner.backend, &inner.view) {
+            (_, None) => JsValue::from_str("no GPU to lose: a recovery is under way"),
+            (WebBackend::WebGpu, Some(view)) => {
+                view.gpu.device.destroy();
+                JsValue::NULL
+            }
+            (WebBackend::WebGl2, Some(_)) => {
+                if context_loss::simulate_loss(&inner.canvas, SIMULATED_CONTEXT_LOSS_MS) {
+                    JsValue::NULL
+                } else {
+                    JsValue::from_str("WEBGL_lose_context is not available")
+                }
+            }
+        })
+    }
+}
+
+impl TeachboxHandle {
+    /// [`TeachboxHandle::create`] limited to some backends (tests force WebGPU or WebGL2).
+    ///
+    /// # Errors
+    /// A sentence (as a `JsValue` string) when `canvas` is no canvas or no backend works.
+    pub async fn create_with_backends(canvas: JsValue, backends: wgpu::Backends) -> Result<TeachboxHandle, JsValue> {
+        install_panic_hook();
+        if PANICKED.load(Ordering::SeqCst) {
+            return Err(panicked_error());
+        }
+        let canvas: HtmlCanvasElement =
+            canvas.dyn_into().map_err(|_| JsValue::from_str("Teachbox.create needs an HTMLCanvasElement"))?;
+        let size_px = (canvas.width().max(1), canvas.height().max(1));
+        let view = View::create(&canvas, backends, size_px).await?;
+        let backend = view.gpu.backend;
+        let size_px = (view.setup.config.width, view.setup.config.height);
+        let max_texture_px = view.max_texture_px();
+        let context_loss = match backend {
+            WebBackend::WebGl2 => context_loss::ContextLossWatch::on(&canvas),
+            WebBackend::WebGpu => None,
+        };
+        let inner = Inner {
+            context_loss,
+            canvas,
+            backend,
+            view: Some(view),
+            recovery: Recovery::Idle,
+            recoveries: 0,
+            teachbox: Teachbox::default(),
+            lang: Lang::En,
+            adapter_error: None,
+            camera: OrbitCamera::default(),
+            size_px,
+            max_texture_px,
+            last_time_ms: None,
+            times: FrameTimes::default(),
+            skipped_frames: 0,
+            performance: web_sys::window().and_then(|w| w.performance()),
+        };
+        Ok(TeachboxHandle { inner: Rc::new(RefCell::new(inner)), backend })
+    }
+
+    /// The frame-time statistics (for Rust callers and tests).
+    pub fn stats(&self) -> Option<FrameStats> {
+        self.inner.try_borrow().ok().map(|inner| inner.times.stats())
+    }
+
+    /// How many times the GPU was re-created after a loss.
+    pub fn recoveries(&self) -> u32 {
+        self.inner.try_borrow().map_or(0, |inner| inner.recoveries)
+    }
+
+    /// Whether a view (device + surface) is in place right now.
+    pub fn has_gpu(&self) -> bool {
+        self.inner.try_borrow().is_ok_and(|inner| inner.view.is_some())
+    }
+
+    /// The surface format and the (sRGB) format the renderer draws in, while a view exists.
+    pub fn formats(&self) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
+        let inner = self.inner.try_borrow().ok()?;
+        inner.view.as_ref().map(|v| (v.setup.config.format, v.setup.render_format))
+    }
+
+    /// Uncaptured wgpu errors of the present device (each was logged to the console).
+    pub fn gpu_error_count(&self) -> u32 {
+        self.inner
+            .try_borrow()
+            .ok()
+            .and_then(|inner| inner.view.as_ref().map(|v| v.gpu.error_count.load(Ordering::SeqCst)))
+            .unwrap_or(0)
+    }
+
+    /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
+    pub fn skipped_frames(&self) -> u64 {
+        self.inner.try_borrow().map_or(0, |inner| inner.skipped_frames)
+    }
+}
+
+/// Re-creates device, surface and renderer on the same canvas and backend after a loss.
+async fn recover(inner: Rc<RefCell<Inner>>) {
+    let Ok((canvas, backend, size_px)) = inner.try_borrow().map(|i| (i.canvas.clone(), i.backend, i.size_px)) else {
+        return;
+    };
+    // A canvas keeps its context type: WebGPU stays WebGPU, WebGL2 stays WebGL2.
+    let backends = match backend {
+        WebBackend::WebGpu => wgpu::Backends::BROWSER_WEBGPU,
+        WebBackend::WebGl2 => wgpu::Backends::GL,
+    };
+    let result = View::create(&canvas, backends, size_px).await;
+    let Ok(mut inner) = inner.try_borrow_mut() else { return };
+    match result {
+        Ok(view) => {
+            inner.max_texture_px = view.max_texture_px();
+            inner.view = Some(view);
+            inner.recovery = Recovery::Idle;
+            inner.recoveries += 1;
+            web_sys::console::info_1(&JsValue::from_str("rm501: GPU re-created after a device loss"));
+        }
+        Err(error) => {
+            let retry_at = inner.now_ms() + RECOVERY_RETRY_MS;
+            inner.recovery = Recovery::RetryAt(retry_at);
+            web_sys::console::error_1(&JsValue::from_str(&format!("rm501: GPU re-creation failed: {error}")));
+        }
+    }
+}
+
+fn parse_key(name: &JsValue) -> Option<(JogKey, f64)> {
+    JogKey::parse(&name.as_string()?)
+}
+
+fn parse_joints(value: &JsValue) -> Option<[f64; JOINT_COUNT]> {
+    if !js_sys::Array::is_array(value) {
+        return None;
+    }
+    let array: &js_sys::Array = value.unchecked_ref();
+    if array.length() as usize != JOINT_COUNT {
+        return None;
+    }
+    let mut deg = [0.0; JOINT_COUNT];
+    for (i, slot) in deg.iter_mut().enumerate() {
+        *slot = array.get(i as u32).as_f64()?;
+    }
+    Some(deg)
+}
+
+fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
+    let name = describe(name);
+    inner.refuse(
+        format!("unknown jog key {name}: expected x+, x-, y+, y-, z+, z- or j1+ … j5-"),
+        format!("unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"),
+    )
+}
+
+fn not_a_number(inner: &mut Inner, what: &str, value: &JsValue) -> JsValue {
+    let value = describe(value);
+    inner.refuse(
+        format!("{what} must be a number, got {value}"),
+        format!("{what} muss eine Zahl sein, erhalten: {value}"),
+    )
+}
+
+fn not_a_name(inner: &mut Inner, value: &JsValue) -> JsValue {
+    let value = describe(value);
+    inner.refuse(
+        format!("a position name must be a string, got {value}"),
+        format!("ein Positionsname muss ein Text sein, erhalten: {value}"),
+    )
+}

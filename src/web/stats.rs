@@ -1,0 +1,61 @@
+//! CPU time per `frame()` call: a fixed ring of the last [`FRAME_HISTORY`] frames (no
+//! allocation per frame) and its median / p99 / max.
+
+use serde::Serialize;
+
+/// How many frames the statistics cover.
+pub const FRAME_HISTORY: usize = 600;
+
+/// The last [`FRAME_HISTORY`] frame times, milliseconds.
+#[derive(Debug, Clone)]
+pub struct FrameTimes {
+    ring_ms: [f64; FRAME_HISTORY],
+    next: usize,
+    len: usize,
+    total_frames: u64,
+}
+
+impl Default for FrameTimes {
+    fn default() -> Self {
+        Self { ring_ms: [0.0; FRAME_HISTORY], next: 0, len: 0, total_frames: 0 }
+    }
+}
+
+/// What `frameStats()` returns to the page.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrameStats {
+    /// Frames measured since the handle was created (the statistics cover the last 600).
+    pub frames: u64,
+    pub median_ms: f64,
+    pub p99_ms: f64,
+    pub max_ms: f64,
+}
+
+impl FrameTimes {
+    /// Records one frame (non-finite or negative times count as 0).
+    pub fn push(&mut self, cpu_ms: f64) {
+        self.ring_ms[self.next] = if cpu_ms.is_finite() { cpu_ms.max(0.0) } else { 0.0 };
+        self.next = (self.next + 1) % FRAME_HISTORY;
+        self.len = (self.len + 1).min(FRAME_HISTORY);
+        self.total_frames += 1;
+    }
+
+    /// Median, 99th percentile (nearest rank) and maximum of the recorded frames; zeros when empty.
+    pub fn stats(&self) -> FrameStats {
+        let mut sorted: Vec<f64> = self.ring_ms[..self.len].to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let rank = |q: f64| -> f64 {
+            if sorted.is_empty() {
+                return 0.0;
+            }
+            let index = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
+            sorted[index]
+        };
+        FrameStats {
+            frames: self.total_frames,
+            median_ms: rank(0.5),
+            p99_ms: rank(0.99),
+            max_ms: sorted.last().copied().unwrap_or(0.0),
+        }
+    }
+}
