@@ -11,7 +11,8 @@
 use glam::{DAffine3, DMat3, DVec2, DVec3, Vec2};
 use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
 use rm501_teachbox::render::{
-    CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette, render_offscreen_rgba,
+    CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
+    render_offscreen_rgba,
 };
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -59,7 +60,11 @@ fn gpu() -> &'static Gpu {
             ..Default::default()
         }))
         .unwrap_or_else(|error| panic!("requesting a device with WebGL2 limits failed: {error}"));
-        Gpu { device, queue, adapter_name: adapter.get_info().name }
+        Gpu {
+            device,
+            queue,
+            adapter_name: adapter.get_info().name,
+        }
     })
 }
 
@@ -68,13 +73,30 @@ fn render(scene: &SceneInput, camera: &OrbitCamera) -> Vec<u8> {
     if let Some(dir) = std::env::var_os("RM501_GOLDEN_PREVIEW") {
         // A large frame of the same scene, for a person to look at (not compared).
         let size = (4 * SIZE_PX.0, 4 * SIZE_PX.1);
-        let rgba = pollster::block_on(render_offscreen_rgba(&gpu.device, &gpu.queue, size, scene, camera))
-            .expect("preview render");
-        let name = format!("{:016x}.png", rgba.iter().fold(0xcbf29ce484222325_u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x100000001b3)));
+        let rgba = pollster::block_on(render_offscreen_rgba(
+            &gpu.device,
+            &gpu.queue,
+            size,
+            scene,
+            camera,
+        ))
+        .expect("preview render");
+        let name = format!(
+            "{:016x}.png",
+            rgba.iter()
+                .fold(0xcbf29ce484222325_u64, |h, &b| (h ^ u64::from(b))
+                    .wrapping_mul(0x100000001b3))
+        );
         write_png_sized(&Path::new(&dir).join(name), &rgba, size);
     }
-    pollster::block_on(render_offscreen_rgba(&gpu.device, &gpu.queue, SIZE_PX, scene, camera))
-        .unwrap_or_else(|error| panic!("offscreen render on {} failed: {error}", gpu.adapter_name))
+    pollster::block_on(render_offscreen_rgba(
+        &gpu.device,
+        &gpu.queue,
+        SIZE_PX,
+        scene,
+        camera,
+    ))
+    .unwrap_or_else(|error| panic!("offscreen render on {} failed: {error}", gpu.adapter_name))
 }
 
 fn joints(deg: [f64; 5]) -> Joints {
@@ -99,7 +121,13 @@ fn jog_scene() -> SceneInput {
         matrix3: DMat3::from_rotation_z(delta_rad) * start_pose.matrix3,
         translation: p_new,
     };
-    let ik = inverse(&geometry, &JointLimits::default(), &target_pose, Some(&start)).expect("valid frame");
+    let ik = inverse(
+        &geometry,
+        &JointLimits::default(),
+        &target_pose,
+        Some(&start),
+    )
+    .expect("valid frame");
     let target = ik.best().expect("the jog target is reachable").joints;
     let lerp = |s: f64| {
         let (from, to) = (start.rad(), target.rad());
@@ -116,7 +144,9 @@ fn jog_scene() -> SceneInput {
             a0_corrected: DVec2::from_angle(delta_rad).rotate(a0),
             delta_rad,
         }),
-        tcp_path_mm: (0..=40).map(|k| forward(&geometry, &lerp(f64::from(k) / 40.0)).translation).collect(),
+        tcp_path_mm: (0..=40)
+            .map(|k| forward(&geometry, &lerp(f64::from(k) / 40.0)).translation)
+            .collect(),
         straight_line_mm: Some((start_pose.translation, p_new)),
     }
 }
@@ -126,7 +156,9 @@ fn perspective() -> OrbitCamera {
 }
 
 fn golden_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("golden")
 }
 
 fn write_png(path: &Path, rgba: &[u8]) {
@@ -134,7 +166,8 @@ fn write_png(path: &Path, rgba: &[u8]) {
 }
 
 fn write_png_sized(path: &Path, rgba: &[u8], size_px: (u32, u32)) {
-    let file = std::fs::File::create(path).unwrap_or_else(|e| panic!("create {}: {e}", path.display()));
+    let file =
+        std::fs::File::create(path).unwrap_or_else(|e| panic!("create {}: {e}", path.display()));
     let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size_px.0, size_px.1);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
@@ -145,10 +178,17 @@ fn write_png_sized(path: &Path, rgba: &[u8], size_px: (u32, u32)) {
 
 fn read_png(path: &Path) -> Option<Vec<u8>> {
     let file = std::fs::File::open(path).ok()?;
-    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().ok()?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .ok()?;
     let mut buf = vec![0; reader.output_buffer_size()?];
     let info = reader.next_frame(&mut buf).ok()?;
-    let expected = (info.width, info.height, png::ColorType::Rgba, png::BitDepth::Eight);
+    let expected = (
+        info.width,
+        info.height,
+        png::ColorType::Rgba,
+        png::BitDepth::Eight,
+    );
     ((info.width, info.height, info.color_type, info.bit_depth) == expected).then(|| {
         buf.truncate(info.buffer_size());
         buf
@@ -158,13 +198,24 @@ fn read_png(path: &Path) -> Option<Vec<u8>> {
 /// (mean absolute difference per channel, fraction of pixels with a channel off by more than
 /// [`OUTLIER_THRESHOLD`]).
 fn difference(a: &[u8], b: &[u8]) -> (f64, f64) {
-    let total: u64 = a.iter().zip(b).map(|(x, y)| u64::from(x.abs_diff(*y))).sum();
+    let total: u64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
     let outliers = a
         .chunks_exact(4)
         .zip(b.chunks_exact(4))
-        .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > OUTLIER_THRESHOLD))
+        .filter(|(p, q)| {
+            p.iter()
+                .zip(q.iter())
+                .any(|(x, y)| x.abs_diff(*y) > OUTLIER_THRESHOLD)
+        })
         .count();
-    (total as f64 / a.len() as f64, outliers as f64 / (a.len() / 4) as f64)
+    (
+        total as f64 / a.len() as f64,
+        outliers as f64 / (a.len() / 4) as f64,
+    )
 }
 
 #[track_caller]
@@ -226,7 +277,9 @@ fn background_rgb() -> [u8; 3] {
 }
 
 fn is_background(p: [u8; 3]) -> bool {
-    p.iter().zip(background_rgb()).all(|(a, b)| a.abs_diff(b) <= 3)
+    p.iter()
+        .zip(background_rgb())
+        .all(|(a, b)| a.abs_diff(b) <= 3)
 }
 
 /// The cream body colour, lit from any side: warm (r ≥ g ≥ b, b clearly lower), bright.
@@ -241,13 +294,18 @@ fn is_axis_red(p: [u8; 3]) -> bool {
 }
 
 fn fraction(rgba: &[u8], predicate: impl Fn([u8; 3]) -> bool) -> f64 {
-    let count = rgba.chunks_exact(4).filter(|p| predicate([p[0], p[1], p[2]])).count();
+    let count = rgba
+        .chunks_exact(4)
+        .filter(|p| predicate([p[0], p[1], p[2]]))
+        .count();
     count as f64 / (rgba.len() / 4) as f64
 }
 
 #[track_caller]
 fn assert_body_at(rgba: &[u8], camera: &OrbitCamera, point_mm: DVec3, what: &str) {
-    let at = camera.project_to_px(point_mm, SIZE_PX).unwrap_or_else(|| panic!("{what} is behind the camera"));
+    let at = camera
+        .project_to_px(point_mm, SIZE_PX)
+        .unwrap_or_else(|| panic!("{what} is behind the camera"));
     let pixels = window(rgba, at, 3);
     assert!(
         pixels.iter().any(|&p| is_body(p)),
@@ -261,15 +319,38 @@ fn assert_body_at(rgba: &[u8], camera: &OrbitCamera, point_mm: DVec3, what: &str
 fn assert_scene_basics(rgba: &[u8], scene: &SceneInput, camera: &OrbitCamera) {
     assert_eq!(rgba.len(), (SIZE_PX.0 * SIZE_PX.1 * 4) as usize);
     let background = fraction(rgba, is_background);
-    assert!(background < 0.85, "{:.1} % of the frame is background", background * 100.0);
+    assert!(
+        background < 0.85,
+        "{:.1} % of the frame is background",
+        background * 100.0
+    );
     let frames = link_frames(&scene.geometry, &scene.joints);
     let a2 = scene.geometry.upper_arm_mm;
     let a3 = scene.geometry.forearm_mm;
-    assert_body_at(rgba, camera, frames.shoulder.transform_point3(DVec3::new(0.5 * a2, 0.0, 0.0)), "upper arm");
-    assert_body_at(rgba, camera, frames.elbow.transform_point3(DVec3::new(0.5 * a3, 0.0, 0.0)), "forearm");
+    assert_body_at(
+        rgba,
+        camera,
+        frames
+            .shoulder
+            .transform_point3(DVec3::new(0.5 * a2, 0.0, 0.0)),
+        "upper arm",
+    );
+    assert_body_at(
+        rgba,
+        camera,
+        frames
+            .elbow
+            .transform_point3(DVec3::new(0.5 * a3, 0.0, 0.0)),
+        "forearm",
+    );
     let tcp = frames.tool.translation;
-    let tcp_px = camera.project_to_px(tcp, SIZE_PX).expect("TCP in front of the camera");
-    let not_background = window(rgba, tcp_px, 3).into_iter().filter(|&p| !is_background(p)).count();
+    let tcp_px = camera
+        .project_to_px(tcp, SIZE_PX)
+        .expect("TCP in front of the camera");
+    let not_background = window(rgba, tcp_px, 3)
+        .into_iter()
+        .filter(|&p| !is_background(p))
+        .count();
     assert!(not_background > 10, "nothing drawn at the TCP ({tcp_px})");
 }
 
@@ -283,7 +364,10 @@ fn home_pose() {
 
 #[test]
 fn zero_pose() {
-    let (scene, camera) = (SceneInput::new(Geometry::default(), Joints::ZERO), perspective());
+    let (scene, camera) = (
+        SceneInput::new(Geometry::default(), Joints::ZERO),
+        perspective(),
+    );
     let rgba = render(&scene, &camera);
     assert_scene_basics(&rgba, &scene, &camera);
     check_golden("zero", &rgba);
@@ -305,8 +389,11 @@ fn jog_top_view_shows_p0_a0_and_the_delta_arc() {
     assert!(background < 0.85, "{:.1} % background", background * 100.0);
     let overlay = scene.correction.expect("jog has an overlay");
     // The corrected a⁰ arrow (cyan) is visible half-way along it.
-    let half = overlay.p0_new_mm + overlay.a0_corrected * 0.5 * f64::from(rm501_teachbox::render::A0_ARROW_MM_PER_UNIT);
-    let at = camera.project_to_px(half.extend(3.0), SIZE_PX).expect("visible");
+    let half = overlay.p0_new_mm
+        + overlay.a0_corrected * 0.5 * f64::from(rm501_teachbox::render::A0_ARROW_MM_PER_UNIT);
+    let at = camera
+        .project_to_px(half.extend(3.0), SIZE_PX)
+        .expect("visible");
     let cyan = window(&rgba, at, 3)
         .into_iter()
         .filter(|&[r, g, b]| r < 90 && g > 150 && b > 170)
@@ -324,14 +411,29 @@ fn front_view_shows_the_joint_convention() {
     assert_scene_basics(&rgba, &scene, &camera);
     let frames = link_frames(&scene.geometry, &scene.joints);
     let px = |p: DVec3| camera.project_to_px(p, SIZE_PX).expect("visible");
-    let (shoulder, elbow) = (px(frames.shoulder.translation), px(frames.elbow.translation));
+    let (shoulder, elbow) = (
+        px(frames.shoulder.translation),
+        px(frames.elbow.translation),
+    );
     let (wrist, tcp) = (px(frames.wrist.translation), px(frames.tool.translation));
-    assert!(elbow.y < shoulder.y - 20.0 && elbow.x > shoulder.x, "upper arm up and forward");
-    assert!((wrist.y - elbow.y).abs() < 3.0 && wrist.x > elbow.x + 20.0, "forearm level");
-    assert!(tcp.y > wrist.y + 20.0 && tcp.x > wrist.x, "gripper down and forward");
+    assert!(
+        elbow.y < shoulder.y - 20.0 && elbow.x > shoulder.x,
+        "upper arm up and forward"
+    );
+    assert!(
+        (wrist.y - elbow.y).abs() < 3.0 && wrist.x > elbow.x + 20.0,
+        "forearm level"
+    );
+    assert!(
+        tcp.y > wrist.y + 20.0 && tcp.x > wrist.x,
+        "gripper down and forward"
+    );
     // Along the gripper, between wrist and TCP, something is drawn.
     let mid = (wrist + tcp) * 0.5;
-    assert!(window(&rgba, mid, 2).into_iter().any(|p| !is_background(p)), "gripper missing at {mid}");
+    assert!(
+        window(&rgba, mid, 2).into_iter().any(|p| !is_background(p)),
+        "gripper missing at {mid}"
+    );
 }
 
 #[test]
@@ -344,12 +446,21 @@ fn turning_the_waist_moves_the_robot() {
     turned.joints = joints(deg);
     let (a, b) = (render(&home, &camera), render(&turned, &camera));
     let (_, changed) = difference(&a, &b);
-    assert!(changed > 0.04, "θ1 + 90° changed only {:.2} % of the pixels", changed * 100.0);
+    assert!(
+        changed > 0.04,
+        "θ1 + 90° changed only {:.2} % of the pixels",
+        changed * 100.0
+    );
     assert_scene_basics(&b, &turned, &camera);
     // With p⁰ along +y, the red BKS x axis is visible from the origin out along +x (at θ1 = 0
     // p⁰ lies on top of it).
-    let axis_px = camera.project_to_px(DVec3::new(250.0, 0.0, 4.0), SIZE_PX).expect("visible");
-    let red = window(&b, axis_px, 4).into_iter().filter(|&p| is_axis_red(p)).count();
+    let axis_px = camera
+        .project_to_px(DVec3::new(250.0, 0.0, 4.0), SIZE_PX)
+        .expect("visible");
+    let red = window(&b, axis_px, 4)
+        .into_iter()
+        .filter(|&p| is_axis_red(p))
+        .count();
     assert!(red >= 3, "no red x-axis pixels near {axis_px}");
 }
 
@@ -359,12 +470,27 @@ fn resize_and_reuse_a_renderer() {
     let mut renderer = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, 4);
     let (scene, camera) = (home(), perspective());
     for size in [(128, 96), SIZE_PX, (64, 64)] {
-        let rgba = pollster::block_on(renderer.render_offscreen_rgba(&gpu.device, &gpu.queue, size, &scene, &camera))
-            .expect("render");
+        let rgba = pollster::block_on(renderer.render_offscreen_rgba(
+            &gpu.device,
+            &gpu.queue,
+            size,
+            &scene,
+            &camera,
+        ))
+        .expect("render");
         assert_eq!(rgba.len(), (size.0 * size.1 * 4) as usize);
-        assert!(rgba.chunks_exact(4).any(|p| !is_background([p[0], p[1], p[2]])));
+        assert!(
+            rgba.chunks_exact(4)
+                .any(|p| !is_background([p[0], p[1], p[2]]))
+        );
     }
-    let empty = pollster::block_on(renderer.render_offscreen_rgba(&gpu.device, &gpu.queue, (0, 10), &scene, &camera));
+    let empty = pollster::block_on(renderer.render_offscreen_rgba(
+        &gpu.device,
+        &gpu.queue,
+        (0, 10),
+        &scene,
+        &camera,
+    ));
     assert!(empty.is_err());
 }
 
@@ -386,7 +512,11 @@ fn cpu_time_per_frame_is_far_below_two_ms() {
 
     let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
         label: Some("cpu timing target"),
-        size: wgpu::Extent3d { width: SIZE_PX.0, height: SIZE_PX.1, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: SIZE_PX.0,
+            height: SIZE_PX.1,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -402,7 +532,9 @@ fn cpu_time_per_frame_is_far_below_two_ms() {
             renderer.render(&gpu.device, &gpu.queue, &view, SIZE_PX, &scene, &camera);
             let secs = start.elapsed().as_secs_f64();
             // Wait outside the timed part so the GPU (lavapipe, on the same CPU) does not pile up.
-            gpu.device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
+            gpu.device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .expect("poll");
             secs
         })
         .collect();
@@ -416,6 +548,14 @@ fn cpu_time_per_frame_is_far_below_two_ms() {
         median_secs * 1e6,
         p90_secs * 1e6
     );
-    assert!(build_secs < CPU_BUDGET_SECS / 10.0, "instance build takes {:.3} ms", build_secs * 1e3);
-    assert!(median_secs < CPU_BUDGET_SECS / 2.0, "build + encode + submit takes {:.3} ms", median_secs * 1e3);
+    assert!(
+        build_secs < CPU_BUDGET_SECS / 10.0,
+        "instance build takes {:.3} ms",
+        build_secs * 1e3
+    );
+    assert!(
+        median_secs < CPU_BUDGET_SECS / 2.0,
+        "build + encode + submit takes {:.3} ms",
+        median_secs * 1e3
+    );
 }

@@ -70,12 +70,25 @@ impl OrbitCamera {
     pub fn preset(&mut self, preset: ViewPreset) {
         let deg = f32::to_radians;
         let (target_mm, yaw_rad, pitch_rad, distance_mm) = match preset {
-            ViewPreset::Perspective => (Vec3::new(190.0, 0.0, 170.0), deg(-55.0), deg(24.0), 1250.0),
-            ViewPreset::Top => (Vec3::new(150.0, 0.0, 0.0), deg(-90.0), MAX_PITCH_RAD, 1500.0),
+            ViewPreset::Perspective => {
+                (Vec3::new(190.0, 0.0, 170.0), deg(-55.0), deg(24.0), 1250.0)
+            }
+            ViewPreset::Top => (
+                Vec3::new(150.0, 0.0, 0.0),
+                deg(-90.0),
+                MAX_PITCH_RAD,
+                1500.0,
+            ),
             ViewPreset::Front => (Vec3::new(170.0, 0.0, 260.0), deg(-90.0), 0.0, 1500.0),
             ViewPreset::Side => (Vec3::new(0.0, 0.0, 260.0), 0.0, 0.0, 1500.0),
         };
-        *self = Self { target_mm, yaw_rad, pitch_rad, distance_mm, ..*self };
+        *self = Self {
+            target_mm,
+            yaw_rad,
+            pitch_rad,
+            distance_mm,
+            ..*self
+        };
     }
 
     /// Turn around the target: yaw and pitch changes in radians (pitch is clamped).
@@ -135,9 +148,15 @@ impl OrbitCamera {
     /// `clip_from_world`: view then perspective projection with 0..1 depth (wgpu's convention).
     /// A non-positive or non-finite `aspect` is treated as 1.
     pub fn view_proj(&self, aspect: f32) -> Mat4 {
-        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
-        let view = glam::camera::rh::view::look_at_mat4(self.eye_mm(), self.target_mm, self.up_dir());
-        let proj = glam::camera::rh::proj::directx::perspective(self.fov_y_rad, aspect, NEAR_MM, FAR_MM);
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
+        let view =
+            glam::camera::rh::view::look_at_mat4(self.eye_mm(), self.target_mm, self.up_dir());
+        let proj =
+            glam::camera::rh::proj::directx::perspective(self.fov_y_rad, aspect, NEAR_MM, FAR_MM);
         proj * view
     }
 
@@ -154,7 +173,10 @@ impl OrbitCamera {
             return None;
         }
         let ndc = clip.truncate() / clip.w;
-        Some(Vec2::new((ndc.x + 1.0) * 0.5 * width, (1.0 - ndc.y) * 0.5 * height))
+        Some(Vec2::new(
+            (ndc.x + 1.0) * 0.5 * width,
+            (1.0 - ndc.y) * 0.5 * height,
+        ))
     }
 }
 
@@ -173,10 +195,18 @@ mod tests {
     #[test]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn origin_projects_inside_the_viewport_for_every_preset() {
-        for preset in [ViewPreset::Perspective, ViewPreset::Top, ViewPreset::Front, ViewPreset::Side] {
+        for preset in [
+            ViewPreset::Perspective,
+            ViewPreset::Top,
+            ViewPreset::Front,
+            ViewPreset::Side,
+        ] {
             let camera = OrbitCamera::from_preset(preset);
             let origin_px = camera.project_to_px(DVec3::ZERO, SIZE_PX);
-            assert!(origin_px.is_some_and(inside), "{preset:?}: origin at {origin_px:?}");
+            assert!(
+                origin_px.is_some_and(inside),
+                "{preset:?}: origin at {origin_px:?}"
+            );
         }
     }
 
@@ -185,13 +215,26 @@ mod tests {
     fn top_preset_looks_down_with_x_right_and_y_up() {
         let camera = OrbitCamera::from_preset(ViewPreset::Top);
         let view_dir = (camera.target_mm - camera.eye_mm()).normalize();
-        assert!((view_dir - Vec3::NEG_Z).length() < 1e-5, "view direction {view_dir}");
-        let project = |p: DVec3| camera.project_to_px(p, SIZE_PX).expect("in front of the eye");
+        assert!(
+            (view_dir - Vec3::NEG_Z).length() < 1e-5,
+            "view direction {view_dir}"
+        );
+        let project = |p: DVec3| {
+            camera
+                .project_to_px(p, SIZE_PX)
+                .expect("in front of the eye")
+        };
         let origin = project(DVec3::ZERO);
         let plus_x = project(DVec3::new(100.0, 0.0, 0.0));
         let plus_y = project(DVec3::new(0.0, 100.0, 0.0));
-        assert!(plus_x.x > origin.x + 5.0 && (plus_x.y - origin.y).abs() < 0.5, "+x goes right");
-        assert!(plus_y.y < origin.y - 5.0 && (plus_y.x - origin.x).abs() < 0.5, "+y goes up");
+        assert!(
+            plus_x.x > origin.x + 5.0 && (plus_x.y - origin.y).abs() < 0.5,
+            "+x goes right"
+        );
+        assert!(
+            plus_y.y < origin.y - 5.0 && (plus_y.x - origin.x).abs() < 0.5,
+            "+y goes up"
+        );
         // A point above the table lies nearer the eye: further from the centre in perspective.
         let floor = project(DVec3::new(400.0, 0.0, 0.0));
         let above = project(DVec3::new(400.0, 0.0, 300.0));
@@ -206,8 +249,12 @@ mod tests {
         let clip = camera.view_proj(aspect) * camera.target_mm.extend(1.0);
         let depth = clip.z / clip.w;
         assert!(depth > 0.0 && depth < 1.0, "depth {depth}");
-        let low = camera.project_to_px(DVec3::new(0.0, 0.0, 0.0), SIZE_PX).expect("visible");
-        let high = camera.project_to_px(DVec3::new(0.0, 0.0, 400.0), SIZE_PX).expect("visible");
+        let low = camera
+            .project_to_px(DVec3::new(0.0, 0.0, 0.0), SIZE_PX)
+            .expect("visible");
+        let high = camera
+            .project_to_px(DVec3::new(0.0, 0.0, 400.0), SIZE_PX)
+            .expect("visible");
         assert!(high.y < low.y - 10.0, "z up on screen: {low} → {high}");
     }
 
@@ -227,7 +274,10 @@ mod tests {
         camera.preset(ViewPreset::Top);
         let before = camera.target_mm;
         camera.pan(10.0, 0.0, SIZE_PX);
-        assert!(camera.target_mm.x < before.x, "drag right moves the target left (−x in top view)");
+        assert!(
+            camera.target_mm.x < before.x,
+            "drag right moves the target left (−x in top view)"
+        );
         camera.pan(f32::NAN, 0.0, (0, 0));
         assert!(camera.target_mm.is_finite());
         assert!(camera.view_proj(f32::NAN).is_finite());

@@ -36,7 +36,12 @@ pub enum MeshKind {
 
 impl MeshKind {
     /// Every kind, in the order the renderer stores and draws them.
-    pub const ALL: [MeshKind; 4] = [MeshKind::Box, MeshKind::Cylinder, MeshKind::Cone, MeshKind::Sphere];
+    pub const ALL: [MeshKind; 4] = [
+        MeshKind::Box,
+        MeshKind::Cylinder,
+        MeshKind::Cone,
+        MeshKind::Sphere,
+    ];
 
     /// Position in [`MeshKind::ALL`].
     pub fn index(self) -> usize {
@@ -54,7 +59,10 @@ pub struct MeshData {
 impl MeshData {
     fn push(&mut self, position: Vec3, normal: Vec3) -> u16 {
         let index = self.vertices.len() as u16;
-        self.vertices.push(MeshVertex { position: position.to_array(), normal: normal.to_array() });
+        self.vertices.push(MeshVertex {
+            position: position.to_array(),
+            normal: normal.to_array(),
+        });
         index
     }
 
@@ -113,7 +121,11 @@ fn disc(mesh: &mut MeshData, z: f32, up: bool) {
     }
     for i in 0..ROUND_SEGMENTS {
         let (a, b) = (first + i, first + (i + 1) % ROUND_SEGMENTS);
-        if up { mesh.triangle(centre, a, b) } else { mesh.triangle(centre, b, a) }
+        if up {
+            mesh.triangle(centre, a, b)
+        } else {
+            mesh.triangle(centre, b, a)
+        }
     }
 }
 
@@ -159,7 +171,11 @@ fn unit_sphere() -> MeshData {
         let polar = PI * f32::from(ring_index) / f32::from(SPHERE_RINGS);
         for segment in 0..=SPHERE_SEGMENTS {
             let azimuth = TAU * f32::from(segment) / f32::from(SPHERE_SEGMENTS);
-            let p = Vec3::new(polar.sin() * azimuth.cos(), polar.sin() * azimuth.sin(), polar.cos());
+            let p = Vec3::new(
+                polar.sin() * azimuth.cos(),
+                polar.sin() * azimuth.sin(),
+                polar.cos(),
+            );
             mesh.push(p, p);
         }
     }
@@ -192,13 +208,17 @@ mod tests {
                 MeshKind::Cone => Vec3::new(0.0, 0.0, 0.25),
             };
             for tri in mesh.indices.chunks_exact(3) {
-                let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(mesh.vertices[usize::from(tri[k])].position));
+                let [a, b, c] =
+                    [0, 1, 2].map(|k| Vec3::from(mesh.vertices[usize::from(tri[k])].position));
                 let winding = (b - a).cross(c - a);
                 if winding.length() < 1e-7 {
                     continue; // degenerate sliver at a sphere pole
                 }
                 let outward = (a + b + c) / 3.0 - centre;
-                assert!(winding.dot(outward) > 0.0, "{kind:?}: triangle {tri:?} faces inwards");
+                assert!(
+                    winding.dot(outward) > 0.0,
+                    "{kind:?}: triangle {tri:?} faces inwards"
+                );
             }
         }
     }

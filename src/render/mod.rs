@@ -30,7 +30,9 @@ mod renderer;
 mod scene;
 
 pub use camera::{OrbitCamera, ViewPreset};
-pub use renderer::{DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba};
+pub use renderer::{
+    DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba,
+};
 pub use scene::{A0_ARROW_MM_PER_UNIT, palette};
 
 use crate::kinematics::{Geometry, Joints};
@@ -57,7 +59,14 @@ pub struct SceneInput {
 impl SceneInput {
     /// Just the robot at `joints`: no ghost, overlay or path.
     pub fn new(geometry: Geometry, joints: Joints) -> Self {
-        Self { geometry, joints, ghost_joints: None, correction: None, tcp_path_mm: Vec::new(), straight_line_mm: None }
+        Self {
+            geometry,
+            joints,
+            ghost_joints: None,
+            correction: None,
+            tcp_path_mm: Vec::new(),
+            straight_line_mm: None,
+        }
     }
 }
 
@@ -86,7 +95,11 @@ pub enum RenderError {
     /// Width or height is zero.
     EmptyViewport { width: u32, height: u32 },
     /// Width or height exceeds the device's `max_texture_dimension_2d`.
-    TooLarge { width: u32, height: u32, max_px: u32 },
+    TooLarge {
+        width: u32,
+        height: u32,
+        max_px: u32,
+    },
     /// wgpu reported a validation error while rendering.
     Gpu(String),
     /// Mapping or polling the readback buffer failed.
@@ -96,9 +109,18 @@ pub enum RenderError {
 impl fmt::Display for RenderError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::EmptyViewport { width, height } => write!(f, "cannot render an empty viewport of {width}×{height} px"),
-            Self::TooLarge { width, height, max_px } => {
-                write!(f, "viewport {width}×{height} px exceeds the device limit of {max_px} px")
+            Self::EmptyViewport { width, height } => {
+                write!(f, "cannot render an empty viewport of {width}×{height} px")
+            }
+            Self::TooLarge {
+                width,
+                height,
+                max_px,
+            } => {
+                write!(
+                    f,
+                    "viewport {width}×{height} px exceeds the device limit of {max_px} px"
+                )
             }
             Self::Gpu(message) => write!(f, "wgpu validation error: {message}"),
             Self::Readback(message) => write!(f, "reading the frame back failed: {message}"),
@@ -107,3 +129,103 @@ impl fmt::Display for RenderError {
 }
 
 impl std::error::Error for RenderError {}
+
+/// The offscreen path in the browser: WebGPU (or WebGL2 with the `webgl` feature), async
+/// readback through the buffer-mapping promise. Runs under `wasm-bindgen-test-runner` in
+/// headless Chromium with WebGPU enabled (see `webdriver.json`).
+#[cfg(all(test, target_arch = "wasm32"))]
+mod wasm_tests {
+    use super::*;
+    use wasm_bindgen_test::wasm_bindgen_test;
+
+    /// Every browser backend compiled in (WebGPU always, WebGL2 with `wgpu/webgl`) renders
+    /// the home pose and reads it back.
+    #[wasm_bindgen_test]
+    async fn offscreen_render_reads_back_in_the_browser() {
+        let compiled = wgpu::Instance::enabled_backend_features();
+        let mut tested = 0;
+        // WebGL2 needs a canvas for its adapter; the test makes one only with `web` (web-sys).
+        let gl_testable = cfg!(feature = "web");
+        for backends in [wgpu::Backends::BROWSER_WEBGPU, wgpu::Backends::GL] {
+            if compiled.contains(backends) && (backends != wgpu::Backends::GL || gl_testable) {
+                render_home_and_check(backends).await;
+                tested += 1;
+            }
+        }
+        assert!(tested > 0, "no browser backend compiled in");
+    }
+
+    async fn render_home_and_check(backends: wgpu::Backends) {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        #[cfg(feature = "web")]
+        let surface = (backends == wgpu::Backends::GL).then(|| {
+            use wasm_bindgen::JsCast;
+            let canvas: web_sys::HtmlCanvasElement = web_sys::window()
+                .and_then(|window| window.document())
+                .and_then(|document| document.create_element("canvas").ok())
+                .and_then(|element| element.dyn_into().ok())
+                .expect("a canvas element");
+            instance
+                .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+                .expect("a WebGL2 surface")
+        });
+        #[cfg(not(feature = "web"))]
+        let surface: Option<wgpu::Surface<'static>> = None;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                compatible_surface: surface.as_ref(),
+                ..Default::default()
+            })
+            .await
+            .unwrap_or_else(|e| {
+                panic!("no {backends:?} adapter ({e}): run in Chromium with --enable-unsafe-webgpu")
+            });
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("render wasm test"),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
+                    .using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .expect("device with WebGL2 limits");
+        let joints = Joints::from_deg([0.0, 60.0, -60.0, -60.0, 0.0]).expect("finite");
+        let scene = SceneInput::new(Geometry::default(), joints);
+        let camera = OrbitCamera::default();
+        let size_px = (128, 96);
+        let rgba = render_offscreen_rgba(&device, &queue, size_px, &scene, &camera)
+            .await
+            .expect("offscreen render");
+        assert_eq!(rgba.len(), 128 * 96 * 4);
+        let background = palette::BACKGROUND.map(|c| (c * 255.0).round() as i32);
+        let is_background = |p: &[u8]| {
+            p.iter()
+                .zip(background)
+                .all(|(&a, b)| (i32::from(a) - b).abs() <= 3)
+        };
+        let drawn = rgba.chunks_exact(4).filter(|p| !is_background(p)).count();
+        assert!(
+            drawn > rgba.len() / 4 / 5,
+            "{backends:?}: only {drawn} pixels differ from the background"
+        );
+        // The cream upper arm is where the camera says it is.
+        let frames = crate::kinematics::link_frames(&scene.geometry, &scene.joints);
+        let arm_mm = frames.shoulder.transform_point3(DVec3::new(
+            0.5 * scene.geometry.upper_arm_mm,
+            0.0,
+            0.0,
+        ));
+        let at = camera
+            .project_to_px(arm_mm, size_px)
+            .expect("in front of the camera");
+        let i = ((at.y.round() as usize) * 128 + at.x.round() as usize) * 4;
+        let [r, g, b] = [rgba[i], rgba[i + 1], rgba[i + 2]].map(i32::from);
+        assert!(
+            r > 120 && r - b > 10,
+            "{backends:?}: upper arm pixel at {at} is ({r}, {g}, {b}), not cream"
+        );
+    }
+}

@@ -67,8 +67,16 @@ pub struct Renderer {
 impl Renderer {
     /// Creates pipelines and static buffers for targets of `color_format` with `sample_count`
     /// samples (1 = no MSAA; any other value means 4×, the count WebGPU and WebGL2 guarantee).
-    pub fn new(device: &wgpu::Device, color_format: wgpu::TextureFormat, sample_count: u32) -> Self {
-        let sample_count = if sample_count <= 1 { 1 } else { DEFAULT_SAMPLE_COUNT };
+    pub fn new(
+        device: &wgpu::Device,
+        color_format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> Self {
+        let sample_count = if sample_count <= 1 {
+            1
+        } else {
+            DEFAULT_SAMPLE_COUNT
+        };
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("rm501 scene shader"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
@@ -95,7 +103,10 @@ impl Renderer {
         let camera_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("rm501 camera"),
             layout: &camera_layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: camera_buffer.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: camera_buffer.as_entire_binding(),
+            }],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rm501 layout"),
@@ -128,8 +139,11 @@ impl Renderer {
 
         // `blended`: translucent, no depth writes; `xray`: also no depth test.
         let pipeline = |label: &str, blended: bool, xray: bool, line: bool| {
-            let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) =
-                if line { ("vs_line", "fs_line", &line_buffers) } else { ("vs_mesh", "fs_mesh", &mesh_buffers) };
+            let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) = if line {
+                ("vs_line", "fs_line", &line_buffers)
+            } else {
+                ("vs_mesh", "fs_mesh", &mesh_buffers)
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -140,25 +154,40 @@ impl Renderer {
                     buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    topology: if line { wgpu::PrimitiveTopology::LineList } else { wgpu::PrimitiveTopology::TriangleList },
+                    topology: if line {
+                        wgpu::PrimitiveTopology::LineList
+                    } else {
+                        wgpu::PrimitiveTopology::TriangleList
+                    },
                     cull_mode: if line { None } else { Some(wgpu::Face::Back) },
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(!blended),
-                    depth_compare: Some(if xray { wgpu::CompareFunction::Always } else { wgpu::CompareFunction::Less }),
+                    depth_compare: Some(if xray {
+                        wgpu::CompareFunction::Always
+                    } else {
+                        wgpu::CompareFunction::Less
+                    }),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
+                multisample: wgpu::MultisampleState {
+                    count: sample_count,
+                    ..Default::default()
+                },
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
                     entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
-                        blend: Some(if blended { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
+                        blend: Some(if blended {
+                            wgpu::BlendState::ALPHA_BLENDING
+                        } else {
+                            wgpu::BlendState::REPLACE
+                        }),
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -252,7 +281,11 @@ impl Renderer {
         self.scene.build(scene);
         self.packed.clear();
         let mut draws: Vec<(Layer, usize, std::ops::Range<u64>)> = Vec::with_capacity(12);
-        let layers = [(Layer::Opaque, &self.scene.opaque), (Layer::Ghost, &self.scene.ghost), (Layer::Xray, &self.scene.xray)];
+        let layers = [
+            (Layer::Opaque, &self.scene.opaque),
+            (Layer::Ghost, &self.scene.ghost),
+            (Layer::Xray, &self.scene.xray),
+        ];
         for (layer, lists) in layers {
             for (mesh_index, list) in lists.iter().enumerate() {
                 if list.is_empty() {
@@ -273,16 +306,34 @@ impl Renderer {
         let aspect = size_px.0 as f32 / size_px.1 as f32;
         let uniform = CameraUniform {
             clip_from_world: camera.view_proj(aspect).to_cols_array_2d(),
-            light_dir: glam::Vec3::from(LIGHT_DIR).normalize().extend(0.0).to_array(),
-            params: [if self.color_format.is_srgb() { 0.0 } else { 1.0 }, 0.0, 0.0, 0.0],
+            light_dir: glam::Vec3::from(LIGHT_DIR)
+                .normalize()
+                .extend(0.0)
+                .to_array(),
+            params: [
+                if self.color_format.is_srgb() {
+                    0.0
+                } else {
+                    1.0
+                },
+                0.0,
+                0.0,
+                0.0,
+            ],
         };
         queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
 
         let background = palette::BACKGROUND.map(|c| {
             let c = f64::from(c);
-            if self.color_format.is_srgb() { srgb_to_linear(c) } else { c }
+            if self.color_format.is_srgb() {
+                srgb_to_linear(c)
+            } else {
+                c
+            }
         });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rm501 frame") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("rm501 frame"),
+        });
         {
             let (view, resolve_target) = match &targets.msaa_color {
                 Some(msaa) => (msaa, Some(target)),
@@ -306,7 +357,10 @@ impl Renderer {
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -332,7 +386,11 @@ impl Renderer {
                 let mesh = &self.meshes[mesh_index];
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 // Offsetting the buffer (instead of first_instance) works on WebGL2 too.
-                pass.set_vertex_buffer(1, self.instance_buffer.slice(range.start * stride..range.end * stride));
+                pass.set_vertex_buffer(
+                    1,
+                    self.instance_buffer
+                        .slice(range.start * stride..range.end * stride),
+                );
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..(range.end - range.start) as u32);
             }
@@ -352,7 +410,11 @@ impl Renderer {
         if self.targets.as_ref().is_some_and(|t| t.size_px == size_px) {
             return;
         }
-        let size = wgpu::Extent3d { width: size_px.0, height: size_px.1, depth_or_array_layers: 1 };
+        let size = wgpu::Extent3d {
+            width: size_px.0,
+            height: size_px.1,
+            depth_or_array_layers: 1,
+        };
         let attachment = |label: &str, format: wgpu::TextureFormat| {
             device
                 .create_texture(&wgpu::TextureDescriptor {
@@ -367,9 +429,14 @@ impl Renderer {
                 })
                 .create_view(&wgpu::TextureViewDescriptor::default())
         };
-        let msaa_color = (self.sample_count > 1).then(|| attachment("rm501 msaa colour", self.color_format));
+        let msaa_color =
+            (self.sample_count > 1).then(|| attachment("rm501 msaa colour", self.color_format));
         let depth = attachment("rm501 depth", DEPTH_FORMAT);
-        self.targets = Some(FrameTargets { size_px, msaa_color, depth });
+        self.targets = Some(FrameTargets {
+            size_px,
+            msaa_color,
+            depth,
+        });
     }
 }
 
@@ -392,7 +459,11 @@ fn create_instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffe
 }
 
 fn srgb_to_linear(c: f64) -> f64 {
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// Bytes per pixel of [`OFFSCREEN_FORMAT`].
@@ -401,9 +472,10 @@ const BYTES_PER_PIXEL: u32 = 4;
 /// Offscreen render → tightly packed RGBA8 rows (sRGB, top row first), for tests on native
 /// and wasm. Creates its own [`Renderer`] with [`OFFSCREEN_FORMAT`] and 4× MSAA.
 ///
-/// Natively the readback blocks in `device.poll`; in the browser (WebGPU) it awaits the
-/// buffer-mapping callback, so it must be awaited from an async context
-/// (`wasm_bindgen_futures::spawn_local` or an async `wasm_bindgen_test`).
+/// Natively the readback blocks in `device.poll`. In the browser it never blocks: it awaits
+/// the WebGPU mapping promise, or (WebGL2, feature `web`) polls once per event-loop turn; so
+/// await it from an async context (`wasm_bindgen_futures::spawn_local`, an async
+/// `wasm_bindgen_test`).
 ///
 /// # Errors
 /// [`RenderError::EmptyViewport`], [`RenderError::TooLarge`], [`RenderError::Gpu`] for a
@@ -417,7 +489,9 @@ pub async fn render_offscreen_rgba(
 ) -> Result<Vec<u8>, RenderError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let mut renderer = Renderer::new(device, OFFSCREEN_FORMAT, DEFAULT_SAMPLE_COUNT);
-    let result = renderer.render_offscreen_rgba(device, queue, size_px, scene, camera).await;
+    let result = renderer
+        .render_offscreen_rgba(device, queue, size_px, scene, camera)
+        .await;
     if let Some(error) = scope.pop().await {
         return Err(RenderError::Gpu(error.to_string()));
     }
@@ -444,9 +518,17 @@ impl Renderer {
         }
         let max_px = device.limits().max_texture_dimension_2d;
         if width > max_px || height > max_px {
-            return Err(RenderError::TooLarge { width, height, max_px });
+            return Err(RenderError::TooLarge {
+                width,
+                height,
+                max_px,
+            });
         }
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("rm501 offscreen"),
             size,
@@ -461,14 +543,17 @@ impl Renderer {
         self.render(device, queue, &view, size_px, scene, camera);
 
         let unpadded_row = width * BYTES_PER_PIXEL;
-        let padded_row = unpadded_row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = unpadded_row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("rm501 readback"),
             size: u64::from(padded_row) * u64::from(height),
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("rm501 readback") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("rm501 readback"),
+        });
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &texture,
@@ -490,14 +575,19 @@ impl Renderer {
 
         let mapped = MapFuture::default();
         let slot = mapped.slot.clone();
-        readback.slice(..).map_async(wgpu::MapMode::Read, move |result| MapFuture::complete(&slot, result));
-        // Natively this runs the callback; on WebGPU it is a no-op and the browser calls back.
-        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-        mapped.await.map_err(|e| RenderError::Readback(e.to_string()))?;
+        readback
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |result| {
+                MapFuture::complete(&slot, result)
+            });
+        wait_for_map(device, mapped).await?;
 
         let mut rgba = Vec::with_capacity((unpadded_row * height) as usize);
         {
-            let bytes = readback.slice(..).get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            let bytes = readback
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback(e.to_string()))?;
             for row in bytes.chunks_exact(padded_row as usize) {
                 rgba.extend_from_slice(&row[..unpadded_row as usize]);
             }
@@ -505,6 +595,67 @@ impl Renderer {
         readback.unmap();
         Ok(rgba)
     }
+}
+
+/// Natively: block in `device.poll` (it runs the mapping callback), then the future is ready.
+#[cfg(not(target_arch = "wasm32"))]
+async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), RenderError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    mapped
+        .await
+        .map_err(|e| RenderError::Readback(e.to_string()))
+}
+
+/// Most macrotask turns [`wait_for_map`] waits in the browser before giving up (about 20 s).
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+const MAX_MAP_WAIT_TURNS: u32 = 5_000;
+
+/// In the browser with `web`: poll without blocking and yield a macrotask (`setTimeout(0)`)
+/// between polls. WebGPU resolves the mapping promise by itself; WebGL2 (wgpu-core) only sees
+/// its fence signalled after the page returns to the event loop, and only a poll maps.
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), RenderError> {
+    for _ in 0..MAX_MAP_WAIT_TURNS {
+        let _ = device.poll(wgpu::PollType::Poll);
+        if mapped.is_complete() {
+            return mapped
+                .await
+                .map_err(|e| RenderError::Readback(e.to_string()));
+        }
+        yield_to_event_loop().await?;
+    }
+    Err(RenderError::Readback(format!(
+        "the frame was not mapped after {MAX_MAP_WAIT_TURNS} event-loop turns"
+    )))
+}
+
+/// One macrotask turn: awaits `new Promise(r => setTimeout(r, 0))` (window or worker global).
+#[cfg(all(target_arch = "wasm32", feature = "web"))]
+async fn yield_to_event_loop() -> Result<(), RenderError> {
+    use wasm_bindgen::{JsCast, JsValue};
+    let set_timeout = js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("setTimeout"))
+        .ok()
+        .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+        .ok_or_else(|| RenderError::Readback("no setTimeout in this JavaScript global".into()))?;
+    let promise = js_sys::Promise::new(&mut |resolve, _reject| {
+        let _ = set_timeout.call2(&JsValue::NULL, &resolve, &JsValue::from_f64(0.0));
+    });
+    wasm_bindgen_futures::JsFuture::from(promise)
+        .await
+        .map(|_| ())
+        .map_err(|_| RenderError::Readback("setTimeout promise rejected".into()))
+}
+
+/// In the browser without `web` (WebGPU only: `webgl` implies `web`): the WebGPU mapping
+/// promise calls back and wakes the future; `poll` is a no-op there.
+#[cfg(all(target_arch = "wasm32", not(feature = "web")))]
+async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), RenderError> {
+    let _ = device.poll(wgpu::PollType::Poll);
+    mapped
+        .await
+        .map_err(|e| RenderError::Readback(e.to_string()))
 }
 
 /// Shared state of a buffer-mapping callback and the future awaiting it.
@@ -522,6 +673,15 @@ struct MapFuture {
 }
 
 impl MapFuture {
+    /// True once the callback has delivered its result.
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    fn is_complete(&self) -> bool {
+        self.slot
+            .lock()
+            .map(|slot| slot.result.is_some())
+            .unwrap_or(true)
+    }
+
     fn complete(slot: &Mutex<MapSlot>, result: Result<(), wgpu::BufferAsyncError>) {
         let waker = match slot.lock() {
             Ok(mut slot) => {

@@ -112,12 +112,21 @@ pub struct SceneInstances {
 impl SceneInstances {
     /// Empties every list, keeping the allocations.
     pub fn clear(&mut self) {
-        self.opaque.iter_mut().chain(self.ghost.iter_mut()).chain(self.xray.iter_mut()).for_each(Vec::clear);
+        self.opaque
+            .iter_mut()
+            .chain(self.ghost.iter_mut())
+            .chain(self.xray.iter_mut())
+            .for_each(Vec::clear);
     }
 
     /// Number of instances in all lists.
     pub fn len(&self) -> usize {
-        self.opaque.iter().chain(self.ghost.iter()).chain(self.xray.iter()).map(Vec::len).sum()
+        self.opaque
+            .iter()
+            .chain(self.ghost.iter())
+            .chain(self.xray.iter())
+            .map(Vec::len)
+            .sum()
     }
 
     /// Rebuilds every instance for `scene` (clears first).
@@ -148,20 +157,38 @@ impl SceneInstances {
             Layer::Ghost => &mut self.ghost[mesh.index()],
             Layer::Xray => &mut self.xray[mesh.index()],
         };
-        list.push(Instance { model: world_from_mesh.to_cols_array_2d(), color });
+        list.push(Instance {
+            model: world_from_mesh.to_cols_array_2d(),
+            color,
+        });
     }
 
     /// A box of `size` centred at `centre` in the frame `world_from_frame`.
-    fn frame_box(&mut self, layer: Layer, world_from_frame: &Mat4, centre: Vec3, size: Vec3, color: [f32; 4]) {
+    fn frame_box(
+        &mut self,
+        layer: Layer,
+        world_from_frame: &Mat4,
+        centre: Vec3,
+        size: Vec3,
+        color: [f32; 4],
+    ) {
         let model = *world_from_frame * Mat4::from_translation(centre) * Mat4::from_scale(size);
         self.push(layer, MeshKind::Box, model, color);
     }
 
     /// A cylinder (or cone) of `radius` from `start` to `end` (world points).
-    fn between(&mut self, layer: Layer, mesh: MeshKind, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
+    fn between(
+        &mut self,
+        layer: Layer,
+        mesh: MeshKind,
+        start: Vec3,
+        end: Vec3,
+        radius: f32,
+        color: [f32; 4],
+    ) {
         let axis = end - start;
         let length = axis.length();
-        if !(length > 1e-4) {
+        if length.is_nan() || length <= 1e-4 {
             return;
         }
         let w = axis / length;
@@ -176,8 +203,19 @@ impl SceneInstances {
     }
 
     /// A cylinder between two points given in the frame `world_from_frame`.
-    fn frame_cylinder(&mut self, layer: Layer, world_from_frame: &Mat4, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
-        let (start, end) = (world_from_frame.transform_point3(start), world_from_frame.transform_point3(end));
+    fn frame_cylinder(
+        &mut self,
+        layer: Layer,
+        world_from_frame: &Mat4,
+        start: Vec3,
+        end: Vec3,
+        radius: f32,
+        color: [f32; 4],
+    ) {
+        let (start, end) = (
+            world_from_frame.transform_point3(start),
+            world_from_frame.transform_point3(end),
+        );
         self.between(layer, MeshKind::Cylinder, start, end, radius, color);
     }
 
@@ -194,12 +232,18 @@ impl SceneInstances {
     /// [`Self::arrow`], and again faintly in [`Layer::Xray`] so it shows through the robot.
     fn see_through_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
         self.arrow_in(Layer::Opaque, start, end, radius, opaque(color));
-        self.arrow_in(Layer::Xray, start, end, radius, [color[0], color[1], color[2], XRAY_ALPHA]);
+        self.arrow_in(
+            Layer::Xray,
+            start,
+            end,
+            radius,
+            [color[0], color[1], color[2], XRAY_ALPHA],
+        );
     }
 
     fn arrow_in(&mut self, layer: Layer, start: Vec3, end: Vec3, radius: f32, color: [f32; 4]) {
         let length = (end - start).length();
-        if !(length > 1e-3) {
+        if length.is_nan() || length <= 1e-3 {
             return;
         }
         let head = (radius * 4.5).min(length / 3.0);
@@ -211,7 +255,7 @@ impl SceneInstances {
     /// Like [`Self::arrow`] with a dashed shaft.
     fn dashed_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
         let length = (end - start).length();
-        if !(length > 1e-3) {
+        if length.is_nan() || length <= 1e-3 {
             return;
         }
         let head = (radius * 4.5).min(length / 3.0);
@@ -221,17 +265,37 @@ impl SceneInstances {
         let mut at = 0.0;
         while at < shaft {
             let stop = (at + dash_mm).min(shaft);
-            self.between(Layer::Opaque, MeshKind::Cylinder, start + dir * at, start + dir * stop, radius, opaque(color));
+            self.between(
+                Layer::Opaque,
+                MeshKind::Cylinder,
+                start + dir * at,
+                start + dir * stop,
+                radius,
+                opaque(color),
+            );
             at += dash_mm + gap_mm;
         }
         let neck = start + dir * shaft;
-        self.between(Layer::Opaque, MeshKind::Cone, neck, end, radius * 2.4, opaque(color));
+        self.between(
+            Layer::Opaque,
+            MeshKind::Cone,
+            neck,
+            end,
+            radius * 2.4,
+            opaque(color),
+        );
     }
 
     /// Table top (its upper face is z = 0) and the BKS axes at the origin.
     fn table_and_axes(&mut self) {
         let size = Vec3::new(2.0 * TABLE_HALF_MM + 60.0, 2.0 * TABLE_HALF_MM + 60.0, 8.0);
-        self.frame_box(Layer::Opaque, &Mat4::IDENTITY, Vec3::new(0.0, 0.0, -4.0), size, opaque(palette::TABLE));
+        self.frame_box(
+            Layer::Opaque,
+            &Mat4::IDENTITY,
+            Vec3::new(0.0, 0.0, -4.0),
+            size,
+            opaque(palette::TABLE),
+        );
         let lift = Vec3::new(0.0, 0.0, 4.0);
         self.see_through_arrow(lift, lift + Vec3::X * 330.0, 4.0, palette::AXIS_X);
         self.see_through_arrow(lift, lift + Vec3::Y * 330.0, 4.0, palette::AXIS_Y);
@@ -254,51 +318,172 @@ impl SceneInstances {
             Layer::Opaque => opaque(c),
             Layer::Ghost | Layer::Xray => palette::GHOST,
         };
-        let (body, dark, accent) = (color(palette::BODY), color(palette::JOINT), color(palette::ACCENT));
+        let (body, dark, accent) = (
+            color(palette::BODY),
+            color(palette::JOINT),
+            color(palette::ACCENT),
+        );
         let (blue, finger) = (color(palette::ACCENT_BLUE), color(palette::FINGER));
         let world = Mat4::IDENTITY;
 
         if layer == Layer::Opaque {
             // Fixed base: a dark plate and a cream column.
-            self.frame_box(layer, &world, Vec3::new(-30.0, 0.0, 14.0), Vec3::new(300.0, 250.0, 28.0), dark);
-            self.frame_cylinder(layer, &world, Vec3::new(0.0, 0.0, 28.0), Vec3::new(0.0, 0.0, 118.0), 100.0, body);
-            self.frame_cylinder(layer, &world, Vec3::new(0.0, 0.0, 118.0), Vec3::new(0.0, 0.0, 128.0), 101.0, accent);
+            self.frame_box(
+                layer,
+                &world,
+                Vec3::new(-30.0, 0.0, 14.0),
+                Vec3::new(300.0, 250.0, 28.0),
+                dark,
+            );
+            self.frame_cylinder(
+                layer,
+                &world,
+                Vec3::new(0.0, 0.0, 28.0),
+                Vec3::new(0.0, 0.0, 118.0),
+                100.0,
+                body,
+            );
+            self.frame_cylinder(
+                layer,
+                &world,
+                Vec3::new(0.0, 0.0, 118.0),
+                Vec3::new(0.0, 0.0, 128.0),
+                101.0,
+                accent,
+            );
         }
         // Waist: the turning housing and the shoulder block on it.
-        self.frame_cylinder(layer, &waist, Vec3::new(0.0, 0.0, 128.0), Vec3::new(0.0, 0.0, 170.0), 92.0, dark);
+        self.frame_cylinder(
+            layer,
+            &waist,
+            Vec3::new(0.0, 0.0, 128.0),
+            Vec3::new(0.0, 0.0, 170.0),
+            92.0,
+            dark,
+        );
         let block_top = d1 - 10.0;
-        self.frame_box(layer, &waist, Vec3::new(-25.0, 0.0, (170.0 + block_top) * 0.5), Vec3::new(150.0, 150.0, block_top - 170.0), body);
+        self.frame_box(
+            layer,
+            &waist,
+            Vec3::new(-25.0, 0.0, (170.0 + block_top) * 0.5),
+            Vec3::new(150.0, 150.0, block_top - 170.0),
+            body,
+        );
         // Shoulder clevis plates either side of the upper arm, and the J2 axle.
         for side in [-1.0, 1.0] {
-            self.frame_box(layer, &waist, Vec3::new(0.0, side * 62.0, d1), Vec3::new(96.0, 22.0, 96.0), body);
+            self.frame_box(
+                layer,
+                &waist,
+                Vec3::new(0.0, side * 62.0, d1),
+                Vec3::new(96.0, 22.0, 96.0),
+                body,
+            );
         }
-        self.frame_cylinder(layer, &waist, Vec3::new(0.0, -80.0, d1), Vec3::new(0.0, 80.0, d1), 36.0, dark);
+        self.frame_cylinder(
+            layer,
+            &waist,
+            Vec3::new(0.0, -80.0, d1),
+            Vec3::new(0.0, 80.0, d1),
+            36.0,
+            dark,
+        );
 
         // Upper arm (shoulder frame: x along the arm, y the J2 axis) with a counterweight motor.
-        self.frame_box(layer, &shoulder, Vec3::new(a2 * 0.5, 0.0, 0.0), Vec3::new(a2 + 40.0, 82.0, 68.0), body);
+        self.frame_box(
+            layer,
+            &shoulder,
+            Vec3::new(a2 * 0.5, 0.0, 0.0),
+            Vec3::new(a2 + 40.0, 82.0, 68.0),
+            body,
+        );
         for side in [-1.0, 1.0] {
-            self.frame_box(layer, &shoulder, Vec3::new(a2 * 0.5, side * 41.5, 0.0), Vec3::new(a2 - 40.0, 2.0, 14.0), accent);
+            self.frame_box(
+                layer,
+                &shoulder,
+                Vec3::new(a2 * 0.5, side * 41.5, 0.0),
+                Vec3::new(a2 - 40.0, 2.0, 14.0),
+                accent,
+            );
         }
-        self.frame_cylinder(layer, &shoulder, Vec3::new(-20.0, 0.0, 0.0), Vec3::new(-95.0, 0.0, 0.0), 30.0, dark);
+        self.frame_cylinder(
+            layer,
+            &shoulder,
+            Vec3::new(-20.0, 0.0, 0.0),
+            Vec3::new(-95.0, 0.0, 0.0),
+            30.0,
+            dark,
+        );
 
         // Elbow (J3 axle) and forearm.
-        self.frame_cylinder(layer, &elbow, Vec3::new(0.0, -50.0, 0.0), Vec3::new(0.0, 50.0, 0.0), 32.0, dark);
-        self.frame_box(layer, &elbow, Vec3::new(a3 * 0.5, 0.0, 0.0), Vec3::new(a3 + 30.0, 60.0, 50.0), body);
+        self.frame_cylinder(
+            layer,
+            &elbow,
+            Vec3::new(0.0, -50.0, 0.0),
+            Vec3::new(0.0, 50.0, 0.0),
+            32.0,
+            dark,
+        );
+        self.frame_box(
+            layer,
+            &elbow,
+            Vec3::new(a3 * 0.5, 0.0, 0.0),
+            Vec3::new(a3 + 30.0, 60.0, 50.0),
+            body,
+        );
         for side in [-1.0, 1.0] {
-            self.frame_box(layer, &elbow, Vec3::new(a3 * 0.5, side * 30.5, 0.0), Vec3::new(a3 - 50.0, 2.0, 10.0), accent);
+            self.frame_box(
+                layer,
+                &elbow,
+                Vec3::new(a3 * 0.5, side * 30.5, 0.0),
+                Vec3::new(a3 - 50.0, 2.0, 10.0),
+                accent,
+            );
         }
 
         // Wrist: J4 axle, a short dark neck along a, then the blue roll housing (flange frame:
         // x = n, y = o, z = a) carrying the two-finger gripper.
-        self.frame_cylinder(layer, &wrist, Vec3::new(0.0, -38.0, 0.0), Vec3::new(0.0, 38.0, 0.0), 25.0, dark);
+        self.frame_cylinder(
+            layer,
+            &wrist,
+            Vec3::new(0.0, -38.0, 0.0),
+            Vec3::new(0.0, 38.0, 0.0),
+            25.0,
+            dark,
+        );
         let flange_at = geometry.wrist_to_flange_mm as f32;
-        self.frame_cylinder(layer, &wrist, Vec3::ZERO, Vec3::new(flange_at - 28.0, 0.0, 0.0), 22.0, dark);
-        self.frame_cylinder(layer, &flange, Vec3::new(0.0, 0.0, -28.0), Vec3::ZERO, 27.0, blue);
-        self.frame_box(layer, &flange, Vec3::new(0.0, 0.0, 14.0), Vec3::new(34.0, 84.0, 28.0), dark);
+        self.frame_cylinder(
+            layer,
+            &wrist,
+            Vec3::ZERO,
+            Vec3::new(flange_at - 28.0, 0.0, 0.0),
+            22.0,
+            dark,
+        );
+        self.frame_cylinder(
+            layer,
+            &flange,
+            Vec3::new(0.0, 0.0, -28.0),
+            Vec3::ZERO,
+            27.0,
+            blue,
+        );
+        self.frame_box(
+            layer,
+            &flange,
+            Vec3::new(0.0, 0.0, 14.0),
+            Vec3::new(34.0, 84.0, 28.0),
+            dark,
+        );
         let finger_len = (finger_end - 28.0).max(10.0);
         for side in [-1.0, 1.0] {
             let centre = Vec3::new(0.0, side * 17.0, 28.0 + finger_len * 0.5);
-            self.frame_box(layer, &flange, centre, Vec3::new(22.0, 9.0, finger_len), finger);
+            self.frame_box(
+                layer,
+                &flange,
+                centre,
+                Vec3::new(22.0, 9.0, finger_len),
+                finger,
+            );
         }
     }
 
@@ -306,7 +491,11 @@ impl SceneInstances {
     fn tool_frame_and_floor(&mut self, geometry: &Geometry, joints: &Joints) {
         let tool = link_frames(geometry, joints).tool.as_affine3a();
         let tcp = Vec3::from(tool.translation);
-        let (n, o, a) = (Vec3::from(tool.matrix3.x_axis), Vec3::from(tool.matrix3.y_axis), Vec3::from(tool.matrix3.z_axis));
+        let (n, o, a) = (
+            Vec3::from(tool.matrix3.x_axis),
+            Vec3::from(tool.matrix3.y_axis),
+            Vec3::from(tool.matrix3.z_axis),
+        );
         self.sphere(Layer::Opaque, tcp, 5.0, opaque(palette::DELTA_ARC));
         self.arrow(tcp, tcp + n * TOOL_ARROW_MM, 2.5, palette::AXIS_X);
         self.arrow(tcp, tcp + o * TOOL_ARROW_MM, 2.5, palette::AXIS_Y);
@@ -318,7 +507,14 @@ impl SceneInstances {
         let mut z = 0.0;
         while z < tcp.z {
             let top = (z + dash_mm).min(tcp.z);
-            self.between(Layer::Opaque, MeshKind::Cylinder, floor + Vec3::Z * z, floor + Vec3::Z * top, 1.6, opaque(palette::DROP_LINE));
+            self.between(
+                Layer::Opaque,
+                MeshKind::Cylinder,
+                floor + Vec3::Z * z,
+                floor + Vec3::Z * top,
+                1.6,
+                opaque(palette::DROP_LINE),
+            );
             z += dash_mm + gap_mm;
         }
         // Floor arrows are tubes lying on the table; p⁰ lies a little above the BKS x/y axes.
@@ -331,7 +527,14 @@ impl SceneInstances {
     }
 
     fn floor_marker(&mut self, at_floor: Vec3, color: [f32; 3]) {
-        self.between(Layer::Opaque, MeshKind::Cylinder, at_floor, at_floor + Vec3::Z * 1.5, 9.0, opaque(color));
+        self.between(
+            Layer::Opaque,
+            MeshKind::Cylinder,
+            at_floor,
+            at_floor + Vec3::Z * 1.5,
+            9.0,
+            opaque(color),
+        );
     }
 
     /// Uncorrected (dashed grey) and corrected (bright) a⁰ at p⁰_new, and the Δ arc between them.
@@ -342,8 +545,18 @@ impl SceneInstances {
         let uncorrected = overlay.a0_uncorrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
         let corrected = overlay.a0_corrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
         self.floor_marker(Vec3::new(centre.x, centre.y, 0.0), palette::P0);
-        self.dashed_arrow(centre, centre + uncorrected.extend(0.0), 3.0, palette::A0_UNCORRECTED);
-        self.arrow(centre, centre + corrected.extend(0.0), 3.8, palette::A0_CORRECTED);
+        self.dashed_arrow(
+            centre,
+            centre + uncorrected.extend(0.0),
+            3.0,
+            palette::A0_UNCORRECTED,
+        );
+        self.arrow(
+            centre,
+            centre + corrected.extend(0.0),
+            3.8,
+            palette::A0_CORRECTED,
+        );
 
         let delta = overlay.delta_rad as f32;
         if !(delta.is_finite() && uncorrected.length() > 1e-3 && delta.abs() > 1e-5) {
@@ -358,7 +571,14 @@ impl SceneInstances {
         };
         let arc_color = opaque(palette::DELTA_ARC);
         for k in 0..steps {
-            self.between(Layer::Opaque, MeshKind::Cylinder, point(k), point(k + 1), 2.4, arc_color);
+            self.between(
+                Layer::Opaque,
+                MeshKind::Cylinder,
+                point(k),
+                point(k + 1),
+                2.4,
+                arc_color,
+            );
         }
         for k in [0, steps] {
             self.sphere(Layer::Opaque, point(k), 4.0, arc_color);
@@ -377,7 +597,14 @@ impl SceneInstances {
         let last = points_mm.len() - 1;
         for index in (stride..last).step_by(stride).chain(std::iter::once(last)) {
             let point = points_mm[index].as_vec3();
-            self.between(Layer::Opaque, MeshKind::Cylinder, previous, point, radius, color);
+            self.between(
+                Layer::Opaque,
+                MeshKind::Cylinder,
+                previous,
+                point,
+                radius,
+                color,
+            );
             self.sphere(Layer::Opaque, point, radius, color);
             previous = point;
         }
@@ -395,14 +622,30 @@ pub fn grid_lines() -> Vec<LineVertex> {
     let mut vertices = Vec::with_capacity(4 * (cells as usize + 1));
     for i in 0..=cells {
         let c = -TABLE_HALF_MM + i as f32 * GRID_CELL_MM;
-        let rgb = if c.abs() < 1e-3 { palette::GRID_AXIS } else { palette::GRID };
+        let rgb = if c.abs() < 1e-3 {
+            palette::GRID_AXIS
+        } else {
+            palette::GRID
+        };
         let color = Vec4::from((Vec3::from(rgb), 1.0)).to_array();
         for (a, b) in [
-            (Vec3::new(c, -TABLE_HALF_MM, z), Vec3::new(c, TABLE_HALF_MM, z)),
-            (Vec3::new(-TABLE_HALF_MM, c, z), Vec3::new(TABLE_HALF_MM, c, z)),
+            (
+                Vec3::new(c, -TABLE_HALF_MM, z),
+                Vec3::new(c, TABLE_HALF_MM, z),
+            ),
+            (
+                Vec3::new(-TABLE_HALF_MM, c, z),
+                Vec3::new(TABLE_HALF_MM, c, z),
+            ),
         ] {
-            vertices.push(LineVertex { position: a.to_array(), color });
-            vertices.push(LineVertex { position: b.to_array(), color });
+            vertices.push(LineVertex {
+                position: a.to_array(),
+                color,
+            });
+            vertices.push(LineVertex {
+                position: b.to_array(),
+                color,
+            });
         }
     }
     vertices
@@ -424,7 +667,9 @@ mod tests {
         let input = scene([0.0, 60.0, -60.0, -60.0, 0.0]);
         let mut instances = SceneInstances::default();
         instances.build(&input);
-        let tcp = crate::kinematics::forward(&input.geometry, &input.joints).translation.as_vec3();
+        let tcp = crate::kinematics::forward(&input.geometry, &input.joints)
+            .translation
+            .as_vec3();
         // Some box corner (a fingertip) lies within a few mm of the TCP.
         let nearest = instances.opaque[MeshKind::Box.index()]
             .iter()
@@ -432,13 +677,18 @@ mod tests {
                 let m = Mat4::from_cols_array_2d(&inst.model);
                 [-0.5f32, 0.5].into_iter().flat_map(move |x| {
                     [-0.5f32, 0.5].into_iter().flat_map(move |y| {
-                        [-0.5f32, 0.5].into_iter().map(move |z| m.transform_point3(Vec3::new(x, y, z)))
+                        [-0.5f32, 0.5]
+                            .into_iter()
+                            .map(move |z| m.transform_point3(Vec3::new(x, y, z)))
                     })
                 })
             })
             .map(|p| (p - tcp).length())
             .fold(f32::INFINITY, f32::min);
-        assert!(nearest < 25.0, "nearest box corner {nearest} mm from the TCP");
+        assert!(
+            nearest < 25.0,
+            "nearest box corner {nearest} mm from the TCP"
+        );
     }
 
     #[test]
@@ -446,12 +696,18 @@ mod tests {
     fn ghost_goes_to_the_translucent_layer_and_long_paths_are_capped() {
         let mut input = scene([0.0; 5]);
         input.ghost_joints = Some(Joints::from_deg([30.0, 20.0, -30.0, 0.0, 0.0]).expect("finite"));
-        input.tcp_path_mm = (0..10_000).map(|i| DVec3::new(i as f64 * 0.1, 0.0, 300.0)).collect();
+        input.tcp_path_mm = (0..10_000)
+            .map(|i| DVec3::new(i as f64 * 0.1, 0.0, 300.0))
+            .collect();
         let mut instances = SceneInstances::default();
         instances.build(&input);
         assert!(instances.ghost.iter().map(Vec::len).sum::<usize>() > 10);
         assert!(instances.ghost.iter().flatten().all(|i| i.color[3] < 1.0));
         assert!(instances.opaque.iter().flatten().all(|i| i.color[3] == 1.0));
-        assert!(instances.len() < 2 * MAX_PATH_SEGMENTS + 400, "{} instances", instances.len());
+        assert!(
+            instances.len() < 2 * MAX_PATH_SEGMENTS + 400,
+            "{} instances",
+            instances.len()
+        );
     }
 }
