@@ -20,12 +20,12 @@
 //! ω_x when the tool is horizontal along x (θ = 0), so the 5×5 Jacobian loses rank there. Dropping
 //! rotation z is singular only with a vertical tool (then θ1 and θ5 both turn about z).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use glam::DAffine3;
 use k::nalgebra as na;
 use k::prelude::*;
-use rm501_teachbox::correction::{plan_xyz_jog, Axis};
-use rm501_teachbox::kinematics::{forward, inverse, Geometry, JointLimits, Joints, Robot};
+use rm501_teachbox::correction::{Axis, plan_xyz_jog};
+use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, Robot, forward, inverse};
 use rm501_teachbox::motion::{JointMove, MotionLimits};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -60,7 +60,9 @@ impl XorShift {
 }
 
 fn random_start(rng: &mut XorShift, limits: &JointLimits) -> Joints {
-    let rad = std::array::from_fn(|i| limits.min_rad[i] + (limits.max_rad[i] - limits.min_rad[i]) * rng.next_unit());
+    let rad = std::array::from_fn(|i| {
+        limits.min_rad[i] + (limits.max_rad[i] - limits.min_rad[i]) * rng.next_unit()
+    });
     Joints::from_rad(rad).unwrap_or(Joints::ZERO)
 }
 
@@ -68,14 +70,15 @@ fn random_start(rng: &mut XorShift, limits: &JointLimits) -> Joints {
 fn k_chain(geometry: &Geometry, limits: &JointLimits) -> k::SerialChain<f64> {
     let minus_y = na::Unit::new_normalize(na::Vector3::new(0.0, -1.0, 0.0));
     let range = |i: usize| Some(k::joint::Range::new(limits.min_rad[i], limits.max_rad[i]));
-    let revolute = |name: &str, i: usize, axis: na::Unit<na::Vector3<f64>>, origin: na::Isometry3<f64>| {
-        k::NodeBuilder::new()
-            .name(name)
-            .joint_type(k::JointType::Rotational { axis })
-            .limits(range(i))
-            .origin(origin)
-            .into_node()
-    };
+    let revolute =
+        |name: &str, i: usize, axis: na::Unit<na::Vector3<f64>>, origin: na::Isometry3<f64>| {
+            k::NodeBuilder::new()
+                .name(name)
+                .joint_type(k::JointType::Rotational { axis })
+                .limits(range(i))
+                .origin(origin)
+                .into_node()
+        };
     let shift = |x: f64, z: f64| na::Isometry3::translation(x, 0.0, z);
     // The tool axes in the wrist frame: columns n = z, o = −y, a = x.
     let wrist_from_tool = na::Rotation3::from_matrix_unchecked(na::Matrix3::new(
@@ -88,7 +91,12 @@ fn k_chain(geometry: &Geometry, limits: &JointLimits) -> k::SerialChain<f64> {
         na::UnitQuaternion::from_rotation_matrix(&wrist_from_tool),
     );
     let waist = revolute("waist", 0, na::Vector3::z_axis(), na::Isometry3::identity());
-    let shoulder = revolute("shoulder", 1, minus_y, shift(0.0, geometry.base_to_shoulder_mm));
+    let shoulder = revolute(
+        "shoulder",
+        1,
+        minus_y,
+        shift(0.0, geometry.base_to_shoulder_mm),
+    );
     let elbow = revolute("elbow", 2, minus_y, shift(geometry.upper_arm_mm, 0.0));
     let pitch = revolute("wrist_pitch", 3, minus_y, shift(geometry.forearm_mm, 0.0));
     let roll = revolute("wrist_roll", 4, na::Vector3::z_axis(), tool_origin);
@@ -104,12 +112,18 @@ fn isometry(pose: &DAffine3) -> na::Isometry3<f64> {
         n.y, o.y, a.y, //
         n.z, o.z, a.z,
     ));
-    na::Isometry3::from_parts(na::Translation3::new(p.x, p.y, p.z), na::UnitQuaternion::from_rotation_matrix(&rotation))
+    na::Isometry3::from_parts(
+        na::Translation3::new(p.x, p.y, p.z),
+        na::UnitQuaternion::from_rotation_matrix(&rotation),
+    )
 }
 
 /// Only the rotation about world z dropped (see the module header).
 fn k_constraints() -> k::Constraints {
-    k::Constraints { rotation_z: false, ..Default::default() }
+    k::Constraints {
+        rotation_z: false,
+        ..Default::default()
+    }
 }
 
 /// k's solver with tolerances suited to millimetres and full Newton steps.
@@ -137,6 +151,9 @@ struct JogCase {
     target: Joints,
 }
 
+/// A jog that our planner refused: start, axis, step and the refusal message.
+type RefusedJog = (Joints, Axis, f64, String);
+
 /// How one k solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum KOutcome {
@@ -161,15 +178,24 @@ fn k_solve(
     Ok(chain.joint_positions())
 }
 
-fn classify(chain: &k::SerialChain<f64>, result: Result<Vec<f64>, k::Error>, case: &JogCase) -> KOutcome {
-    let Ok(q) = result else { return KOutcome::Error };
+fn classify(
+    chain: &k::SerialChain<f64>,
+    result: Result<Vec<f64>, k::Error>,
+    case: &JogCase,
+) -> KOutcome {
+    let Ok(q) = result else {
+        return KOutcome::Error;
+    };
     let reached = chain.end_transform();
     let target = isometry(&case.frame_target);
     if reached.rotation.angle_to(&target.rotation) > FULL_ORIENTATION_TOL_RAD {
         return KOutcome::WrongOrientation;
     }
     let ours = case.target.rad();
-    if q.iter().zip(ours.iter()).any(|(a, b)| (a - b).abs() > SAME_SOLUTION_TOL_RAD) {
+    if q.iter()
+        .zip(ours.iter())
+        .any(|(a, b)| (a - b).abs() > SAME_SOLUTION_TOL_RAD)
+    {
         return KOutcome::OtherJoints;
     }
     KOutcome::Same
@@ -177,7 +203,7 @@ fn classify(chain: &k::SerialChain<f64>, result: Result<Vec<f64>, k::Error>, cas
 
 /// The jog set: random in-limit starts × ±x, ±y, ±z × `STEP_MM`. Returns the accepted jogs and the
 /// refused ones (start, axis, step, refusal message).
-fn jog_set(robot: &Robot) -> (Vec<JogCase>, Vec<(Joints, Axis, f64, String)>) {
+fn jog_set(robot: &Robot) -> (Vec<JogCase>, Vec<RefusedJog>) {
     let mut rng = XorShift(0x5EED_0501_u64);
     let mut accepted = Vec::new();
     let mut refused = Vec::new();
@@ -202,7 +228,7 @@ fn jog_set(robot: &Robot) -> (Vec<JogCase>, Vec<(Joints, Axis, f64, String)>) {
 }
 
 /// Checks the k chain against our FK, prints the failure counts and a rough time ratio.
-fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f64, String)]) {
+fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[RefusedJog]) {
     let chain = k_chain(&robot.geometry, &robot.limits);
     let mut rng = XorShift(7);
     let mut worst_mm = 0.0_f64;
@@ -214,7 +240,9 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
         worst_mm = worst_mm.max((theirs.translation.vector - ours.translation.vector).norm());
         worst_mm = worst_mm.max(theirs.rotation.angle_to(&ours.rotation) * 1000.0);
     }
-    println!("k chain vs our FK over 100 random poses: worst difference {worst_mm:.3e} (mm, or mrad×1000)");
+    println!(
+        "k chain vs our FK over 100 random poses: worst difference {worst_mm:.3e} (mm, or mrad×1000)"
+    );
     assert!(worst_mm < 1e-6, "the k chain does not match our kinematics");
 
     let total = cases.len() + refused.len();
@@ -231,14 +259,26 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
         } else if message.contains("other branch") {
             "other waist branch only".to_owned()
         } else {
-            message.split_whitespace().nth(1).map_or("?".to_owned(), |j| format!("limit {j}"))
+            message
+                .split_whitespace()
+                .nth(1)
+                .map_or("?".to_owned(), |j| format!("limit {j}"))
         };
         *refusal_kinds.entry(kind).or_default() += 1;
     }
     println!("  our refusals by reason: {refusal_kinds:?}");
 
     let constraints = k_constraints();
-    for (label, solver) in [("k tuned (1e-3 mm, 1e-5 rad, step 1.0, 50 tries)", k_solver_tuned()), ("k defaults (0.001, 0.005 rad, step 0.5, 10 tries)", k_solver_default())] {
+    for (label, solver) in [
+        (
+            "k tuned (1e-3 mm, 1e-5 rad, step 1.0, 50 tries)",
+            k_solver_tuned(),
+        ),
+        (
+            "k defaults (0.001, 0.005 rad, step 0.5, 10 tries)",
+            k_solver_default(),
+        ),
+    ] {
         let mut counts = std::collections::BTreeMap::<&str, usize>::new();
         for case in cases {
             let target = isometry(&case.frame_target);
@@ -260,19 +300,29 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
                     let from_deg = case.from.deg().map(|x| (x * 100.0).round() / 100.0);
                     let target_deg = case.target.deg().map(|x| (x * 100.0).round() / 100.0);
                     let why = match e {
-                        k::Error::NotConvergedError { num_tried, position_diff, rotation_diff } => format!(
+                        k::Error::NotConvergedError {
+                            num_tried,
+                            position_diff,
+                            rotation_diff,
+                        } => format!(
                             "not converged after {num_tried} tries, {:.2e} mm / {:.2e} rad left",
                             position_diff.norm(),
                             rotation_diff.norm()
                         ),
                         other => other.to_string(),
                     };
-                    println!("  k failed: {:?} {:+} mm from {from_deg:?}° (ours: {target_deg:?}°): {why}", case.axis, case.step_mm);
+                    println!(
+                        "  k failed: {:?} {:+} mm from {from_deg:?}° (ours: {target_deg:?}°): {why}",
+                        case.axis, case.step_mm
+                    );
                 }
             }
         }
         let failed = cases.len() - counts.get("same as ours").copied().unwrap_or(0);
-        println!("{label}: failed {failed} of {} jogs ours planned (ours failed 0): {counts:?}", cases.len());
+        println!(
+            "{label}: failed {failed} of {} jogs ours planned (ours failed 0): {counts:?}",
+            cases.len()
+        );
     }
     // IK from scratch: k seeded with a fixed mid-range pose instead of the jog's start (our closed
     // form needs no seed).
@@ -300,11 +350,13 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
         if let Ok(q) = k_solve(&chain, &solver, &constraints, from, &target) {
             let j = Joints::from_rad(std::array::from_fn(|i| q[i])).unwrap_or(Joints::ZERO);
             if robot.limits.check(&j).is_ok()
-                && chain.end_transform().rotation.angle_to(&target.rotation) < FULL_ORIENTATION_TOL_RAD
+                && chain.end_transform().rotation.angle_to(&target.rotation)
+                    < FULL_ORIENTATION_TOL_RAD
             {
                 k_found += 1;
                 let deg = |v: [f64; 5]| v.map(|x| (x.to_degrees() * 1e4).round() / 1e4);
-                let miss_mm = (chain.end_transform().translation.vector - target.translation.vector).norm();
+                let miss_mm =
+                    (chain.end_transform().translation.vector - target.translation.vector).norm();
                 println!(
                     "  k claims {:?} (TCP {miss_mm:.1e} mm off, within its {K_POSITION_TOL_MM} mm tolerance) for the jog {:?} {step_mm:+} mm from {:?} that ours refused: {message}",
                     deg(j.rad()),
@@ -314,18 +366,30 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
             }
         }
     }
-    println!("of our {} refusals, k (tuned) found an in-limit solution for {k_found}", refused.len());
+    println!(
+        "of our {} refusals, k (tuned) found an in-limit solution for {k_found}",
+        refused.len()
+    );
 
     // A rough ratio outside criterion (criterion's numbers below are the ones to quote).
     let rounds = 20;
     let t0 = Instant::now();
     for _ in 0..rounds {
         for case in cases {
-            black_box(inverse(&robot.geometry, &robot.limits, black_box(&case.frame_target), Some(&case.from)).ok());
+            black_box(
+                inverse(
+                    &robot.geometry,
+                    &robot.limits,
+                    black_box(&case.frame_target),
+                    Some(&case.from),
+                )
+                .ok(),
+            );
         }
     }
     let ours_ns = t0.elapsed().as_nanos() as f64 / (rounds * cases.len()) as f64;
-    let targets: Vec<na::Isometry3<f64>> = cases.iter().map(|c| isometry(&c.frame_target)).collect();
+    let targets: Vec<na::Isometry3<f64>> =
+        cases.iter().map(|c| isometry(&c.frame_target)).collect();
     let t0 = Instant::now();
     for _ in 0..rounds {
         for (case, target) in cases.iter().zip(&targets) {
@@ -333,7 +397,10 @@ fn report_failures(robot: &Robot, cases: &[JogCase], refused: &[(Joints, Axis, f
         }
     }
     let k_ns = t0.elapsed().as_nanos() as f64 / (rounds * cases.len()) as f64;
-    println!("rough IK of the jog targets: ours {ours_ns:.0} ns, k tuned {k_ns:.0} ns, ratio {:.0}×", k_ns / ours_ns);
+    println!(
+        "rough IK of the jog targets: ours {ours_ns:.0} ns, k tuned {k_ns:.0} ns, ratio {:.0}×",
+        k_ns / ours_ns
+    );
 }
 
 fn benches(c: &mut Criterion) {
@@ -341,7 +408,10 @@ fn benches(c: &mut Criterion) {
     let (cases, refused) = jog_set(&robot);
     report_failures(&robot, &cases, &refused);
     let n = cases.len().max(1);
-    let poses: Vec<DAffine3> = cases.iter().map(|c| forward(&robot.geometry, &c.from)).collect();
+    let poses: Vec<DAffine3> = cases
+        .iter()
+        .map(|c| forward(&robot.geometry, &c.from))
+        .collect();
 
     c.bench_function("fk", |b| {
         let mut i = 0;
@@ -354,7 +424,12 @@ fn benches(c: &mut Criterion) {
         let mut i = 0;
         b.iter(|| {
             i = (i + 1) % n;
-            inverse(&robot.geometry, &robot.limits, black_box(&poses[i]), Some(&cases[i].from))
+            inverse(
+                &robot.geometry,
+                &robot.limits,
+                black_box(&poses[i]),
+                Some(&cases[i].from),
+            )
         })
     });
     c.bench_function("jog_step", |b| {
@@ -374,18 +449,34 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % n;
             let case = &cases[i];
-            inverse(&robot.geometry, &robot.limits, black_box(&case.frame_target), Some(&case.from))
+            inverse(
+                &robot.geometry,
+                &robot.limits,
+                black_box(&case.frame_target),
+                Some(&case.from),
+            )
         })
     });
     let chain = k_chain(&robot.geometry, &robot.limits);
-    let targets: Vec<na::Isometry3<f64>> = cases.iter().map(|c| isometry(&c.frame_target)).collect();
+    let targets: Vec<na::Isometry3<f64>> =
+        cases.iter().map(|c| isometry(&c.frame_target)).collect();
     let constraints = k_constraints();
-    for (name, solver) in [("k_tuned", k_solver_tuned()), ("k_default", k_solver_default())] {
+    for (name, solver) in [
+        ("k_tuned", k_solver_tuned()),
+        ("k_default", k_solver_default()),
+    ] {
         group.bench_function(name, |b| {
             let mut i = 0;
             b.iter(|| {
                 i = (i + 1) % n;
-                k_solve(&chain, &solver, &constraints, &cases[i].from, black_box(&targets[i])).is_ok()
+                k_solve(
+                    &chain,
+                    &solver,
+                    &constraints,
+                    &cases[i].from,
+                    black_box(&targets[i]),
+                )
+                .is_ok()
             })
         });
     }

@@ -8,9 +8,9 @@
 mod args;
 
 use args::{Common, Invocation, Request, Subcommand, UsageError};
-use rm501_teachbox::correction::{plan_xyz_jog, CorrectionReport};
+use rm501_teachbox::correction::{CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
-    affine_from_rows, forward, frame_rows, Elbow, Joints, Robot, WaistBranch, JOINT_COUNT,
+    Elbow, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward, frame_rows,
 };
 use rm501_teachbox::motion::{JointMove, MotionLimits};
 use rm501_teachbox::refusal::{Lang, Refusal};
@@ -107,12 +107,17 @@ fn main() -> ExitCode {
 fn run(request: &Request) -> ExitCode {
     match request {
         Request::Fk { joints_deg, common } => emit(fk(joints_deg, common), common.pretty),
-        Request::Ik { frame_rows, current_deg, common } => {
-            emit(ik(frame_rows, current_deg.as_ref(), common), common.pretty)
-        }
-        Request::Jog { from_deg, axis, delta_mm, common } => {
-            emit(jog(from_deg, *axis, *delta_mm, common), common.pretty)
-        }
+        Request::Ik {
+            frame_rows,
+            current_deg,
+            common,
+        } => emit(ik(frame_rows, current_deg.as_ref(), common), common.pretty),
+        Request::Jog {
+            from_deg,
+            axis,
+            delta_mm,
+            common,
+        } => emit(jog(from_deg, *axis, *delta_mm, common), common.pretty),
     }
 }
 
@@ -137,7 +142,10 @@ fn emit<T: Serialize>(outcome: Result<T, Failure>, pretty: bool) -> ExitCode {
         Err(Failure::Internal(message)) => internal_failure(&message),
         Err(Failure::Refused(refusal)) => {
             let message = refusal.message(Lang::En);
-            let body = RefusalOutput { error: &message, refusal: &refusal };
+            let body = RefusalOutput {
+                error: &message,
+                refusal: &refusal,
+            };
             match to_json(&body, pretty) {
                 Ok(text) => print_stdout(&text),
                 Err(e) => return internal_failure(&e),
@@ -158,7 +166,11 @@ struct RefusalOutput<'a> {
 }
 
 fn to_json<T: Serialize>(value: &T, pretty: bool) -> Result<String, String> {
-    let text = if pretty { serde_json::to_string_pretty(value) } else { serde_json::to_string(value) };
+    let text = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    };
     text.map_err(|e| e.to_string())
 }
 
@@ -169,10 +181,17 @@ fn internal_failure(message: &str) -> ExitCode {
 
 fn usage_failure(error: &UsageError) -> ExitCode {
     let hint = match error {
-        UsageError::NoSubcommand | UsageError::UnknownSubcommand { .. } => "Run 'rm501 --help' for usage.".to_owned(),
-        UsageError::UnexpectedArgument { subcommand: None, .. } => "Run 'rm501 --help' for usage.".to_owned(),
+        UsageError::NoSubcommand | UsageError::UnknownSubcommand { .. } => {
+            "Run 'rm501 --help' for usage.".to_owned()
+        }
+        UsageError::UnexpectedArgument {
+            subcommand: None, ..
+        } => "Run 'rm501 --help' for usage.".to_owned(),
         UsageError::UnknownFlag { subcommand, .. }
-        | UsageError::UnexpectedArgument { subcommand: Some(subcommand), .. }
+        | UsageError::UnexpectedArgument {
+            subcommand: Some(subcommand),
+            ..
+        }
         | UsageError::MissingFlag { subcommand, .. } => {
             format!("Run 'rm501 {} --help' for usage.", subcommand.name())
         }
@@ -203,7 +222,11 @@ fn robot_for(common: &Common) -> Robot {
 
 /// Degrees from the command line → [`Joints`] (the parser already rejected NaN/∞).
 fn joints_from_deg(deg: &[f64; JOINT_COUNT]) -> Result<Joints, Failure> {
-    Joints::from_deg(*deg).map_err(|e| Failure::Refused(Refusal::NotFinite { what: e.to_string() }))
+    Joints::from_deg(*deg).map_err(|e| {
+        Failure::Refused(Refusal::NotFinite {
+            what: e.to_string(),
+        })
+    })
 }
 
 /// Output of `rm501 fk`.
@@ -242,7 +265,11 @@ struct IkOutput {
     tool_mm: f64,
 }
 
-fn ik(rows: &[[f64; 4]; 3], current_deg: Option<&[f64; JOINT_COUNT]>, common: &Common) -> Result<IkOutput, Failure> {
+fn ik(
+    rows: &[[f64; 4]; 3],
+    current_deg: Option<&[f64; JOINT_COUNT]>,
+    common: &Common,
+) -> Result<IkOutput, Failure> {
     let robot = robot_for(common);
     let current = current_deg.map(joints_from_deg).transpose()?;
     let base_from_tool = affine_from_rows(rows);
@@ -257,7 +284,10 @@ fn ik(rows: &[[f64; 4]; 3], current_deg: Option<&[f64; JOINT_COUNT]>, common: &C
         reason: result.reason.map(|r| r.to_string()),
         branches: s.iter().map(|x| x.branch).collect(),
         elbows: s.iter().map(|x| x.elbow).collect(),
-        violations: s.iter().map(|x| x.violation.map(|v| v.to_string())).collect(),
+        violations: s
+            .iter()
+            .map(|x| x.violation.map(|v| v.to_string()))
+            .collect(),
         tool_mm: robot.geometry.tool_mm,
     })
 }
@@ -283,7 +313,12 @@ struct JogOutput {
     leading_joint: Option<usize>,
 }
 
-fn jog(from_deg: &[f64; JOINT_COUNT], axis: rm501_teachbox::correction::Axis, delta_mm: f64, common: &Common) -> Result<JogOutput, Failure> {
+fn jog(
+    from_deg: &[f64; JOINT_COUNT],
+    axis: rm501_teachbox::correction::Axis,
+    delta_mm: f64,
+    common: &Common,
+) -> Result<JogOutput, Failure> {
     let robot = robot_for(common);
     let from = joints_from_deg(from_deg)?;
     let plan = plan_xyz_jog(&robot, &from, axis, delta_mm).map_err(Failure::Refused)?;
@@ -295,7 +330,10 @@ fn jog(from_deg: &[f64; JOINT_COUNT], axis: rm501_teachbox::correction::Axis, de
         .fold(0.0_f64, |acc, v| acc.max(v.abs()));
     let motion = JointMove::plan(&from, &plan.target, &MotionLimits::default());
     if !motion.duration_secs().is_finite() {
-        return Err(Failure::Internal(format!("non-finite move duration {}", motion.duration_secs())));
+        return Err(Failure::Internal(format!(
+            "non-finite move duration {}",
+            motion.duration_secs()
+        )));
     }
     Ok(JogOutput {
         from_deg: *from_deg,

@@ -68,11 +68,20 @@ pub enum UsageError {
     /// The first word is not `fk`, `ik`, `jog` or a global flag.
     UnknownSubcommand { name: String },
     /// A flag the subcommand does not know.
-    UnknownFlag { subcommand: Subcommand, flag: String },
+    UnknownFlag {
+        subcommand: Subcommand,
+        flag: String,
+    },
     /// A word that is not a flag.
-    UnexpectedArgument { subcommand: Option<Subcommand>, argument: String },
+    UnexpectedArgument {
+        subcommand: Option<Subcommand>,
+        argument: String,
+    },
     /// A required flag is absent.
-    MissingFlag { subcommand: Subcommand, flag: &'static str },
+    MissingFlag {
+        subcommand: Subcommand,
+        flag: &'static str,
+    },
     /// A flag without its value.
     MissingValue { flag: &'static str },
     /// A switch given a value (`--pretty=yes`).
@@ -82,13 +91,29 @@ pub enum UsageError {
     /// An argument is not valid Unicode.
     NotUnicode { argument: String },
     /// A list with the wrong number of entries.
-    WrongCount { flag: &'static str, expected: usize, found: usize },
+    WrongCount {
+        flag: &'static str,
+        expected: usize,
+        found: usize,
+    },
     /// An entry that does not parse as a number (1-based `index` within the list).
-    NotANumber { flag: &'static str, index: usize, text: String },
+    NotANumber {
+        flag: &'static str,
+        index: usize,
+        text: String,
+    },
     /// NaN or ±∞.
-    NotFinite { flag: &'static str, index: usize, text: String },
+    NotFinite {
+        flag: &'static str,
+        index: usize,
+        text: String,
+    },
     /// A number outside its allowed range.
-    OutOfRange { flag: &'static str, value: f64, range: &'static str },
+    OutOfRange {
+        flag: &'static str,
+        value: f64,
+        range: &'static str,
+    },
     /// `--axis` other than x, y or z.
     BadAxis { text: String },
     /// `--frame` is not valid JSON.
@@ -105,13 +130,32 @@ impl fmt::Display for UsageError {
                 write!(f, "unknown subcommand '{name}' (expected fk, ik or jog)")
             }
             Self::UnknownFlag { subcommand, flag } => {
-                let known: Vec<String> = subcommand.flags().iter().map(|n| format!("--{n}")).collect();
-                write!(f, "{}: unknown flag '{flag}' (known: {})", subcommand.name(), known.join(", "))
+                let known: Vec<String> = subcommand
+                    .flags()
+                    .iter()
+                    .map(|n| format!("--{n}"))
+                    .collect();
+                write!(
+                    f,
+                    "{}: unknown flag '{flag}' (known: {})",
+                    subcommand.name(),
+                    known.join(", ")
+                )
             }
-            Self::UnexpectedArgument { subcommand: Some(s), argument } => {
-                write!(f, "{}: unexpected argument '{argument}' (values go with a flag, e.g. --name=value)", s.name())
+            Self::UnexpectedArgument {
+                subcommand: Some(s),
+                argument,
+            } => {
+                write!(
+                    f,
+                    "{}: unexpected argument '{argument}' (values go with a flag, e.g. --name=value)",
+                    s.name()
+                )
             }
-            Self::UnexpectedArgument { subcommand: None, argument } => {
+            Self::UnexpectedArgument {
+                subcommand: None,
+                argument,
+            } => {
                 write!(f, "unexpected argument '{argument}'")
             }
             Self::MissingFlag { subcommand, flag } => {
@@ -121,19 +165,31 @@ impl fmt::Display for UsageError {
             Self::UnexpectedValue { flag } => write!(f, "--{flag}: takes no value"),
             Self::DuplicateFlag { flag } => write!(f, "--{flag}: given more than once"),
             Self::NotUnicode { argument } => write!(f, "argument '{argument}' is not valid UTF-8"),
-            Self::WrongCount { flag, expected, found } => {
-                write!(f, "--{flag}: expected {expected} comma-separated numbers, got {found}")
+            Self::WrongCount {
+                flag,
+                expected,
+                found,
+            } => {
+                write!(
+                    f,
+                    "--{flag}: expected {expected} comma-separated numbers, got {found}"
+                )
             }
             Self::NotANumber { flag, index, text } => {
                 write!(f, "--{flag}: entry {index} '{text}' is not a number")
             }
             Self::NotFinite { flag, index, text } => {
-                write!(f, "--{flag}: entry {index} '{text}' is not a finite number (NaN and infinity are not allowed)")
+                write!(
+                    f,
+                    "--{flag}: entry {index} '{text}' is not a finite number (NaN and infinity are not allowed)"
+                )
             }
             Self::OutOfRange { flag, value, range } => {
                 write!(f, "--{flag}: {value:?} is out of range (allowed: {range})")
             }
-            Self::BadAxis { text } => write!(f, "--axis: '{text}' is not an axis (expected x, y or z)"),
+            Self::BadAxis { text } => {
+                write!(f, "--axis: '{text}' is not an axis (expected x, y or z)")
+            }
             Self::FrameJson { message } => write!(f, "--frame: not valid JSON: {message}"),
             Self::FrameShape { message } => write!(
                 f,
@@ -168,9 +224,21 @@ pub struct Common {
 /// A parsed subcommand.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Request {
-    Fk { joints_deg: [f64; JOINT_COUNT], common: Common },
-    Ik { frame_rows: [[f64; 4]; 3], current_deg: Option<[f64; JOINT_COUNT]>, common: Common },
-    Jog { from_deg: [f64; JOINT_COUNT], axis: Axis, delta_mm: f64, common: Common },
+    Fk {
+        joints_deg: [f64; JOINT_COUNT],
+        common: Common,
+    },
+    Ik {
+        frame_rows: [[f64; 4]; 3],
+        current_deg: Option<[f64; JOINT_COUNT]>,
+        common: Common,
+    },
+    Jog {
+        from_deg: [f64; JOINT_COUNT],
+        axis: Axis,
+        delta_mm: f64,
+        common: Common,
+    },
 }
 
 /// Parses the arguments after the program name.
@@ -180,7 +248,11 @@ pub enum Request {
 pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Invocation, UsageError> {
     let args: Vec<String> = args
         .into_iter()
-        .map(|a| a.into_string().map_err(|bad| UsageError::NotUnicode { argument: bad.to_string_lossy().into_owned() }))
+        .map(|a| {
+            a.into_string().map_err(|bad| UsageError::NotUnicode {
+                argument: bad.to_string_lossy().into_owned(),
+            })
+        })
         .collect::<Result<_, _>>()?;
     let Some((first, rest)) = args.split_first() else {
         return Err(UsageError::NoSubcommand);
@@ -196,9 +268,14 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Invocation, Usa
     }
     let Some(subcommand) = Subcommand::from_name(first) else {
         return Err(if first.starts_with('-') {
-            UsageError::UnexpectedArgument { subcommand: None, argument: first.clone() }
+            UsageError::UnexpectedArgument {
+                subcommand: None,
+                argument: first.clone(),
+            }
         } else {
-            UsageError::UnknownSubcommand { name: first.clone() }
+            UsageError::UnknownSubcommand {
+                name: first.clone(),
+            }
         });
     };
     if rest.iter().any(|a| a == "-h" || a == "--help") {
@@ -210,10 +287,16 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Invocation, Usa
         pretty: flags.has("pretty"),
     };
     let request = match subcommand {
-        Subcommand::Fk => Request::Fk { joints_deg: parse_joints("joints", flags.require("joints")?)?, common },
+        Subcommand::Fk => Request::Fk {
+            joints_deg: parse_joints("joints", flags.require("joints")?)?,
+            common,
+        },
         Subcommand::Ik => Request::Ik {
             frame_rows: parse_frame(flags.require("frame")?)?,
-            current_deg: flags.get("current").map(|c| parse_joints("current", c)).transpose()?,
+            current_deg: flags
+                .get("current")
+                .map(|c| parse_joints("current", c))
+                .transpose()?,
             common,
         },
         Subcommand::Jog => Request::Jog {
@@ -238,14 +321,20 @@ impl Flags {
         let mut words = args.iter();
         while let Some(word) = words.next() {
             let Some(body) = word.strip_prefix("--") else {
-                return Err(UsageError::UnexpectedArgument { subcommand: Some(subcommand), argument: word.clone() });
+                return Err(UsageError::UnexpectedArgument {
+                    subcommand: Some(subcommand),
+                    argument: word.clone(),
+                });
             };
             let (name, inline_value) = match body.split_once('=') {
                 Some((n, v)) => (n, Some(v.to_owned())),
                 None => (body, None),
             };
             let Some(&flag) = subcommand.flags().iter().find(|&&known| known == name) else {
-                return Err(UsageError::UnknownFlag { subcommand, flag: format!("--{name}") });
+                return Err(UsageError::UnknownFlag {
+                    subcommand,
+                    flag: format!("--{name}"),
+                });
             };
             if values.iter().any(|(seen, _)| *seen == flag) {
                 return Err(UsageError::DuplicateFlag { flag });
@@ -273,7 +362,10 @@ impl Flags {
     }
 
     fn get(&self, flag: &str) -> Option<&str> {
-        self.values.iter().find(|(name, _)| *name == flag).map(|(_, v)| v.as_str())
+        self.values
+            .iter()
+            .find(|(name, _)| *name == flag)
+            .map(|(_, v)| v.as_str())
     }
 
     fn has(&self, flag: &str) -> bool {
@@ -281,28 +373,45 @@ impl Flags {
     }
 
     fn require(&self, flag: &'static str) -> Result<&str, UsageError> {
-        self.get(flag).ok_or(UsageError::MissingFlag { subcommand: self.subcommand, flag })
+        self.get(flag).ok_or(UsageError::MissingFlag {
+            subcommand: self.subcommand,
+            flag,
+        })
     }
 }
 
 /// One finite number; `index` is 1-based within its list (for the message).
 fn parse_number(flag: &'static str, index: usize, text: &str) -> Result<f64, UsageError> {
     let trimmed = text.trim();
-    let value: f64 = trimmed
-        .parse()
-        .map_err(|_| UsageError::NotANumber { flag, index, text: trimmed.to_owned() })?;
+    let value: f64 = trimmed.parse().map_err(|_| UsageError::NotANumber {
+        flag,
+        index,
+        text: trimmed.to_owned(),
+    })?;
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(UsageError::NotFinite { flag, index, text: trimmed.to_owned() })
+        Err(UsageError::NotFinite {
+            flag,
+            index,
+            text: trimmed.to_owned(),
+        })
     }
 }
 
 /// A comma-separated list of exactly `N` finite numbers.
 fn parse_list<const N: usize>(flag: &'static str, text: &str) -> Result<[f64; N], UsageError> {
-    let parts: Vec<&str> = if text.trim().is_empty() { Vec::new() } else { text.split(',').collect() };
+    let parts: Vec<&str> = if text.trim().is_empty() {
+        Vec::new()
+    } else {
+        text.split(',').collect()
+    };
     if parts.len() != N {
-        return Err(UsageError::WrongCount { flag, expected: N, found: parts.len() });
+        return Err(UsageError::WrongCount {
+            flag,
+            expected: N,
+            found: parts.len(),
+        });
     }
     let mut out = [0.0; N];
     for (i, part) in parts.iter().enumerate() {
@@ -315,7 +424,11 @@ fn parse_list<const N: usize>(flag: &'static str, text: &str) -> Result<[f64; N]
 fn parse_joints(flag: &'static str, text: &str) -> Result<[f64; JOINT_COUNT], UsageError> {
     let joints_deg = parse_list::<JOINT_COUNT>(flag, text)?;
     match joints_deg.iter().find(|v| v.abs() > MAX_ABS_ANGLE_DEG) {
-        Some(&value) => Err(UsageError::OutOfRange { flag, value, range: "|angle| ≤ 1e6°" }),
+        Some(&value) => Err(UsageError::OutOfRange {
+            flag,
+            value,
+            range: "|angle| ≤ 1e6°",
+        }),
         None => Ok(joints_deg),
     }
 }
@@ -325,7 +438,11 @@ fn parse_tool_mm(text: &str) -> Result<f64, UsageError> {
     if value > 0.0 && value <= MAX_TOOL_MM {
         Ok(value)
     } else {
-        Err(UsageError::OutOfRange { flag: "tool-mm", value, range: "0 < tool-mm ≤ 1000" })
+        Err(UsageError::OutOfRange {
+            flag: "tool-mm",
+            value,
+            range: "0 < tool-mm ≤ 1000",
+        })
     }
 }
 
@@ -334,7 +451,11 @@ fn parse_delta_mm(text: &str) -> Result<f64, UsageError> {
     if value.abs() <= MAX_DELTA_MM {
         Ok(value)
     } else {
-        Err(UsageError::OutOfRange { flag: "delta-mm", value, range: "−10000 … 10000" })
+        Err(UsageError::OutOfRange {
+            flag: "delta-mm",
+            value,
+            range: "−10000 … 10000",
+        })
     }
 }
 
@@ -343,7 +464,9 @@ fn parse_axis(text: &str) -> Result<Axis, UsageError> {
         "x" => Ok(Axis::X),
         "y" => Ok(Axis::Y),
         "z" => Ok(Axis::Z),
-        _ => Err(UsageError::BadAxis { text: text.to_owned() }),
+        _ => Err(UsageError::BadAxis {
+            text: text.to_owned(),
+        }),
     }
 }
 
@@ -352,7 +475,9 @@ fn parse_axis(text: &str) -> Result<Axis, UsageError> {
 /// object with a `frame` field), so `rm501 ik --frame "$(rm501 fk --joints=…)"` works.
 fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
     let json: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| UsageError::FrameJson { message: e.to_string() })?;
+        serde_json::from_str(text).map_err(|e| UsageError::FrameJson {
+            message: e.to_string(),
+        })?;
     let shape = |message: String| UsageError::FrameShape { message };
     let rows_json = match &json {
         serde_json::Value::Object(map) => match map.get("frame") {
@@ -362,7 +487,10 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
         other => other,
     };
     let Some(rows) = rows_json.as_array() else {
-        return Err(shape(format!("expected an array of rows, got {}", json_kind(rows_json))));
+        return Err(shape(format!(
+            "expected an array of rows, got {}",
+            json_kind(rows_json)
+        )));
     };
     if !(rows.len() == 3 || rows.len() == 4) {
         return Err(shape(format!("{} rows, expected 3", rows.len())));
@@ -370,24 +498,44 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
     let mut numbers = [[0.0; 4]; 4];
     for (r, row) in rows.iter().enumerate() {
         let Some(cells) = row.as_array() else {
-            return Err(shape(format!("row {} is {}, not an array", r + 1, json_kind(row))));
+            return Err(shape(format!(
+                "row {} is {}, not an array",
+                r + 1,
+                json_kind(row)
+            )));
         };
         if cells.len() != 4 {
-            return Err(shape(format!("row {} has {} elements, expected 4", r + 1, cells.len())));
+            return Err(shape(format!(
+                "row {} has {} elements, expected 4",
+                r + 1,
+                cells.len()
+            )));
         }
         for (c, cell) in cells.iter().enumerate() {
             // serde_json has no NaN/∞ literals, so every number it parses is finite.
             let Some(value) = cell.as_f64().filter(|v| v.is_finite()) else {
-                return Err(shape(format!("element [{}][{}] is {}, not a number", r + 1, c + 1, json_kind(cell))));
+                return Err(shape(format!(
+                    "element [{}][{}] is {}, not a number",
+                    r + 1,
+                    c + 1,
+                    json_kind(cell)
+                )));
             };
             if value.abs() > MAX_ABS_FRAME_ELEMENT {
-                return Err(UsageError::OutOfRange { flag: "frame", value, range: "|element| ≤ 1e6" });
+                return Err(UsageError::OutOfRange {
+                    flag: "frame",
+                    value,
+                    range: "|element| ≤ 1e6",
+                });
             }
             numbers[r][c] = value;
         }
     }
     if rows.len() == 4 && numbers[3] != [0.0, 0.0, 0.0, 1.0] {
-        return Err(shape(format!("a 4×4 matrix needs the bottom row [0,0,0,1], got {:?}", numbers[3])));
+        return Err(shape(format!(
+            "a 4×4 matrix needs the bottom row [0,0,0,1], got {:?}",
+            numbers[3]
+        )));
     }
     Ok([numbers[0], numbers[1], numbers[2]])
 }
@@ -415,11 +563,29 @@ mod tests {
     fn space_and_equals_forms_and_negative_numbers() {
         let expected = [-10.0, 60.0, -60.0, -60.0, 15.0];
         for words in [
-            &["jog", "--from=-10,60,-60,-60,15", "--axis=y", "--delta-mm=-5"][..],
-            &["jog", "--from", "-10,60,-60,-60,15", "--axis", "Y", "--delta-mm", "-5"][..],
+            &[
+                "jog",
+                "--from=-10,60,-60,-60,15",
+                "--axis=y",
+                "--delta-mm=-5",
+            ][..],
+            &[
+                "jog",
+                "--from",
+                "-10,60,-60,-60,15",
+                "--axis",
+                "Y",
+                "--delta-mm",
+                "-5",
+            ][..],
         ] {
             match run(words) {
-                Ok(Invocation::Run(Request::Jog { from_deg, axis, delta_mm, .. })) => {
+                Ok(Invocation::Run(Request::Jog {
+                    from_deg,
+                    axis,
+                    delta_mm,
+                    ..
+                })) => {
                     assert_eq!(from_deg, expected);
                     assert_eq!(axis, Axis::Y);
                     assert_eq!(delta_mm, -5.0);
@@ -433,16 +599,65 @@ mod tests {
     fn errors_name_the_flag() {
         let cases: &[(&[&str], UsageError)] = &[
             (&[], UsageError::NoSubcommand),
-            (&["fk", "--joints=1,2,3"], UsageError::WrongCount { flag: "joints", expected: 5, found: 3 }),
-            (&["fk", "--joints"], UsageError::MissingValue { flag: "joints" }),
-            (&["fk", "--joints", "--tool-mm=5"], UsageError::MissingValue { flag: "joints" }),
-            (&["fk"], UsageError::MissingFlag { subcommand: Subcommand::Fk, flag: "joints" }),
-            (&["fk", "--joints=1,2,3,4,5", "--joints=1,2,3,4,5"], UsageError::DuplicateFlag { flag: "joints" }),
-            (&["fk", "--joints=1,2,x,4,5"], UsageError::NotANumber { flag: "joints", index: 3, text: "x".into() }),
-            (&["fk", "--joints=1,2,3,4,"], UsageError::NotANumber { flag: "joints", index: 5, text: "".into() }),
-            (&["fk", "--joints=1,nan,3,4,5"], UsageError::NotFinite { flag: "joints", index: 2, text: "nan".into() }),
-            (&["fk", "--joints=1,2,3,4,5", "--pretty=1"], UsageError::UnexpectedValue { flag: "pretty" }),
-            (&["jog", "--from=0,0,0,0,0", "--axis=w", "--delta-mm=1"], UsageError::BadAxis { text: "w".into() }),
+            (
+                &["fk", "--joints=1,2,3"],
+                UsageError::WrongCount {
+                    flag: "joints",
+                    expected: 5,
+                    found: 3,
+                },
+            ),
+            (
+                &["fk", "--joints"],
+                UsageError::MissingValue { flag: "joints" },
+            ),
+            (
+                &["fk", "--joints", "--tool-mm=5"],
+                UsageError::MissingValue { flag: "joints" },
+            ),
+            (
+                &["fk"],
+                UsageError::MissingFlag {
+                    subcommand: Subcommand::Fk,
+                    flag: "joints",
+                },
+            ),
+            (
+                &["fk", "--joints=1,2,3,4,5", "--joints=1,2,3,4,5"],
+                UsageError::DuplicateFlag { flag: "joints" },
+            ),
+            (
+                &["fk", "--joints=1,2,x,4,5"],
+                UsageError::NotANumber {
+                    flag: "joints",
+                    index: 3,
+                    text: "x".into(),
+                },
+            ),
+            (
+                &["fk", "--joints=1,2,3,4,"],
+                UsageError::NotANumber {
+                    flag: "joints",
+                    index: 5,
+                    text: "".into(),
+                },
+            ),
+            (
+                &["fk", "--joints=1,nan,3,4,5"],
+                UsageError::NotFinite {
+                    flag: "joints",
+                    index: 2,
+                    text: "nan".into(),
+                },
+            ),
+            (
+                &["fk", "--joints=1,2,3,4,5", "--pretty=1"],
+                UsageError::UnexpectedValue { flag: "pretty" },
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=w", "--delta-mm=1"],
+                UsageError::BadAxis { text: "w".into() },
+            ),
         ];
         for (words, expected) in cases {
             assert_eq!(run(words).as_ref(), Err(expected), "{words:?}");
