@@ -492,6 +492,35 @@ fn resize_and_reuse_a_renderer() {
         &camera,
     ));
     assert!(empty.is_err());
+    // Without MSAA (sample count 1) the frame is the same picture, with harder edges.
+    let mut single = Renderer::new(&gpu.device, OFFSCREEN_FORMAT, 1);
+    assert_eq!(single.sample_count(), 1);
+    let aliased = pollster::block_on(single.render_offscreen_rgba(
+        &gpu.device,
+        &gpu.queue,
+        SIZE_PX,
+        &scene,
+        &camera,
+    ))
+    .expect("render without MSAA");
+    let (mean, _) = difference(&aliased, &render(&scene, &camera));
+    assert!(
+        mean < 3.0,
+        "sample count 1 differs by {mean:.2} per channel from 4× MSAA"
+    );
+    // A renderer for another format refuses the RGBA readback instead of returning BGRA bytes.
+    let mut bgra = Renderer::new(&gpu.device, wgpu::TextureFormat::Bgra8Unorm, 4);
+    let refused = pollster::block_on(bgra.render_offscreen_rgba(
+        &gpu.device,
+        &gpu.queue,
+        SIZE_PX,
+        &scene,
+        &camera,
+    ));
+    assert!(matches!(
+        refused,
+        Err(rm501_teachbox::render::RenderError::NotRgba8(_))
+    ));
 }
 
 /// CPU time per frame: the instance build alone, and build + encode + submit. Prints the numbers

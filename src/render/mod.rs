@@ -23,6 +23,23 @@
 //! [`Renderer::render`] once per frame.
 //!
 //! Kinematics stay f64; the conversion to f32 happens once, in the scene builder.
+//!
+//! Per frame, from a web adapter that owns surface, device and queue:
+//!
+//! ```no_run
+//! # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, view: &wgpu::TextureView, size_px: (u32, u32)) {
+//! use rm501_teachbox::kinematics::{Geometry, Joints};
+//! use rm501_teachbox::render::{OrbitCamera, Renderer, SceneInput, ViewPreset};
+//! // Once: the surface's format, 4× MSAA.
+//! let mut renderer = Renderer::new(device, wgpu::TextureFormat::Bgra8Unorm, 4);
+//! let mut camera = OrbitCamera::from_preset(ViewPreset::Perspective);
+//! camera.orbit(0.1, 0.0); // from pointer drags
+//! // Every frame (immediate mode): build the input and draw; the HTML Δ label goes to
+//! // `camera.project_to_px(point_mm, size_px)`.
+//! let scene = SceneInput::new(Geometry::default(), Joints::ZERO);
+//! renderer.render(device, queue, view, size_px, &scene, &camera);
+//! # }
+//! ```
 
 mod camera;
 mod mesh;
@@ -104,6 +121,8 @@ pub enum RenderError {
     Gpu(String),
     /// Mapping or polling the readback buffer failed.
     Readback(String),
+    /// Offscreen readback needs an `Rgba8Unorm(Srgb)` renderer; this one draws another format.
+    NotRgba8(wgpu::TextureFormat),
 }
 
 impl fmt::Display for RenderError {
@@ -124,6 +143,10 @@ impl fmt::Display for RenderError {
             }
             Self::Gpu(message) => write!(f, "wgpu validation error: {message}"),
             Self::Readback(message) => write!(f, "reading the frame back failed: {message}"),
+            Self::NotRgba8(format) => write!(
+                f,
+                "offscreen readback needs an RGBA8 renderer, not {format:?}"
+            ),
         }
     }
 }

@@ -478,8 +478,9 @@ const BYTES_PER_PIXEL: u32 = 4;
 /// `wasm_bindgen_test`).
 ///
 /// # Errors
-/// [`RenderError::EmptyViewport`], [`RenderError::TooLarge`], [`RenderError::Gpu`] for a
-/// validation error, [`RenderError::Readback`] when mapping the buffer fails.
+/// [`RenderError::EmptyViewport`], [`RenderError::TooLarge`], [`RenderError::NotRgba8`] (the
+/// method on a renderer of another format), [`RenderError::Gpu`] for a validation error,
+/// [`RenderError::Readback`] when mapping the buffer fails.
 pub async fn render_offscreen_rgba(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -499,8 +500,8 @@ pub async fn render_offscreen_rgba(
 }
 
 impl Renderer {
-    /// Like the free [`render_offscreen_rgba`], reusing this renderer (its colour format must
-    /// be [`OFFSCREEN_FORMAT`] or another 4-byte RGBA format).
+    /// Like the free [`render_offscreen_rgba`], reusing this renderer, whose colour format must
+    /// be `Rgba8UnormSrgb` ([`OFFSCREEN_FORMAT`]) or `Rgba8Unorm` (both give sRGB bytes).
     ///
     /// # Errors
     /// As [`render_offscreen_rgba`].
@@ -513,6 +514,12 @@ impl Renderer {
         camera: &OrbitCamera,
     ) -> Result<Vec<u8>, RenderError> {
         let (width, height) = size_px;
+        if !matches!(
+            self.color_format,
+            wgpu::TextureFormat::Rgba8UnormSrgb | wgpu::TextureFormat::Rgba8Unorm
+        ) {
+            return Err(RenderError::NotRgba8(self.color_format));
+        }
         if width == 0 || height == 0 {
             return Err(RenderError::EmptyViewport { width, height });
         }
