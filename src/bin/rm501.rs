@@ -180,22 +180,13 @@ fn internal_failure(message: &str) -> ExitCode {
 }
 
 fn usage_failure(error: &UsageError) -> ExitCode {
-    let hint = match error {
-        UsageError::NoSubcommand | UsageError::UnknownSubcommand { .. } => {
-            "Run 'rm501 --help' for usage.".to_owned()
-        }
-        UsageError::UnexpectedArgument {
-            subcommand: None, ..
-        } => "Run 'rm501 --help' for usage.".to_owned(),
-        UsageError::UnknownFlag { subcommand, .. }
-        | UsageError::UnexpectedArgument {
-            subcommand: Some(subcommand),
-            ..
-        }
-        | UsageError::MissingFlag { subcommand, .. } => {
-            format!("Run 'rm501 {} --help' for usage.", subcommand.name())
-        }
-        _ => "Run 'rm501 --help' for usage.".to_owned(),
+    // Point at the subcommand's help when the command line named one.
+    let subcommand = std::env::args_os()
+        .nth(1)
+        .and_then(|a| a.to_str().and_then(Subcommand::from_name));
+    let hint = match subcommand {
+        Some(s) => format!("Run 'rm501 {} --help' for usage.", s.name()),
+        None => "Run 'rm501 --help' for usage.".to_owned(),
     };
     print_stderr(&format!("rm501: error: {error}\n{hint}"));
     ExitCode::from(2)

@@ -38,7 +38,8 @@ impl Subcommand {
         }
     }
 
-    fn from_name(name: &str) -> Option<Self> {
+    /// The subcommand named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "fk" => Some(Self::Fk),
             "ik" => Some(Self::Ik),
