@@ -12,12 +12,8 @@
 
 use glam::{DVec3, Vec2};
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
-use rm501_teachbox::render::{
-    DEFAULT_SAMPLE_COUNT, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, palette, render_offscreen_rgba,
-};
+use rm501_teachbox::render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
 use rm501_teachbox::web::{GpuContext, TeachboxHandle, WebBackend};
-use std::cell::RefCell;
-use std::rc::Rc;
 use std::sync::atomic::Ordering;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -166,8 +162,16 @@ const STATE_FIELDS: [&str; 21] = [
 async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     let handle = handle(backends).await;
     assert_eq!(handle.backend(), expected.name());
+    // WebGL2 offers an sRGB surface; on WebGPU the renderer encodes sRGB into a plain format.
     let (surface_format, render_format) = handle.formats().expect("a configured surface");
-    assert!(render_format.is_srgb(), "{expected:?} draws into {render_format:?} (surface {surface_format:?})");
+    assert_eq!(render_format, surface_format);
+    match expected {
+        WebBackend::WebGl2 => assert!(surface_format.is_srgb(), "WebGL2 surface {surface_format:?}"),
+        WebBackend::WebGpu => assert!(
+            matches!(surface_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm),
+            "WebGPU surface {surface_format:?}"
+        ),
+    }
     assert!(!handle.has_panicked());
 
     // state() is a plain object with every field of the contract.
@@ -443,8 +447,6 @@ async fn lost_device_recovers_on_webgl2() {
 
 const RENDER_PX: (u32, u32) = (256, 192);
 const HOME_DEG: [f64; 5] = [0.0, 60.0, -60.0, -60.0, 0.0];
-/// Most `device.poll` rounds (2 ms apart) a readback may take.
-const MAX_MAP_POLLS: usize = 2500;
 
 async fn gpu(backends: wgpu::Backends, expected: WebBackend) -> GpuContext {
     // The GL backend finds its adapter only through a canvas surface.
@@ -460,74 +462,13 @@ fn scene(deg: [f64; 5]) -> SceneInput {
     SceneInput::new(Geometry::default(), Joints::from_deg(deg).expect("finite"))
 }
 
-/// Renders offscreen and reads the frame back, polling the device between macrotasks.
-///
-/// `render::render_offscreen_rgba` blocks in `device.poll(wait_indefinitely)`, which WebGL2
-/// cannot do ("The requested Wait timed out"); on WebGL2 the fence only signals between
-/// tasks, so this polls with `PollType::Poll` and yields with `setTimeout` until the
-/// map callback fired. Same target format, MSAA and row layout as `render_offscreen_rgba`.
+/// Renders offscreen through `render::render_offscreen_rgba` (texture → mapped buffer).
 async fn render(gpu: &GpuContext, deg: [f64; 5], camera: &OrbitCamera) -> Vec<u8> {
-    let (device, queue) = (&gpu.device, &gpu.queue);
-    let mut renderer = Renderer::new(device, OFFSCREEN_FORMAT, DEFAULT_SAMPLE_COUNT);
-    let size = wgpu::Extent3d { width: RENDER_PX.0, height: RENDER_PX.1, depth_or_array_layers: 1 };
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("web test offscreen"),
-        size,
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: OFFSCREEN_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    renderer.render(device, queue, &view, RENDER_PX, &scene(deg), camera);
-    // 256 px × 4 bytes is a multiple of COPY_BYTES_PER_ROW_ALIGNMENT: rows need no padding.
-    let row_bytes = RENDER_PX.0 * 4;
-    assert_eq!(row_bytes % wgpu::COPY_BYTES_PER_ROW_ALIGNMENT, 0);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("web test readback"),
-        size: u64::from(row_bytes * RENDER_PX.1),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("web test copy") });
-    encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo {
-            texture: &texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
-        },
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row_bytes),
-                rows_per_image: Some(RENDER_PX.1),
-            },
-        },
-        size,
-    );
-    queue.submit([encoder.finish()]);
-    let mapped: Rc<RefCell<Option<Result<(), wgpu::BufferAsyncError>>>> = Rc::default();
-    let slot = mapped.clone();
-    readback.slice(..).map_async(wgpu::MapMode::Read, move |result| *slot.borrow_mut() = Some(result));
-    for _ in 0..MAX_MAP_POLLS {
-        let _ = device.poll(wgpu::PollType::Poll);
-        if mapped.borrow().is_some() {
-            break;
-        }
-        sleep_ms(2).await;
-    }
-    let result = mapped.borrow_mut().take();
-    match result {
-        Some(Ok(())) => {}
-        Some(Err(error)) => panic!("{:?}: mapping the readback failed: {error}", gpu.backend),
-        None => panic!("{:?}: the readback was not mapped after {MAX_MAP_POLLS} polls", gpu.backend),
-    }
-    let rgba = readback.slice(..).get_mapped_range().expect("mapped range").to_vec();
-    readback.unmap();
+    let rgba = match render_offscreen_rgba(&gpu.device, &gpu.queue, RENDER_PX, &scene(deg), camera).await {
+        Ok(rgba) => rgba,
+        Err(error) => panic!("offscreen render on {:?} failed: {error}", gpu.backend),
+    };
+    assert_eq!(rgba.len(), (RENDER_PX.0 * RENDER_PX.1 * 4) as usize);
     assert_eq!(gpu.error_count.load(Ordering::SeqCst), 0, "wgpu errors on {:?}", gpu.backend);
     rgba
 }
@@ -625,19 +566,6 @@ async fn offscreen(backends: wgpu::Backends, expected: WebBackend) -> Vec<u8> {
     assert!(mean_abs_diff(&home, &again) < 0.5, "{expected:?}: two renders of one pose differ");
     assert_eq!(gpu.error_count.load(Ordering::SeqCst), 0, "wgpu errors on {expected:?}");
     home
-}
-
-/// The renderer's own readback (`render::render_offscreen_rgba`) gives the same frame on WebGPU.
-#[wasm_bindgen_test]
-async fn render_offscreen_rgba_matches_the_polled_readback_on_webgpu() {
-    let gpu = gpu(wgpu::Backends::BROWSER_WEBGPU, WebBackend::WebGpu).await;
-    let camera = OrbitCamera::default();
-    let polled = render(&gpu, HOME_DEG, &camera).await;
-    let own = match render_offscreen_rgba(&gpu.device, &gpu.queue, RENDER_PX, &scene(HOME_DEG), &camera).await {
-        Ok(rgba) => rgba,
-        Err(error) => panic!("render_offscreen_rgba on WebGPU: {error}"),
-    };
-    assert!(mean_abs_diff(&polled, &own) < 0.5, "the two readbacks differ");
 }
 
 #[wasm_bindgen_test]

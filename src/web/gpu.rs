@@ -198,16 +198,18 @@ fn adapter_options<'a>(surface: Option<&'a wgpu::Surface<'static>>) -> wgpu::Req
 pub struct SurfaceSetup {
     /// What `surface.configure` gets.
     pub config: wgpu::SurfaceConfiguration,
-    /// The format of the view the renderer draws into: always an sRGB format when the browser
-    /// allows one, so blending and MSAA resolve happen in linear light on both backends.
+    /// The format of the view the renderer draws into (the surface's own format).
     pub render_format: wgpu::TextureFormat,
 }
 
 impl SurfaceSetup {
     /// Picks format, alpha mode and present mode for `size_px` (clamped to 1…`max_px`).
     ///
-    /// WebGL2 offers `Rgba8UnormSrgb`; WebGPU canvases offer only non-sRGB formats, so there the
-    /// surface is configured as `Bgra8Unorm`/`Rgba8Unorm` with an sRGB view format.
+    /// An sRGB format when the surface offers one (WebGL2: `Rgba8UnormSrgb`), otherwise the
+    /// surface's preferred format (WebGPU canvases: `Bgra8Unorm`/`Rgba8Unorm`), for which the
+    /// renderer's shader encodes to sRGB itself: colours then match on both backends. An sRGB
+    /// *view* of a WebGPU canvas texture (`view_formats`) was tried and shows up too dark in
+    /// Chromium (the writes are not encoded), so it is not used.
     ///
     /// # Errors
     /// [`GpuError::Configuration`] when the surface offers nothing for this adapter.
@@ -215,19 +217,12 @@ impl SurfaceSetup {
         let (width, height) = clamp_size(size_px, gpu.device.limits().max_texture_dimension_2d);
         let caps = surface.get_capabilities(&gpu.adapter);
         let backend = gpu.backend;
-        let base = *caps
+        let format = *caps
             .formats
             .iter()
             .find(|f| f.is_srgb())
-            .or_else(|| caps.formats.iter().find(|f| !f.is_srgb() && f.add_srgb_suffix().is_srgb()))
             .or_else(|| caps.formats.first())
             .ok_or(GpuError::Configuration { backend })?;
-        let srgb = base.add_srgb_suffix();
-        let (render_format, view_formats) = if base.is_srgb() || backend != WebBackend::WebGpu || !srgb.is_srgb() {
-            (base, Vec::new())
-        } else {
-            (srgb, vec![srgb])
-        };
         let alpha_mode = if caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::Opaque) {
             wgpu::CompositeAlphaMode::Opaque
         } else {
@@ -235,16 +230,16 @@ impl SurfaceSetup {
         };
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format: base,
+            format,
             width,
             height,
             present_mode: wgpu::PresentMode::Fifo,
             desired_maximum_frame_latency: 2,
             alpha_mode,
-            view_formats,
+            view_formats: Vec::new(),
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
-        Ok(Self { config, render_format })
+        Ok(Self { config, render_format: format })
     }
 
     /// Resizes the configuration (clamped to 1…`max_px`); returns whether the size changed.
