@@ -9,7 +9,9 @@
 //!   at the TCP;
 //! - the tool frame at the TCP as three arrows: **n red, o green, a blue**, and a yellow TCP dot;
 //! - on the floor: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue arrow
-//!   from that floor point, 200 mm per unit of |a⁰|), a dashed drop line TCP → floor;
+//!   from that floor point, 200 mm per unit of |a⁰|), a dashed drop line TCP → floor; the BKS
+//!   axes and p⁰ also show faintly through the robot (an x-ray pass without depth test), since
+//!   the arm always stands right above p⁰;
 //! - with a [`CorrectionOverlay`]: the uncorrected a⁰ (grey, dashed), the corrected a⁰ (bright
 //!   cyan), both from p⁰_new, and the Δ arc between them (yellow);
 //! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque;
@@ -104,6 +106,44 @@ pub struct CorrectionOverlay {
     pub a0_corrected: DVec2,
     /// Δ, radians (the arc is drawn from the uncorrected a⁰ turning by Δ).
     pub delta_rad: f64,
+}
+
+/// Height above the table of the correction overlay's arrows and arc, mm.
+pub const DELTA_ARC_LIFT_MM: f64 = 3.0;
+/// The Δ arc's radius as a fraction of the shorter a⁰ arrow.
+pub const DELTA_ARC_RADIUS_FRACTION: f64 = 0.72;
+/// Smallest Δ arc radius, mm (a nearly vertical tool has tiny a⁰ arrows).
+pub const DELTA_ARC_MIN_RADIUS_MM: f64 = 40.0;
+
+impl CorrectionOverlay {
+    /// Centre (at p⁰_new, [`DELTA_ARC_LIFT_MM`] above the table) and radius (mm) of the drawn
+    /// Δ arc.
+    pub fn arc_centre_and_radius_mm(&self) -> (DVec3, f64) {
+        let scale = f64::from(A0_ARROW_MM_PER_UNIT);
+        let shorter_mm =
+            (self.a0_uncorrected.length() * scale).min(self.a0_corrected.length() * scale);
+        let radius_mm = (DELTA_ARC_RADIUS_FRACTION * shorter_mm).max(DELTA_ARC_MIN_RADIUS_MM);
+        (self.p0_new_mm.extend(DELTA_ARC_LIFT_MM), radius_mm)
+    }
+
+    /// Where the drawn Δ arc ends (BKS mm): the place for the HTML Δ label, to project with
+    /// [`OrbitCamera::project_to_px`]. The arc's centre when a⁰ is (nearly) zero.
+    pub fn delta_label_mm(&self) -> DVec3 {
+        let (centre, radius_mm) = self.arc_centre_and_radius_mm();
+        let uncorrected = self.a0_uncorrected;
+        if !(uncorrected.is_finite()
+            && uncorrected.length() * f64::from(A0_ARROW_MM_PER_UNIT) > 1e-3)
+        {
+            return centre;
+        }
+        let delta = if self.delta_rad.is_finite() {
+            self.delta_rad
+        } else {
+            0.0
+        };
+        let angle = uncorrected.y.atan2(uncorrected.x) + delta;
+        centre + (DVec2::from_angle(angle) * radius_mm).extend(0.0)
+    }
 }
 
 /// Why an offscreen frame could not be produced.

@@ -9,7 +9,7 @@ use super::mesh::MeshKind;
 use super::{CorrectionOverlay, SceneInput};
 use crate::kinematics::{Geometry, Joints, link_frames};
 use bytemuck::{Pod, Zeroable};
-use glam::{DVec2, DVec3, Mat4, Vec2, Vec3, Vec4};
+use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 
 /// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm.
 pub const A0_ARROW_MM_PER_UNIT: f32 = 200.0;
@@ -539,9 +539,8 @@ impl SceneInstances {
 
     /// Uncorrected (dashed grey) and corrected (bright) a⁰ at p⁰_new, and the Δ arc between them.
     fn correction(&mut self, overlay: &CorrectionOverlay) {
-        let lift = 3.0;
-        let at = |v: DVec2| Vec3::new(v.x as f32, v.y as f32, lift);
-        let centre = at(overlay.p0_new_mm);
+        let (centre_mm, radius_mm) = overlay.arc_centre_and_radius_mm();
+        let (centre, radius) = (centre_mm.as_vec3(), radius_mm as f32);
         let uncorrected = overlay.a0_uncorrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
         let corrected = overlay.a0_corrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
         self.floor_marker(Vec3::new(centre.x, centre.y, 0.0), palette::P0);
@@ -562,7 +561,6 @@ impl SceneInstances {
         if !(delta.is_finite() && uncorrected.length() > 1e-3 && delta.abs() > 1e-5) {
             return;
         }
-        let radius = (0.72 * uncorrected.length().min(corrected.length())).max(40.0);
         let start_angle = uncorrected.y.atan2(uncorrected.x);
         let steps = ((delta.abs() / 2f32.to_radians()).ceil() as usize).clamp(2, 90);
         let point = |k: usize| {
@@ -689,6 +687,40 @@ mod tests {
             nearest < 25.0,
             "nearest box corner {nearest} mm from the TCP"
         );
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn delta_label_sits_at_the_end_of_the_arc_on_the_corrected_a0() {
+        let a0 = glam::DVec2::new(0.5, 0.0);
+        let delta_rad = 20f64.to_radians();
+        let overlay = CorrectionOverlay {
+            p0_new_mm: glam::DVec2::new(300.0, 100.0),
+            a0_uncorrected: a0,
+            a0_corrected: glam::DVec2::from_angle(delta_rad).rotate(a0),
+            delta_rad,
+        };
+        let (centre, radius_mm) = overlay.arc_centre_and_radius_mm();
+        let label = overlay.delta_label_mm();
+        let along = (label - centre).truncate();
+        assert!((along.length() - radius_mm).abs() < 1e-9);
+        assert!(
+            along.normalize().angle_to(overlay.a0_corrected).abs() < 1e-9,
+            "label on the corrected a⁰"
+        );
+        assert!(
+            (radius_mm
+                - super::super::DELTA_ARC_RADIUS_FRACTION * 0.5 * f64::from(A0_ARROW_MM_PER_UNIT))
+            .abs()
+                < 1e-9
+        );
+        // A vertical tool (a⁰ = 0): the label falls back to the arc's centre.
+        let vertical = CorrectionOverlay {
+            a0_uncorrected: glam::DVec2::ZERO,
+            a0_corrected: glam::DVec2::ZERO,
+            ..overlay
+        };
+        assert_eq!(vertical.delta_label_mm(), centre);
     }
 
     #[test]
