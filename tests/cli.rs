@@ -1005,3 +1005,21 @@ fn hostile_inputs_never_panic() {
         }
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn non_unicode_argument_is_a_usage_error() {
+    use std::os::unix::ffi::OsStrExt;
+    let bad = std::ffi::OsStr::from_bytes(b"--joints=\xff,0,0,0,0");
+    let output = Command::new(env!("CARGO_BIN_EXE_rm501"))
+        .arg("fk")
+        .arg(bad)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot start rm501: {e}"));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("UTF-8") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}
