@@ -102,44 +102,72 @@ pub struct GpuContext {
 
 impl GpuContext {
     /// Sets up a GPU for `canvas` with the first usable backend of `backends`: WebGPU when the
-    /// browser has an adapter for it, otherwise WebGL2 when the `webgl` feature is compiled in.
+    /// browser has an adapter and device for it, otherwise WebGL2 when the `webgl` feature is
+    /// compiled in.
     ///
-    /// The WebGPU adapter is requested *before* the canvas gets a context, so a rejection for a
-    /// missing adapter leaves the canvas untouched (a WebGL2 bundle can still use it).
+    /// The WebGPU adapter and device are requested *before* the canvas gets a context (a canvas
+    /// keeps the first context type it hands out), so a WebGPU failure leaves the canvas free for
+    /// the WebGL2 fallback here, or for the page's WebGL2 bundle after a rejection.
     ///
     /// # Errors
     /// A [`GpuError`] saying which step the browser refused.
     pub async fn on_canvas(canvas: &HtmlCanvasElement, backends: wgpu::Backends) -> Result<Self, GpuError> {
         // What `wgpu::util::new_instance_with_webgpu_detection` does, made explicit so the
         // chosen backend is known before the canvas is touched.
-        let webgpu =
-            backends.contains(wgpu::Backends::BROWSER_WEBGPU) && wgpu::util::is_browser_webgpu_supported().await;
-        if webgpu {
-            let instance = instance_for(wgpu::Backends::BROWSER_WEBGPU);
-            let backend = WebBackend::WebGpu;
-            let adapter = instance
-                .request_adapter(&adapter_options(None))
-                .await
-                .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
-            let surface = instance
-                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-                .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
-            return Self::finish(backend, instance, adapter, Some(surface)).await;
-        }
-        if cfg!(feature = "webgl") && backends.contains(wgpu::Backends::GL) {
-            let instance = instance_for(wgpu::Backends::GL);
-            let backend = WebBackend::WebGl2;
-            // The GL backend on the web only finds an adapter through a surface.
-            let surface = instance
-                .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-                .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
-            let adapter = instance
-                .request_adapter(&adapter_options(Some(&surface)))
-                .await
-                .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
-            return Self::finish(backend, instance, adapter, Some(surface)).await;
+        let gl_allowed = cfg!(feature = "webgl") && backends.contains(wgpu::Backends::GL);
+        let webgpu_error =
+            if backends.contains(wgpu::Backends::BROWSER_WEBGPU) && wgpu::util::is_browser_webgpu_supported().await {
+                match Self::webgpu_on_canvas(canvas).await {
+                    Ok(gpu) => return Ok(gpu),
+                    Err(error) if gl_allowed && !matches!(error, GpuError::Surface { .. }) => {
+                        web_sys::console::warn_1(&JsValue::from_str(&format!("rm501: {error}; trying WebGL2")));
+                        Some(error)
+                    }
+                    Err(error) => return Err(error),
+                }
+            } else {
+                None
+            };
+        if gl_allowed {
+            return Self::webgl2_on_canvas(canvas).await.map_err(|error| match webgpu_error {
+                Some(first) => {
+                    GpuError::Device { backend: WebBackend::WebGl2, detail: format!("{error} (after: {first})") }
+                }
+                None => error,
+            });
         }
         Err(GpuError::NoBackend { webgl_compiled: cfg!(feature = "webgl") })
+    }
+
+    async fn webgpu_on_canvas(canvas: &HtmlCanvasElement) -> Result<Self, GpuError> {
+        let backend = WebBackend::WebGpu;
+        let instance = instance_for(wgpu::Backends::BROWSER_WEBGPU);
+        let adapter = instance
+            .request_adapter(&adapter_options(None))
+            .await
+            .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
+        let mut gpu = Self::finish(backend, instance, adapter, None).await?;
+        // Only now does the canvas get its (WebGPU) context.
+        let surface = gpu
+            .instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+            .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
+        gpu.surface = Some(surface);
+        Ok(gpu)
+    }
+
+    async fn webgl2_on_canvas(canvas: &HtmlCanvasElement) -> Result<Self, GpuError> {
+        let backend = WebBackend::WebGl2;
+        let instance = instance_for(wgpu::Backends::GL);
+        // The GL backend on the web only finds an adapter through a surface.
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
+            .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
+        let adapter = instance
+            .request_adapter(&adapter_options(Some(&surface)))
+            .await
+            .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
+        Self::finish(backend, instance, adapter, Some(surface)).await
     }
 
     async fn finish(
