@@ -535,33 +535,53 @@ pub fn inverse(
     let Geometry { base_to_shoulder_mm: d1, upper_arm_mm: a2, forearm_mm: a3, tool_mm: d5, .. } =
         *geometry;
 
+    // Both waist branches share the wrist height z_w, |r_w|, c3 and the elbow offset β; the back
+    // branch mirrors the front one (θ1 + π, φ → π − φ, r_w → −r_w, θ5 + π), so the trigonometry is
+    // done once: this IK is a few hundred nanoseconds.
+    let front_t1 = wrap_pi(front_t1);
+    let (s1, c1) = front_t1.sin_cos();
+    let radial = c1 * a.x + s1 * a.y; // cos φ on the front branch
+    let phi_front = a.z.atan2(radial);
+    // a = (c1·cφ, s1·cφ, sφ); normalising absorbs the tolerated deviation from a unit vector.
+    let len = a.z.hypot(radial);
+    let (sp, cp) = if len > 0.0 { (a.z / len, radial / len) } else { phi_front.sin_cos() };
+    let r_w_front = c1 * p.x + s1 * p.y - d5 * cp;
+    let z_w = p.z - d1 - d5 * sp;
+    let wrist_distance_mm = r_w_front.hypot(z_w);
+    let c3 = (r_w_front * r_w_front + z_w * z_w - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
     let mut solutions = Vec::with_capacity(4);
-    let mut wrist_distance_mm = 0.0;
-    for (branch, t1) in [(WaistBranch::Front, front_t1), (WaistBranch::Back, front_t1 + std::f64::consts::PI)] {
-        let t1 = wrap_pi(t1);
-        let (s1, c1) = t1.sin_cos();
-        let phi = a.z.atan2(c1 * a.x + s1 * a.y);
-        let (sp, cp) = phi.sin_cos();
-        let r_w = c1 * p.x + s1 * p.y - d5 * cp;
-        let z_w = p.z - d1 - d5 * sp;
-        wrist_distance_mm = r_w.hypot(z_w);
-        let mut c3 = (r_w * r_w + z_w * z_w - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
-        if !(c3.abs() <= 1.0 + C3_CLAMP_TOL) {
-            continue; // unreachable on this branch (the wrist distance is the same on both)
-        }
-        c3 = c3.clamp(-1.0, 1.0);
+    if c3.abs() <= 1.0 + C3_CLAMP_TOL {
+        let c3 = c3.clamp(-1.0, 1.0);
         let t3_mag = c3.acos();
-        let mut t5 = (s1 * n.x - c1 * n.y).atan2(s1 * o.x - c1 * o.y);
-        if let Some(cur) = current {
-            t5 = nearest_roll(t5, cur.rad[4], limits);
-        }
-        let elbows: &[(Elbow, f64)] =
-            if t3_mag == 0.0 { &[(Elbow::Down, 0.0)] } else { &[(Elbow::Down, -t3_mag), (Elbow::Up, t3_mag)] };
-        for &(elbow, t3) in elbows {
-            let t2 = wrap_pi(z_w.atan2(r_w) - (a3 * t3.sin()).atan2(a2 + a3 * t3.cos()));
-            let t4 = wrap_pi(phi - t2 - t3);
-            let joints = Joints { rad: [t1, t2, t3, t4, t5] };
-            solutions.push(IkSolution { joints, branch, elbow, violation: limits.violation(&joints) });
+        let s3_mag = (1.0 - c3 * c3).max(0.0).sqrt();
+        // β = atan2(a3·sin θ3, a2 + a3·cos θ3) for θ3 = +t3_mag; the down elbow has −β.
+        let beta_up = (a3 * s3_mag).atan2(a2 + a3 * c3);
+        let t5_front = (s1 * n.x - c1 * n.y).atan2(s1 * o.x - c1 * o.y);
+        for branch in [WaistBranch::Front, WaistBranch::Back] {
+            let (t1, phi, r_w, mut t5) = match branch {
+                WaistBranch::Front => (front_t1, phi_front, r_w_front, t5_front),
+                WaistBranch::Back => (
+                    wrap_pi(front_t1 + std::f64::consts::PI),
+                    wrap_pi(std::f64::consts::PI - phi_front),
+                    -r_w_front,
+                    wrap_pi(t5_front + std::f64::consts::PI),
+                ),
+            };
+            if let Some(cur) = current {
+                t5 = nearest_roll(t5, cur.rad[4], limits);
+            }
+            let gamma = z_w.atan2(r_w);
+            let elbows: &[(Elbow, f64, f64)] = if t3_mag == 0.0 {
+                &[(Elbow::Down, 0.0, 0.0)]
+            } else {
+                &[(Elbow::Down, -t3_mag, -beta_up), (Elbow::Up, t3_mag, beta_up)]
+            };
+            for &(elbow, t3, beta) in elbows {
+                let t2 = wrap_pi(gamma - beta);
+                let t4 = wrap_pi(phi - t2 - t3);
+                let joints = Joints { rad: [t1, t2, t3, t4, t5] };
+                solutions.push(IkSolution { joints, branch, elbow, violation: limits.violation(&joints) });
+            }
         }
     }
 

@@ -91,6 +91,9 @@ pub fn atan2_tol(numerator: f64, denominator: f64, tolerance: f64) -> Result<f64
 
 /// Wraps an angle into (−π, π].
 pub fn wrap_pi(angle_rad: f64) -> f64 {
+    if angle_rad > -PI && angle_rad <= PI {
+        return angle_rad; // the common case, without a division
+    }
     let mut a = angle_rad.rem_euclid(2.0 * PI); // [0, 2π)
     if a > PI {
         a -= 2.0 * PI;
