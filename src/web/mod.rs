@@ -20,9 +20,9 @@ pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
 
 use crate::kinematics::JOINT_COUNT;
 use crate::refusal::Lang;
-use crate::render::{A0_ARROW_MM_PER_UNIT, CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
+use crate::render::{CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
 use crate::teachbox::{Command, JogKey, Mode, MoveOrigin, Snapshot, Teachbox};
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::Mutex;
@@ -40,11 +40,6 @@ pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
 const SIMULATED_CONTEXT_LOSS_MS: i32 = 100;
 /// Wait after a failed GPU re-creation before the next try, milliseconds.
 pub const RECOVERY_RETRY_MS: f64 = 2000.0;
-/// Height of the Δ arc above the floor in the renderer, mm (the label sits at its end).
-const DELTA_ARC_LIFT_MM: f64 = 3.0;
-/// The renderer's Δ arc radius: this fraction of the shorter a⁰ arrow, at least the minimum.
-const DELTA_ARC_RADIUS_FRACTION: f64 = 0.72;
-const DELTA_ARC_MIN_RADIUS_MM: f64 = 40.0;
 
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
@@ -110,22 +105,6 @@ pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
         tcp_path_mm,
         straight_line_mm,
     }
-}
-
-/// Where the renderer's Δ arc ends (BKS mm, just above the floor): the place of the Δ label.
-pub fn delta_label_mm(overlay: &CorrectionOverlay) -> DVec3 {
-    let scale = f64::from(A0_ARROW_MM_PER_UNIT);
-    let uncorrected = overlay.a0_uncorrected * scale;
-    let corrected = overlay.a0_corrected * scale;
-    let centre = overlay.p0_new_mm.extend(DELTA_ARC_LIFT_MM);
-    if !(uncorrected.is_finite() && uncorrected.length() > 1e-3) {
-        return centre;
-    }
-    let radius =
-        (DELTA_ARC_RADIUS_FRACTION * uncorrected.length().min(corrected.length())).max(DELTA_ARC_MIN_RADIUS_MM);
-    let delta = if overlay.delta_rad.is_finite() { overlay.delta_rad } else { 0.0 };
-    let angle = uncorrected.y.atan2(uncorrected.x) + delta;
-    centre + (DVec2::from_angle(angle) * radius).extend(0.0)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -332,7 +311,7 @@ impl Inner {
         let project = |point_mm: DVec3| {
             self.camera.project_to_px(point_mm, self.size_px).filter(|p| p.is_finite()).map(|p| [p.x, p.y])
         };
-        let delta_label_px = correction_overlay(&snapshot).and_then(|overlay| project(delta_label_mm(&overlay)));
+        let delta_label_px = correction_overlay(&snapshot).and_then(|overlay| project(overlay.delta_label_mm()));
         let tcp_px = project(snapshot.base_from_tool.translation);
         if let serde_json::Value::Object(map) = &mut value {
             map.insert("backend".into(), self.backend.name().into());
