@@ -1,0 +1,702 @@
+// RM-501 Teachbox page: loads the wasm handle (WebGPU bundle, else the WebGL2 one), wires the
+// pendant, the 3D view's pointer/keyboard input and the readouts, and runs the frame loop.
+//
+// URL parameters: `?backend=webgl2` forces the WebGL2 path (hides navigator.gpu from wgpu),
+// `?backend=webgpu` allows only WebGPU; `?lang=de|en` picks the language.
+// After load: `window.teachbox` is the handle (see README "Scripting the page"),
+// `window.rm501FirstFrameMs` the time from navigation to the first rendered frame.
+
+import { applyLanguage, LANGS, t } from './i18n.js';
+import { JointPlot } from './plot.js';
+
+/** Press longer than this and a jog key jogs continuously (hold-to-jog). */
+const HOLD_DELAY_MS = 300;
+/** Joint ranges of the RM-501 in degrees (shown next to the angles). */
+const JOINT_RANGES_DEG = [[-150, 150], [-30, 100], [-90, 0], [-90, 90], [-180, 180]];
+/** Wheel zoom per pixel of wheel delta. */
+const WHEEL_ZOOM_PER_PX = 0.0015;
+
+const params = new URLSearchParams(location.search);
+const forcedBackend = params.get('backend');
+const $ = (selector) => document.querySelector(selector);
+const $$ = (selector) => [...document.querySelectorAll(selector)];
+
+let lang = initialLanguage();
+applyLanguage(document, lang);
+applyJointNames();
+
+function initialLanguage() {
+  const fromUrl = params.get('lang');
+  if (LANGS.includes(fromUrl)) return fromUrl;
+  try {
+    const stored = localStorage.getItem('rm501.lang');
+    if (LANGS.includes(stored)) return stored;
+  } catch {
+    // storage blocked: fine
+  }
+  return (navigator.language ?? '').toLowerCase().startsWith('en') ? 'en' : 'de';
+}
+
+function applyJointNames() {
+  const names = t(lang, 'joint_names');
+  for (const element of $$('[data-joint-name]')) element.textContent = names[Number(element.dataset.jointName)];
+  for (const button of $$('[data-lang-set]')) button.setAttribute('aria-pressed', String(button.dataset.langSet === lang));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loading: WebGPU bundle when an adapter exists, else (or when it fails) the WebGL2 bundle.
+
+async function webgpuAdapterAvailable() {
+  if (!navigator.gpu) return false;
+  try {
+    return (await navigator.gpu.requestAdapter()) !== null;
+  } catch {
+    return false;
+  }
+}
+
+// A canvas that had a context of one kind cannot get another: swap in a fresh one.
+function freshCanvas(old) {
+  const canvas = old.cloneNode(false);
+  old.replaceWith(canvas);
+  return canvas;
+}
+
+function sizeCanvas(canvas) {
+  const dpr = window.devicePixelRatio || 1;
+  canvas.width = Math.max(1, Math.round(canvas.clientWidth * dpr));
+  canvas.height = Math.max(1, Math.round(canvas.clientHeight * dpr));
+}
+
+async function createHandle() {
+  let canvas = $('#scene');
+  sizeCanvas(canvas);
+  const bundles = [];
+  if (forcedBackend === 'webgl2') {
+    // wgpu picks WebGPU whenever navigator.gpu offers an adapter; hide it to force WebGL2.
+    Object.defineProperty(navigator, 'gpu', { value: undefined, configurable: true });
+  } else if (await webgpuAdapterAvailable()) {
+    bundles.push('webgpu');
+  }
+  if (forcedBackend !== 'webgpu') bundles.push('webgl');
+  const errors = [];
+  for (const bundle of bundles) {
+    try {
+      const module = await import(`./pkg/${bundle}/rm501_teachbox.js`);
+      await module.default();
+      const handle = await module.Teachbox.create(canvas);
+      return { handle, canvas };
+    } catch (error) {
+      errors.push(`pkg/${bundle}: ${error?.message ?? error}`);
+      canvas = freshCanvas(canvas);
+      sizeCanvas(canvas);
+    }
+  }
+  if (bundles.length === 0) errors.push(`no bundle fits ?backend=${forcedBackend}`);
+  throw new Error(errors.join('\n'));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Formatting
+
+function fmt(value, digits) {
+  if (value === null || value === undefined || Number.isNaN(value)) return '—';
+  const rounded = Math.abs(value) < 0.5 * 10 ** -digits ? 0 : value;
+  return rounded.toFixed(digits).replace('-', '−');
+}
+
+function fmtExp(value) {
+  if (value === null || value === undefined) return '—';
+  if (Math.abs(value) < 1e-12) return '0';
+  if (Math.abs(value) >= 0.01) return fmt(value, 4);
+  return value.toExponential(2).replace('-', '−').replace('e', '·10^').replace('^+', '^');
+}
+
+function el(tag, props = {}, ...children) {
+  const element = document.createElement(tag);
+  for (const [key, value] of Object.entries(props)) {
+    if (key === 'class') element.className = value;
+    else if (key === 'text') element.textContent = value;
+    else if (key.startsWith('data-') || key === 'title' || key === 'type') element.setAttribute(key, value);
+    else element[key] = value;
+  }
+  for (const child of children) if (child !== null && child !== undefined) element.append(child);
+  return element;
+}
+
+// A 3×4 frame as a 4×4 matrix S with column heads n o a p.
+function renderMatrix(container, rows, { changed = [], mark = 'changed' } = {}) {
+  const isChanged = new Set(changed.map(([r, c]) => `${r},${c}`));
+  const cells = [];
+  for (const head of ['n', 'o', 'a', 'p']) cells.push(el('span', { class: 'h', text: head }));
+  rows.forEach((row, r) => {
+    row.forEach((value, c) => {
+      const classes = ['c'];
+      if (c === 3) classes.push('p');
+      if (isChanged.has(`${r},${c}`)) classes.push(mark);
+      cells.push(el('span', { class: classes.join(' '), text: c === 3 ? fmt(value, 2) : fmt(value, 4) }));
+    });
+  });
+  for (const value of ['0', '0', '0', '1']) cells.push(el('span', { class: 'c zero', text: value }));
+  container.replaceChildren(...cells);
+}
+
+function jogKeyLabel(key) {
+  if (!key) return '';
+  if (key.axis) return key.axis.toUpperCase();
+  if (key.joint !== undefined) return `J${key.joint + 1}`;
+  return '';
+}
+
+function originText(origin) {
+  if (!origin) return '';
+  switch (origin.kind) {
+    case 'jog': {
+      const unit = origin.key?.axis ? ' mm' : '°';
+      return `${t(lang, 'origin_jog')} ${jogKeyLabel(origin.key)}${origin.sign < 0 ? '−' : '+'} ${fmt(origin.step, origin.step < 1 ? 1 : 0)}${unit}`;
+    }
+    case 'hold':
+      return `${t(lang, 'origin_hold')} ${jogKeyLabel(origin.key)}${origin.sign < 0 ? '−' : '+'}`;
+    case 'home':
+      return t(lang, 'origin_home');
+    case 'move_to':
+      return t(lang, 'origin_move_to');
+    case 'go_to':
+      return `${t(lang, 'origin_go_to')} „${origin.name}“`;
+    default:
+      return origin.kind ?? '';
+  }
+}
+
+// Whether the plan was an XYZ move (then `state().correction` belongs to it).
+function planIsXyz(plan) {
+  return Boolean(plan && (plan.origin?.kind === 'jog' || plan.origin?.kind === 'hold') && plan.origin.key?.axis);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Readouts: each section redraws only when its signature changed.
+
+class Readouts {
+  constructor(handle, canvas) {
+    this.handle = handle;
+    this.canvas = canvas;
+    this.signatures = new Map();
+    this.plot = new JointPlot($('#plot'));
+    this.plotMode = $('#plot-mode');
+    this.deltaLabel = $('#delta-label');
+  }
+
+  // Runs `render` when `signature` differs from the last one for `name`.
+  changed(name, signature) {
+    if (this.signatures.get(name) === signature) return false;
+    this.signatures.set(name, signature);
+    return true;
+  }
+
+  invalidate() {
+    this.signatures.clear();
+  }
+
+  update(state) {
+    this.status(state);
+    this.modeAndStep(state);
+    this.joints(state);
+    this.pose(state);
+    this.correction(state);
+    this.deltaOverlay(state);
+    this.ik(state);
+    this.motion(state);
+    this.plotView(state);
+    this.positions(state);
+    this.settings(state);
+  }
+
+  status(state) {
+    const text = state.error ?? state.message ?? null;
+    if (this.changed('status', `${lang}|${state.error}|${state.message}`)) {
+      const box = $('#status');
+      box.classList.toggle('error', Boolean(state.error));
+      box.classList.toggle('note', !state.error && Boolean(state.message));
+      $('#status-text').textContent = state.error
+        ? `${state.error} ${t(lang, 'robot_stays')}`
+        : text ?? t(lang, 'ready');
+      $('#status-clear').hidden = !text;
+    }
+    const motionKey = state.holding ? 'holding' : state.moving ? 'moving' : 'at_rest';
+    if (this.changed('motion-flag', `${lang}|${motionKey}|${state.waiting}`)) {
+      const flag = $('#status-motion');
+      flag.textContent = `● ${t(lang, motionKey)}${state.waiting ? ` · ${t(lang, 'waiting')}` : ''}`;
+      flag.classList.toggle('moving', motionKey !== 'at_rest');
+    }
+  }
+
+  modeAndStep(state) {
+    if (this.changed('mode', `${state.mode}|${state.step}|${state.step_unit}`)) {
+      for (const button of $$('[data-mode]')) button.setAttribute('aria-pressed', String(button.dataset.mode === state.mode));
+      $('#jog-xyz').hidden = state.mode !== 'xyz';
+      $('#jog-joint').hidden = state.mode !== 'joint';
+      $('#step-unit').textContent = state.step_unit === 'mm' ? 'mm' : '°';
+      for (const button of $$('[data-step]')) {
+        button.setAttribute('aria-pressed', String(Math.abs(Number(button.dataset.step) - state.step) < 1e-12));
+      }
+    }
+  }
+
+  joints(state) {
+    const j = state.joints_deg;
+    if (this.changed('joints', j.join(','))) {
+      const body = $('#joints-table tbody');
+      body.replaceChildren(
+        ...j.map((value, i) => el('tr', {},
+          el('th', { text: `θ${i + 1}` }),
+          el('td', { text: `${fmt(value, 3)}°` }),
+          el('td', { class: 'limit', text: `${JOINT_RANGES_DEG[i][0]}…${JOINT_RANGES_DEG[i][1]}` }))),
+      );
+      for (const output of $$('[data-joint-angle]')) output.textContent = `${fmt(j[Number(output.dataset.jointAngle)], 2)}°`;
+    }
+    const p = state.tcp_mm;
+    if (this.changed('tcp', p.join(','))) {
+      $('#tcp-table tbody').replaceChildren(
+        ...['x', 'y', 'z'].map((axis, i) => el('tr', {}, el('th', { text: `p${axis}` }), el('td', { text: `${fmt(p[i], 2)} mm` }))),
+      );
+    }
+  }
+
+  pose(state) {
+    if (this.changed('pose', JSON.stringify(state.frame))) {
+      renderMatrix($('#matrix-now'), state.frame);
+      $('#residual-now').textContent = `${fmtExp(state.degeneracy_residual_mm)} mm`;
+    }
+  }
+
+  correction(state) {
+    const c = state.correction;
+    const stale = Boolean(c) && !planIsXyz(state.plan);
+    if (!this.changed('correction', `${lang}|${stale}|${JSON.stringify(c)}`)) return;
+    $('#correction-none').hidden = Boolean(c);
+    $('#correction-body').hidden = !c;
+    $('#correction-stale').hidden = !stale;
+    $('#correction-box').classList.toggle('is-stale', stale);
+    if (!c) return;
+    const [title, explanation] = t(lang, 'cases')[c.case] ?? [c.case, ''];
+    const caseBox = $('#correction-case');
+    caseBox.classList.toggle('warn', c.case !== 'normal');
+    caseBox.replaceChildren(el('b', { text: `${t(lang, 'case')}: ${title}` }), explanation);
+    const undefinedText = lang === 'de' ? 'undefiniert (ATAN2_ERROR)' : 'undefined (ATAN2_ERROR)';
+    const angle = (v) => (v === null || v === undefined ? undefinedText : `${fmt(v, 4)}°`);
+    const rows = [
+      ['alpha', angle(c.alpha_deg)],
+      ['alpha_prime', angle(c.alpha_prime_deg)],
+      ['delta_literal', angle(c.delta_literal_deg)],
+      ['delta_applied', `${fmt(c.delta_deg, 4)}°`, 'applied'],
+      ['residual_before', `${fmtExp(c.residual_uncorrected_mm)} mm`],
+      ['residual_after', `${fmtExp(c.residual_target_mm)} mm`],
+    ];
+    $('#correction-angles tbody').replaceChildren(
+      ...rows.map(([key, value, cls]) => el('tr', { class: cls ?? '' }, el('th', { text: t(lang, key) }), el('td', { text: value }))),
+    );
+    renderMatrix($('#matrix-from'), c.frame_from, { changed: c.changed_elements, mark: 'was-changed' });
+    renderMatrix($('#matrix-target'), c.frame_target, { changed: c.changed_elements });
+    renderMatrix($('#matrix-uncorrected'), c.frame_uncorrected, { changed: [[0, 3], [1, 3], [2, 3]], mark: 'was-changed' });
+  }
+
+  deltaOverlay(state) {
+    const c = state.correction;
+    const at = state.overlay?.delta_label_px;
+    const show = Boolean(c && at && planIsXyz(state.plan));
+    const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
+    const x = show ? Math.round(at[0] * scale) : 0;
+    const y = show ? Math.round(at[1] * scale) : 0;
+    if (!this.changed('delta-label', show ? `${x},${y},${c.delta_deg}` : 'hidden')) return;
+    this.deltaLabel.hidden = !show;
+    if (show) {
+      this.deltaLabel.textContent = `Δ = ${fmt(c.delta_deg, 3)}°`;
+      this.deltaLabel.style.left = `${x}px`;
+      this.deltaLabel.style.top = `${y}px`;
+    }
+  }
+
+  ik(state) {
+    const ik = state.ik;
+    const target = state.plan?.target_deg;
+    if (!this.changed('ik', `${lang}|${JSON.stringify(ik)}|${target}`)) return;
+    const box = $('#ik-readout');
+    if (!ik) {
+      box.replaceChildren(el('p', { class: 'muted', text: t(lang, 'ik_none') }));
+      return;
+    }
+    const items = ik.solutions_deg.map((solution, i) => {
+      const inLimits = ik.within_limits[i];
+      const chosen = target && solution.every((v, k) => Math.abs(v - target[k]) < 1e-6);
+      return el('li', {},
+        `(${solution.map((v) => fmt(v, 2)).join(', ')})° `,
+        el('span', { class: inLimits ? 'ok' : 'bad', text: inLimits ? `✓ ${t(lang, 'in_limits')}` : `✗ ${t(lang, 'out_of_limits')}` }),
+        chosen ? el('span', { class: 'ok', text: lang === 'de' ? ' → gewählt' : ' → chosen' }) : null);
+    });
+    box.replaceChildren(...[
+      el('div', { class: `kind ${ik.kind}`, text: t(lang, 'ik_kinds')[ik.kind] ?? ik.kind }),
+      ik.reason ? el('div', { class: 'reason', text: ik.reason }) : null,
+      items.length ? el('ol', {}, ...items) : null,
+    ].filter(Boolean));
+  }
+
+  motion(state) {
+    const plan = state.plan;
+    if (!this.changed('plan', plan ? `${lang}|${plan.elapsed_secs}|${plan.duration_secs}|${plan.finished}|${plan.leading_joint}` : `${lang}|none`)) return;
+    const box = $('#motion-readout');
+    if (!plan) {
+      box.replaceChildren(el('span', { class: 'muted', text: t(lang, 'no_move') }));
+      return;
+    }
+    const line = (key, value) => el('div', {}, `${t(lang, key)}: `, el('b', { text: value }));
+    box.replaceChildren(
+      el('div', { text: originText(plan.origin) }),
+      line('leading', plan.leading_joint ? `J${plan.leading_joint}` : '—'),
+      line('duration', `${fmt(plan.duration_secs, 3)} s`),
+      line('elapsed', `${fmt(Math.min(plan.elapsed_secs, plan.duration_secs || plan.elapsed_secs), 3)} s`),
+      line('progress', fmt(plan.progress, 3)),
+    );
+  }
+
+  plotView(state) {
+    const plan = state.plan;
+    const mode = this.plotMode.value;
+    const rect = this.plot.canvas.getBoundingClientRect();
+    const signature = plan
+      ? `${lang}|${mode}|${rect.width}x${rect.height}|${plan.samples.length}|${plan.start_deg}|${plan.target_deg}|${plan.elapsed_secs}`
+      : `${lang}|${rect.width}x${rect.height}|none`;
+    if (!this.changed('plot', signature)) return;
+    this.plot.draw(plan, {
+      mode,
+      leadingJoint: plan?.leading_joint ?? null,
+      texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved') },
+    });
+  }
+
+  positions(state) {
+    if (!this.changed('positions', `${lang}|${JSON.stringify(state.positions)}`)) return;
+    $('#position-list').replaceChildren(
+      ...state.positions.map((position) => el('li', {},
+        el('span', { text: position.name }),
+        el('button', { type: 'button', 'data-goto': position.name, text: t(lang, 'goto') }),
+        el('button', { type: 'button', 'data-delete': position.name, text: t(lang, 'delete'), title: t(lang, 'delete') }),
+        el('small', { text: `(${position.joints_deg.map((v) => fmt(v, 1)).join(', ')})°` }))),
+    );
+  }
+
+  settings(state) {
+    const slider = $('#override');
+    if (this.changed('override', String(state.override_percent))) {
+      if (document.activeElement !== slider) slider.value = String(state.override_percent);
+      $('#override-value').textContent = `${fmt(state.override_percent, 0)} %`;
+    }
+    const tool = $('#tool-mm');
+    if (this.changed('tool', String(state.tool_mm)) && document.activeElement !== tool) tool.value = String(state.tool_mm);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input: jog keys (click = one step, hold = continuous), pendant buttons, keyboard, camera.
+
+class JogPress {
+  constructor(handle) {
+    this.handle = handle;
+    this.active = null;
+  }
+
+  press(name, source, button = null) {
+    this.release(false);
+    const press = { name, source, button, holding: false, timer: null };
+    press.timer = setTimeout(() => {
+      press.timer = null;
+      press.holding = true;
+      this.handle.holdStart(name);
+    }, HOLD_DELAY_MS);
+    button?.classList.add('pressed');
+    this.active = press;
+  }
+
+  // commit: a short press jogs one step; false (pointer left, blur) cancels it.
+  release(commit = true) {
+    const press = this.active;
+    if (!press) return;
+    this.active = null;
+    press.button?.classList.remove('pressed');
+    if (press.timer !== null) {
+      clearTimeout(press.timer);
+      if (commit) this.handle.jog(press.name);
+    } else if (press.holding) {
+      this.handle.holdStop();
+    }
+  }
+
+  releaseSource(source, commit = true) {
+    if (this.active?.source === source) this.release(commit);
+  }
+}
+
+function wirePendant(handle, readouts, jogPress) {
+  for (const button of $$('[data-jog]')) {
+    const name = button.dataset.jog;
+    const source = `button:${name}`;
+    button.addEventListener('pointerdown', (event) => {
+      if (event.button !== 0) return;
+      event.preventDefault();
+      // Touch captures the pointer implicitly; release it so sliding off the key stops the jog.
+      if (button.hasPointerCapture?.(event.pointerId)) button.releasePointerCapture(event.pointerId);
+      jogPress.press(name, source, button);
+    });
+    button.addEventListener('pointerup', () => jogPress.releaseSource(source, true));
+    button.addEventListener('pointercancel', () => jogPress.releaseSource(source, false));
+    button.addEventListener('pointerleave', () => jogPress.releaseSource(source, false));
+    button.addEventListener('contextmenu', (event) => event.preventDefault());
+    // Keyboard activation (Enter on a focused key) has no pointer events: one step.
+    button.addEventListener('click', (event) => {
+      if (event.detail === 0) handle.jog(name);
+    });
+  }
+  window.addEventListener('blur', () => jogPress.release(false));
+  document.addEventListener('visibilitychange', () => {
+    if (document.hidden) jogPress.release(false);
+  });
+
+  const stop = $('[data-action="stop"]');
+  stop.addEventListener('pointerdown', () => handle.stop());
+  stop.addEventListener('click', (event) => {
+    if (event.detail === 0) handle.stop();
+  });
+
+  for (const button of $$('[data-mode]')) button.addEventListener('click', () => handle.setMode(button.dataset.mode));
+  for (const button of $$('[data-step]')) button.addEventListener('click', () => handle.setStep(Number(button.dataset.step)));
+  for (const button of $$('[data-view]')) button.addEventListener('click', () => handle.setView(button.dataset.view));
+  $('#override').addEventListener('input', (event) => handle.setOverride(Number(event.target.value)));
+  $('[data-action="home"]').addEventListener('click', () => handle.home());
+  $('#status-clear').addEventListener('click', () => handle.clearMessage());
+
+  const targetInputs = [1, 2, 3, 4, 5].map((i) => $(`#target-j${i}`));
+  const takeCurrent = () => {
+    const joints = handle.state().joints_deg;
+    targetInputs.forEach((input, i) => {
+      input.value = String(Math.round(joints[i] * 1000) / 1000);
+    });
+  };
+  takeCurrent();
+  $('[data-action="take-current"]').addEventListener('click', takeCurrent);
+  $('[data-action="move-to"]').addEventListener('click', () => {
+    handle.moveToJoints(targetInputs.map((input) => input.valueAsNumber));
+  });
+  for (const input of targetInputs) {
+    input.addEventListener('keydown', (event) => {
+      if (event.key === 'Enter') handle.moveToJoints(targetInputs.map((field) => field.valueAsNumber));
+    });
+  }
+
+  $('#store-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    const name = $('#position-name');
+    if (handle.store(name.value) === null) name.value = '';
+  });
+  $('#position-list').addEventListener('click', (event) => {
+    const goto = event.target.closest('[data-goto]');
+    const remove = event.target.closest('[data-delete]');
+    if (goto) handle.goTo(goto.dataset.goto);
+    if (remove) handle.delete(remove.dataset.delete);
+  });
+  $('#tool-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    handle.setTool($('#tool-mm').valueAsNumber);
+    $('#tool-mm').blur();
+  });
+
+  for (const button of $$('[data-lang-set]')) {
+    button.addEventListener('click', () => {
+      lang = button.dataset.langSet;
+      try {
+        localStorage.setItem('rm501.lang', lang);
+      } catch {
+        // storage blocked: the choice lasts for this page only
+      }
+      applyLanguage(document, lang);
+      applyJointNames();
+      handle.setLanguage(lang);
+      readouts.invalidate();
+    });
+  }
+  $('#plot-mode').addEventListener('change', () => readouts.invalidate());
+}
+
+const LETTER_JOGS = { q: 'x+', a: 'x-', w: 'y+', s: 'y-', e: 'z+', d: 'z-' };
+
+function isTyping(target) {
+  return target instanceof HTMLElement && (target.isContentEditable || ['INPUT', 'TEXTAREA', 'SELECT'].includes(target.tagName));
+}
+
+function wireKeyboard(handle, jogPress) {
+  document.addEventListener('keydown', (event) => {
+    if (event.ctrlKey || event.metaKey || event.altKey) return;
+    if (event.key === 'Escape') {
+      handle.stop();
+      jogPress.release(false);
+      return;
+    }
+    if (isTyping(event.target)) return;
+    if (event.key === ' ' || event.code === 'Space') {
+      event.preventDefault();
+      handle.stop();
+      jogPress.release(false);
+      return;
+    }
+    const digit = /^Digit([1-5])$/.exec(event.code);
+    const jog = digit ? `j${digit[1]}${event.shiftKey ? '-' : '+'}` : LETTER_JOGS[event.key.toLowerCase()];
+    if (jog) {
+      event.preventDefault();
+      if (!event.repeat) jogPress.press(jog, `key:${event.code}`);
+      return;
+    }
+    if (event.repeat) return;
+    const key = event.key.toLowerCase();
+    if (key === 'h') handle.home();
+    if (key === 'm') handle.setMode(handle.state().mode === 'xyz' ? 'joint' : 'xyz');
+  });
+  document.addEventListener('keyup', (event) => {
+    if (event.code === 'Space' && !isTyping(event.target)) event.preventDefault();
+    jogPress.releaseSource(`key:${event.code}`, true);
+  });
+}
+
+function wireCamera(handle, canvas) {
+  const pointers = new Map();
+  let panning = false;
+  const dpr = () => window.devicePixelRatio || 1;
+  const centroid = () => {
+    const list = [...pointers.values()];
+    return {
+      x: list.reduce((sum, p) => sum + p.x, 0) / list.length,
+      y: list.reduce((sum, p) => sum + p.y, 0) / list.length,
+      spread: list.length === 2 ? Math.hypot(list[0].x - list[1].x, list[0].y - list[1].y) : 0,
+    };
+  };
+  canvas.addEventListener('pointerdown', (event) => {
+    canvas.setPointerCapture(event.pointerId);
+    pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+    panning = event.button === 1 || event.button === 2 || event.shiftKey;
+    canvas.classList.add('dragging');
+    event.preventDefault();
+  });
+  canvas.addEventListener('pointermove', (event) => {
+    const previous = pointers.get(event.pointerId);
+    if (!previous) return;
+    if (pointers.size === 1) {
+      const dx = (event.clientX - previous.x) * dpr();
+      const dy = (event.clientY - previous.y) * dpr();
+      pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+      if (dx === 0 && dy === 0) return;
+      if (panning || event.shiftKey) handle.pan(dx, dy);
+      else handle.orbit(dx, dy);
+      return;
+    }
+    const before = centroid();
+    pointers.set(event.pointerId, { x: event.clientX, y: event.clientY });
+    const after = centroid();
+    if (after.x !== before.x || after.y !== before.y) handle.pan((after.x - before.x) * dpr(), (after.y - before.y) * dpr());
+    if (before.spread > 0 && after.spread > 0 && after.spread !== before.spread) handle.zoom(after.spread / before.spread);
+  });
+  const end = (event) => {
+    pointers.delete(event.pointerId);
+    if (pointers.size === 0) canvas.classList.remove('dragging');
+  };
+  canvas.addEventListener('pointerup', end);
+  canvas.addEventListener('pointercancel', end);
+  canvas.addEventListener('contextmenu', (event) => event.preventDefault());
+  canvas.addEventListener('wheel', (event) => {
+    event.preventDefault();
+    const pixels = event.deltaMode === 1 ? event.deltaY * 16 : event.deltaMode === 2 ? event.deltaY * 400 : event.deltaY;
+    handle.zoom(Math.exp(-pixels * WHEEL_ZOOM_PER_PX));
+  }, { passive: false });
+}
+
+function wireResize(handle, canvas) {
+  const apply = (width, height) => {
+    const w = Math.max(1, Math.round(width));
+    const h = Math.max(1, Math.round(height));
+    if (canvas.width !== w || canvas.height !== h) {
+      canvas.width = w;
+      canvas.height = h;
+    }
+    handle.resize(w, h);
+  };
+  const observer = new ResizeObserver((entries) => {
+    for (const entry of entries) {
+      const device = entry.devicePixelContentBoxSize?.[0];
+      if (device) {
+        apply(device.inlineSize, device.blockSize);
+      } else {
+        const dpr = window.devicePixelRatio || 1;
+        apply(entry.contentRect.width * dpr, entry.contentRect.height * dpr);
+      }
+    }
+  });
+  try {
+    observer.observe(canvas, { box: 'device-pixel-content-box' });
+  } catch {
+    observer.observe(canvas);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+function showFatal(error) {
+  $('#gpu-error').hidden = false;
+  $('#gpu-error-detail').textContent = String(error?.message ?? error);
+  $('#backend-badge').textContent = '—';
+  const status = $('#status');
+  status.classList.add('error');
+  $('#status-text').textContent = t(lang, 'no_gpu_title');
+}
+
+async function main() {
+  let created;
+  try {
+    created = await createHandle();
+  } catch (error) {
+    showFatal(error);
+    return;
+  }
+  const { handle, canvas } = created;
+  window.teachbox = handle;
+  handle.setLanguage(lang);
+  const backend = handle.backend;
+  $('#backend-badge').textContent = backend === 'webgl2' ? 'WebGL2' : backend === 'webgpu' ? 'WebGPU' : String(backend);
+  document.body.dataset.backend = backend;
+
+  const readouts = new Readouts(handle, canvas);
+  const jogPress = new JogPress(handle);
+  wireResize(handle, canvas);
+  wireCamera(handle, canvas);
+  wirePendant(handle, readouts, jogPress);
+  wireKeyboard(handle, jogPress);
+
+  let firstFrame = true;
+  let panicShown = false;
+  const loop = (time) => {
+    handle.frame(time);
+    if (firstFrame) {
+      firstFrame = false;
+      window.rm501FirstFrameMs = performance.now();
+    }
+    if (handle.hasPanicked()) {
+      if (!panicShown) {
+        panicShown = true;
+        $('#status').classList.add('error');
+        $('#status-text').textContent =
+          lang === 'de' ? 'Interner Fehler (panic) – bitte die Seite neu laden.' : 'Internal error (panic) – please reload the page.';
+      }
+      return;
+    }
+    readouts.update(handle.state());
+    requestAnimationFrame(loop);
+  };
+  requestAnimationFrame(loop);
+}
+
+main();

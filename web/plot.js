@@ -1,0 +1,155 @@
+// The joint-angle plot: θ1…θ5 over time for the current or last move (`state().plan.samples`,
+// rows [t_secs, θ1…θ5 in degrees]) with a cursor at `plan.elapsed_secs`. "Normalised" draws
+// (θᵢ − θᵢ,start)/Δθᵢ, which for a synchronous move is the one shared path s(t): every curve
+// lies on top of the others, starting and stopping at the same instant. "Change" draws
+// θᵢ − θᵢ,start: every curve starts at 0 and reaches its own Δθᵢ at the same time T.
+
+export const JOINT_COLORS = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e'];
+
+const PAD = { left: 46, right: 10, top: 10, bottom: 24 };
+
+// Draws into a 2D canvas, resizing its backing store to CSS size × devicePixelRatio.
+export class JointPlot {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.context = canvas.getContext('2d');
+    this.cssWidth = 0;
+    this.cssHeight = 0;
+  }
+
+  // Matches the backing store to the element size; returns whether it changed.
+  fit() {
+    const rect = this.canvas.getBoundingClientRect();
+    const dpr = window.devicePixelRatio || 1;
+    const width = Math.max(1, Math.round(rect.width));
+    const height = Math.max(1, Math.round(rect.height));
+    if (width === this.cssWidth && height === this.cssHeight && this.dpr === dpr) return false;
+    this.cssWidth = width;
+    this.cssHeight = height;
+    this.dpr = dpr;
+    this.canvas.width = Math.round(width * dpr);
+    this.canvas.height = Math.round(height * dpr);
+    return true;
+  }
+
+  // plan: state().plan or null; mode: 'angle' | 'change' | 'normalised'; texts: { empty, unmoved }.
+  draw(plan, { mode, texts, leadingJoint }) {
+    const normalised = mode === 'normalised';
+    const change = mode === 'change';
+    this.fit();
+    const g = this.context;
+    const { cssWidth: w, cssHeight: h, dpr } = this;
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.clearRect(0, 0, w, h);
+    g.font = '11px system-ui, sans-serif';
+    const samples = plan?.samples ?? [];
+    if (samples.length < 2) {
+      g.fillStyle = '#5d6670';
+      g.fillText(texts.empty, PAD.left, h / 2);
+      return;
+    }
+    const start = samples[0];
+    const end = samples[samples.length - 1];
+    const spans = [1, 2, 3, 4, 5].map((i) => end[i] - start[i]);
+    const moved = spans.map((d) => Math.abs(d) > 1e-9);
+    const value = (row, i) => {
+      if (normalised) return (row[i] - start[i]) / spans[i - 1];
+      return change ? row[i] - start[i] : row[i];
+    };
+
+    const t0 = samples[0][0];
+    const t1 = Math.max(samples[samples.length - 1][0], plan.duration_secs ?? 0, t0 + 1e-6);
+    let lo = Infinity;
+    let hi = -Infinity;
+    if (normalised) {
+      lo = 0;
+      hi = 1;
+    } else {
+      for (const row of samples) {
+        for (let i = 1; i <= 5; i += 1) {
+          lo = Math.min(lo, value(row, i));
+          hi = Math.max(hi, value(row, i));
+        }
+      }
+      const margin = Math.max((hi - lo) * 0.08, change ? 0.05 : 1);
+      lo -= margin;
+      hi += margin;
+    }
+    const x = (t) => PAD.left + ((t - t0) / (t1 - t0)) * (w - PAD.left - PAD.right);
+    const y = (v) => h - PAD.bottom - ((v - lo) / (hi - lo)) * (h - PAD.top - PAD.bottom);
+
+    // Axes and grid.
+    g.strokeStyle = '#d5dbe2';
+    g.fillStyle = '#5d6670';
+    g.lineWidth = 1;
+    const ticks = niceTicks(lo, hi, 5);
+    g.textAlign = 'right';
+    for (const v of ticks) {
+      g.beginPath();
+      g.moveTo(PAD.left, y(v));
+      g.lineTo(w - PAD.right, y(v));
+      g.stroke();
+      g.fillText(normalised ? v.toFixed(1) : `${change && v > 0 ? '+' : ''}${formatTick(v)}°`, PAD.left - 4, y(v) + 3);
+    }
+    g.textAlign = 'center';
+    for (const v of niceTicks(t0, t1, 6)) {
+      g.fillText(`${formatTick(v)} s`, x(v), h - PAD.bottom + 14);
+    }
+    g.strokeStyle = '#8a939d';
+    g.strokeRect(PAD.left, PAD.top, w - PAD.left - PAD.right, h - PAD.top - PAD.bottom);
+
+    // The curves (the leading joint a bit thicker).
+    for (let i = 1; i <= 5; i += 1) {
+      if (normalised && !moved[i - 1]) continue;
+      g.strokeStyle = JOINT_COLORS[i - 1];
+      g.lineWidth = leadingJoint === i ? 3 : 1.8;
+      g.setLineDash(normalised && i > 1 ? [6 + i, 3] : []);
+      g.beginPath();
+      samples.forEach((row, k) => {
+        const px = x(row[0]);
+        const py = y(value(row, i));
+        if (k === 0) g.moveTo(px, py);
+        else g.lineTo(px, py);
+      });
+      g.stroke();
+    }
+    g.setLineDash([]);
+
+    // Cursor at the elapsed time.
+    const elapsed = Math.min(Math.max(plan.elapsed_secs ?? 0, t0), t1);
+    g.strokeStyle = '#20262e';
+    g.lineWidth = 1;
+    g.beginPath();
+    g.moveTo(x(elapsed), PAD.top);
+    g.lineTo(x(elapsed), h - PAD.bottom);
+    g.stroke();
+
+    // Legend (top left inside the frame).
+    g.textAlign = 'left';
+    let lx = PAD.left + 6;
+    for (let i = 1; i <= 5; i += 1) {
+      const label = normalised && !moved[i - 1] ? `J${i} (${texts.unmoved})` : `J${i}${leadingJoint === i ? ' ★' : ''}`;
+      g.fillStyle = JOINT_COLORS[i - 1];
+      g.fillRect(lx, PAD.top + 5, 12, 3);
+      g.fillStyle = '#1b1f24';
+      g.fillText(label, lx + 15, PAD.top + 10);
+      lx += g.measureText(label).width + 28;
+    }
+  }
+}
+
+function niceTicks(lo, hi, count) {
+  const span = hi - lo;
+  if (!(span > 0)) return [lo];
+  const raw = span / count;
+  const magnitude = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * magnitude).find((s) => s >= raw) ?? raw;
+  const ticks = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return ticks;
+}
+
+function formatTick(v) {
+  if (Math.abs(v) >= 10 || Number.isInteger(v)) return String(Math.round(v * 100) / 100);
+  return String(Number(v.toPrecision(3)));
+}
