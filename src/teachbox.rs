@@ -750,6 +750,9 @@ impl Snapshot {
                 Lang::De => "de",
             },
             tool_mm: self.robot.geometry.tool_mm,
+            limits_deg: std::array::from_fn(|i| {
+                [self.robot.limits.min_rad[i].to_degrees(), self.robot.limits.max_rad[i].to_degrees()]
+            }),
             correction: self.correction.as_ref().map(Correction::report),
             ik: self.ik.as_ref().map(IkReport::from),
             plan: self.motion.as_ref().map(PlanReport::from),
@@ -852,6 +855,8 @@ pub struct UiState {
     pub override_percent: f64,
     pub lang: &'static str,
     pub tool_mm: f64,
+    /// Joint ranges, [min, max] in degrees per joint.
+    pub limits_deg: [[f64; 2]; JOINT_COUNT],
     pub correction: Option<crate::correction::CorrectionReport>,
     pub ik: Option<IkReport>,
     pub plan: Option<PlanReport>,

@@ -135,7 +135,7 @@ async fn settle(handle: &TeachboxHandle, time_ms: &mut f64) -> JsValue {
     panic!("the move did not finish within {MAX_FRAMES} frames");
 }
 
-const STATE_FIELDS: [&str; 21] = [
+const STATE_FIELDS: [&str; 22] = [
     "mode",
     "joints_deg",
     "tcp_mm",
@@ -149,6 +149,7 @@ const STATE_FIELDS: [&str; 21] = [
     "override_percent",
     "lang",
     "tool_mm",
+    "limits_deg",
     "correction",
     "ik",
     "plan",

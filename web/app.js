@@ -11,8 +11,6 @@ import { JointPlot } from './plot.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
-/** Joint ranges of the RM-501 in degrees (shown next to the angles). */
-const JOINT_RANGES_DEG = [[-150, 150], [-30, 100], [-90, 0], [-90, 90], [-180, 180]];
 /** Wheel zoom per pixel of wheel delta. */
 const WHEEL_ZOOM_PER_PX = 0.0015;
 
@@ -250,7 +248,7 @@ class Readouts {
         ...j.map((value, i) => el('tr', {},
           el('th', { text: `θ${i + 1}` }),
           el('td', { text: `${fmt(value, 3)}°` }),
-          el('td', { class: 'limit', text: `${JOINT_RANGES_DEG[i][0]}…${JOINT_RANGES_DEG[i][1]}` }))),
+          el('td', { class: 'limit', text: `${Math.round(state.limits_deg[i][0])}…${Math.round(state.limits_deg[i][1])}` }))),
       );
       for (const output of $$('[data-joint-angle]')) output.textContent = `${fmt(j[Number(output.dataset.jointAngle)], 2)}°`;
     }
