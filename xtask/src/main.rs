@@ -66,8 +66,14 @@ fn main() -> ExitCode {
 }
 
 /// The repository root (the parent of `xtask/`).
+///
+/// `cargo run` sets `CARGO_MANIFEST_DIR` for the process too; preferring that over the
+/// compile-time value keeps a binary built in another checkout (shared `CARGO_TARGET_DIR`)
+/// working on the checkout it is run from.
 pub fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")), PathBuf::from);
+    manifest_dir
         .parent()
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
