@@ -8,7 +8,10 @@
 //! broken scene cannot pass sit beside the comparisons. No adapter → the tests fail.
 #![cfg(all(feature = "render", not(target_arch = "wasm32")))]
 
-use glam::{DAffine3, DMat3, DVec2, DVec3, Vec2};
+#[path = "support/pixels.rs"]
+mod pixels;
+use pixels::window;
+use glam::{DAffine3, DMat3, DVec2, DVec3};
 use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
 use rm501_teachbox::render::{
     CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
@@ -18,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::Instant;
 
-const SIZE_PX: (u32, u32) = (256, 192);
+const SIZE_PX: (u32, u32) = pixels::RENDER_PX;
 const MAX_MEAN_ABS_DIFF: f64 = 2.0;
 const OUTLIER_THRESHOLD: u8 = 32;
 const MAX_OUTLIER_FRACTION: f64 = 0.01;
@@ -255,22 +258,6 @@ fn check_golden(name: &str, rgba: &[u8]) {
     let _ = std::fs::remove_file(&actual_path);
 }
 
-fn pixel(rgba: &[u8], x: i64, y: i64) -> Option<[u8; 3]> {
-    let (w, h) = (i64::from(SIZE_PX.0), i64::from(SIZE_PX.1));
-    ((0..w).contains(&x) && (0..h).contains(&y)).then(|| {
-        let i = ((y * w + x) * 4) as usize;
-        [rgba[i], rgba[i + 1], rgba[i + 2]]
-    })
-}
-
-/// Pixels within `radius_px` (a square) of `centre`.
-fn window(rgba: &[u8], centre: Vec2, radius_px: i64) -> Vec<[u8; 3]> {
-    let (cx, cy) = (centre.x.round() as i64, centre.y.round() as i64);
-    (cy - radius_px..=cy + radius_px)
-        .flat_map(|y| (cx - radius_px..=cx + radius_px).map(move |x| (x, y)))
-        .filter_map(|(x, y)| pixel(rgba, x, y))
-        .collect()
-}
 
 fn background_rgb() -> [u8; 3] {
     palette::BACKGROUND.map(|c| (c * 255.0).round() as u8)

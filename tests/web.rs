@@ -10,7 +10,10 @@
 //! from JavaScript gives zeros in headless Chromium).
 #![cfg(all(target_arch = "wasm32", feature = "web"))]
 
-use glam::{DVec3, Vec2};
+#[path = "support/pixels.rs"]
+mod pixels;
+use pixels::window;
+use glam::DVec3;
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use rm501_teachbox::render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
 use rm501_teachbox::web::{GpuContext, TeachboxHandle, WebBackend};
@@ -446,7 +449,7 @@ async fn lost_device_recovers_on_webgl2() {
 // ---------------------------------------------------------------------------------------------
 // Offscreen renders read back through wgpu
 
-const RENDER_PX: (u32, u32) = (256, 192);
+const RENDER_PX: (u32, u32) = pixels::RENDER_PX;
 const HOME_DEG: [f64; 5] = [0.0, 60.0, -60.0, -60.0, 0.0];
 
 async fn gpu(backends: wgpu::Backends, expected: WebBackend) -> GpuContext {
@@ -474,22 +477,6 @@ async fn render(gpu: &GpuContext, deg: [f64; 5], camera: &OrbitCamera) -> Vec<u8
     rgba
 }
 
-fn pixel(rgba: &[u8], x: i64, y: i64) -> Option<[u8; 3]> {
-    let (w, h) = (i64::from(RENDER_PX.0), i64::from(RENDER_PX.1));
-    ((0..w).contains(&x) && (0..h).contains(&y)).then(|| {
-        let i = ((y * w + x) * 4) as usize;
-        [rgba[i], rgba[i + 1], rgba[i + 2]]
-    })
-}
-
-/// Pixels within `radius_px` (a square) of `centre`.
-fn window(rgba: &[u8], centre: Vec2, radius_px: i64) -> Vec<[u8; 3]> {
-    let (cx, cy) = (centre.x.round() as i64, centre.y.round() as i64);
-    (cy - radius_px..=cy + radius_px)
-        .flat_map(|y| (cx - radius_px..=cx + radius_px).map(move |x| (x, y)))
-        .filter_map(|(x, y)| pixel(rgba, x, y))
-        .collect()
-}
 
 fn is_background(p: [u8; 3]) -> bool {
     let background = palette::BACKGROUND.map(|c| (c * 255.0).round() as u8);
