@@ -456,7 +456,7 @@ impl Teachbox {
                 rad[i] += amount.to_radians();
                 let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: "step".into() })?;
                 robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-                (target, None, None)
+                (target, None, self.ik_of(&target, from))
             }
         };
         let origin = MoveOrigin::Jog { key, sign: amount.signum(), step: amount.abs() };
@@ -466,8 +466,13 @@ impl Teachbox {
     fn plan_joint_move(&self, target: Joints, origin: MoveOrigin) -> Result<PlannedMove, Refusal> {
         let from = self.plan_origin();
         self.config.robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-        let ik = self.config.robot.inverse(&forward(&self.config.robot.geometry, &target), Some(&target)).ok();
+        let ik = self.ik_of(&target, &target);
         Ok(self.planned(&from, target, origin, None, ik))
+    }
+
+    /// The Rückwärtsrechnung of a joint target's pose (for the readout), solved near `near`.
+    fn ik_of(&self, target: &Joints, near: &Joints) -> Option<IkResult> {
+        self.config.robot.inverse(&forward(&self.config.robot.geometry, target), Some(near)).ok()
     }
 
     fn planned(
@@ -582,19 +587,21 @@ impl Teachbox {
                 let speed = v_max.min(limits.max_accel_rad_s2[i] * hold.held_secs);
                 let mut rad = self.joints.rad();
                 rad[i] += hold.sign * speed * dt_secs;
-                Joints::from_rad(rad)
-                    .map_err(|_| Refusal::NotFinite { what: "hold speed".into() })
-                    .and_then(|j| {
-                        self.config.robot.limits.check(&j).map(|()| (j, None)).map_err(|limit| Refusal::JointOutOfLimit { limit })
-                    })
+                Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: "hold speed".into() }).and_then(|j| {
+                    self.config.robot.limits.check(&j).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                    Ok((j, None, self.ik_of(&j, &j)))
+                })
             }
         };
         self.hold = Some(hold);
         match outcome {
-            Ok((joints, correction)) => {
+            Ok((joints, correction, ik)) => {
                 self.joints = joints;
                 if let Some(c) = correction {
                     self.last_correction = Some(c);
+                }
+                if ik.is_some() {
+                    self.last_ik = ik;
                 }
                 let tcp = forward(&self.config.robot.geometry, &joints).translation;
                 if let Some(m) = &mut self.current {
@@ -619,7 +626,7 @@ impl Teachbox {
         amount_mm: f64,
         dt_secs: f64,
         limits: &MotionLimits,
-    ) -> Result<(Joints, Option<Correction>), Refusal> {
+    ) -> Result<(Joints, Option<Correction>, Option<IkResult>), Refusal> {
         let robot = &self.config.robot;
         let mut jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm)?;
         let (from, to) = (self.joints.rad(), jog.target.rad());
@@ -629,7 +636,7 @@ impl Teachbox {
         if worst > 1.0 {
             jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm / worst)?;
         }
-        Ok((jog.target, Some(jog.correction)))
+        Ok((jog.target, Some(jog.correction), Some(jog.ik)))
     }
 
     /// Everything a UI needs for one frame.
@@ -711,7 +718,7 @@ pub struct Snapshot {
     pub motion: Option<MoveState>,
     /// The Δ correction of the last XYZ jog.
     pub correction: Option<Correction>,
-    /// The IK result of the last move that had one.
+    /// The IK result of the running or last move's target (every move has one).
     pub ik: Option<IkResult>,
     pub status: Option<Status>,
     pub positions: Vec<(String, Joints)>,

@@ -317,8 +317,8 @@ class Readouts {
   ik(state) {
     const ik = state.ik;
     const target = state.plan?.target_deg;
-    const stale = Boolean(ik) && !planIsXyz(state.plan);
-    if (!this.changed('ik', `${lang}|${stale}|${JSON.stringify(ik)}|${target}`)) return;
+    // The core solves the IK of every move's target, so this readout always belongs to the plan.
+    if (!this.changed('ik', `${lang}|${JSON.stringify(ik)}|${target}`)) return;
     const box = $('#ik-readout');
     if (!ik) {
       box.replaceChildren(el('p', { class: 'muted', text: t(lang, 'ik_none') }));
@@ -326,14 +326,13 @@ class Readouts {
     }
     const items = ik.solutions_deg.map((solution, i) => {
       const inLimits = ik.within_limits[i];
-      const chosen = !stale && target && solution.every((v, k) => Math.abs(v - target[k]) < 1e-6);
+      const chosen = target && solution.every((v, k) => Math.abs(v - target[k]) < 1e-6);
       return el('li', {},
         `(${solution.map((v) => fmt(v, 2)).join(', ')})° `,
         el('span', { class: inLimits ? 'ok' : 'bad', text: inLimits ? `✓ ${t(lang, 'in_limits')}` : `✗ ${t(lang, 'out_of_limits')}` }),
         chosen ? el('span', { class: 'ok', text: lang === 'de' ? ' → gewählt' : ' → chosen' }) : null);
     });
     box.replaceChildren(...[
-      stale ? el('p', { class: 'stale', text: t(lang, 'correction_stale') }) : null,
       el('div', { class: `kind ${ik.kind}`, text: t(lang, 'ik_kinds')[ik.kind] ?? ik.kind }),
       ik.reason ? el('div', { class: 'reason', text: ik.reason }) : null,
       items.length ? el('ol', {}, ...items) : null,
