@@ -522,8 +522,11 @@ pub fn inverse(
     validate_frame(base_from_tool)?;
     let m = base_from_tool.matrix3;
     let (n, o, a, p) = (m.x_axis, m.y_axis, m.z_axis, base_from_tool.translation);
-    let p0_len = p.x.hypot(p.y);
-    let a0_len = a.x.hypot(a.y);
+    // Plain √(x² + y²): `hypot`'s overflow care costs more than the rest of a term here, and a
+    // validated frame is finite (an overflow to ∞ just reads as unreachable).
+    let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
+    let p0_len = norm(p.x, p.y);
+    let a0_len = norm(a.x, a.y);
     let reduction = p0_len <= P0_ZERO_TOL_MM && a0_len <= A0_ZERO_TOL;
     let front_t1 = if p0_len > P0_ZERO_TOL_MM {
         p.y.atan2(p.x)
@@ -543,11 +546,11 @@ pub fn inverse(
     let radial = c1 * a.x + s1 * a.y; // cos φ on the front branch
     let phi_front = a.z.atan2(radial);
     // a = (c1·cφ, s1·cφ, sφ); normalising absorbs the tolerated deviation from a unit vector.
-    let len = a.z.hypot(radial);
+    let len = norm(a.z, radial);
     let (sp, cp) = if len > 0.0 { (a.z / len, radial / len) } else { phi_front.sin_cos() };
     let r_w_front = c1 * p.x + s1 * p.y - d5 * cp;
     let z_w = p.z - d1 - d5 * sp;
-    let wrist_distance_mm = r_w_front.hypot(z_w);
+    let wrist_distance_mm = norm(r_w_front, z_w);
     let c3 = (r_w_front * r_w_front + z_w * z_w - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
     let mut solutions = Vec::with_capacity(4);
     if c3.abs() <= 1.0 + C3_CLAMP_TOL {
