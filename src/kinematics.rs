@@ -460,12 +460,28 @@ pub enum NoSolution {
 impl fmt::Display for NoSolution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => write!(
-                f,
-                "unreachable: the wrist point is {wrist_distance_mm:.3} mm from the shoulder, the arm reaches {min_reach_mm:.1} … {max_reach_mm:.1} mm"
-            ),
+            Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
+                let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
+                write!(
+                    f,
+                    "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {gap_mm:.4} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
+                    if side > 0 { "beyond" } else { "inside" }
+                )
+            }
             Self::JointOutOfLimit(v) => write!(f, "out of range: {v}"),
         }
+    }
+}
+
+/// How far (mm) a wrist distance lies outside the reach `min … max`, and on which side:
+/// `+1` beyond the maximum, `−1` inside the minimum (`0` within reach).
+pub fn reach_gap_mm(wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64) -> (f64, i8) {
+    if wrist_distance_mm > max_reach_mm {
+        (wrist_distance_mm - max_reach_mm, 1)
+    } else if wrist_distance_mm < min_reach_mm {
+        (min_reach_mm - wrist_distance_mm, -1)
+    } else {
+        (0.0, 0)
     }
 }
 

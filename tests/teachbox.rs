@@ -162,7 +162,8 @@ fn unreachable_xyz_jog_is_refused_with_the_reach() {
     tb.handle(Command::SetStep(1.0)).unwrap();
     let err = tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: 1.0 }).unwrap_err();
     assert!(matches!(err, Refusal::Unreachable { .. }), "{err:?}");
-    assert!(err.to_string().contains("reaches"), "{err}");
+    // Stretched along x, 1 mm further puts the wrist 1 mm beyond a2 + a3 = 380 mm.
+    assert!(err.to_string().contains("381.0000 mm from the shoulder, 1.0000 mm beyond"), "{err}");
     assert_eq!(tb.joints(), Joints::ZERO);
 }
 
