@@ -193,6 +193,10 @@ struct Inner {
     max_texture_px: u32,
     last_time_ms: Option<f64>,
     times: FrameTimes,
+    /// The core's share of each frame: `step`, `snapshot`, building the scene input.
+    update_times: FrameTimes,
+    /// The GPU share: instance list, encoding, submit and present (`View::draw`).
+    draw_times: FrameTimes,
     skipped_frames: u64,
     performance: Option<web_sys::Performance>,
 }
@@ -243,6 +247,8 @@ impl Inner {
         self.teachbox.step(dt_secs);
         let snapshot = self.teachbox.snapshot();
         let scene = scene_input(&snapshot);
+        let updated_ms = self.now_ms();
+        self.update_times.push(updated_ms - start_ms);
         let mut start_recovery = false;
         let context_lost = self.context_loss.as_ref().is_some_and(context_loss::ContextLossWatch::is_lost);
         if self.view.is_some() && context_lost {
@@ -260,6 +266,7 @@ impl Inner {
                 if !view.draw(&scene, &self.camera) {
                     self.skipped_frames += 1;
                 }
+                self.draw_times.push(self.now_ms() - updated_ms);
             }
             None => {
                 self.skipped_frames += 1;
@@ -586,11 +593,16 @@ impl TeachboxHandle {
     pub fn frame_stats(&self) -> JsValue {
         with_inner(&self.inner, |inner| {
             let stats = inner.times.stats();
+            let (update, draw) = (inner.update_times.stats(), inner.draw_times.stats());
             let value = serde_json::json!({
                 "frames": stats.frames,
                 "median_ms": stats.median_ms,
                 "p99_ms": stats.p99_ms,
                 "max_ms": stats.max_ms,
+                "update_median_ms": update.median_ms,
+                "update_p99_ms": update.p99_ms,
+                "draw_median_ms": draw.median_ms,
+                "draw_p99_ms": draw.p99_ms,
                 "skipped_frames": inner.skipped_frames,
                 "recoveries": inner.recoveries,
             });
@@ -668,6 +680,8 @@ impl TeachboxHandle {
             max_texture_px,
             last_time_ms: None,
             times: FrameTimes::default(),
+            update_times: FrameTimes::default(),
+            draw_times: FrameTimes::default(),
             skipped_frames: 0,
             performance: web_sys::window().and_then(|w| w.performance()),
         };

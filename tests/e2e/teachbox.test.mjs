@@ -320,7 +320,10 @@ function backendTests(browser, backend) {
       check(stats.frames > 10, `frames recorded: ${JSON.stringify(stats)}`);
       measurements.push(`${tag}: frame() CPU time while a jog animates: median ${stats.median_ms.toFixed(2)} ms, ` +
         `p99 ${stats.p99_ms.toFixed(2)} ms, max ${stats.max_ms.toFixed(2)} ms over ${stats.frames} frames ` +
-        `(move ${s.plan.duration_secs.toFixed(2)} s)`);
+        `(move ${s.plan.duration_secs.toFixed(2)} s); of that the core + scene update: median ` +
+        `${stats.update_median_ms.toFixed(3)} ms, p99 ${stats.update_p99_ms.toFixed(3)} ms; GPU encode/submit/present: ` +
+        `median ${stats.draw_median_ms.toFixed(2)} ms, p99 ${stats.draw_p99_ms.toFixed(2)} ms`);
+      check(stats.update_p99_ms < 2, `core + scene update within the 2 ms budget: ${JSON.stringify(stats)}`);
       assertNoProblems(fresh);
       await fresh.close();
       await page?.close();
