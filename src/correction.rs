@@ -234,9 +234,16 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
     let ik = robot.inverse(&correction.frame_target, Some(from))?;
     let expected_waist = from.get(0) + correction.delta_rad;
     let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist).abs();
-    let Some(chosen) = ik.solutions.iter().min_by(|x, y| {
-        waist_gap(&x.joints)
-            .total_cmp(&waist_gap(&y.joints))
+    // The branch first (θ1 nearest θ1 + Δ), then within it the in-range elbow, then the nearest.
+    let branch = ik
+        .solutions
+        .iter()
+        .min_by(|x, y| waist_gap(&x.joints).total_cmp(&waist_gap(&y.joints)))
+        .map(|s| s.branch);
+    let Some(chosen) = ik.solutions.iter().filter(|s| Some(s.branch) == branch).min_by(|x, y| {
+        x.violation
+            .is_some()
+            .cmp(&y.violation.is_some())
             .then(x.joints.distance_sq(from).total_cmp(&y.joints.distance_sq(from)))
     }) else {
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
@@ -345,5 +352,17 @@ mod tests {
             }
         }
         assert_eq!(before[2], after[2], "the z row stays");
+    }
+
+    #[test]
+    fn a_stretched_elbow_bends_down_not_up() {
+        // Near θ3 = 0 the (out-of-range) up elbow can be nearer than the down one: the jog must
+        // still take the in-range down elbow of the same branch.
+        let robot = Robot::default();
+        for (start, axis, step_mm) in [([0.0, 30.0, 0.0, -30.0, 0.0], Axis::Z, -1.0), ([0.0, 10.0, 0.0, 0.0, 0.0], Axis::Z, -1.0)] {
+            let from = Joints::from_deg(start).unwrap();
+            let jog = plan_xyz_jog(&robot, &from, axis, step_mm).unwrap_or_else(|e| panic!("{start:?}: {e}"));
+            assert!(jog.target.deg()[2] < 0.0, "{:?}", jog.target.deg());
+        }
     }
 }

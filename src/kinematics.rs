@@ -464,7 +464,8 @@ impl fmt::Display for NoSolution {
                 let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
                 write!(
                     f,
-                    "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {gap_mm:.4} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
+                    "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
+                    small_mm_text(gap_mm),
                     if side > 0 { "beyond" } else { "inside" }
                 )
             }
@@ -483,6 +484,12 @@ pub fn reach_gap_mm(wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64
     } else {
         (0.0, 0)
     }
+}
+
+/// A small length for a message: four decimals, or scientific notation below 0.1 µm (so a gap of
+/// nanometres never reads as "0.0000 mm").
+pub fn small_mm_text(mm: f64) -> String {
+    if mm.abs() >= 1e-4 || mm == 0.0 { format!("{mm:.4}") } else { format!("{mm:.1e}") }
 }
 
 /// The result of the Rückwärtsrechnung for a valid frame (the task's `T_RW_LOESUNG`).

@@ -3,7 +3,7 @@
 //! Every refusal leaves the robot exactly where it was. The message says which joint, which
 //! limit and by how much, or why; the UI shows it once in its status line.
 
-use crate::kinematics::{reach_gap_mm, FrameInvalid, JointOutOfLimit, NoSolution};
+use crate::kinematics::{reach_gap_mm, small_mm_text, FrameInvalid, JointOutOfLimit, NoSolution};
 use serde::Serialize;
 use std::fmt;
 
@@ -110,15 +110,16 @@ impl Refusal {
             }
             Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
                 let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
+                let gap = small_mm_text(gap_mm);
                 if de {
                     let side = if side > 0 { "über der Reichweite" } else { "innerhalb der Mindestreichweite" };
                     format!(
-                        "Abgelehnt: nicht erreichbar — der Handpunkt wäre {wrist_distance_mm:.4} mm von der Schulter entfernt, {gap_mm:.4} mm {side} (der Arm reicht {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
+                        "Abgelehnt: nicht erreichbar — der Handpunkt wäre {wrist_distance_mm:.4} mm von der Schulter entfernt, {gap} mm {side} (der Arm reicht {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
                     )
                 } else {
                     let side = if side > 0 { "beyond the arm's reach" } else { "inside its minimum reach" };
                     format!(
-                        "Refused: unreachable — the wrist point would be {wrist_distance_mm:.4} mm from the shoulder, {gap_mm:.4} mm {side} (the arm reaches {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
+                        "Refused: unreachable — the wrist point would be {wrist_distance_mm:.4} mm from the shoulder, {gap} mm {side} (the arm reaches {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
                     )
                 }
             }

@@ -154,6 +154,9 @@ pub enum Command {
     MoveToDeg([f64; JOINT_COUNT]),
     /// Store the current position under a name (replaces one of the same name).
     Store(String),
+    /// Define a stored position from typed angles (degrees) without moving (RV-M1's `PD`); the
+    /// page uses it to restore the positions it saved in the browser.
+    DefinePosition { name: String, joints_deg: [f64; JOINT_COUNT] },
     /// Synchronous move to a stored position.
     GoTo(String),
     Delete(String),
@@ -192,11 +195,13 @@ pub struct MoveState {
     pub finished: bool,
     /// For a hold-to-jog (which has no plan): the joints as they went, (seconds, joints).
     pub hold_trace: Vec<(f64, Joints)>,
+    /// Halted by the emergency stop at `elapsed_secs`.
+    pub stopped: bool,
 }
 
 impl MoveState {
     fn new(planned: PlannedMove, finished: bool) -> Self {
-        Self { planned, elapsed_secs: 0.0, finished, hold_trace: Vec::new() }
+        Self { planned, elapsed_secs: 0.0, finished, hold_trace: Vec::new(), stopped: false }
     }
 
     /// Joint angles over time for a plot: `samples + 1` points of the plan, or a hold's trace.
@@ -206,9 +211,10 @@ impl MoveState {
         }
         let plan = &self.planned.plan;
         let samples = samples.max(1);
+        let end_secs = if self.stopped { self.elapsed_secs } else { plan.duration_secs() };
         (0..=samples)
             .map(|k| {
-                let t = plan.duration_secs() * k as f64 / samples as f64;
+                let t = end_secs * k as f64 / samples as f64;
                 (t, plan.sample(t))
             })
             .collect()
@@ -321,7 +327,8 @@ impl Teachbox {
     /// The joints the robot will be at when the running move ends.
     fn plan_origin(&self) -> Joints {
         match &self.current {
-            Some(m) if !m.finished => *m.planned.plan.target(),
+            // A hold-to-jog has no target: it ends where the arm is now.
+            Some(m) if !m.finished && self.hold.is_none() => *m.planned.plan.target(),
             _ => self.joints,
         }
     }
@@ -350,8 +357,8 @@ impl Teachbox {
             }
             Command::SetLanguage(lang) => self.lang = lang,
             Command::SetToolLength(mm) => {
-                let mm = checked_range("tool_mm", mm, 0.0, 1000.0)?;
-                if self.is_moving() || self.waiting.is_some() {
+                let mm = checked_range("tool_mm", mm, f64::MIN_POSITIVE, 1000.0)?;
+                if self.is_moving() {
                     return Err(Refusal::Busy { what: "tool length".into() });
                 }
                 self.config.robot.geometry.tool_mm = mm;
@@ -361,9 +368,9 @@ impl Teachbox {
             Command::Jog { key, sign } => {
                 let sign = checked_sign(sign)?;
                 checked_key(key)?;
-                self.mode = key.mode();
                 let from = self.plan_origin();
                 let planned = self.plan_jog(&from, key, sign * self.step)?;
+                self.mode = key.mode();
                 self.enqueue(planned);
             }
             Command::HoldStart { key, sign } => {
@@ -371,6 +378,7 @@ impl Teachbox {
                 checked_key(key)?;
                 self.mode = key.mode();
                 self.waiting = None;
+                self.end_hold();
                 if self.current.as_ref().is_some_and(|m| !m.finished) {
                     self.waiting_hold = Some((key, sign));
                 } else {
@@ -385,8 +393,9 @@ impl Teachbox {
                 self.waiting = None;
                 self.waiting_hold = None;
                 self.end_hold();
-                if let Some(m) = &mut self.current {
+                if let Some(m) = self.current.as_mut().filter(|m| !m.finished) {
                     m.finished = true;
+                    m.stopped = true;
                 }
                 self.status = Some(Status::Stopped { joints_deg: self.joints.deg() });
             }
@@ -398,25 +407,15 @@ impl Teachbox {
             Command::MoveToDeg(deg) => {
                 let target = Joints::from_deg(deg)
                     .map_err(|e| Refusal::NotFinite { what: format!("J{}", e.joint) })?;
-                self.config.robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
                 let planned = self.plan_joint_move(target, MoveOrigin::MoveTo)?;
                 self.enqueue(planned);
             }
-            Command::Store(name) => {
-                let name = checked_name(&name)?;
-                let here = self.joints;
-                if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
-                    slot.1 = here;
-                } else if self.positions.len() >= MAX_POSITIONS {
-                    return Err(Refusal::OutOfRange {
-                        what: "number of stored positions".into(),
-                        value: (self.positions.len() + 1) as f64,
-                        min: 0.0,
-                        max: MAX_POSITIONS as f64,
-                    });
-                } else {
-                    self.positions.push((name, here));
-                }
+            Command::Store(name) => self.put_position(&name, self.joints)?,
+            Command::DefinePosition { name, joints_deg } => {
+                let joints = Joints::from_deg(joints_deg)
+                    .map_err(|e| Refusal::NotFinite { what: format!("J{}", e.joint) })?;
+                self.config.robot.limits.check(&joints).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                self.put_position(&name, joints)?;
             }
             Command::GoTo(name) => {
                 let target = self.position(&name).ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
@@ -425,7 +424,7 @@ impl Teachbox {
             }
             Command::Delete(name) => {
                 let before = self.positions.len();
-                self.positions.retain(|(n, _)| *n != name);
+                self.positions.retain(|(n, _)| n != name.trim());
                 if self.positions.len() == before {
                     return Err(Refusal::UnknownPosition { name });
                 }
@@ -435,8 +434,27 @@ impl Teachbox {
         Ok(())
     }
 
+    /// Stores `joints` under `name`, replacing a position of the same name.
+    fn put_position(&mut self, name: &str, joints: Joints) -> Result<(), Refusal> {
+        let name = checked_name(name)?;
+        if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
+            slot.1 = joints;
+        } else if self.positions.len() >= MAX_POSITIONS {
+            return Err(Refusal::OutOfRange {
+                what: "number of stored positions".into(),
+                value: (self.positions.len() + 1) as f64,
+                min: 0.0,
+                max: MAX_POSITIONS as f64,
+            });
+        } else {
+            self.positions.push((name, joints));
+        }
+        Ok(())
+    }
+
     /// A stored position by name.
     pub fn position(&self, name: &str) -> Option<Joints> {
+        let name = name.trim();
         self.positions.iter().find(|(n, _)| n == name).map(|(_, j)| *j)
     }
 
@@ -501,18 +519,21 @@ impl Teachbox {
         if self.current.as_ref().is_some_and(|m| !m.finished) {
             self.waiting = Some(planned);
         } else {
-            self.start(planned);
+            self.start(planned, true);
         }
     }
 
-    fn start(&mut self, planned: PlannedMove) {
+    fn start(&mut self, mut planned: PlannedMove, clear_status: bool) {
+        // Re-timed with the override of now (it may have changed while the move waited); the
+        // joint path, and so the drawn TCP path, stay the same.
+        planned.plan = JointMove::plan(planned.plan.start(), planned.plan.target(), &self.limits());
         if let Some(c) = planned.correction {
             self.last_correction = Some(c);
         }
         if let Some(ik) = &planned.ik {
             self.last_ik = Some(ik.clone());
         }
-        if matches!(self.status, Some(Status::Refused { .. } | Status::HoldEnded { .. } | Status::Stopped { .. })) {
+        if clear_status {
             self.status = None;
         }
         let finished = planned.plan.duration_secs() <= 0.0;
@@ -565,7 +586,7 @@ impl Teachbox {
             m.finished = true;
             self.joints = *m.planned.plan.target();
             if let Some(next) = self.waiting.take() {
-                self.start(next);
+                self.start(next, false);
             } else if let Some((key, sign)) = self.waiting_hold.take() {
                 self.start_hold(key, sign);
             }
@@ -806,6 +827,8 @@ pub struct PlanReport {
     pub progress: f64,
     pub leading_joint: Option<usize>,
     pub finished: bool,
+    /// Halted by the emergency stop (then `samples` end at `elapsed_secs`).
+    pub stopped: bool,
     /// Joint angles over time for the plot: [t_secs, θ1…θ5 in degrees] rows.
     pub samples: Vec<[f64; 6]>,
 }
@@ -824,7 +847,8 @@ impl From<&MoveState> for PlanReport {
             target_deg: target.deg(),
             duration_secs,
             elapsed_secs: m.elapsed_secs,
-            progress: if m.finished { 1.0 } else { plan.progress(m.elapsed_secs) },
+            progress: if m.finished && !m.stopped { 1.0 } else { plan.progress(m.elapsed_secs) },
+            stopped: m.stopped,
             leading_joint: plan.leading_joint(),
             finished: m.finished,
             samples: m

@@ -3,7 +3,7 @@
 
 mod support;
 
-use glam::{DAffine3, DMat3, DVec3};
+use glam::{DAffine3, DVec3};
 use rm501_teachbox::kinematics::{
     affine_from_rows, forward, frame_rows, inverse, validate_frame, FrameInvalid, Geometry, IkKind, JointLimits,
     Joints, NoSolution, Robot,
@@ -128,18 +128,22 @@ fn unreachable_and_out_of_limit_poses() {
     assert_eq!(ik.kind, IkKind::None);
     assert!(ik.solutions.is_empty());
     assert!(matches!(ik.reason, Some(NoSolution::Unreachable { max_reach_mm, .. }) if max_reach_mm == 380.0));
-    // Elbow bent upwards only: J3 = +30° is geometric but outside −90…0; a mirrored elbow exists.
+    // The pose of an elbow bent upwards (θ3 = +30°, outside −90…0) is still reached with the
+    // elbow down: the up solution is listed but out of range.
     let up = robot.forward(&deg([0.0, 20.0, 30.0, 0.0, 0.0]));
     let ik = robot.inverse(&up, None).unwrap();
-    assert!(ik.solutions.len() >= 2);
-    assert!(ik.solutions.iter().any(|s| !s.within_limits()));
-    // Wrist pitch needed beyond +90°: every geometric solution violates a limit.
-    let bent = robot.forward(&deg([0.0, 0.0, -80.0, 0.0, 0.0]));
-    let bad = DAffine3 { matrix3: DMat3::from_rotation_z(0.0) * bent.matrix3, translation: bent.translation };
-    let ik = inverse(&Geometry::default(), &JointLimits { max_rad: [0.1; 5], min_rad: [-0.1; 5] }, &bad, None).unwrap();
+    assert_eq!(ik.kind, IkKind::One, "{ik:?}");
+    let best = ik.best().unwrap();
+    assert!(best.joints.deg()[2] < 0.0 && robot.forward(&best.joints).abs_diff_eq(up, 1e-9));
+    assert!(ik.solutions.iter().any(|s| !s.within_limits() && s.joints.deg()[2] > 0.0));
+    // Stretched arm with the wrist pitched 100°: only θ4 > 90° reaches it (the other waist branch
+    // would need θ1 = 180°), so the reason names J4.
+    let bent = robot.forward(&deg([0.0, 0.0, 0.0, 100.0, 0.0]));
+    let ik = inverse(&Geometry::default(), &JointLimits::default(), &bent, None).unwrap();
     assert_eq!(ik.kind, IkKind::None);
     let Some(NoSolution::JointOutOfLimit(v)) = ik.reason else { panic!("{:?}", ik.reason) };
-    assert!((1..=5).contains(&v.joint) && v.excess_deg() > 0.0);
+    assert_eq!(v.joint, 4, "{v:?}");
+    assert!((v.excess_deg() - 10.0).abs() < 1e-6, "{v:?}");
 }
 
 #[test]

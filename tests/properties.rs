@@ -104,10 +104,14 @@ proptest! {
             prop_assert!(v[i] <= limits.max_speed_rad_s[i] * (1.0 + 1e-9));
             prop_assert!(acc[i] <= limits.max_accel_rad_s2[i] * (1.0 + 1e-9));
         }
-        // The leading joint's own fastest time equals the plan's duration.
+        // The leading joint is the slowest on its own, and (with accelerations proportional to
+        // the speeds, as in the defaults) its own fastest time is the plan's duration.
+        let own: Vec<f64> = (0..5)
+            .map(|i| rm501_teachbox::motion::min_time_secs(b.rad()[i] - a.rad()[i], limits.max_speed_rad_s[i], limits.max_accel_rad_s2[i]))
+            .collect();
         let lead = m.leading_joint().unwrap() - 1;
-        let own = rm501_teachbox::motion::min_time_secs(b.rad()[lead] - a.rad()[lead], limits.max_speed_rad_s[lead], limits.max_accel_rad_s2[lead]);
-        prop_assert!(m.duration_secs() >= own * (1.0 - 1e-9));
+        prop_assert!(own.iter().all(|&t| t <= own[lead]), "{own:?} lead J{}", lead + 1);
+        prop_assert!((m.duration_secs() - own[lead]).abs() <= 1e-9 * m.duration_secs(), "{} vs {}", m.duration_secs(), own[lead]);
         let n = 200;
         let mut last = a.rad();
         for k in 1..=n {

@@ -184,6 +184,16 @@ fn stored_positions_store_go_to_delete() {
     tb.handle(Command::Delete("P1".into())).unwrap();
     assert!(matches!(tb.handle(Command::GoTo("P1".into())), Err(Refusal::UnknownPosition { .. })));
     assert!(matches!(tb.handle(Command::Store("   ".into())), Err(Refusal::InvalidName { .. })));
+    // Defined from typed angles (restoring saved positions): checked like a move target, no motion.
+    let here = tb.joints();
+    tb.handle(Command::DefinePosition { name: "P2".into(), joints_deg: [10.0, 20.0, -30.0, 40.0, 50.0] }).unwrap();
+    assert_eq!(tb.position("P2"), Some(deg([10.0, 20.0, -30.0, 40.0, 50.0])));
+    let err = tb.handle(Command::DefinePosition { name: "P3".into(), joints_deg: [0.0, 0.0, 5.0, 0.0, 0.0] }).unwrap_err();
+    assert!(matches!(err, Refusal::JointOutOfLimit { limit } if limit.joint == 3));
+    assert!(tb.handle(Command::DefinePosition { name: "P3".into(), joints_deg: [f64::NAN; 5] }).is_err());
+    assert_eq!(tb.position("P3"), None);
+    assert_eq!(tb.joints(), here);
+    assert!(!tb.is_moving());
 }
 
 #[test]
@@ -235,4 +245,80 @@ fn bad_time_steps_are_ignored() {
     assert_eq!(tb.joints(), HOME);
     tb.step(1e9);
     assert!(joint_gap(&tb.joints(), &deg([10.0, 60.0, -60.0, -60.0, 0.0])) < 1e-12);
+}
+
+#[test]
+fn commands_during_a_hold_start_where_the_arm_is() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    for _ in 0..60 {
+        tb.step(DT_SECS);
+    }
+    let held = tb.joints().deg()[0];
+    assert!(held > 10.0, "{held}");
+    tb.handle(Command::Jog { key: JogKey::Joint(1), sign: -1.0 }).unwrap();
+    tb.step(DT_SECS);
+    assert!((tb.joints().deg()[0] - held).abs() < 1e-9, "J1 must not jump back: {:?}", tb.joints().deg());
+    // A second hold replaces the first at once.
+    run_until_still(&mut tb);
+    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.step(DT_SECS);
+    tb.handle(Command::HoldStart { key: JogKey::Joint(4), sign: 1.0 }).unwrap();
+    let j1 = tb.joints().deg()[0];
+    for _ in 0..30 {
+        tb.step(DT_SECS);
+    }
+    assert_eq!(tb.joints().deg()[0], j1, "the first hold stopped");
+    assert!(!tb.snapshot().waiting);
+}
+
+#[test]
+fn a_refused_jog_keeps_the_mode() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetStep(100.0)).unwrap();
+    assert!(tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: 1.0 }).is_err());
+    let s = tb.snapshot();
+    assert_eq!((s.mode, s.step, s.override_percent), (Mode::Joint, 100.0, 100.0));
+}
+
+#[test]
+fn a_waiting_move_takes_the_override_of_its_start_and_keeps_later_messages() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    let first = tb.snapshot().ui_state().plan.unwrap().duration_secs;
+    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::SetOverride(10.0)).unwrap();
+    assert!(tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0])).is_err());
+    while tb.snapshot().ui_state().plan.unwrap().duration_secs == first {
+        tb.step(DT_SECS);
+    }
+    let second = tb.snapshot().ui_state().plan.unwrap().duration_secs;
+    assert!((second - 10.0 * first).abs() < 1e-9, "{first} → {second}");
+    let error = tb.snapshot().ui_state().error.expect("the J3 refusal is still shown");
+    assert!(error.contains("J3"), "{error}");
+}
+
+#[test]
+fn the_emergency_stop_shows_where_the_move_was_halted() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0])).unwrap();
+    for _ in 0..20 {
+        tb.step(DT_SECS);
+    }
+    tb.handle(Command::EmergencyStop).unwrap();
+    let plan = tb.snapshot().ui_state().plan.unwrap();
+    assert!(plan.stopped && plan.progress > 0.0 && plan.progress < 1.0, "{plan:?}");
+    let last = plan.samples.last().unwrap();
+    assert!((last[1] - tb.joints().deg()[0]).abs() < 1e-9, "the plot ends at the halt: {last:?}");
+}
+
+#[test]
+fn position_names_are_trimmed_everywhere() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::Store(" P1 ".into())).unwrap();
+    assert!(tb.position("P1").is_some());
+    tb.handle(Command::GoTo(" P1 ".into())).unwrap();
+    tb.handle(Command::Delete(" P1".into())).unwrap();
+    assert!(tb.position("P1").is_none());
+    assert!(tb.handle(Command::SetToolLength(0.0)).is_err());
 }

@@ -373,7 +373,9 @@ class Readouts {
   }
 
   positions(state) {
-    if (!this.changed('positions', `${lang}|${JSON.stringify(state.positions)}`)) return;
+    const signature = JSON.stringify(state.positions);
+    if (this.changed('positions-saved', signature)) savePositions(state.positions);
+    if (!this.changed('positions', `${lang}|${signature}`)) return;
     $('#position-list').replaceChildren(
       ...state.positions.map((position) => el('li', {},
         el('span', { text: position.name }),
@@ -653,6 +655,47 @@ function showFatal(error) {
   $('#status-text').textContent = t(lang, 'no_gpu_title');
 }
 
+// ---------------------------------------------------------------------------------------------
+// Stored positions survive a reload: they are kept in localStorage and restored through
+// `definePosition` (checked by the core like any target; "home" is built in).
+
+const POSITIONS_KEY = 'rm501.positions.v1';
+
+function savePositions(positions) {
+  try {
+    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== 'home')));
+  } catch {
+    // Storage full or disabled (private mode): the positions stay in memory for this visit.
+  }
+}
+
+/** Restores saved positions; unreadable data is kept aside under a second key, never dropped. */
+function restorePositions(handle) {
+  let raw = null;
+  try {
+    raw = localStorage.getItem(POSITIONS_KEY);
+  } catch {
+    return;
+  }
+  if (raw === null) return;
+  let saved = null;
+  try {
+    saved = JSON.parse(raw);
+  } catch {
+    saved = null;
+  }
+  if (!Array.isArray(saved)) {
+    try { localStorage.setItem(`${POSITIONS_KEY}.unreadable`, raw); } catch { /* nothing more to do */ }
+    console.warn(`rm501: stored positions in localStorage["${POSITIONS_KEY}"] are not a JSON array; kept as "${POSITIONS_KEY}.unreadable"`);
+    return;
+  }
+  for (const p of saved) {
+    const refused = p && typeof p.name === 'string' ? handle.definePosition(p.name, p.joints_deg) : 'not a position';
+    if (refused !== null) console.warn(`rm501: saved position ${JSON.stringify(p)} not restored: ${refused}`);
+  }
+  handle.clearMessage();
+}
+
 async function main() {
   let created;
   try {
@@ -668,6 +711,11 @@ async function main() {
   $('#backend-badge').textContent = backend === 'webgl2' ? 'WebGL2' : backend === 'webgpu' ? 'WebGPU' : String(backend);
   document.body.dataset.backend = backend;
 
+  restorePositions(handle);
+  // The readouts save on every change; a reload can come before the next frame, so save then too.
+  window.addEventListener('pagehide', () => {
+    if (!handle.hasPanicked()) savePositions(handle.state().positions);
+  });
   const readouts = new Readouts(handle, canvas);
   const jogPress = new JogPress(handle);
   wireResize(handle, canvas);

@@ -7,6 +7,8 @@ use glam::{DVec3, Mat4, Vec2, Vec3};
 
 /// Nearest distance to the target the camera may zoom to, mm.
 pub const MIN_DISTANCE_MM: f32 = 150.0;
+/// How far (mm, per axis) panning may move the orbit centre from the origin.
+pub const MAX_PAN_MM: f32 = 5_000.0;
 /// Farthest distance from the target, mm.
 pub const MAX_DISTANCE_MM: f32 = 20_000.0;
 /// Pitch limits, radians: from slightly below the table up to looking straight down.
@@ -117,7 +119,9 @@ impl OrbitCamera {
         }
         let mm_per_px = 2.0 * self.distance_mm * (self.fov_y_rad * 0.5).tan() / size_px.1 as f32;
         let (right, up) = (self.right_dir(), self.up_dir());
-        self.target_mm += (-right * dx_px + up * dy_px) * mm_per_px;
+        let moved = self.target_mm + (-right * dx_px + up * dy_px) * mm_per_px;
+        // Keep the orbit centre near the robot: a runaway pan must not overflow to ∞ (a NaN view).
+        self.target_mm = moved.clamp(Vec3::splat(-MAX_PAN_MM), Vec3::splat(MAX_PAN_MM));
     }
 
     /// Unit vector from the target to the eye.
@@ -281,5 +285,15 @@ mod tests {
         camera.pan(f32::NAN, 0.0, (0, 0));
         assert!(camera.target_mm.is_finite());
         assert!(camera.view_proj(f32::NAN).is_finite());
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn runaway_pan_stays_finite() {
+        let mut camera = OrbitCamera::from_preset(ViewPreset::Perspective);
+        for _ in 0..10 {
+            camera.pan(1e38, -1e38, (256, 192));
+        }
+        assert!(camera.view_proj(1.5).is_finite());
     }
 }

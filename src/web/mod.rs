@@ -502,6 +502,25 @@ impl TeachboxHandle {
         })
     }
 
+    /// Define a stored position from a name and five joint angles in degrees, without moving.
+    #[wasm_bindgen(js_name = definePosition)]
+    pub fn define_position(&self, name: JsValue, joints_deg: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match (string_arg(&name), parse_joints(&joints_deg)) {
+            (Some(name), Some(joints_deg)) => inner.command(Command::DefinePosition { name, joints_deg }),
+            (None, _) => not_a_name(inner, &name),
+            (Some(_), None) => inner.refuse(
+                format!(
+                    "definePosition needs an array of {JOINT_COUNT} numbers (degrees), got {}",
+                    describe(&joints_deg)
+                ),
+                format!(
+                    "definePosition braucht ein Feld aus {JOINT_COUNT} Zahlen (Grad), erhalten: {}",
+                    describe(&joints_deg)
+                ),
+            ),
+        })
+    }
+
     /// Synchronous move to a stored position.
     #[wasm_bindgen(js_name = goTo)]
     pub fn go_to(&self, name: JsValue) -> JsValue {

@@ -250,6 +250,12 @@ function backendTests(browser, backend) {
       await page.fill('#position-name', 'P1');
       await page.click('[data-action="store"]');
       check((await state(page)).positions.some((p) => p.name === 'P1'), 'P1 stored');
+      // Taught positions survive a reload of the page (localStorage).
+      await page.reload({ waitUntil: 'load' });
+      await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
+      const restored = (await state(page)).positions.find((p) => p.name === 'P1');
+      check(restored, 'P1 restored after a reload');
+      assertClose(restored.joints_deg, j1.joints_deg, 'restored P1');
       await page.click('[data-action="home"]');
       await waitIdle(page);
       await page.click('[data-goto="P1"]');
