@@ -630,6 +630,17 @@ impl TeachboxHandle {
     }
 
     /// Whether a Rust panic happened (every method is then a no-op).
+    /// Forgets the recorded frame times (to measure one stretch, e.g. a single move).
+    #[wasm_bindgen(js_name = resetFrameStats)]
+    pub fn reset_frame_stats(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            inner.times = FrameTimes::default();
+            inner.update_times = FrameTimes::default();
+            inner.draw_times = FrameTimes::default();
+            JsValue::NULL
+        })
+    }
+
     #[wasm_bindgen(js_name = hasPanicked)]
     pub fn has_panicked(&self) -> bool {
         PANICKED.load(Ordering::SeqCst)

@@ -302,6 +302,8 @@ function backendTests(browser, backend) {
       const fresh = await openPage(browser, backend.url, { viewport: LAPTOP });
       await fresh.evaluate(() => window.teachbox.setOverride(30));
       await fresh.click('[data-step="50"]');
+      // Measure the move only, not the page's first frames (pipeline and shader set-up).
+      await fresh.evaluate(() => window.teachbox.resetFrameStats());
       await fresh.click('[data-jog="j1+"]');
       const s = await state(fresh);
       check(s.moving, 'long move started');
