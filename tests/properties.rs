@@ -6,7 +6,9 @@ mod support;
 
 use glam::{DAffine3, DMat3, DVec3};
 use proptest::prelude::*;
-use rm501_teachbox::correction::{plan_xyz_jog, Axis};
+use rm501_teachbox::correction::{correct, plan_xyz_jog, Axis};
+use rm501_teachbox::math::wrap_pi;
+use rm501_teachbox::refusal::Refusal;
 use rm501_teachbox::kinematics::{Joints, Robot};
 use rm501_teachbox::motion::{JointMove, MotionLimits};
 use support::{joint_gap, JOINT_TOL_RAD, ORIENT_TOL, POSE_TOL_MM};
@@ -87,6 +89,24 @@ proptest! {
             prop_assert!(back.is_ok(), "back refused: {:?}", back.err().map(|e| e.to_string()));
             let back = back.unwrap();
             prop_assert!(joint_gap(&back.target, &start) < 1e-7, "{:?} → {:?} → {:?}", start.deg(), there.target.deg(), back.target.deg());
+        }
+    }
+
+    #[test]
+    fn a_jog_refused_for_a_limit_has_no_in_range_solution_on_its_branch(start in in_limit_joints(), axis in axis(), step_mm in prop_oneof![-50.0f64..-0.1, 0.1f64..50.0]) {
+        let robot = Robot::default();
+        let from = robot.forward(&start);
+        prop_assume!(from.translation.x.hypot(from.translation.y) > NEAR_AXIS_MM);
+        if let Err(Refusal::JointOutOfLimit { .. } | Refusal::OtherWaistBranchOnly { .. }) = plan_xyz_jog(&robot, &start, axis, step_mm) {
+            let c = correct(&from, from.translation + axis.unit() * step_mm);
+            let ik = robot.inverse(&c.frame_target, Some(&start)).unwrap();
+            let expected_waist = start.get(0) + c.delta_rad;
+            for s in ik.solutions.iter().filter(|s| s.within_limits()) {
+                prop_assert!(
+                    wrap_pi(s.joints.get(0) - expected_waist).abs() > std::f64::consts::FRAC_PI_2,
+                    "refused, yet {:?} is in range on the same waist branch", s.joints.deg()
+                );
+            }
         }
     }
 
