@@ -11,10 +11,11 @@
 //! and a tool pointing back towards the axis (literal Δ near ±180°: Δ is taken modulo π).
 
 use crate::kinematics::{
-    degeneracy_residual_mm, forward, frame_rows, IkResult, Joints, Robot, A0_ZERO_TOL, P0_ZERO_TOL_MM,
+    degeneracy_residual_mm, forward, frame_rows, nearest_roll, Elbow, IkResult, IkSolution, Joints, Robot, A0_ZERO_TOL,
+    P0_ZERO_TOL_MM,
 };
 use crate::math::{degrees, wrap_pi};
-use crate::refusal::Refusal;
+use crate::refusal::{Quantity, Refusal};
 use glam::{DAffine3, DMat3, DVec2, DVec3};
 use serde::Serialize;
 use std::f64::consts::FRAC_PI_2;
@@ -219,31 +220,45 @@ pub struct XyzJog {
 ///
 /// The jog stays on the current waist branch: the solution whose θ1 is nearest θ1 + Δ. If that one
 /// is outside the limits the jog is refused even when the other branch (180° round) would be in
-/// range. θ5 is taken nearest the current roll (no full wrist turn across ±180°).
+/// range; the limit named is one that the reachable elbow (θ3 ≤ 0) of that branch violates. θ5 is
+/// taken nearest the current roll (no full wrist turn across ±180°).
 ///
 /// # Errors
 /// [`Refusal::NotFinite`], [`Refusal::StartOutOfLimit`], [`Refusal::Unreachable`],
 /// [`Refusal::JointOutOfLimit`], [`Refusal::OtherWaistBranchOnly`], [`Refusal::InvalidFrame`].
 pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> Result<XyzJog, Refusal> {
     if !step_mm.is_finite() {
-        return Err(Refusal::NotFinite { what: "step_mm".into() });
+        return Err(Refusal::NotFinite { what: Quantity::Step });
     }
     robot.limits.check(from).map_err(|limit| Refusal::StartOutOfLimit { limit })?;
     let frame_from = forward(&robot.geometry, from);
     let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
     let ik = robot.inverse(&correction.frame_target, Some(from))?;
+    // For the move, θ5 is taken nearest the current roll (no full wrist turn across ±180°): that
+    // representative can be out of range where the Rückwärtsrechnung's is not.
+    let candidates: Vec<IkSolution> = ik
+        .solutions
+        .iter()
+        .map(|s| {
+            let mut rad = s.joints.rad();
+            rad[4] = nearest_roll(rad[4], from.get(4), &robot.limits);
+            let joints = Joints::from_rad(rad).unwrap_or(s.joints);
+            IkSolution { joints, violation: robot.limits.violation(&joints), ..*s }
+        })
+        .collect();
     let expected_waist = from.get(0) + correction.delta_rad;
     let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist).abs();
-    // The branch first (θ1 nearest θ1 + Δ), then within it the in-range elbow, then the nearest.
-    let branch = ik
-        .solutions
+    // The branch first (θ1 nearest θ1 + Δ), then within it the in-range solution, then the
+    // reachable elbow (θ3 ≤ 0: the up elbow is never in range), then the nearest.
+    let branch = candidates
         .iter()
         .min_by(|x, y| waist_gap(&x.joints).total_cmp(&waist_gap(&y.joints)))
         .map(|s| s.branch);
-    let Some(chosen) = ik.solutions.iter().filter(|s| Some(s.branch) == branch).min_by(|x, y| {
+    let Some(chosen) = candidates.iter().filter(|s| Some(s.branch) == branch).min_by(|x, y| {
         x.violation
             .is_some()
             .cmp(&y.violation.is_some())
+            .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
             .then(x.joints.distance_sq(from).total_cmp(&y.joints.distance_sq(from)))
     }) else {
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
@@ -255,11 +270,10 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
         return Err(reason.into());
     };
     if let Some(limit) = chosen.violation {
-        return Err(match ik.best() {
-            Some(other) if other.branch != chosen.branch => {
-                Refusal::OtherWaistBranchOnly { limit, other_waist_deg: degrees(other.joints.get(0)) }
-            }
-            _ => Refusal::JointOutOfLimit { limit },
+        let other = candidates.iter().find(|s| s.within_limits() && s.branch != chosen.branch);
+        return Err(match other {
+            Some(other) => Refusal::OtherWaistBranchOnly { limit, other_waist_deg: degrees(other.joints.get(0)) },
+            None => Refusal::JointOutOfLimit { limit },
         });
     }
     let target = chosen.joints;

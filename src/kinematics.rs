@@ -8,25 +8,40 @@
 //! Everything here is f64 and radians.
 
 use crate::math::{nearest_turn, wrap_pi};
-use glam::{DAffine3, DMat3, DVec3};
+use glam::{DAffine3, DMat3, DVec2, DVec3};
 use serde::Serialize;
 use std::fmt;
 
 /// Number of joints.
 pub const JOINT_COUNT: usize = 5;
 
+/// Relative precision to which a frame is taken as given: a frame is a pose of the RM-501 when a
+/// valid 5-axis frame lies within it — rotation elements within `FRAME_PRECISION`, the TCP within
+/// `FRAME_PRECISION · max(|p|, FRAME_LENGTH_FLOOR_MM)` mm. Seven significant decimal digits (Ada's
+/// `FLOAT'Image`) are good to 5·10⁻⁷ of the value, single precision to 6·10⁻⁸: this accepts both
+/// with margin, while a frame off by a micrometre at 400 mm (20× the 7-digit precision) stays invalid.
+pub const FRAME_PRECISION: f64 = 1e-6;
+/// Smallest length scale (mm) for the TCP's precision, so a TCP near the base origin is not held
+/// to an absurd absolute precision.
+pub const FRAME_LENGTH_FLOOR_MM: f64 = 1.0;
 /// `|c3| ≤ 1 + C3_CLAMP_TOL` counts as reachable (clamped to ±1): a stretched arm stays reachable.
+/// A wrist point beyond the reach by less than the TCP's precision is also reachable (stretched),
+/// and the gap is reported in [`FrameProjection::reach_gap_mm`].
 pub const C3_CLAMP_TOL: f64 = 1e-12;
 /// Slack for joint-limit checks, in degrees: a pose exactly at a limit stays within it.
 pub const LIMIT_SLACK_DEG: f64 = 1e-9;
+/// A geometric IK solution outside its range by at most this much (degrees) is tried again on the
+/// bound ([`inverse`] "settles" it): near a straight elbow, rounding of 10⁻¹⁶ in c3 becomes ~10⁻⁶°
+/// in θ3, θ2 and θ4, so a pose *on* a bound would otherwise read as out of range.
+pub const SETTLE_BAND_DEG: f64 = 1.0;
 /// `|a⁰| ≤ A0_ZERO_TOL`: the tool is vertical (a⁰ counts as the zero vector).
 pub const A0_ZERO_TOL: f64 = 1e-9;
 /// `|p⁰| ≤ P0_ZERO_TOL_MM`: the TCP is on the waist axis (p⁰ counts as the zero vector).
 pub const P0_ZERO_TOL_MM: f64 = 1e-9;
-/// Largest |RᵀR − I| element for which a rotation part counts as orthonormal.
-pub const ORTHONORMAL_TOL: f64 = 1e-6;
-/// Largest |S(2,3)·S(1,4) − S(1,3)·S(2,4)| (mm) for which a frame satisfies the 5-axis condition.
-pub const DEGENERACY_TOL_MM: f64 = 1e-6;
+/// Largest |RᵀR − I| element (or |det R − 1|) for which a rotation part counts as orthonormal; the
+/// nearest rotation is then used. Ten times [`FRAME_PRECISION`]: the Gram matrix sums three
+/// products of elements that are each good to the precision.
+pub const ORTHONORMAL_TOL: f64 = 1e-5;
 
 /// Link lengths in millimetres (REFERENCE.md §1). The tool length is a setting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -91,27 +106,64 @@ impl JointOutOfLimit {
             self.min_deg - self.value_deg
         }
     }
+
+    /// `true` when the value lies above the maximum (else below the minimum).
+    pub fn above(&self) -> bool {
+        self.value_deg > self.max_deg
+    }
+
+    /// The violated bound, degrees.
+    pub fn bound_deg(&self) -> f64 {
+        if self.above() { self.max_deg } else { self.min_deg }
+    }
+
+    /// The value for a message, with as many decimals as it takes to show that it is beyond the
+    /// bound (never "100.000°" for 100.0000003°).
+    pub fn value_text(&self) -> String {
+        format!("{:.*}", self.decimals(), self.value_deg)
+    }
+
+    /// The excess for a message: three decimals, or scientific notation below 0.001° (never "0.000°").
+    pub fn excess_text(&self) -> String {
+        let e = self.excess_deg();
+        if e >= 5e-4 { format!("{e:.3}") } else { format!("{e:.1e}") }
+    }
+
+    fn decimals(&self) -> usize {
+        let e = self.excess_deg();
+        if e >= 5e-4 { 3 } else { ((-e.log10()).ceil() as usize + 1).clamp(3, 15) }
+    }
 }
 
 impl fmt::Display for JointOutOfLimit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (side, limit) = if self.value_deg > self.max_deg {
-            ("above its maximum", self.max_deg)
-        } else {
-            ("below its minimum", self.min_deg)
-        };
+        let side = if self.above() { "above its maximum" } else { "below its minimum" };
         write!(
             f,
-            "J{} would be at {:.3}°, {:.3}° {} of {:.1}° (range {:.1}° … {:.1}°)",
+            "J{} would be at {}°, {}° {} of {}° (range {}° … {}°)",
             self.joint,
-            self.value_deg,
-            self.excess_deg(),
+            self.value_text(),
+            self.excess_text(),
             side,
-            limit,
-            self.min_deg,
-            self.max_deg
+            deg_text(self.bound_deg()),
+            deg_text(self.min_deg),
+            deg_text(self.max_deg)
         )
     }
+}
+
+/// A configured angle for a message: one decimal, more only if the value needs them.
+pub fn deg_text(deg: f64) -> String {
+    let one = format!("{deg:.1}");
+    if (one.parse::<f64>().unwrap_or(f64::NAN) - deg).abs() < 1e-9 { one } else { format!("{deg}") }
+}
+
+/// Degrees from radians, rounded to 10⁻⁹° so that a range configured as −30° reads −30, not
+/// −29.999999999999996 (the limits are stored in radians).
+fn configured_deg(rad: f64) -> f64 {
+    let deg = rad.to_degrees();
+    let rounded = (deg * 1e9).round() / 1e9;
+    if rounded == 0.0 { 0.0 } else { rounded }
 }
 
 impl JointLimits {
@@ -124,11 +176,21 @@ impl JointLimits {
                 JointOutOfLimit {
                     joint: i + 1,
                     value_deg: v.to_degrees(),
-                    min_deg: self.min_rad[i].to_degrees(),
-                    max_deg: self.max_rad[i].to_degrees(),
+                    min_deg: configured_deg(self.min_rad[i]),
+                    max_deg: configured_deg(self.max_rad[i]),
                 }
             })
         })
+    }
+
+    /// The range of joint `index` (0-based) in degrees, as configured: [min, max].
+    pub fn range_deg(&self, index: usize) -> [f64; 2] {
+        [configured_deg(self.min_rad[index]), configured_deg(self.max_rad[index])]
+    }
+
+    /// `joints` with every angle clamped into its range.
+    pub fn clamp(&self, joints: &Joints) -> Joints {
+        Joints { rad: std::array::from_fn(|i| joints.rad[i].clamp(self.min_rad[i], self.max_rad[i])) }
     }
 
     /// `Ok` when every joint is within its range.
@@ -251,8 +313,21 @@ pub enum FrameInvalid {
     NotFinite,
     /// The rotation part is not orthonormal and right-handed within [`ORTHONORMAL_TOL`].
     NotOrthonormal { deviation: f64 },
-    /// a⁰ and p⁰ are not linearly dependent: S(2,3)·S(1,4) ≠ S(1,3)·S(2,4).
-    Degenerate { residual_mm: f64 },
+    /// a⁰ and p⁰ are not linearly dependent: S(2,3)·S(1,4) ≠ S(1,3)·S(2,4), and no 5-axis frame
+    /// lies within the frame's precision ([`FRAME_PRECISION`]).
+    Degenerate {
+        /// S(2,3)·S(1,4) − S(1,3)·S(2,4) = a_y·p_x − a_x·p_y of the input, mm.
+        residual_mm: f64,
+        /// The angle between the lines of a⁰ and p⁰, radians in [0, π/2].
+        angle_rad: f64,
+        /// How far the TCP of the nearest 5-axis frame is from the input's, mm.
+        position_change_mm: f64,
+        /// How far (radians) the nearest 5-axis frame tilts the tool.
+        rotation_change_rad: f64,
+        /// The precision the input was held to: TCP (mm) and rotation elements.
+        position_precision_mm: f64,
+        rotation_precision: f64,
+    },
 }
 
 impl fmt::Display for FrameInvalid {
@@ -261,36 +336,160 @@ impl fmt::Display for FrameInvalid {
             Self::NotFinite => write!(f, "invalid frame: an element is NaN or infinite"),
             Self::NotOrthonormal { deviation } => write!(
                 f,
-                "invalid frame: n, o, a are not an orthonormal right-handed basis (deviation {deviation:.3e})"
+                "invalid frame: n, o, a are not an orthonormal right-handed basis (deviation {deviation:.3e}, allowed {ORTHONORMAL_TOL:.0e})"
             ),
-            Self::Degenerate { residual_mm } => write!(
+            Self::Degenerate { residual_mm, angle_rad, position_change_mm, rotation_change_rad, position_precision_mm, rotation_precision } => write!(
                 f,
-                "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.6} mm"
+                "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {:.3e}°, more than the frame's precision ({} mm, {:.0e})",
+                angle_rad.to_degrees(),
+                sci_text(*residual_mm),
+                small_mm_text(*position_change_mm),
+                rotation_change_rad.to_degrees(),
+                sci_text(*position_precision_mm),
+                rotation_precision
             ),
         }
     }
 }
 
-/// Checks that a frame is finite, orthonormal and satisfies the 5-axis condition.
+/// A number for a message: six decimals, or scientific notation when that would hide it.
+fn sci_text(x: f64) -> String {
+    if x == 0.0 || x.abs() >= 1e-3 { format!("{x:.6}") } else { format!("{x:.3e}") }
+}
+
+/// How far a frame was from the nearest frame the RM-501 can take, which [`inverse`] solves
+/// instead (all zero for a frame computed by [`forward`], up to rounding).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct FrameProjection {
+    /// Largest |RᵀR − I| element or |det R − 1| of the input's rotation part.
+    pub orthonormality_deviation: f64,
+    /// S(2,3)·S(1,4) − S(1,3)·S(2,4) of the input, mm (the task's 5-axis condition).
+    pub degeneracy_residual_mm: f64,
+    /// The angle between the lines of a⁰ and p⁰ in the input, radians (0 when either is ≈ 0).
+    pub degeneracy_angle_rad: f64,
+    /// |p' − p|: how far the TCP was moved onto the arm plane, mm.
+    pub position_change_mm: f64,
+    /// Largest |R' − R| element: how much the rotation part changed (orthonormalisation and tilt).
+    pub rotation_change: f64,
+    /// How far beyond (or inside) the arm's reach the wrist point was, mm, when that was within
+    /// the TCP's precision and the arm was taken stretched (or folded) instead; 0 otherwise.
+    pub reach_gap_mm: f64,
+    /// Within the precision the TCP was on the waist axis and the tool vertical: both were set
+    /// exactly, and the pose is a reduction solution.
+    pub reduced: bool,
+    /// The precision the frame was held to: TCP (mm) and rotation elements ([`FRAME_PRECISION`]).
+    pub position_precision_mm: f64,
+    pub rotation_precision: f64,
+}
+
+/// The precision (mm) to which the TCP `p` of a frame is taken.
+pub fn position_precision_mm(p: DVec3) -> f64 {
+    FRAME_PRECISION * p.length().max(FRAME_LENGTH_FLOOR_MM)
+}
+
+/// Checks a frame and returns the nearest frame the RM-501 can take (the task's `FRAMEINVALID`
+/// check, done on angles and relative sizes). Steps:
+/// 1. every element finite; the rotation part orthonormal and right-handed within
+///    [`ORTHONORMAL_TOL`], replaced by the nearest rotation (polar decomposition);
+/// 2. the arm plane: the direction ψ (mod 180°) that best fits the lines of p⁰ and a⁰, each weighted
+///    by how well it is known (|p⁰|/σ_p, |a⁰|/σ_R)² — so a TCP within its precision of the waist axis
+///    takes ψ from a⁰, and a tool within its precision of vertical takes it from p⁰;
+/// 3. p⁰ is projected onto that line and the tool tilted (the smallest rotation) until a⁰ lies on it;
+///    when both p⁰ and a⁰ are within their precision of 0, both are set to exactly 0 (reduction);
+/// 4. the frame is accepted when these changes are within the precision:
+///    (Δp/σ_p)² + (tilt/σ_R)² ≤ 1.
 ///
 /// # Errors
-/// The first [`FrameInvalid`] reason found.
-pub fn validate_frame(base_from_tool: &DAffine3) -> Result<(), FrameInvalid> {
+/// [`FrameInvalid`] with the reason and the figures.
+pub fn project_frame(base_from_tool: &DAffine3) -> Result<(DAffine3, FrameProjection), FrameInvalid> {
     let m = base_from_tool.matrix3;
-    if !(m.is_finite() && base_from_tool.translation.is_finite()) {
+    let p = base_from_tool.translation;
+    if !(m.is_finite() && p.is_finite()) {
         return Err(FrameInvalid::NotFinite);
     }
-    let gram = m.transpose() * m - DMat3::IDENTITY;
-    let mut deviation = gram.to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
-    deviation = deviation.max((m.determinant() - 1.0).abs());
+    let deviation = orthonormality_deviation(&m);
     if !(deviation <= ORTHONORMAL_TOL) {
         return Err(FrameInvalid::NotOrthonormal { deviation });
     }
-    let residual_mm = degeneracy_residual_mm(base_from_tool);
-    if !(residual_mm.abs() <= DEGENERACY_TOL_MM) {
-        return Err(FrameInvalid::Degenerate { residual_mm });
+    let mut r = m;
+    if deviation > 0.0 {
+        // Newton's iteration for the polar factor, R ← (R + R⁻ᵀ)/2: quadratic, so from 10⁻⁵ two
+        // steps reach rounding; four are a safe fixed count.
+        for _ in 0..4 {
+            r = (r + r.inverse().transpose()) * 0.5;
+        }
     }
-    Ok(())
+    let sigma_p = position_precision_mm(p);
+    let sigma_r = FRAME_PRECISION;
+    let a = r.z_axis;
+    let (p0, a0) = (DVec2::new(p.x, p.y), DVec2::new(a.x, a.y));
+    let (p0_len, a0_len) = (p0.length(), a0.length());
+    let degeneracy_residual_mm = degeneracy_residual_mm(base_from_tool);
+    let degeneracy_angle_rad = if p0_len > 0.0 && a0_len > 0.0 {
+        (p0.perp_dot(a0).abs() / (p0_len * a0_len)).min(1.0).asin()
+    } else {
+        0.0
+    };
+    let reduced = p0_len <= sigma_p && a0_len <= sigma_r;
+    let (p_new, a_new) = if reduced {
+        (DVec3::new(0.0, 0.0, p.z), DVec3::new(0.0, 0.0, a.z.signum()))
+    } else {
+        // Doubled angles: a line at ψ (mod π) is the vector at 2ψ; the weighted sum's angle is the
+        // least-squares fit of Σ w·sin²(ψ − ψ_i).
+        let doubled = |v: DVec2, sigma: f64| DVec2::new(v.x * v.x - v.y * v.y, 2.0 * v.x * v.y) / (sigma * sigma);
+        let sum = doubled(p0, sigma_p) + doubled(a0, sigma_r);
+        let psi = if sum == DVec2::ZERO { p0.y.atan2(p0.x) } else { 0.5 * sum.y.atan2(sum.x) };
+        let u = DVec2::new(psi.cos(), psi.sin());
+        let p0_new = u * p0.dot(u);
+        let a0_new = u * a0.dot(u);
+        let a_new = DVec3::new(a0_new.x, a0_new.y, a.z);
+        let len = a_new.length();
+        let a_new = if len > 0.5 { a_new / len } else { a }; // len < 0.5: clearly off, rejected below
+        (DVec3::new(p0_new.x, p0_new.y, p.z), a_new)
+    };
+    let tilt = glam::DQuat::from_rotation_arc(a, a_new);
+    let r_new = DMat3::from_quat(tilt) * r;
+    let tilt_rad = a.dot(a_new).clamp(-1.0, 1.0).acos();
+    let position_change_mm = (p_new - p).length();
+    let miss = (position_change_mm / sigma_p).powi(2) + (tilt_rad / sigma_r).powi(2);
+    if !(reduced || miss <= 1.0) {
+        return Err(FrameInvalid::Degenerate {
+            residual_mm: degeneracy_residual_mm,
+            angle_rad: degeneracy_angle_rad,
+            position_change_mm,
+            rotation_change_rad: tilt_rad,
+            position_precision_mm: sigma_p,
+            rotation_precision: sigma_r,
+        });
+    }
+    let rotation_change = (r_new - m).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let projection = FrameProjection {
+        orthonormality_deviation: deviation,
+        degeneracy_residual_mm,
+        degeneracy_angle_rad,
+        position_change_mm,
+        rotation_change,
+        reach_gap_mm: 0.0,
+        reduced,
+        position_precision_mm: sigma_p,
+        rotation_precision: sigma_r,
+    };
+    Ok((DAffine3 { matrix3: r_new, translation: p_new }, projection))
+}
+
+/// Largest |RᵀR − I| element or |det R − 1|.
+fn orthonormality_deviation(m: &DMat3) -> f64 {
+    let gram = m.transpose() * *m - DMat3::IDENTITY;
+    let deviation = gram.to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    deviation.max((m.determinant() - 1.0).abs())
+}
+
+/// `Ok` when the frame is a pose of a 5-axis arm within its precision (see [`project_frame`]).
+///
+/// # Errors
+/// [`FrameInvalid`] with the reason.
+pub fn validate_frame(base_from_tool: &DAffine3) -> Result<(), FrameInvalid> {
+    project_frame(base_from_tool).map(|_| ())
 }
 
 /// Every link frame of the arm, `base_from_*`, for drawing and for FK (the Vorwärtsrechnung).
@@ -412,6 +611,8 @@ pub struct IkSolution {
     pub elbow: Elbow,
     /// `None` when every joint is within its range, else the first violation.
     pub violation: Option<JointOutOfLimit>,
+    /// Out of range by a rounding amount and moved onto the bound (see [`SETTLE_BAND_DEG`]).
+    pub settled: bool,
 }
 
 impl IkSolution {
@@ -453,7 +654,8 @@ impl IkKind {
 pub enum NoSolution {
     /// The wrist point is out of the arm's reach (|c3| > 1).
     Unreachable { wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64 },
-    /// Geometric solutions exist but each violates a joint limit; this is the nearest one's.
+    /// Geometric solutions exist but each violates a joint limit; this is the one the nearest
+    /// solution with the reachable elbow (θ3 ≤ 0) violates.
     JointOutOfLimit(JointOutOfLimit),
 }
 
@@ -496,10 +698,14 @@ pub fn small_mm_text(mm: f64) -> String {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IkResult {
     pub kind: IkKind,
-    /// All geometric solutions: in-limit first, then nearest to the current joints.
+    /// All geometric solutions: in-limit first, then the reachable elbow (θ3 ≤ 0) before the
+    /// other, then nearest to the current joints.
     pub solutions: Vec<IkSolution>,
-    /// Set when `kind` is [`IkKind::None`].
+    /// Set when `kind` is [`IkKind::None`]: the reach, or the limit that the nearest solution with
+    /// the reachable elbow violates.
     pub reason: Option<NoSolution>,
+    /// How far the input frame was from the frame that was solved (see [`project_frame`]).
+    pub projection: FrameProjection,
 }
 
 impl IkResult {
@@ -509,21 +715,93 @@ impl IkResult {
     }
 }
 
-/// θ5 + k·360° nearest the current roll (a jog must not spin the wrist a full turn); on a tie,
-/// exactly 180° away, the representative within the J5 range.
-fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
+/// θ5 + k·360° nearest the current roll (a move must not spin the wrist a full turn); on a tie,
+/// exactly 180° away, the representative within the J5 range. The result may lie outside the J5
+/// range: a move then needs a full wrist turn and is refused (naming J5).
+pub fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
     let near = nearest_turn(t5, current_rad);
     let other = if near > current_rad { near - 2.0 * std::f64::consts::PI } else { near + 2.0 * std::f64::consts::PI };
     let tie = ((near - current_rad).abs() - std::f64::consts::PI).abs() <= 1e-9;
+    if tie && !in_range(limits, 4, near) && in_range(limits, 4, other) { other } else { near }
+}
+
+/// The representative of θ5 + k·360° within the J5 range (the one nearest `reference` if several
+/// are): what the Rückwärtsrechnung reports, so that its kind never depends on the current roll.
+/// Without one in range, the principal value (and the solution is out of range).
+fn roll_in_range(t5: f64, reference_rad: f64, limits: &JointLimits) -> f64 {
+    let tau = 2.0 * std::f64::consts::PI;
+    let t5 = wrap_pi(t5);
+    [t5, t5 - tau, t5 + tau]
+        .into_iter()
+        .filter(|&v| in_range(limits, 4, v))
+        .min_by(|x, y| (x - reference_rad).abs().total_cmp(&(y - reference_rad).abs()))
+        .unwrap_or(t5)
+}
+
+fn in_range(limits: &JointLimits, index: usize, value_rad: f64) -> bool {
     let slack = LIMIT_SLACK_DEG.to_radians();
-    let in_range = |v: f64| v >= limits.min_rad[4] - slack && v <= limits.max_rad[4] + slack;
-    if tie && !in_range(near) && in_range(other) { other } else { near }
+    value_rad >= limits.min_rad[index] - slack && value_rad <= limits.max_rad[index] + slack
+}
+
+/// The arm plane of one waist branch: the wrist point (r_w, z_w) relative to the shoulder, its
+/// direction γ, and the tool elevation φ.
+#[derive(Debug, Clone, Copy)]
+struct ArmPlane {
+    r_w: f64,
+    z_w: f64,
+    gamma: f64,
+    phi: f64,
+}
+
+/// Moves a geometric solution that is out of range by a rounding amount onto its bounds, and keeps
+/// it if it still reproduces `frame` within the frame's precision. θ3 and θ2 are clamped in turn,
+/// each time re-solving the other so the wrist point stays (θ2 from the wrist direction for a
+/// clamped θ3; θ3 from the elbow position for a clamped θ2); θ4 = φ − θ2 − θ3 keeps the pitch.
+/// This is what makes a pose *on* a bound with a straight elbow solvable: there, 10⁻¹⁶ of rounding
+/// in c3 is ~10⁻⁶° in θ2, θ3 and θ4, yet the whole family of such joint vectors gives the same pose
+/// to 10⁻¹³ mm.
+fn settle(
+    rad: [f64; JOINT_COUNT],
+    plane: &ArmPlane,
+    geometry: &Geometry,
+    limits: &JointLimits,
+    frame: &DAffine3,
+    precision: (f64, f64),
+) -> Option<Joints> {
+    let clamp = |i: usize, v: f64| v.clamp(limits.min_rad[i], limits.max_rad[i]);
+    let out = |i: usize, v: f64| v < limits.min_rad[i] || v > limits.max_rad[i];
+    let (a2, a3) = (geometry.upper_arm_mm, geometry.forearm_mm);
+    let [t1, mut t2, mut t3, _, t5] = rad;
+    for _ in 0..3 {
+        if out(2, t3) {
+            t3 = clamp(2, t3);
+            t2 = wrap_pi(plane.gamma - (a3 * t3.sin()).atan2(a2 + a3 * t3.cos()));
+        }
+        if out(1, t2) {
+            t2 = clamp(1, t2);
+            let (er, ez) = (a2 * t2.cos(), a2 * t2.sin());
+            t3 = wrap_pi((plane.z_w - ez).atan2(plane.r_w - er) - t2);
+        }
+    }
+    let t4 = wrap_pi(plane.phi - t2 - t3);
+    let joints = Joints { rad: [clamp(0, t1), clamp(1, t2), clamp(2, t3), clamp(3, t4), clamp(4, t5)] };
+    let fk = forward(geometry, &joints);
+    let rotation_miss = (fk.matrix3 - frame.matrix3).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let (sigma_p, sigma_r) = precision;
+    ((fk.translation - frame.translation).length() <= sigma_p && rotation_miss <= sigma_r).then_some(joints)
 }
 
 /// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4).
 ///
-/// `current` picks θ5 ± 360° nearest the current roll, keeps θ1 in the reduction case, and orders
-/// the solutions (nearest first). Without it θ5 is the principal value and θ1 = 0 for a reduction.
+/// The frame is first checked and replaced by the nearest frame the arm can take
+/// ([`project_frame`]; the figures are in [`IkResult::projection`]). A wrist point beyond the reach
+/// by less than the TCP's precision is taken stretched. Solutions out of range by a rounding
+/// amount are settled onto the bound ([`SETTLE_BAND_DEG`]). θ5 is the representative within the J5
+/// range, so the kind does not depend on `current`; a move picks θ5 nearest its roll itself
+/// ([`nearest_roll`]).
+///
+/// `current` keeps θ1 in the reduction case, picks among θ5 representatives that are all in range
+/// (at ±180°), and orders the solutions (nearest first). Without it θ1 = 0 for a reduction.
 ///
 /// ```
 /// use rm501_teachbox::kinematics::{forward, inverse, Geometry, IkKind, JointLimits, Joints};
@@ -535,16 +813,17 @@ fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
 /// ```
 ///
 /// # Errors
-/// [`FrameInvalid`] when the frame is not finite, not orthonormal, or violates the 5-axis condition.
+/// [`FrameInvalid`] when the frame is not finite, not orthonormal, or violates the 5-axis condition
+/// by more than its precision.
 pub fn inverse(
     geometry: &Geometry,
     limits: &JointLimits,
     base_from_tool: &DAffine3,
     current: Option<&Joints>,
 ) -> Result<IkResult, FrameInvalid> {
-    validate_frame(base_from_tool)?;
-    let m = base_from_tool.matrix3;
-    let (n, o, a, p) = (m.x_axis, m.y_axis, m.z_axis, base_from_tool.translation);
+    let (frame, mut projection) = project_frame(base_from_tool)?;
+    let m = frame.matrix3;
+    let (n, o, a, p) = (m.x_axis, m.y_axis, m.z_axis, frame.translation);
     // Plain √(x² + y²): `hypot`'s overflow care costs more than the rest of a term here, and a
     // validated frame is finite (an overflow to ∞ just reads as unreachable).
     let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
@@ -568,23 +847,30 @@ pub fn inverse(
     let (s1, c1) = front_t1.sin_cos();
     let radial = c1 * a.x + s1 * a.y; // cos φ on the front branch
     let phi_front = a.z.atan2(radial);
-    // a = (c1·cφ, s1·cφ, sφ); normalising absorbs the tolerated deviation from a unit vector.
+    // a = (c1·cφ, s1·cφ, sφ); normalising absorbs rounding of a unit vector.
     let len = norm(a.z, radial);
     let (sp, cp) = if len > 0.0 { (a.z / len, radial / len) } else { phi_front.sin_cos() };
     let r_w_front = c1 * p.x + s1 * p.y - d5 * cp;
     let z_w = p.z - d1 - d5 * sp;
     let wrist_distance_mm = norm(r_w_front, z_w);
     let c3 = (r_w_front * r_w_front + z_w * z_w - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
+    let (min_reach_mm, max_reach_mm) = ((a2 - a3).abs(), a2 + a3);
+    let (reach_gap, _) = reach_gap_mm(wrist_distance_mm, min_reach_mm, max_reach_mm);
+    let precision = (projection.position_precision_mm, projection.rotation_precision);
     let mut solutions = Vec::with_capacity(4);
-    if c3.abs() <= 1.0 + C3_CLAMP_TOL {
+    if c3.abs() <= 1.0 + C3_CLAMP_TOL || reach_gap <= precision.0 {
+        if c3.abs() > 1.0 {
+            projection.reach_gap_mm = reach_gap;
+        }
         let c3 = c3.clamp(-1.0, 1.0);
         let t3_mag = c3.acos();
         let s3_mag = (1.0 - c3 * c3).max(0.0).sqrt();
         // β = atan2(a3·sin θ3, a2 + a3·cos θ3) for θ3 = +t3_mag; the down elbow has −β.
         let beta_up = (a3 * s3_mag).atan2(a2 + a3 * c3);
         let t5_front = (s1 * n.x - c1 * n.y).atan2(s1 * o.x - c1 * o.y);
+        let roll_reference = current.map_or(0.0, |c| c.rad[4]);
         for branch in [WaistBranch::Front, WaistBranch::Back] {
-            let (t1, phi, r_w, mut t5) = match branch {
+            let (t1, phi, r_w, t5) = match branch {
                 WaistBranch::Front => (front_t1, phi_front, r_w_front, t5_front),
                 WaistBranch::Back => (
                     wrap_pi(front_t1 + std::f64::consts::PI),
@@ -593,20 +879,41 @@ pub fn inverse(
                     wrap_pi(t5_front + std::f64::consts::PI),
                 ),
             };
-            if let Some(cur) = current {
-                t5 = nearest_roll(t5, cur.rad[4], limits);
-            }
-            let gamma = z_w.atan2(r_w);
+            let t5 = roll_in_range(t5, roll_reference, limits);
+            let plane = ArmPlane { r_w, z_w, gamma: z_w.atan2(r_w), phi };
             let elbows: &[(Elbow, f64, f64)] = if t3_mag == 0.0 {
                 &[(Elbow::Down, 0.0, 0.0)]
             } else {
                 &[(Elbow::Down, -t3_mag, -beta_up), (Elbow::Up, t3_mag, beta_up)]
             };
+            let first = solutions.len();
             for &(elbow, t3, beta) in elbows {
-                let t2 = wrap_pi(gamma - beta);
+                let t2 = wrap_pi(plane.gamma - beta);
                 let t4 = wrap_pi(phi - t2 - t3);
                 let joints = Joints { rad: [t1, t2, t3, t4, t5] };
-                solutions.push(IkSolution { joints, branch, elbow, violation: limits.violation(&joints) });
+                let violation = limits.violation(&joints);
+                let mut solution = IkSolution { joints, branch, elbow, violation, settled: false };
+                if violation.is_some_and(|v| v.excess_deg() <= SETTLE_BAND_DEG) {
+                    if let Some(settled) = settle(joints.rad, &plane, geometry, limits, &frame, precision) {
+                        solution = IkSolution {
+                            joints: settled,
+                            branch,
+                            elbow: Elbow::Down, // θ3 is now within J3's range, θ3 ≤ 0
+                            violation: None,
+                            settled: true,
+                        };
+                    }
+                }
+                solutions.push(solution);
+            }
+            // One in-range solution per branch (the elbow bends one way only): when the down elbow
+            // is in range, a settled up elbow is the same pose and is dropped back to its original.
+            if solutions.len() == first + 2 && solutions[first].within_limits() && solutions[first + 1].settled {
+                let t3 = t3_mag;
+                let t2 = wrap_pi(plane.gamma - beta_up);
+                let joints = Joints { rad: [t1, t2, t3, wrap_pi(phi - t2 - t3), t5] };
+                solutions[first + 1] =
+                    IkSolution { joints, branch, elbow: Elbow::Up, violation: limits.violation(&joints), settled: false };
             }
         }
     }
@@ -616,24 +923,21 @@ pub fn inverse(
         x.violation
             .is_some()
             .cmp(&y.violation.is_some())
+            .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
             .then(x.joints.distance_sq(&reference).total_cmp(&y.joints.distance_sq(&reference)))
     });
     let in_limits = solutions.iter().filter(|s| s.within_limits()).count();
     let (kind, reason) = match (in_limits, solutions.first()) {
         (0, None) => (
             IkKind::None,
-            Some(NoSolution::Unreachable {
-                wrist_distance_mm,
-                min_reach_mm: (a2 - a3).abs(),
-                max_reach_mm: a2 + a3,
-            }),
+            Some(NoSolution::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm }),
         ),
         (0, Some(nearest)) => (IkKind::None, nearest.violation.map(NoSolution::JointOutOfLimit)),
         _ if reduction => (IkKind::Reduction, None),
         (1, _) => (IkKind::One, None),
         _ => (IkKind::Two, None),
     };
-    Ok(IkResult { kind, solutions, reason })
+    Ok(IkResult { kind, solutions, reason, projection })
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! - `web` (feature `web`, wasm32 only): the one wasm-bindgen handle the page talks to.
 
 pub mod correction;
+pub mod hold;
 pub mod kinematics;
 pub mod math;
 pub mod motion;

@@ -1,9 +1,10 @@
 //! Why a command was refused, with the message in English and German.
 //!
 //! Every refusal leaves the robot exactly where it was. The message says which joint, which
-//! limit and by how much, or why; the UI shows it once in its status line.
+//! limit and by how much, or why; the UI shows it once in its status line. Quantities are typed
+//! ([`Quantity`]) so that each language names them in its own words.
 
-use crate::kinematics::{reach_gap_mm, small_mm_text, FrameInvalid, JointOutOfLimit, NoSolution};
+use crate::kinematics::{deg_text, reach_gap_mm, small_mm_text, FrameInvalid, JointOutOfLimit, NoSolution};
 use serde::Serialize;
 use std::fmt;
 
@@ -14,6 +15,57 @@ pub enum Lang {
     #[default]
     En,
     De,
+}
+
+/// A quantity a refusal is about, named in each language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// The jog step (mm in XYZ mode, degrees in joint mode).
+    Step,
+    /// The speed override, percent.
+    Override,
+    /// The tool length d5, mm.
+    ToolLength,
+    /// The sign of a jog.
+    JogDirection,
+    /// A joint angle, 1-based joint number.
+    Joint(usize),
+    /// A joint number.
+    JointNumber,
+    /// The number of stored positions.
+    StoredPositions,
+}
+
+impl Quantity {
+    /// The quantity's name in a language, as used inside a sentence.
+    pub fn name(self, lang: Lang) -> String {
+        match (self, lang) {
+            (Self::Step, Lang::En) => "the step".into(),
+            (Self::Step, Lang::De) => "die Schrittweite".into(),
+            (Self::Override, Lang::En) => "the speed override (%)".into(),
+            (Self::Override, Lang::De) => "der Geschwindigkeits-Override (%)".into(),
+            (Self::ToolLength, Lang::En) => "the tool length (mm)".into(),
+            (Self::ToolLength, Lang::De) => "die Werkzeuglänge (mm)".into(),
+            (Self::JogDirection, Lang::En) => "the jog direction".into(),
+            (Self::JogDirection, Lang::De) => "die Tipprichtung".into(),
+            (Self::Joint(n), _) => format!("J{n}"),
+            (Self::JointNumber, Lang::En) => "the joint number".into(),
+            (Self::JointNumber, Lang::De) => "die Achsnummer".into(),
+            (Self::StoredPositions, Lang::En) => "the number of stored positions".into(),
+            (Self::StoredPositions, Lang::De) => "die Anzahl gespeicherter Positionen".into(),
+        }
+    }
+}
+
+/// What can only be done at rest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AtRestOnly {
+    /// Changing the tool length (the kinematics of the running move would change under it).
+    SetToolLength,
+    /// Storing the current position (during a move it is an intermediate pose).
+    Store,
 }
 
 /// A refused command.
@@ -32,15 +84,21 @@ pub enum Refusal {
     /// waist to `other_waist_deg`, 180° round: refused rather than swinging the arm.
     OtherWaistBranchOnly { limit: JointOutOfLimit, other_waist_deg: f64 },
     /// A number given was NaN or infinite.
-    NotFinite { what: String },
-    /// A setting outside its allowed range.
-    OutOfRange { what: String, value: f64, min: f64, max: f64 },
+    NotFinite { what: Quantity },
+    /// A setting outside its allowed range `min … max`.
+    OutOfRange { what: Quantity, value: f64, min: f64, max: f64 },
+    /// A setting that must be greater than 0 (and at most `max`).
+    NotPositive { what: Quantity, value: f64, max: f64 },
+    /// A jog direction of 0: a jog goes + or −.
+    ZeroDirection,
     /// No stored position has that name.
     UnknownPosition { name: String },
     /// A position name that cannot be stored.
     InvalidName { name: String },
+    /// "home" is the configured home position: it can be gone to, not redefined or deleted.
+    ReservedName { name: String },
     /// The command needs the robot at rest.
-    Busy { what: String },
+    Busy { what: AtRestOnly },
 }
 
 impl From<NoSolution> for Refusal {
@@ -61,17 +119,17 @@ impl From<FrameInvalid> for Refusal {
 }
 
 fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
-    let above = limit.value_deg > limit.max_deg;
-    let bound = if above { limit.max_deg } else { limit.min_deg };
-    match (lang, above) {
-        (Lang::En, _) => limit.to_string(),
-        (Lang::De, true) => format!(
-            "J{} käme auf {:.3}°, {:.3}° über dem Maximum {:.1}° (Bereich {:.1}° … {:.1}°)",
-            limit.joint, limit.value_deg, limit.excess_deg(), bound, limit.min_deg, limit.max_deg
-        ),
-        (Lang::De, false) => format!(
-            "J{} käme auf {:.3}°, {:.3}° unter dem Minimum {:.1}° (Bereich {:.1}° … {:.1}°)",
-            limit.joint, limit.value_deg, limit.excess_deg(), bound, limit.min_deg, limit.max_deg
+    match lang {
+        Lang::En => limit.to_string(),
+        Lang::De => format!(
+            "J{} käme auf {}°, {}° {} {}° (Bereich {}° … {}°)",
+            limit.joint,
+            limit.value_text(),
+            limit.excess_text(),
+            if limit.above() { "über dem Maximum" } else { "unter dem Minimum" },
+            deg_text(limit.bound_deg()),
+            deg_text(limit.min_deg),
+            deg_text(limit.max_deg)
         ),
     }
 }
@@ -81,10 +139,24 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
         (Lang::En, r) => r.to_string(),
         (Lang::De, FrameInvalid::NotFinite) => "ungültige Stellung: ein Element ist NaN oder unendlich".into(),
         (Lang::De, FrameInvalid::NotOrthonormal { deviation }) => format!(
-            "ungültige Stellung: n, o, a sind keine orthonormale Rechtsbasis (Abweichung {deviation:.3e})"
+            "ungültige Stellung: n, o, a sind keine orthonormale Rechtsbasis (Abweichung {deviation:.3e}, erlaubt {:.0e})",
+            crate::kinematics::ORTHONORMAL_TOL
         ),
-        (Lang::De, FrameInvalid::Degenerate { residual_mm }) => format!(
-            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.6} mm"
+        (
+            Lang::De,
+            FrameInvalid::Degenerate {
+                residual_mm,
+                angle_rad,
+                position_change_mm,
+                rotation_change_rad,
+                position_precision_mm,
+                rotation_precision,
+            },
+        ) => format!(
+            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel ({:.6}° auseinander, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.3e} mm); die nächste 5-Achs-Stellung verschiebt den TCP um {} mm und kippt das Werkzeug um {:.3e}°, mehr als die Genauigkeit der Stellung ({position_precision_mm:.1e} mm, {rotation_precision:.0e})",
+            angle_rad.to_degrees(),
+            small_mm_text(*position_change_mm),
+            rotation_change_rad.to_degrees()
         ),
     }
 }
@@ -144,17 +216,41 @@ impl Refusal {
                 }
             }
             Self::NotFinite { what } => {
+                let name = what.name(lang);
                 if de {
-                    format!("Abgelehnt: {what} ist keine endliche Zahl")
+                    format!("Abgelehnt: {name} ist keine endliche Zahl")
                 } else {
-                    format!("Refused: {what} is not a finite number")
+                    format!("Refused: {name} is not a finite number")
                 }
             }
             Self::OutOfRange { what, value, min, max } => {
+                let name = what.name(lang);
                 if de {
-                    format!("Abgelehnt: {what} = {value} liegt außerhalb von {min} … {max}")
+                    format!("Abgelehnt: {name} = {value} liegt außerhalb von {min} … {max}")
                 } else {
-                    format!("Refused: {what} = {value} is outside {min} … {max}")
+                    format!("Refused: {name} = {value} is outside {min} … {max}")
+                }
+            }
+            Self::NotPositive { what, value, max } => {
+                let name = what.name(lang);
+                if de {
+                    format!("Abgelehnt: {name} muss größer als 0 und höchstens {max} sein (eingegeben: {value})")
+                } else {
+                    format!("Refused: {name} must be greater than 0 and at most {max} (given: {value})")
+                }
+            }
+            Self::ZeroDirection => {
+                if de {
+                    "Abgelehnt: die Tipprichtung muss + oder − sein, nicht 0".into()
+                } else {
+                    "Refused: the jog direction must be + or −, not 0".into()
+                }
+            }
+            Self::ReservedName { name } => {
+                if de {
+                    format!("Abgelehnt: „{name}“ ist die Grundstellung; sie lässt sich anfahren, aber nicht neu speichern oder löschen")
+                } else {
+                    format!("Refused: “{name}” is the home position; it can be gone to, not stored over or deleted")
                 }
             }
             Self::UnknownPosition { name } => {
@@ -171,13 +267,20 @@ impl Refusal {
                     format!("Refused: “{name}” is not a valid name (1–32 characters, not only spaces)")
                 }
             }
-            Self::Busy { what } => {
-                if de {
-                    format!("Abgelehnt: {what} nur im Stillstand")
-                } else {
-                    format!("Refused: {what} only while the robot is at rest")
+            Self::Busy { what } => match (what, lang) {
+                (AtRestOnly::SetToolLength, Lang::En) => {
+                    "Refused: the tool length can only be changed while the robot is at rest".into()
                 }
-            }
+                (AtRestOnly::SetToolLength, Lang::De) => {
+                    "Abgelehnt: die Werkzeuglänge lässt sich nur im Stillstand ändern".into()
+                }
+                (AtRestOnly::Store, Lang::En) => {
+                    "Refused: a position can only be stored while the robot is at rest (during a move it would be an intermediate pose)".into()
+                }
+                (AtRestOnly::Store, Lang::De) => {
+                    "Abgelehnt: eine Position lässt sich nur im Stillstand speichern (während einer Bewegung wäre es eine Zwischenstellung)".into()
+                }
+            },
         }
     }
 }

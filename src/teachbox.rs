@@ -10,15 +10,18 @@
 //! nothing. The emergency stop halts at the present position immediately and drops the waiting
 //! command and any hold-to-jog.
 //!
-//! **Hold-to-jog** (press and hold): moves at the jog speed (scaled by the override, ramped up by
-//! the acceleration) in small increments every `step`, each one an XYZ jog (Δ-corrected) or a joint
-//! increment within every joint's speed limit; it stops at the end of the control period in which
-//! [`Command::HoldStop`] arrives, i.e. at once.
+//! **Hold-to-jog** (press and hold, [`crate::hold`]): moves at the jog speed (scaled by the
+//! override) in increments of a fixed control period, each one an XYZ jog (Δ-corrected) or a joint
+//! increment, within every joint's speed *and* acceleration limit: on [`Command::HoldStop`] it
+//! brakes to rest, and it brakes early enough to stop before a joint limit or the edge of the
+//! reach. A command given during a hold waits until the arm has braked, and is planned from the
+//! predicted stop.
 
 use crate::correction::{plan_xyz_jog, Axis, Correction};
-use crate::kinematics::{forward, frame_rows, IkResult, Joints, Robot, JOINT_COUNT};
+use crate::hold::{HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep, HOLD_PERIOD_SECS};
+use crate::kinematics::{forward, frame_rows, IkResult, JointOutOfLimit, Joints, Robot, JOINT_COUNT};
 use crate::motion::{JointMove, MotionLimits, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT};
-use crate::refusal::{Lang, Refusal};
+use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
 
@@ -87,10 +90,18 @@ pub const MAX_POSITIONS: usize = 100;
 pub const PATH_SAMPLES: usize = 48;
 /// Points per planned move in the UI's joint-angle plot.
 pub const PLOT_SAMPLES: usize = 64;
-/// Longest TCP path kept for a hold-to-jog.
+/// Most points kept of a hold-to-jog's trace (TCP path and joints): at the cap every other point
+/// is dropped, so a hold of any length keeps its whole history at a coarser spacing.
 pub const MAX_HOLD_PATH_POINTS: usize = 2000;
-/// Largest time step a hold-to-jog integrates at once (a stalled tab must not leap).
-pub const MAX_HOLD_DT_SECS: f64 = 0.1;
+/// A hold records one trace point per this many control periods (at most).
+pub const HOLD_TRACE_EVERY: usize = 2;
+/// Most simulated time one [`Teachbox::step`] catches up on for a hold (a stalled tab must not
+/// leap): beyond it the hold falls behind the clock.
+pub const MAX_HOLD_CATCHUP_SECS: f64 = 1.0;
+/// Longest tool length accepted, mm.
+pub const MAX_TOOL_MM: f64 = 1000.0;
+/// The name of the configured home position among the stored positions (reserved).
+pub const HOME_NAME: &str = "home";
 
 /// Settings of a teachbox.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -193,15 +204,48 @@ pub struct MoveState {
     pub planned: PlannedMove,
     pub elapsed_secs: f64,
     pub finished: bool,
-    /// For a hold-to-jog (which has no plan): the joints as they went, (seconds, joints).
+    /// For a hold-to-jog (which has no plan): the joints as they went, (seconds, joints), at most
+    /// [`MAX_HOLD_PATH_POINTS`] (thinned evenly as the hold goes on).
     pub hold_trace: Vec<(f64, Joints)>,
+    /// For a hold-to-jog: the joints now (or where it ended), whatever the trace kept.
+    pub hold_last: Option<Joints>,
+    /// Control periods since the last trace point, and the spacing of trace points (periods).
+    hold_periods: (usize, usize),
     /// Halted by the emergency stop at `elapsed_secs`.
     pub stopped: bool,
 }
 
 impl MoveState {
     fn new(planned: PlannedMove, finished: bool) -> Self {
-        Self { planned, elapsed_secs: 0.0, finished, hold_trace: Vec::new(), stopped: false }
+        Self {
+            planned,
+            elapsed_secs: 0.0,
+            finished,
+            hold_trace: Vec::new(),
+            hold_last: None,
+            hold_periods: (0, HOLD_TRACE_EVERY),
+            stopped: false,
+        }
+    }
+
+    /// One control period of a hold: the time, the joints now, and (every few periods) a trace
+    /// point; at the cap, every other point is dropped and the spacing doubles.
+    fn record_hold(&mut self, dt_secs: f64, joints: Joints, tcp_mm: DVec3) {
+        self.elapsed_secs += dt_secs;
+        self.hold_last = Some(joints);
+        let (count, every) = &mut self.hold_periods;
+        *count += 1;
+        if *count < *every {
+            return;
+        }
+        *count = 0;
+        if self.hold_trace.len() >= MAX_HOLD_PATH_POINTS {
+            thin_out(&mut self.hold_trace);
+            thin_out(&mut self.planned.tcp_path_mm);
+            *every *= 2;
+        }
+        self.hold_trace.push((self.elapsed_secs, joints));
+        self.planned.tcp_path_mm.push(tcp_mm);
     }
 
     /// Joint angles over time for a plot: `samples + 1` points of the plan, or a hold's trace.
@@ -221,11 +265,13 @@ impl MoveState {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Hold {
-    key: JogKey,
-    sign: f64,
-    held_secs: f64,
+/// Drops every other element, keeping the first.
+fn thin_out<T>(v: &mut Vec<T>) {
+    let mut i = 0;
+    v.retain(|_| {
+        i += 1;
+        i % 2 == 1
+    });
 }
 
 /// A message in the status line: a refusal, or a note.
@@ -234,7 +280,10 @@ struct Hold {
 pub enum Status {
     Refused { refusal: Refusal },
     Stopped { joints_deg: [f64; JOINT_COUNT] },
+    /// A hold braked and stopped before a pose that is refused.
     HoldEnded { refusal: Refusal },
+    /// A joint hold braked and stopped on the joint's bound (`limit.value_deg` is the bound).
+    HoldAtLimit { limit: JointOutOfLimit },
 }
 
 impl Status {
@@ -242,10 +291,28 @@ impl Status {
     pub fn message(&self, lang: Lang) -> String {
         match (self, lang) {
             (Self::Refused { refusal }, _) => refusal.message(lang),
-            (Self::HoldEnded { refusal }, Lang::En) => format!("Hold-to-jog stopped. {}", refusal.message(lang)),
-            (Self::HoldEnded { refusal }, Lang::De) => {
-                format!("Dauerfahrt angehalten. {}", refusal.message(lang))
+            (Self::HoldEnded { refusal }, Lang::En) => {
+                format!("Hold-to-jog braked and stopped before a refused pose. {}", refusal.message(lang))
             }
+            (Self::HoldEnded { refusal }, Lang::De) => {
+                format!("Dauerfahrt vor einer abgelehnten Stellung abgebremst. {}", refusal.message(lang))
+            }
+            (Self::HoldAtLimit { limit }, Lang::En) => format!(
+                "Hold-to-jog stopped: J{} is at its {} of {}° (range {}° … {}°)",
+                limit.joint,
+                if limit.value_deg >= limit.max_deg { "maximum" } else { "minimum" },
+                crate::kinematics::deg_text(limit.value_deg),
+                crate::kinematics::deg_text(limit.min_deg),
+                crate::kinematics::deg_text(limit.max_deg)
+            ),
+            (Self::HoldAtLimit { limit }, Lang::De) => format!(
+                "Dauerfahrt angehalten: J{} steht auf {} {}° (Bereich {}° … {}°)",
+                limit.joint,
+                if limit.value_deg >= limit.max_deg { "dem Maximum" } else { "dem Minimum" },
+                crate::kinematics::deg_text(limit.value_deg),
+                crate::kinematics::deg_text(limit.min_deg),
+                crate::kinematics::deg_text(limit.max_deg)
+            ),
             (Self::Stopped { joints_deg: j }, Lang::En) => format!(
                 "Emergency stop: halted at θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
                 j[0], j[1], j[2], j[3], j[4]
@@ -274,7 +341,9 @@ pub struct Teachbox {
     joints: Joints,
     current: Option<MoveState>,
     waiting: Option<PlannedMove>,
-    hold: Option<Hold>,
+    hold: Option<HoldJog>,
+    /// Simulated time owed to the hold's control periods, s.
+    hold_clock_secs: f64,
     waiting_hold: Option<(JogKey, f64)>,
     last_correction: Option<Correction>,
     last_ik: Option<IkResult>,
@@ -301,11 +370,12 @@ impl Teachbox {
             current: None,
             waiting: None,
             hold: None,
+            hold_clock_secs: 0.0,
             waiting_hold: None,
             last_correction: None,
             last_ik: None,
             status: None,
-            positions: vec![("home".to_string(), config.home)],
+            positions: vec![(HOME_NAME.to_string(), config.home)],
         }
     }
 
@@ -326,10 +396,23 @@ impl Teachbox {
 
     /// The joints the robot will be at when the running move ends.
     fn plan_origin(&self) -> Joints {
+        if let Some(hold) = &self.hold {
+            // A hold-to-jog has no target: it ends where it brakes to rest if released now.
+            return hold.predicted_stop(&self.config.robot, &self.joints, &self.hold_settings());
+        }
         match &self.current {
-            // A hold-to-jog has no target: it ends where the arm is now.
-            Some(m) if !m.finished && self.hold.is_none() => *m.planned.plan.target(),
+            Some(m) if !m.finished => *m.planned.plan.target(),
             _ => self.joints,
+        }
+    }
+
+    fn hold_settings(&self) -> HoldSettings {
+        let k = self.override_percent / 100.0;
+        HoldSettings {
+            limits: self.limits(),
+            tcp_speed_mm_s: self.config.hold_speed_mm_s * k,
+            tcp_accel_mm_s2: self.config.hold_accel_mm_s2 * k * k,
+            joint_speed_fraction: self.config.hold_joint_speed_fraction,
         }
     }
 
@@ -349,17 +432,17 @@ impl Teachbox {
         match command {
             Command::SetMode(mode) => self.mode = mode,
             Command::SetStep(step) => {
-                self.step = checked_range("step", step, f64::MIN_POSITIVE, MAX_STEP)?;
+                self.step = checked_positive(Quantity::Step, step, MAX_STEP)?;
             }
             Command::SetOverride(percent) => {
                 self.override_percent =
-                    checked_range("override_percent", percent, MIN_OVERRIDE_PERCENT, MAX_OVERRIDE_PERCENT)?;
+                    checked_range(Quantity::Override, percent, MIN_OVERRIDE_PERCENT, MAX_OVERRIDE_PERCENT)?;
             }
             Command::SetLanguage(lang) => self.lang = lang,
             Command::SetToolLength(mm) => {
-                let mm = checked_range("tool_mm", mm, f64::MIN_POSITIVE, 1000.0)?;
+                let mm = checked_positive(Quantity::ToolLength, mm, MAX_TOOL_MM)?;
                 if self.is_moving() {
-                    return Err(Refusal::Busy { what: "tool length".into() });
+                    return Err(Refusal::Busy { what: AtRestOnly::SetToolLength });
                 }
                 self.config.robot.geometry.tool_mm = mm;
                 self.last_correction = None;
@@ -378,21 +461,34 @@ impl Teachbox {
                 checked_key(key)?;
                 self.mode = key.mode();
                 self.waiting = None;
-                self.end_hold();
-                if self.current.as_ref().is_some_and(|m| !m.finished) {
-                    self.waiting_hold = Some((key, sign));
-                } else {
-                    self.start_hold(key, sign);
+                match &mut self.hold {
+                    // The same key pressed again while braking: hold on.
+                    Some(hold) if hold.path == hold_path(key) && hold.sign == sign => {
+                        hold.releasing = false;
+                        self.waiting_hold = None;
+                    }
+                    // Another hold: brake this one first.
+                    Some(hold) => {
+                        hold.releasing = true;
+                        self.waiting_hold = Some((key, sign));
+                    }
+                    None if self.current.as_ref().is_some_and(|m| !m.finished) => {
+                        self.waiting_hold = Some((key, sign));
+                    }
+                    None => self.start_hold(key, sign),
                 }
             }
             Command::HoldStop => {
                 self.waiting_hold = None;
-                self.end_hold();
+                if let Some(hold) = &mut self.hold {
+                    hold.releasing = true;
+                }
             }
             Command::EmergencyStop => {
                 self.waiting = None;
                 self.waiting_hold = None;
-                self.end_hold();
+                // Halts at once, without braking: the one command allowed to break the limits.
+                self.hold = None;
                 if let Some(m) = self.current.as_mut().filter(|m| !m.finished) {
                     m.finished = true;
                     m.stopped = true;
@@ -405,17 +501,26 @@ impl Teachbox {
                 self.enqueue(planned);
             }
             Command::MoveToDeg(deg) => {
-                let target = Joints::from_deg(deg)
-                    .map_err(|e| Refusal::NotFinite { what: format!("J{}", e.joint) })?;
+                let target =
+                    Joints::from_deg(deg).map_err(|e| Refusal::NotFinite { what: Quantity::Joint(e.joint) })?;
                 let planned = self.plan_joint_move(target, MoveOrigin::MoveTo)?;
                 self.enqueue(planned);
             }
-            Command::Store(name) => self.put_position(&name, self.joints)?,
+            Command::Store(name) => {
+                if self.is_moving() {
+                    return Err(Refusal::Busy { what: AtRestOnly::Store });
+                }
+                self.put_position(&name, self.joints)?;
+            }
             Command::DefinePosition { name, joints_deg } => {
-                let joints = Joints::from_deg(joints_deg)
-                    .map_err(|e| Refusal::NotFinite { what: format!("J{}", e.joint) })?;
+                let joints =
+                    Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite { what: Quantity::Joint(e.joint) })?;
                 self.config.robot.limits.check(&joints).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-                self.put_position(&name, joints)?;
+                // Restoring "home" as it is configured is a no-op (the page saves every position).
+                let same_as_home = joints.distance_sq(&self.config.home) <= 1e-18;
+                if !(checked_name(&name)? == HOME_NAME && same_as_home) {
+                    self.put_position(&name, joints)?;
+                }
             }
             Command::GoTo(name) => {
                 let target = self.position(&name).ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
@@ -423,6 +528,9 @@ impl Teachbox {
                 self.enqueue(planned);
             }
             Command::Delete(name) => {
+                if name.trim() == HOME_NAME {
+                    return Err(Refusal::ReservedName { name: HOME_NAME.into() });
+                }
                 let before = self.positions.len();
                 self.positions.retain(|(n, _)| n != name.trim());
                 if self.positions.len() == before {
@@ -437,11 +545,14 @@ impl Teachbox {
     /// Stores `joints` under `name`, replacing a position of the same name.
     fn put_position(&mut self, name: &str, joints: Joints) -> Result<(), Refusal> {
         let name = checked_name(name)?;
+        if name == HOME_NAME {
+            return Err(Refusal::ReservedName { name });
+        }
         if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
             slot.1 = joints;
         } else if self.positions.len() >= MAX_POSITIONS {
             return Err(Refusal::OutOfRange {
-                what: "number of stored positions".into(),
+                what: Quantity::StoredPositions,
                 value: (self.positions.len() + 1) as f64,
                 min: 0.0,
                 max: MAX_POSITIONS as f64,
@@ -472,7 +583,7 @@ impl Teachbox {
             JogKey::Joint(i) => {
                 let mut rad = from.rad();
                 rad[i] += amount.to_radians();
-                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: "step".into() })?;
+                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: Quantity::Step })?;
                 robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
                 (target, None, self.ik_of(&target, from))
             }
@@ -512,11 +623,14 @@ impl Teachbox {
         PlannedMove { plan, origin, correction, ik, tcp_path_mm }
     }
 
-    /// Starts a planned move now, or lets it wait (replacing what waited) behind the running one.
+    /// Starts a planned move now, or lets it wait (replacing what waited) behind the running move
+    /// or the braking hold.
     fn enqueue(&mut self, planned: PlannedMove) {
         self.waiting_hold = None;
-        self.end_hold();
-        if self.current.as_ref().is_some_and(|m| !m.finished) {
+        if let Some(hold) = &mut self.hold {
+            hold.releasing = true;
+            self.waiting = Some(planned);
+        } else if self.current.as_ref().is_some_and(|m| !m.finished) {
             self.waiting = Some(planned);
         } else {
             self.start(planned, true);
@@ -525,8 +639,9 @@ impl Teachbox {
 
     fn start(&mut self, mut planned: PlannedMove, clear_status: bool) {
         // Re-timed with the override of now (it may have changed while the move waited); the
-        // joint path, and so the drawn TCP path, stay the same.
-        planned.plan = JointMove::plan(planned.plan.start(), planned.plan.target(), &self.limits());
+        // joint path, and so the drawn TCP path, stay the same. A move that waited behind a hold
+        // starts where the hold braked to (its prediction, up to rounding).
+        planned.plan = JointMove::plan(&self.joints, planned.plan.target(), &self.limits());
         if let Some(c) = planned.correction {
             self.last_correction = Some(c);
         }
@@ -545,7 +660,8 @@ impl Teachbox {
 
     fn start_hold(&mut self, key: JogKey, sign: f64) {
         self.status = None;
-        self.hold = Some(Hold { key, sign, held_secs: 0.0 });
+        self.hold = Some(HoldJog::new(hold_path(key), sign));
+        self.hold_clock_secs = 0.0;
         let planned = PlannedMove {
             plan: JointMove::plan(&self.joints, &self.joints, &self.limits()),
             origin: MoveOrigin::Hold { key, sign },
@@ -558,21 +674,13 @@ impl Teachbox {
         self.current = Some(state);
     }
 
-    fn end_hold(&mut self) {
-        if self.hold.take().is_some() {
-            if let Some(m) = &mut self.current {
-                m.finished = true;
-            }
-        }
-    }
-
     /// Advances time by `dt_secs` (negative, NaN or infinite steps are ignored).
     pub fn step(&mut self, dt_secs: f64) {
         if !(dt_secs.is_finite() && dt_secs > 0.0) {
             return;
         }
         if self.hold.is_some() {
-            self.step_hold(dt_secs.min(MAX_HOLD_DT_SECS));
+            self.step_hold(dt_secs.min(MAX_HOLD_CATCHUP_SECS));
             return;
         }
         let Some(m) = &mut self.current else { return };
@@ -585,79 +693,61 @@ impl Teachbox {
             m.elapsed_secs = m.planned.plan.duration_secs();
             m.finished = true;
             self.joints = *m.planned.plan.target();
-            if let Some(next) = self.waiting.take() {
-                self.start(next, false);
-            } else if let Some((key, sign)) = self.waiting_hold.take() {
-                self.start_hold(key, sign);
-            }
+            self.start_next();
         }
     }
 
+    /// After a move or hold ended: the waiting move or hold, if any.
+    fn start_next(&mut self) {
+        if let Some(next) = self.waiting.take() {
+            self.start(next, false);
+        } else if let Some((key, sign)) = self.waiting_hold.take() {
+            self.start_hold(key, sign);
+        }
+    }
+
+    /// Runs the hold's control periods that fit into the time owed.
     fn step_hold(&mut self, dt_secs: f64) {
-        let Some(mut hold) = self.hold else { return };
-        hold.held_secs += dt_secs;
-        let k = self.override_percent / 100.0;
-        let limits = self.limits();
-        let outcome = match hold.key {
-            JogKey::Axis(axis) => {
-                let speed = (self.config.hold_speed_mm_s * k).min(self.config.hold_accel_mm_s2 * k * k * hold.held_secs);
-                self.hold_xyz_increment(axis, hold.sign * speed * dt_secs, dt_secs, &limits)
-            }
-            JogKey::Joint(i) => {
-                let v_max = limits.max_speed_rad_s[i] * self.config.hold_joint_speed_fraction;
-                let speed = v_max.min(limits.max_accel_rad_s2[i] * hold.held_secs);
-                let mut rad = self.joints.rad();
-                rad[i] += hold.sign * speed * dt_secs;
-                Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: "hold speed".into() }).and_then(|j| {
-                    self.config.robot.limits.check(&j).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-                    Ok((j, None, self.ik_of(&j, &j)))
-                })
-            }
-        };
-        self.hold = Some(hold);
-        match outcome {
-            Ok((joints, correction, ik)) => {
-                self.joints = joints;
-                if let Some(c) = correction {
-                    self.last_correction = Some(c);
+        self.hold_clock_secs += dt_secs;
+        let settings = self.hold_settings();
+        while self.hold_clock_secs >= HOLD_PERIOD_SECS {
+            self.hold_clock_secs -= HOLD_PERIOD_SECS;
+            let Some(hold) = &mut self.hold else { break };
+            match hold.advance(&self.config.robot, &self.joints, &settings) {
+                HoldStep::Moved { joints, correction, ik } => {
+                    self.joints = joints;
+                    if let Some(c) = correction {
+                        self.last_correction = Some(c);
+                    }
+                    if let Some(ik) = ik {
+                        self.last_ik = Some(ik);
+                    } else if matches!(hold.path, HoldPath::Joint(_)) {
+                        self.last_ik = self.ik_of(&joints, &joints);
+                    }
+                    let tcp = forward(&self.config.robot.geometry, &joints).translation;
+                    if let Some(m) = &mut self.current {
+                        m.record_hold(HOLD_PERIOD_SECS, joints, tcp);
+                    }
                 }
-                if ik.is_some() {
-                    self.last_ik = ik;
-                }
-                let tcp = forward(&self.config.robot.geometry, &joints).translation;
-                if let Some(m) = &mut self.current {
-                    m.elapsed_secs += dt_secs;
-                    if m.hold_trace.len() < MAX_HOLD_PATH_POINTS {
-                        m.planned.tcp_path_mm.push(tcp);
-                        m.hold_trace.push((m.elapsed_secs, joints));
+                HoldStep::Ended(why) => {
+                    self.hold = None;
+                    self.hold_clock_secs = 0.0;
+                    if let Some(m) = &mut self.current {
+                        m.finished = true;
+                        m.hold_last = Some(self.joints);
+                    }
+                    match why {
+                        HoldEnd::Released => {}
+                        HoldEnd::AtLimit(limit) => self.status = Some(Status::HoldAtLimit { limit }),
+                        HoldEnd::Blocked(refusal) => self.status = Some(Status::HoldEnded { refusal }),
+                    }
+                    self.start_next();
+                    if self.hold.is_none() {
+                        break;
                     }
                 }
             }
-            Err(refusal) => {
-                self.end_hold();
-                self.status = Some(Status::HoldEnded { refusal });
-            }
         }
-    }
-
-    /// One hold-to-jog increment along a base axis, shortened so no joint exceeds its speed limit.
-    fn hold_xyz_increment(
-        &self,
-        axis: Axis,
-        amount_mm: f64,
-        dt_secs: f64,
-        limits: &MotionLimits,
-    ) -> Result<(Joints, Option<Correction>, Option<IkResult>), Refusal> {
-        let robot = &self.config.robot;
-        let mut jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm)?;
-        let (from, to) = (self.joints.rad(), jog.target.rad());
-        let worst = (0..JOINT_COUNT)
-            .map(|i| (to[i] - from[i]).abs() / (limits.max_speed_rad_s[i] * dt_secs))
-            .fold(0.0, f64::max);
-        if worst > 1.0 {
-            jog = plan_xyz_jog(robot, &self.joints, axis, amount_mm / worst)?;
-        }
-        Ok((jog.target, Some(jog.correction), Some(jog.ik)))
     }
 
     /// Everything a UI needs for one frame.
@@ -683,27 +773,48 @@ impl Teachbox {
     }
 }
 
-fn checked_range(what: &str, value: f64, min: f64, max: f64) -> Result<f64, Refusal> {
+fn checked_range(what: Quantity, value: f64, min: f64, max: f64) -> Result<f64, Refusal> {
     if !value.is_finite() {
-        return Err(Refusal::NotFinite { what: what.into() });
+        return Err(Refusal::NotFinite { what });
     }
     if !(min..=max).contains(&value) {
-        return Err(Refusal::OutOfRange { what: what.into(), value, min, max });
+        return Err(Refusal::OutOfRange { what, value, min, max });
+    }
+    Ok(value)
+}
+
+/// A setting in (0, max].
+fn checked_positive(what: Quantity, value: f64, max: f64) -> Result<f64, Refusal> {
+    if !value.is_finite() {
+        return Err(Refusal::NotFinite { what });
+    }
+    if !(value > 0.0 && value <= max) {
+        return Err(Refusal::NotPositive { what, value, max });
     }
     Ok(value)
 }
 
 fn checked_sign(sign: f64) -> Result<f64, Refusal> {
-    if !sign.is_finite() || sign == 0.0 {
-        return Err(Refusal::NotFinite { what: "jog direction".into() });
+    if !sign.is_finite() {
+        return Err(Refusal::NotFinite { what: Quantity::JogDirection });
+    }
+    if sign == 0.0 {
+        return Err(Refusal::ZeroDirection);
     }
     Ok(sign.signum())
+}
+
+fn hold_path(key: JogKey) -> HoldPath {
+    match key {
+        JogKey::Joint(i) => HoldPath::Joint(i),
+        JogKey::Axis(axis) => HoldPath::Axis(axis),
+    }
 }
 
 fn checked_key(key: JogKey) -> Result<(), Refusal> {
     match key {
         JogKey::Joint(i) if i >= JOINT_COUNT => Err(Refusal::OutOfRange {
-            what: "joint number".into(),
+            what: Quantity::JointNumber,
             value: (i + 1) as f64,
             min: 1.0,
             max: JOINT_COUNT as f64,
@@ -837,8 +948,8 @@ impl From<&MoveState> for PlanReport {
     fn from(m: &MoveState) -> Self {
         let plan = &m.planned.plan;
         // A hold-to-jog has no plan: report what it did so far.
-        let (target, duration_secs) = match m.hold_trace.last() {
-            Some((_, last)) => (*last, m.elapsed_secs),
+        let (target, duration_secs) = match m.hold_last.or(m.hold_trace.last().map(|(_, j)| *j)) {
+            Some(last) => (last, m.elapsed_secs),
             None => (*plan.target(), plan.duration_secs()),
         };
         Self {

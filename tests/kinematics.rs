@@ -160,6 +160,6 @@ fn invalid_frames_are_named() {
     // Moving the TCP sideways without turning the tool breaks a⁰ ∥ p⁰.
     let mut side = good;
     side.translation.y += 20.0;
-    let Err(FrameInvalid::Degenerate { residual_mm }) = robot.inverse(&side, None) else { panic!() };
+    let Err(FrameInvalid::Degenerate { residual_mm, .. }) = robot.inverse(&side, None) else { panic!() };
     assert!(residual_mm.abs() > 1.0);
 }

@@ -214,9 +214,7 @@ fn robot_for(common: &Common) -> Robot {
 /// Degrees from the command line → [`Joints`] (the parser already rejected NaN/∞).
 fn joints_from_deg(deg: &[f64; JOINT_COUNT]) -> Result<Joints, Failure> {
     Joints::from_deg(*deg).map_err(|e| {
-        Failure::Refused(Refusal::NotFinite {
-            what: e.to_string(),
-        })
+        Failure::Refused(Refusal::NotFinite { what: rm501_teachbox::refusal::Quantity::Joint(e.joint) })
     })
 }
 

@@ -1,0 +1,288 @@
+//! Hold-to-jog (press and hold, *Dauerfahrt*) under every joint's speed and acceleration limit.
+//!
+//! A hold runs at a fixed control period ([`HOLD_PERIOD_SECS`]); the teachbox calls
+//! [`HoldJog::advance`] once per period, however long its frames are. Each period moves the arm
+//! along one path — a single joint, or the TCP along a base axis with the Δ correction (each
+//! increment is an XYZ jog) — at a path speed `s` that obeys, sampled at the period:
+//!
+//! - every joint's speed limit: |Δθ_i| ≤ v_i·h;
+//! - every joint's acceleration limit: |Δθ_i,k − Δθ_i,k−1| ≤ a_i·h², also when the key is released
+//!   (the arm brakes instead of stopping within one period) and when it reaches a joint limit or
+//!   the edge of the reach: a look-ahead finds how far the path is free, and the arm brakes early
+//!   enough to stop there.
+//!
+//! For an XYZ hold the joint rates per millimetre, g = dθ/du, come from a probe increment; the path
+//! limits are then ṡ ≤ v_i/|g_i| and s̈ ≤ a_i/|g_i| (times [`PATH_ACCEL_MARGIN`], because g changes
+//! along the path), and the look-ahead also checks the speed limit ahead, where g may be larger
+//! (near a stretched elbow it grows without bound).
+
+use crate::correction::{plan_xyz_jog, Axis, Correction};
+use crate::kinematics::{IkResult, JointOutOfLimit, Joints, Robot, JOINT_COUNT};
+use crate::motion::MotionLimits;
+use crate::refusal::Refusal;
+
+/// The control period of a hold, seconds (100 Hz).
+pub const HOLD_PERIOD_SECS: f64 = 0.01;
+/// Share of each joint's acceleration a hold plans with; the rest absorbs the change of the joint
+/// rates along an XYZ path between two periods.
+pub const PATH_ACCEL_MARGIN: f64 = 0.5;
+/// TCP increment (mm) used to measure the joint rates per millimetre of an XYZ hold.
+pub const PROBE_MM: f64 = 0.01;
+/// A hold that must stop and has less than this much free path left (mm, or radians for a joint)
+/// ends where it is.
+pub const STOP_EPS: f64 = 1e-6;
+/// Bisection steps of the look-ahead for the free length of an XYZ path.
+const LOOKAHEAD_STEPS: usize = 24;
+
+/// Speeds of a hold at the present override.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldSettings {
+    /// Joint limits, already scaled by the override.
+    pub limits: MotionLimits,
+    /// TCP speed and acceleration of an XYZ hold (mm/s, mm/s²), scaled by the override.
+    pub tcp_speed_mm_s: f64,
+    pub tcp_accel_mm_s2: f64,
+    /// Fraction of the joint's speed limit a joint hold runs at.
+    pub joint_speed_fraction: f64,
+}
+
+/// What a hold moves along.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HoldPath {
+    /// One joint, 0-based.
+    Joint(usize),
+    /// The TCP along a base axis, Δ-corrected.
+    Axis(Axis),
+}
+
+/// Why a hold ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HoldEnd {
+    /// The key was released and the arm has braked to rest.
+    Released,
+    /// A joint hold reached the joint's bound (the value is the bound).
+    AtLimit(JointOutOfLimit),
+    /// The path ahead is refused (a joint limit of the XYZ target, the reach, …): the arm braked
+    /// and stopped before it.
+    Blocked(Refusal),
+}
+
+/// One control period of a hold.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HoldStep {
+    /// The arm moved to `joints` (for an XYZ hold: with the Δ correction and IK of the increment).
+    Moved { joints: Joints, correction: Option<Correction>, ik: Option<IkResult> },
+    /// The hold is over; the arm rests at the joints of the last `Moved`.
+    Ended(HoldEnd),
+}
+
+/// A running hold-to-jog.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldJog {
+    pub path: HoldPath,
+    /// +1 or −1.
+    pub sign: f64,
+    /// Released: braking to rest.
+    pub releasing: bool,
+    /// Path speed: mm/s (XYZ) or rad/s (joint), ≥ 0.
+    speed: f64,
+    /// The joint increments of the last period, radians.
+    last_delta: [f64; JOINT_COUNT],
+    /// Set once the path ahead was found blocked: the reason, shown when the arm has stopped.
+    blocked: Option<HoldEnd>,
+    /// Time since the hold started, s.
+    pub held_secs: f64,
+}
+
+impl HoldJog {
+    /// A hold starting from rest.
+    pub fn new(path: HoldPath, sign: f64) -> Self {
+        Self {
+            path,
+            sign: sign.signum(),
+            releasing: false,
+            speed: 0.0,
+            last_delta: [0.0; JOINT_COUNT],
+            blocked: None,
+            held_secs: 0.0,
+        }
+    }
+
+    /// The present path speed (mm/s or rad/s).
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// Advances one control period from `joints`.
+    pub fn advance(&mut self, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+        let h = HOLD_PERIOD_SECS;
+        self.held_secs += h;
+        let step = match self.path {
+            HoldPath::Joint(i) => self.advance_joint(i, robot, joints, settings),
+            HoldPath::Axis(axis) => self.advance_axis(axis, robot, joints, settings),
+        };
+        match &step {
+            HoldStep::Moved { joints: next, .. } => {
+                let (a, b) = (joints.rad(), next.rad());
+                self.last_delta = std::array::from_fn(|i| b[i] - a[i]);
+            }
+            HoldStep::Ended(_) => {
+                self.last_delta = [0.0; JOINT_COUNT];
+                self.speed = 0.0;
+            }
+        }
+        step
+    }
+
+    /// Where the arm comes to rest if the key is released now (the hold is simulated to its end;
+    /// at most a few seconds of periods).
+    pub fn predicted_stop(&self, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> Joints {
+        let mut hold = self.clone();
+        hold.releasing = true;
+        let mut at = *joints;
+        for _ in 0..100_000 {
+            match hold.advance(robot, &at, settings) {
+                HoldStep::Moved { joints, .. } => at = joints,
+                HoldStep::Ended(_) => break,
+            }
+        }
+        at
+    }
+
+    /// Whether the last period's motion is small enough to stop within one period.
+    fn can_stop_now(&self, settings: &HoldSettings) -> bool {
+        let h2 = HOLD_PERIOD_SECS * HOLD_PERIOD_SECS;
+        (0..JOINT_COUNT).all(|i| self.last_delta[i].abs() <= settings.limits.max_accel_rad_s2[i] * h2 * (1.0 + 1e-9))
+    }
+
+    fn end(&mut self, why: HoldEnd) -> HoldStep {
+        HoldStep::Ended(self.blocked.take().unwrap_or(why))
+    }
+
+    fn advance_joint(&mut self, i: usize, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+        let h = HOLD_PERIOD_SECS;
+        let a = settings.limits.max_accel_rad_s2[i];
+        let v_max = settings.limits.max_speed_rad_s[i] * settings.joint_speed_fraction;
+        let q = joints.get(i);
+        let bound = if self.sign > 0.0 { robot.limits.max_rad[i] } else { robot.limits.min_rad[i] };
+        let free = ((bound - q) * self.sign).max(0.0);
+        let v_brake = brake_speed(a, free);
+        let wanted = if self.releasing { 0.0 } else { v_max };
+        let v = wanted.clamp(self.speed - a * h, self.speed + a * h).min(v_brake).max(0.0);
+        if v * h <= STOP_EPS * 1e-3 && (self.releasing || free <= STOP_EPS) && self.can_stop_now(settings) {
+            let [min_deg, max_deg] = robot.limits.range_deg(i);
+            let bound_deg = if self.sign > 0.0 { max_deg } else { min_deg };
+            let why = if self.releasing {
+                HoldEnd::Released
+            } else {
+                HoldEnd::AtLimit(JointOutOfLimit { joint: i + 1, value_deg: bound_deg, min_deg, max_deg })
+            };
+            return self.end(why);
+        }
+        self.speed = v;
+        let mut rad = joints.rad();
+        rad[i] += self.sign * v * h;
+        if (rad[i] - bound) * self.sign > 0.0 {
+            rad[i] = bound; // rounding of the last braking period
+        }
+        let next = Joints::from_rad(rad).unwrap_or(*joints);
+        HoldStep::Moved { joints: next, correction: None, ik: None }
+    }
+
+    fn advance_axis(&mut self, axis: Axis, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+        let h = HOLD_PERIOD_SECS;
+        let s = self.speed;
+        let rates = |from: &Joints| -> Result<(Joints, [f64; JOINT_COUNT]), Refusal> {
+            let probe = plan_xyz_jog(robot, from, axis, self.sign * PROBE_MM)?;
+            let (a, b) = (from.rad(), probe.target.rad());
+            Ok((probe.target, std::array::from_fn(|i| (b[i] - a[i]).abs() / PROBE_MM)))
+        };
+        // The path's speed and acceleration caps from every joint's limits and its rate g_i.
+        let caps = |g: &[f64; JOINT_COUNT]| -> (f64, f64) {
+            (0..JOINT_COUNT).fold((settings.tcp_speed_mm_s, settings.tcp_accel_mm_s2), |(v, a), i| {
+                if g[i] <= 0.0 {
+                    (v, a)
+                } else {
+                    (
+                        v.min(settings.limits.max_speed_rad_s[i] / g[i]),
+                        a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
+                    )
+                }
+            })
+        };
+        let g = match rates(joints) {
+            Ok((_, g)) => g,
+            Err(refusal) => {
+                // Blocked within the probe's length: stop here (the look-ahead braked for this; a
+                // hold never moves into a refused pose).
+                self.blocked.get_or_insert(HoldEnd::Blocked(refusal));
+                return self.end(HoldEnd::Released);
+            }
+        };
+        let (v_cap, a_cap) = caps(&g);
+        // Look-ahead: the path must be free for this period plus the braking distance.
+        let reach = s * h + s * s / (2.0 * a_cap) + PROBE_MM;
+        let v_brake;
+        match plan_xyz_jog(robot, joints, axis, self.sign * reach) {
+            Ok(ahead) => {
+                self.blocked = None; // the path ahead is free (again: the look-ahead shortened)
+                // The speed limit ahead (g may grow, e.g. towards a stretched elbow).
+                let room = (reach - PROBE_MM).max(0.0);
+                v_brake = match rates(&ahead.target) {
+                    Ok((_, g_ahead)) => {
+                        let (v_ahead, _) = caps(&g_ahead);
+                        (v_ahead * v_ahead + 2.0 * a_cap * room).sqrt()
+                    }
+                    Err(_) => brake_speed(a_cap, room),
+                };
+            }
+            Err(refusal) => {
+                let free = free_length(robot, joints, axis, self.sign, reach);
+                v_brake = brake_speed(a_cap, (free - PROBE_MM).max(0.0));
+                if self.blocked.is_none() {
+                    self.blocked = Some(HoldEnd::Blocked(refusal));
+                }
+                if free <= PROBE_MM + STOP_EPS && self.can_stop_now(settings) {
+                    return self.end(HoldEnd::Released);
+                }
+            }
+        }
+        let wanted = if self.releasing { 0.0 } else { settings.tcp_speed_mm_s };
+        let v = wanted.clamp(s - a_cap * h, s + a_cap * h).min(v_cap).min(v_brake).max(0.0);
+        if v * h <= STOP_EPS && self.can_stop_now(settings) && (self.releasing || self.blocked.is_some()) {
+            return self.end(HoldEnd::Released);
+        }
+        match plan_xyz_jog(robot, joints, axis, self.sign * v * h) {
+            Ok(jog) => {
+                self.speed = v;
+                HoldStep::Moved { joints: jog.target, correction: Some(jog.correction), ik: Some(jog.ik) }
+            }
+            Err(refusal) => {
+                self.blocked.get_or_insert(HoldEnd::Blocked(refusal));
+                self.end(HoldEnd::Released)
+            }
+        }
+    }
+}
+
+/// The highest speed from which a path can still stop within `free` (braking at `accel`, sampled
+/// at the period): v·h + v²/(2a) ≤ free.
+fn brake_speed(accel: f64, free: f64) -> f64 {
+    let ah = accel * HOLD_PERIOD_SECS;
+    (-ah + (ah * ah + 2.0 * accel * free).sqrt()).max(0.0)
+}
+
+/// How far (mm, up to `reach`) the XYZ path from `joints` is free: the longest jog that is not
+/// refused, by bisection.
+fn free_length(robot: &Robot, joints: &Joints, axis: Axis, sign: f64, reach: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, reach);
+    for _ in 0..LOOKAHEAD_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if plan_xyz_jog(robot, joints, axis, sign * mid).is_ok() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
