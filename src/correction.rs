@@ -233,7 +233,7 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
     robot.limits.check(from).map_err(|limit| Refusal::StartOutOfLimit { limit })?;
     let frame_from = forward(&robot.geometry, from);
     let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
-    let ik = robot.inverse(&correction.frame_target, Some(from))?;
+    let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
     // For the move, θ5 is taken nearest the current roll (no full wrist turn across ±180°): that
     // representative can be out of range where the Rückwärtsrechnung's is not.
     let candidates: Vec<IkSolution> = ik

@@ -21,6 +21,10 @@ pub const JOINT_COUNT: usize = 5;
 /// `FLOAT'Image`) are good to 5·10⁻⁷ of the value, single precision to 6·10⁻⁸: this accepts both
 /// with margin, while a frame off by a micrometre at 400 mm (20× the 7-digit precision) stays invalid.
 pub const FRAME_PRECISION: f64 = 1e-6;
+/// The precision of frames this crate computes itself in f64 (Vorwärtsrechnung, Δ correction):
+/// the XYZ jog and the readouts solve those, so a jog 0.1 µm beyond the reach is refused rather
+/// than taken stretched. (f64 rounding of these frames is ~10⁻¹⁵ relative.)
+pub const COMPUTED_FRAME_PRECISION: f64 = 1e-12;
 /// Smallest length scale (mm) for the TCP's precision, so a TCP near the base origin is not held
 /// to an absurd absolute precision.
 pub const FRAME_LENGTH_FLOOR_MM: f64 = 1.0;
@@ -382,9 +386,9 @@ pub struct FrameProjection {
     pub rotation_precision: f64,
 }
 
-/// The precision (mm) to which the TCP `p` of a frame is taken.
-pub fn position_precision_mm(p: DVec3) -> f64 {
-    FRAME_PRECISION * p.length().max(FRAME_LENGTH_FLOOR_MM)
+/// The precision (mm) to which the TCP `p` of a frame is taken, at a relative `precision`.
+pub fn position_precision_mm(p: DVec3, precision: f64) -> f64 {
+    precision * p.length().max(FRAME_LENGTH_FLOOR_MM)
 }
 
 /// Checks a frame and returns the nearest frame the RM-501 can take (the task's `FRAMEINVALID`
@@ -401,7 +405,7 @@ pub fn position_precision_mm(p: DVec3) -> f64 {
 ///
 /// # Errors
 /// [`FrameInvalid`] with the reason and the figures.
-pub fn project_frame(base_from_tool: &DAffine3) -> Result<(DAffine3, FrameProjection), FrameInvalid> {
+pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffine3, FrameProjection), FrameInvalid> {
     let m = base_from_tool.matrix3;
     let p = base_from_tool.translation;
     if !(m.is_finite() && p.is_finite()) {
@@ -419,8 +423,8 @@ pub fn project_frame(base_from_tool: &DAffine3) -> Result<(DAffine3, FrameProjec
             r = (r + r.inverse().transpose()) * 0.5;
         }
     }
-    let sigma_p = position_precision_mm(p);
-    let sigma_r = FRAME_PRECISION;
+    let sigma_p = position_precision_mm(p, precision);
+    let sigma_r = precision;
     let a = r.z_axis;
     let (p0, a0) = (DVec2::new(p.x, p.y), DVec2::new(a.x, a.y));
     let (p0_len, a0_len) = (p0.length(), a0.length());
@@ -449,7 +453,7 @@ pub fn project_frame(base_from_tool: &DAffine3) -> Result<(DAffine3, FrameProjec
     };
     let tilt = glam::DQuat::from_rotation_arc(a, a_new);
     let r_new = DMat3::from_quat(tilt) * r;
-    let tilt_rad = a.dot(a_new).clamp(-1.0, 1.0).acos();
+    let tilt_rad = a.cross(a_new).length().atan2(a.dot(a_new)); // not acos: exact for small angles
     let position_change_mm = (p_new - p).length();
     let miss = (position_change_mm / sigma_p).powi(2) + (tilt_rad / sigma_r).powi(2);
     if !(reduced || miss <= 1.0) {
@@ -484,12 +488,12 @@ fn orthonormality_deviation(m: &DMat3) -> f64 {
     deviation.max((m.determinant() - 1.0).abs())
 }
 
-/// `Ok` when the frame is a pose of a 5-axis arm within its precision (see [`project_frame`]).
+/// `Ok` when the frame is a pose of a 5-axis arm within [`FRAME_PRECISION`] (see [`project_frame`]).
 ///
 /// # Errors
 /// [`FrameInvalid`] with the reason.
 pub fn validate_frame(base_from_tool: &DAffine3) -> Result<(), FrameInvalid> {
-    project_frame(base_from_tool).map(|_| ())
+    project_frame(base_from_tool, FRAME_PRECISION).map(|_| ())
 }
 
 /// Every link frame of the arm, `base_from_*`, for drawing and for FK (the Vorwärtsrechnung).
@@ -574,12 +578,21 @@ impl Robot {
         forward(&self.geometry, joints)
     }
 
-    /// [`inverse`] with this robot's geometry and limits.
+    /// [`inverse`] with this robot's geometry and limits, for a frame given from outside (taken
+    /// to [`FRAME_PRECISION`]).
     ///
     /// # Errors
     /// [`FrameInvalid`] as [`inverse`].
     pub fn inverse(&self, base_from_tool: &DAffine3, current: Option<&Joints>) -> Result<IkResult, FrameInvalid> {
         inverse(&self.geometry, &self.limits, base_from_tool, current)
+    }
+
+    /// [`inverse_with_precision`] at [`COMPUTED_FRAME_PRECISION`]: for frames this crate computed.
+    ///
+    /// # Errors
+    /// [`FrameInvalid`] as [`inverse`].
+    pub fn inverse_computed(&self, base_from_tool: &DAffine3, current: Option<&Joints>) -> Result<IkResult, FrameInvalid> {
+        inverse_with_precision(&self.geometry, &self.limits, base_from_tool, current, COMPUTED_FRAME_PRECISION)
     }
 }
 
@@ -791,17 +804,8 @@ fn settle(
     ((fk.translation - frame.translation).length() <= sigma_p && rotation_miss <= sigma_r).then_some(joints)
 }
 
-/// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4).
-///
-/// The frame is first checked and replaced by the nearest frame the arm can take
-/// ([`project_frame`]; the figures are in [`IkResult::projection`]). A wrist point beyond the reach
-/// by less than the TCP's precision is taken stretched. Solutions out of range by a rounding
-/// amount are settled onto the bound ([`SETTLE_BAND_DEG`]). θ5 is the representative within the J5
-/// range, so the kind does not depend on `current`; a move picks θ5 nearest its roll itself
-/// ([`nearest_roll`]).
-///
-/// `current` keeps θ1 in the reduction case, picks among θ5 representatives that are all in range
-/// (at ±180°), and orders the solutions (nearest first). Without it θ1 = 0 for a reduction.
+/// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4), for a
+/// frame given from outside: [`inverse_with_precision`] at [`FRAME_PRECISION`].
 ///
 /// ```
 /// use rm501_teachbox::kinematics::{forward, inverse, Geometry, IkKind, JointLimits, Joints};
@@ -821,7 +825,33 @@ pub fn inverse(
     base_from_tool: &DAffine3,
     current: Option<&Joints>,
 ) -> Result<IkResult, FrameInvalid> {
-    let (frame, mut projection) = project_frame(base_from_tool)?;
+    inverse_with_precision(geometry, limits, base_from_tool, current, FRAME_PRECISION)
+}
+
+/// Inverse kinematics of a frame known to a relative `precision` ([`FRAME_PRECISION`] for
+/// frames from outside, [`COMPUTED_FRAME_PRECISION`] for the crate's own).
+///
+/// The frame is first checked and replaced by the nearest frame the arm can take
+/// ([`project_frame`]; the figures are in [`IkResult::projection`]). A wrist point beyond the reach
+/// by less than the TCP's precision is taken stretched. Solutions out of range by a rounding
+/// amount are settled onto the bound ([`SETTLE_BAND_DEG`]). θ5 is the representative within the J5
+/// range, so the kind does not depend on `current`; a move picks θ5 nearest its roll itself
+/// ([`nearest_roll`]).
+///
+/// `current` keeps θ1 in the reduction case, picks among θ5 representatives that are all in range
+/// (at ±180°), and orders the solutions (nearest first). Without it θ1 = 0 for a reduction.
+///
+/// # Errors
+/// [`FrameInvalid`] when the frame is not finite, not orthonormal, or violates the 5-axis condition
+/// by more than its precision.
+pub fn inverse_with_precision(
+    geometry: &Geometry,
+    limits: &JointLimits,
+    base_from_tool: &DAffine3,
+    current: Option<&Joints>,
+    precision: f64,
+) -> Result<IkResult, FrameInvalid> {
+    let (frame, mut projection) = project_frame(base_from_tool, precision)?;
     let m = frame.matrix3;
     let (n, o, a, p) = (m.x_axis, m.y_axis, m.z_axis, frame.translation);
     // Plain √(x² + y²): `hypot`'s overflow care costs more than the rest of a term here, and a

@@ -601,7 +601,7 @@ impl Teachbox {
 
     /// The Rückwärtsrechnung of a joint target's pose (for the readout), solved near `near`.
     fn ik_of(&self, target: &Joints, near: &Joints) -> Option<IkResult> {
-        self.config.robot.inverse(&forward(&self.config.robot.geometry, target), Some(near)).ok()
+        self.config.robot.inverse_computed(&forward(&self.config.robot.geometry, target), Some(near)).ok()
     }
 
     fn planned(

@@ -197,7 +197,7 @@ fn stored_positions_store_go_to_delete() {
 }
 
 #[test]
-fn hold_to_jog_moves_while_held_and_stops_on_release() {
+fn hold_to_jog_moves_while_held_and_brakes_on_release() {
     let mut tb = Teachbox::default();
     let before = tcp(&tb);
     tb.handle(Command::HoldStart { key: JogKey::Axis(Axis::Z), sign: 1.0 }).unwrap();
@@ -205,21 +205,30 @@ fn hold_to_jog_moves_while_held_and_stops_on_release() {
     for _ in 0..60 {
         tb.step(DT_SECS);
     }
+    let at_release = tcp(&tb);
     tb.handle(Command::HoldStop).unwrap();
-    assert!(!tb.is_moving(), "stops within the control period of the release");
+    assert!(tb.is_moving(), "the arm brakes within its acceleration limits, it does not stop dead");
+    let mut periods = 0;
+    while tb.is_moving() {
+        tb.step(DT_SECS);
+        periods += 1;
+        assert!(periods < 600, "braking ends");
+    }
     let after = tcp(&tb);
     let rise = after.z - before.z;
-    // 1 s at up to 50 mm/s with a 200 mm/s² ramp: between 30 and 50 mm, straight up.
-    assert!(rise > 30.0 && rise <= 50.0 + 1e-9, "{rise}");
+    // 1 s at up to 50 mm/s with a 200 mm/s² ramp: 30…50 mm, then at least 50²/(2·200) mm of braking.
+    assert!(rise > 30.0 && rise <= 60.0, "{rise}");
+    assert!(after.z - at_release.z > 1.0, "braked over a distance: {}", after.z - at_release.z);
     assert!((after.x - before.x).abs() < 1e-6 && (after.y - before.y).abs() < 1e-6);
     let held = tb.joints();
     for _ in 0..30 {
         tb.step(DT_SECS);
     }
     assert_eq!(tb.joints(), held);
-    // The plot has the trace of the hold.
+    // The plot has the trace of the hold, up to where it stopped.
     let plan = tb.snapshot().ui_state().plan.unwrap();
     assert!(plan.samples.len() > 50 && plan.finished);
+    assert_eq!(plan.target_deg, held.deg());
 }
 
 #[test]
@@ -248,7 +257,7 @@ fn bad_time_steps_are_ignored() {
 }
 
 #[test]
-fn commands_during_a_hold_start_where_the_arm_is() {
+fn commands_during_a_hold_wait_for_it_to_brake() {
     let mut tb = Teachbox::default();
     tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
     for _ in 0..60 {
@@ -256,19 +265,38 @@ fn commands_during_a_hold_start_where_the_arm_is() {
     }
     let held = tb.joints().deg()[0];
     assert!(held > 10.0, "{held}");
+    // A jog during the hold: the hold brakes, the jog waits and starts where the arm came to rest.
     tb.handle(Command::Jog { key: JogKey::Joint(1), sign: -1.0 }).unwrap();
-    tb.step(DT_SECS);
-    assert!((tb.joints().deg()[0] - held).abs() < 1e-9, "J1 must not jump back: {:?}", tb.joints().deg());
-    // A second hold replaces the first at once.
-    run_until_still(&mut tb);
+    let mut last = held;
+    let mut periods = 0;
+    while tb.is_moving() {
+        tb.step(DT_SECS);
+        let j1 = tb.joints().deg()[0];
+        assert!(j1 >= last - 1e-9, "J1 must not jump back: {last} → {j1}");
+        last = j1;
+        periods += 1;
+        assert!(periods < 1000);
+    }
+    let end = tb.joints().deg();
+    assert!(end[0] > held, "braked forward: {end:?}");
+    assert!((end[1] - 50.0).abs() < 1e-9, "the jog ran after the hold: {end:?}");
+    // A second hold brakes the first, then runs.
     tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
-    tb.step(DT_SECS);
+    for _ in 0..20 {
+        tb.step(DT_SECS);
+    }
     tb.handle(Command::HoldStart { key: JogKey::Joint(4), sign: 1.0 }).unwrap();
+    assert!(tb.snapshot().waiting, "the second hold waits for the first to brake");
+    for _ in 0..120 {
+        tb.step(DT_SECS);
+    }
     let j1 = tb.joints().deg()[0];
+    let j5 = tb.joints().deg()[4];
     for _ in 0..30 {
         tb.step(DT_SECS);
     }
     assert_eq!(tb.joints().deg()[0], j1, "the first hold stopped");
+    assert!(tb.joints().deg()[4] > j5, "the second hold runs");
     assert!(!tb.snapshot().waiting);
 }
 
