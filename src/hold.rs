@@ -31,6 +31,9 @@ pub const PROBE_MM: f64 = 0.01;
 /// A hold that must stop and has less than this much free path left (mm, or radians for a joint)
 /// ends where it is.
 pub const STOP_EPS: f64 = 1e-6;
+/// The look-ahead reckons the braking distance with this share of the path's deceleration cap, so
+/// braking starts before it must.
+pub const LOOKAHEAD_ACCEL_SHARE: f64 = 0.6;
 /// Bisection steps of the look-ahead for the free length of an XYZ path.
 const LOOKAHEAD_STEPS: usize = 24;
 
@@ -220,8 +223,10 @@ impl HoldJog {
             }
         };
         let (v_cap, a_cap) = caps(&g);
-        // Look-ahead: the path must be free for this period plus the braking distance.
-        let reach = s * h + s * s / (2.0 * a_cap) + PROBE_MM;
+        // Look-ahead: the path must be free for this period plus the braking distance, reckoned
+        // with a lower deceleration than the one braked with, because the caps shrink where g grows
+        // along the path.
+        let reach = s * h + s * s / (2.0 * LOOKAHEAD_ACCEL_SHARE * a_cap) + PROBE_MM;
         let v_brake;
         match plan_xyz_jog(robot, joints, axis, self.sign * reach) {
             Ok(ahead) => {
@@ -252,7 +257,59 @@ impl HoldJog {
         if v * h <= STOP_EPS && self.can_stop_now(settings) && (self.releasing || self.blocked.is_some()) {
             return self.end(HoldEnd::Released);
         }
-        match plan_xyz_jog(robot, joints, axis, self.sign * v * h) {
+        // The caps came from g here; g changes over the period (fast near a stretched elbow), so
+        // check the real increment: shorten it while a joint exceeds its speed or speeds up too
+        // much; if a joint then still breaks its acceleration (it slows down or turns too fast),
+        // try speeds between this one and the present one and take the first that obeys every
+        // limit, or the one that breaks them least.
+        let mut v = v;
+        let mut jog = plan_xyz_jog(robot, joints, axis, self.sign * v * h);
+        for _ in 0..8 {
+            let Ok(planned) = &jog else { break };
+            let (from, to) = (joints.rad(), planned.target.rad());
+            let mut ratio: f64 = 0.0;
+            for i in 0..JOINT_COUNT {
+                let delta = to[i] - from[i];
+                ratio = ratio.max(delta.abs() / (settings.limits.max_speed_rad_s[i] * h));
+                let speed_up = delta.abs() - self.last_delta[i].abs();
+                let allowed = settings.limits.max_accel_rad_s2[i] * h * h;
+                if speed_up > 0.0 && (delta - self.last_delta[i]).abs() > allowed {
+                    // |Δ| may grow to |last| + allowed at most.
+                    ratio = ratio.max(delta.abs() / (self.last_delta[i].abs() + allowed));
+                }
+            }
+            if ratio <= 1.0 {
+                break;
+            }
+            v /= ratio * (1.0 + 1e-6);
+            jog = plan_xyz_jog(robot, joints, axis, self.sign * v * h);
+        }
+        let breach = |jog: &Result<crate::correction::XyzJog, Refusal>| -> f64 {
+            let Ok(planned) = jog else { return f64::INFINITY };
+            let (from, to) = (joints.rad(), planned.target.rad());
+            (0..JOINT_COUNT).fold(0.0, |worst: f64, i| {
+                let delta = to[i] - from[i];
+                worst
+                    .max(delta.abs() / (settings.limits.max_speed_rad_s[i] * h))
+                    .max((delta - self.last_delta[i]).abs() / (settings.limits.max_accel_rad_s2[i] * h * h))
+            })
+        };
+        let mut worst = breach(&jog);
+        if worst > 1.0 {
+            const TRIES: usize = 8;
+            for k in 1..=TRIES {
+                let candidate = v + (s - v) * k as f64 / TRIES as f64;
+                let tried = plan_xyz_jog(robot, joints, axis, self.sign * candidate * h);
+                let b = breach(&tried);
+                if b < worst {
+                    (v, jog, worst) = (candidate, tried, b);
+                }
+                if worst <= 1.0 {
+                    break;
+                }
+            }
+        }
+        match jog {
             Ok(jog) => {
                 self.speed = v;
                 HoldStep::Moved { joints: jog.target, correction: Some(jog.correction), ik: Some(jog.ik) }

@@ -710,8 +710,9 @@ impl Teachbox {
     fn step_hold(&mut self, dt_secs: f64) {
         self.hold_clock_secs += dt_secs;
         let settings = self.hold_settings();
-        while self.hold_clock_secs >= HOLD_PERIOD_SECS {
-            self.hold_clock_secs -= HOLD_PERIOD_SECS;
+        // (A hair of slack so that 0.25 s is 25 periods, not 24 and a remainder.)
+        while self.hold_clock_secs >= HOLD_PERIOD_SECS * (1.0 - 1e-9) {
+            self.hold_clock_secs = (self.hold_clock_secs - HOLD_PERIOD_SECS).max(0.0);
             let Some(hold) = &mut self.hold else { break };
             match hold.advance(&self.config.robot, &self.joints, &settings) {
                 HoldStep::Moved { joints, correction, ik } => {
@@ -889,9 +890,7 @@ impl Snapshot {
                 Lang::De => "de",
             },
             tool_mm: self.robot.geometry.tool_mm,
-            limits_deg: std::array::from_fn(|i| {
-                [self.robot.limits.min_rad[i].to_degrees(), self.robot.limits.max_rad[i].to_degrees()]
-            }),
+            limits_deg: std::array::from_fn(|i| self.robot.limits.range_deg(i)),
             correction: self.correction.as_ref().map(Correction::report),
             ik: self.ik.as_ref().map(IkReport::from),
             plan: self.motion.as_ref().map(PlanReport::from),
@@ -909,19 +908,88 @@ impl Snapshot {
 /// The IK result at the edge (the CLI's `ik` names).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IkReport {
+    /// "none", "one", "two", "reduction".
     pub kind: &'static str,
+    /// The kind as the task's Ada type spells it (`REDUKTIONSLUESUNG` is the task's spelling of
+    /// REDUKTIONSLÖSUNG, i.e. REDUKTIONSLOESUNG).
+    pub kind_task: &'static str,
     pub solutions_deg: Vec<[f64; JOINT_COUNT]>,
     pub within_limits: Vec<bool>,
+    /// Per solution: out of range by a rounding amount and moved onto the bound.
+    pub settled: Vec<bool>,
+    /// Per solution: "front" or "back" waist branch, "down" or "up" elbow.
+    pub branches: Vec<&'static str>,
+    pub elbows: Vec<&'static str>,
+    /// Per solution: the first limit it violates, as a message (English), or `None`.
+    pub violations: Vec<Option<String>>,
     pub reason: Option<String>,
+    /// How far the solved frame is from the frame asked for.
+    pub projection: ProjectionReport,
+}
+
+/// [`FrameProjection`](crate::kinematics::FrameProjection) at the edge (degrees).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ProjectionReport {
+    pub orthonormality_deviation: f64,
+    pub degeneracy_residual_mm: f64,
+    pub degeneracy_angle_deg: f64,
+    pub position_change_mm: f64,
+    pub rotation_change: f64,
+    pub reach_gap_mm: f64,
+    pub reduced: bool,
+    pub position_precision_mm: f64,
+    pub rotation_precision: f64,
+}
+
+impl From<&crate::kinematics::FrameProjection> for ProjectionReport {
+    fn from(p: &crate::kinematics::FrameProjection) -> Self {
+        Self {
+            orthonormality_deviation: p.orthonormality_deviation,
+            degeneracy_residual_mm: p.degeneracy_residual_mm,
+            degeneracy_angle_deg: p.degeneracy_angle_rad.to_degrees(),
+            position_change_mm: p.position_change_mm,
+            rotation_change: p.rotation_change,
+            reach_gap_mm: p.reach_gap_mm,
+            reduced: p.reduced,
+            position_precision_mm: p.position_precision_mm,
+            rotation_precision: p.rotation_precision,
+        }
+    }
 }
 
 impl From<&IkResult> for IkReport {
     fn from(ik: &IkResult) -> Self {
+        use crate::kinematics::{Elbow, IkKind, WaistBranch};
         Self {
             kind: ik.kind.name(),
+            kind_task: match ik.kind {
+                IkKind::None => "KEINE_LOESUNG",
+                IkKind::One => "EINE_LOESUNG",
+                IkKind::Two => "ZWEI_LOESUNGEN",
+                IkKind::Reduction => "REDUKTIONSLUESUNG",
+            },
             solutions_deg: ik.solutions.iter().map(|s| s.joints.deg()).collect(),
             within_limits: ik.solutions.iter().map(|s| s.within_limits()).collect(),
+            settled: ik.solutions.iter().map(|s| s.settled).collect(),
+            branches: ik
+                .solutions
+                .iter()
+                .map(|s| match s.branch {
+                    WaistBranch::Front => "front",
+                    WaistBranch::Back => "back",
+                })
+                .collect(),
+            elbows: ik
+                .solutions
+                .iter()
+                .map(|s| match s.elbow {
+                    Elbow::Down => "down",
+                    Elbow::Up => "up",
+                })
+                .collect(),
+            violations: ik.solutions.iter().map(|s| s.violation.map(|v| v.to_string())).collect(),
             reason: ik.reason.map(|r| r.to_string()),
+            projection: ProjectionReport::from(&ik.projection),
         }
     }
 }

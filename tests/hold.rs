@@ -1,0 +1,227 @@
+//! Hold-to-jog under every joint's speed and acceleration limit (issue 6, item 6), sampled at the
+//! control period: any key, direction, override, start pose and release time, including holds that
+//! run into a joint limit or the edge of the reach. Runs natively and as wasm in Chromium from the
+//! same bodies (a small deterministic sampler instead of proptest).
+
+mod support;
+
+use rm501_teachbox::correction::Axis;
+use rm501_teachbox::hold::HOLD_PERIOD_SECS;
+use rm501_teachbox::kinematics::{Joints, Robot, JOINT_COUNT};
+use rm501_teachbox::teachbox::{Command, JogKey, Status, Teachbox};
+use support::deg;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+/// Relative slack on the limits (rounding of the sampled differences).
+const LIMIT_SLACK: f64 = 1e-6;
+
+/// Sampled holds: 1500 natively (`HOLD_CASES=12000` for the long run), 25 in the browser.
+#[cfg(not(target_arch = "wasm32"))]
+fn cases() -> usize {
+    std::env::var("HOLD_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(1500)
+}
+#[cfg(target_arch = "wasm32")]
+fn cases() -> usize {
+    25
+}
+
+/// splitmix64: a tiny deterministic generator, the same on every platform.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
+        items[(self.next() % items.len() as u64) as usize]
+    }
+}
+
+fn random_in_limits(rng: &mut Rng) -> Joints {
+    let l = Robot::default().limits;
+    Joints::from_rad(std::array::from_fn(|i| rng.range(l.min_rad[i], l.max_rad[i]))).unwrap()
+}
+
+/// What one hold did, sampled every control period.
+struct Trace {
+    joints: Vec<Joints>,
+    status: Option<Status>,
+}
+
+/// Holds `key` for `hold_secs` at `override_percent` from `start`, releases, and runs to rest.
+fn run_hold(start: Joints, key: JogKey, sign: f64, override_percent: f64, hold_secs: f64) -> Trace {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::MoveToDeg(start.deg())).unwrap();
+    tb.step(1e6);
+    assert!(!tb.is_moving());
+    tb.handle(Command::SetOverride(override_percent)).unwrap();
+    tb.handle(Command::HoldStart { key, sign }).unwrap();
+    let mut joints = vec![tb.joints()];
+    let periods = (hold_secs / HOLD_PERIOD_SECS).round() as usize;
+    for k in 0.. {
+        if k == periods {
+            tb.handle(Command::HoldStop).unwrap();
+        }
+        if k > periods && !tb.is_moving() {
+            break;
+        }
+        assert!(k < periods + 200_000, "the hold ends");
+        tb.step(HOLD_PERIOD_SECS);
+        joints.push(tb.joints());
+    }
+    Trace { joints, status: tb.snapshot().status }
+}
+
+/// Checks every joint's speed and acceleration at the control period, from rest to rest.
+#[track_caller]
+fn check_limits(trace: &Trace, override_percent: f64, what: &str) {
+    let limits = rm501_teachbox::motion::MotionLimits::default().scaled(override_percent);
+    let h = HOLD_PERIOD_SECS;
+    let q: Vec<[f64; JOINT_COUNT]> = trace.joints.iter().map(Joints::rad).collect();
+    // Velocities between samples, with rest before the first and after the last.
+    let mut v = vec![[0.0; JOINT_COUNT]];
+    v.extend(q.windows(2).map(|w| std::array::from_fn(|i| (w[1][i] - w[0][i]) / h)));
+    v.push([0.0; JOINT_COUNT]);
+    for (k, pair) in v.windows(2).enumerate() {
+        for i in 0..JOINT_COUNT {
+            let speed = pair[1][i].abs();
+            let accel = (pair[1][i] - pair[0][i]).abs() / h;
+            let v_max = limits.max_speed_rad_s[i] * (1.0 + LIMIT_SLACK);
+            let a_max = limits.max_accel_rad_s2[i] * (1.0 + LIMIT_SLACK);
+            assert!(
+                speed <= v_max,
+                "{what}: period {k}: J{} at {:.3}°/s > {:.3}°/s",
+                i + 1,
+                speed.to_degrees(),
+                v_max.to_degrees()
+            );
+            assert!(
+                accel <= a_max,
+                "{what}: period {k} of {}: J{} at {:.3}°/s² > {:.3}°/s² (at {:?})",
+                v.len() - 1,
+                i + 1,
+                accel.to_degrees(),
+                a_max.to_degrees(),
+                trace.joints[k.min(trace.joints.len() - 1)].deg()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_hold_obeys_every_joint_limit_for_any_key_override_and_release() {
+    let mut rng = Rng(0x5EED_0006);
+    let keys = [
+        JogKey::Axis(Axis::X),
+        JogKey::Axis(Axis::Y),
+        JogKey::Axis(Axis::Z),
+        JogKey::Joint(0),
+        JogKey::Joint(1),
+        JogKey::Joint(2),
+        JogKey::Joint(3),
+        JogKey::Joint(4),
+    ];
+    for case in 0..cases() {
+        let start = random_in_limits(&mut rng);
+        let key = rng.pick(&keys);
+        let sign = rng.pick(&[1.0, -1.0]);
+        let any_override = rng.range(1.0, 100.0);
+        let override_percent = rng.pick(&[100.0, 100.0, 50.0, 10.0, any_override]);
+        // Long holds run into a joint limit or the edge of the reach and must brake for it.
+        let (short, long, into_a_limit) = (rng.range(0.0, 0.5), rng.range(0.5, 3.0), rng.range(10.0, 40.0));
+        let hold_secs = rng.pick(&[0.01, 0.05, short, long, into_a_limit, into_a_limit]);
+        let what = format!(
+            "case {case}: from {:?} key {key:?} sign {sign} override {override_percent:.1} % hold {hold_secs:.2} s",
+            start.deg()
+        );
+        let trace = run_hold(start, key, sign, override_percent, hold_secs);
+        if std::env::var("HOLD_STATS").is_ok() {
+            eprintln!("{what}: {} periods, {:?}", trace.joints.len(), trace.status.as_ref().map(|s| s.message(Default::default())));
+        }
+        check_limits(&trace, override_percent, &what);
+    }
+}
+
+#[test]
+fn release_after_one_second_of_y_from_home_brakes_within_limits() {
+    // The issue's example: from home, +y held 1 s then released (J1 decelerated at ~450°/s²).
+    let trace = run_hold(rm501_teachbox::teachbox::HOME, JogKey::Axis(Axis::Y), 1.0, 100.0, 1.0);
+    check_limits(&trace, 100.0, "home +y 1 s");
+    assert!(trace.status.is_none(), "a plain release ends without a message: {:?}", trace.status);
+}
+
+#[test]
+fn a_hold_into_the_reach_boundary_brakes_and_stops_with_the_message() {
+    // The issue's example: from (0, 80, −10, 20, 0) +x runs into the edge of the reach (J3 reached
+    // 672°/s² and stopped at 2818°/s²).
+    let trace = run_hold(deg([0.0, 80.0, -10.0, 20.0, 0.0]), JogKey::Axis(Axis::X), 1.0, 100.0, 30.0);
+    check_limits(&trace, 100.0, "(0, 80, −10, 20, 0) +x into the reach");
+    let Some(Status::HoldEnded { refusal }) = &trace.status else { panic!("{:?}", trace.status) };
+    let text = refusal.to_string();
+    assert!(text.contains("unreachable") || text.contains("J"), "{text}");
+    // It stopped close to where the path ends (within a millimetre of the edge).
+    let robot = Robot::default();
+    let last = *trace.joints.last().unwrap();
+    let further = rm501_teachbox::correction::plan_xyz_jog(&robot, &last, Axis::X, 1.0);
+    assert!(further.is_err(), "stopped more than 1 mm before the edge: {:?}", last.deg());
+}
+
+#[test]
+fn a_joint_hold_brakes_onto_the_bound_and_says_so() {
+    for (i, sign) in [(0, 1.0), (1, -1.0), (3, 1.0), (4, -1.0)] {
+        let trace = run_hold(rm501_teachbox::teachbox::HOME, JogKey::Joint(i), sign, 100.0, 20.0);
+        check_limits(&trace, 100.0, &format!("J{} {sign}", i + 1));
+        let last = trace.joints.last().unwrap().deg()[i];
+        let [min, max] = Robot::default().limits.range_deg(i);
+        let bound = if sign > 0.0 { max } else { min };
+        assert!((last - bound).abs() < 1e-6, "J{} stopped at {last}, bound {bound}", i + 1);
+        let Some(Status::HoldAtLimit { limit }) = &trace.status else { panic!("{:?}", trace.status) };
+        assert_eq!(limit.joint, i + 1);
+    }
+}
+
+#[test]
+fn a_long_hold_keeps_its_readouts_live() {
+    // More trace points than the cap: the report still ends where the arm is.
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetOverride(3.0)).unwrap();
+    tb.handle(Command::HoldStart { key: JogKey::Joint(4), sign: 1.0 }).unwrap();
+    for _ in 0..6000 {
+        tb.step(HOLD_PERIOD_SECS);
+    }
+    let state = tb.snapshot().ui_state();
+    let plan = state.plan.unwrap();
+    assert!((plan.target_deg[4] - state.joints_deg[4]).abs() < 1e-12, "{} vs {}", plan.target_deg[4], state.joints_deg[4]);
+    assert!((plan.duration_secs - 60.0).abs() < 0.02, "{}", plan.duration_secs);
+    assert!(plan.samples.len() <= rm501_teachbox::teachbox::MAX_HOLD_PATH_POINTS);
+    let last_sample_t = plan.samples.last().unwrap()[0];
+    assert!(last_sample_t > 59.0, "the plot covers the whole hold: {last_sample_t}");
+}
+
+#[test]
+fn slow_frames_still_move_the_hold_in_real_time() {
+    // Frames of 0.25 s: the hold catches up in control periods (up to MAX_HOLD_CATCHUP_SECS).
+    let mut fast = Teachbox::default();
+    let mut slow = Teachbox::default();
+    for tb in [&mut fast, &mut slow] {
+        tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    }
+    for _ in 0..400 {
+        fast.step(HOLD_PERIOD_SECS);
+    }
+    for _ in 0..16 {
+        slow.step(0.25);
+    }
+    assert!(support::joint_gap(&fast.joints(), &slow.joints()) < 1e-9, "{:?} vs {:?}", fast.joints().deg(), slow.joints().deg());
+}
