@@ -1023,3 +1023,886 @@ fn non_unicode_argument_is_a_usage_error() {
         "{stderr}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Issue 6: the edges — near the waist axis, on the joint bounds, the refused joint, θ5 and
+// `--current`, frames at Ada FLOAT precision. Each named test below is one defect's regression;
+// the loops around the issue's examples cover the class.
+
+/// The relative precision `rm501 ik` takes a frame to (`FRAME_PRECISION`).
+const FRAME_PRECISION: f64 = 1e-6;
+
+/// `rm501 ik` of `frame` (with `--current` if given): exit 0 and its JSON, or exit 1 and the
+/// refusal's JSON. Exit 2 or a crash fails the test.
+#[track_caller]
+fn ik_run(frame: &[[f64; 4]; 3], current: Option<[f64; 5]>) -> Result<Value, Value> {
+    let frame_arg = format!("--frame={}", frame_json(frame));
+    let current_arg = current.map(|c| format!("--current={}", list(&c)));
+    let mut args = vec!["ik", frame_arg.as_str()];
+    args.extend(current_arg.as_deref());
+    let r = run(&args);
+    let body: Value = serde_json::from_str(&r.stdout).unwrap_or_else(|e| {
+        panic!(
+            "rm501 {args:?}: stdout not JSON ({e}): {} {}",
+            r.stdout, r.stderr
+        )
+    });
+    match r.code {
+        0 => Ok(body),
+        1 => Err(body),
+        code => panic!("rm501 {args:?}: exit {code}: {}", r.stderr),
+    }
+}
+
+/// The solutions of an `ik` output.
+fn solutions(out: &Value) -> Vec<Vec<f64>> {
+    out["solutions_deg"]
+        .as_array()
+        .map(|a| a.iter().map(|s| vec_of(s, "solution")).collect())
+        .unwrap_or_default()
+}
+
+fn bools(value: &Value) -> Vec<bool> {
+    value
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_bool).collect())
+        .unwrap_or_default()
+}
+
+/// Angle difference in degrees, modulo 360° (θ5 = ±180° is one roll).
+fn angle_diff_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// Whether `solution` is the pose `joints` (θ5 modulo 360°).
+fn same_pose(solution: &[f64], joints: &[f64], tol_deg: f64) -> bool {
+    solution.len() == 5
+        && (0..4).all(|i| (solution[i] - joints[i]).abs() <= tol_deg)
+        && angle_diff_deg(solution[4], joints[4]) <= tol_deg
+}
+
+/// Largest |element| difference of the rotation parts, and the TCP distance (mm).
+fn frame_distance(a: &[[f64; 4]; 3], b: &[[f64; 4]; 3]) -> (f64, f64) {
+    let mut rotation = 0.0_f64;
+    let mut position_sq = 0.0;
+    for r in 0..3 {
+        for c in 0..3 {
+            rotation = rotation.max((a[r][c] - b[r][c]).abs());
+        }
+        position_sq += (a[r][3] - b[r][3]).powi(2);
+    }
+    (rotation, position_sq.sqrt())
+}
+
+/// The TCP precision (mm) of a frame: `FRAME_PRECISION`·max(|p|, 1 mm).
+fn position_precision_mm(frame: &[[f64; 4]; 3]) -> f64 {
+    let p = column(frame, 3);
+    FRAME_PRECISION * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt().max(1.0)
+}
+
+/// Checks every solution of an `ik` output against the frame asked for, independently (through
+/// `rm501 fk`): the in-limit ones must meet the frame within its precision (never a wrong answer),
+/// and the reported `position_error_mm` / `rotation_error` must be what `fk` shows.
+#[track_caller]
+fn check_solutions_meet(frame: &[[f64; 4]; 3], out: &Value, what: &str) {
+    let within = bools(&out["within_limits"]);
+    let position_errors = vec_of(&out["position_error_mm"], "position_error_mm");
+    let rotation_errors = vec_of(&out["rotation_error"], "rotation_error");
+    let all = solutions(out);
+    assert_eq!(position_errors.len(), all.len(), "{what}: {out}");
+    assert_eq!(rotation_errors.len(), all.len(), "{what}: {out}");
+    assert_eq!(
+        bools(&out["settled"]).len(),
+        all.len(),
+        "{what}: settled per solution"
+    );
+    let sigma_p = position_precision_mm(frame);
+    for (i, solution) in all.iter().enumerate() {
+        let reached = fk_frame([
+            solution[0],
+            solution[1],
+            solution[2],
+            solution[3],
+            solution[4],
+        ]);
+        let (rotation, position) = frame_distance(&reached, frame);
+        assert!(
+            (rotation - rotation_errors[i]).abs() <= 1e-12
+                && (position - position_errors[i]).abs() <= 1e-9,
+            "{what}: solution {i} reported errors ({}, {} mm) but fk gives ({rotation}, {position} mm)",
+            rotation_errors[i],
+            position_errors[i]
+        );
+        if within[i] {
+            // a and p as asked, to the frame's precision (×2: rotation and position share it).
+            let (a_reached, a_asked) = (column(&reached, 2), column(frame, 2));
+            let a_miss = (0..3)
+                .map(|k| (a_reached[k] - a_asked[k]).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                a_miss <= 2.0 * FRAME_PRECISION
+                    && rotation <= 2.0 * FRAME_PRECISION
+                    && position <= 2.0 * sigma_p,
+                "{what}: in-limit solution {i} {solution:?} misses the frame: a by {a_miss}, R by {rotation}, p by {position} mm (precision {sigma_p} mm): {out}"
+            );
+        }
+    }
+}
+
+/// A rotation by `angle_rad` about the unit `axis`, applied to the rotation part of `frame`
+/// (from the left: a turn in the base frame); the TCP stays.
+fn rotated(frame: &[[f64; 4]; 3], axis: [f64; 3], angle_rad: f64) -> [[f64; 4]; 3] {
+    let (s, c) = angle_rad.sin_cos();
+    let [x, y, z] = axis;
+    let t = 1.0 - c;
+    let rot = [
+        [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
+        [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
+        [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+    ];
+    let mut out = *frame;
+    for r in 0..3 {
+        for col in 0..3 {
+            out[r][col] = (0..3).map(|k| rot[r][k] * frame[k][col]).sum();
+        }
+    }
+    out
+}
+
+/// `x` rounded to `digits` significant decimal digits, as Ada's `FLOAT'Image` prints it.
+fn round_significant(x: f64, digits: usize) -> f64 {
+    format!("{:.*e}", digits - 1, x).parse().unwrap_or(x)
+}
+
+/// `x` as Ada's `FLOAT'Image` prints it: a sign or a space, 7 digits, `E`, a signed 2-digit
+/// exponent — ` 3.717649E+02`, `-4.371139E-08`.
+fn ada_image(x: f64) -> String {
+    let text = format!("{:.6E}", x.abs());
+    let (mantissa, exponent) = text.split_once('E').unwrap_or((&text, "0"));
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    format!(
+        "{}{mantissa}E{}{:02}",
+        if x.is_sign_negative() && x != 0.0 {
+            '-'
+        } else {
+            ' '
+        },
+        if exponent < 0 { '-' } else { '+' },
+        exponent.abs()
+    )
+}
+
+/// The frame rows as an Ada program prints them: 12 `FLOAT'Image`s, one row a line.
+fn ada_rows(frame: &[[f64; 4]; 3]) -> String {
+    frame
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|v| ada_image(*v))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The JSON frame with every number in the `FLOAT'Image` form (leading spaces and all).
+fn ada_json(frame: &[[f64; 4]; 3]) -> String {
+    let rows: Vec<String> = frame
+        .iter()
+        .map(|row| {
+            format!(
+                "[{}]",
+                row.iter()
+                    .map(|v| ada_image(*v))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            )
+        })
+        .collect();
+    format!("[{}]", rows.join(","))
+}
+
+#[test]
+fn ik_json_has_the_task_kind_settled_errors_and_projection() {
+    let out = ok_json(&[
+        "ik",
+        &format!(
+            "--frame={}",
+            frame_json(&fk_frame([10.0, 60.0, -60.0, -60.0, 15.0]))
+        ),
+    ]);
+    for name in [
+        "kind",
+        "kind_task",
+        "solutions_deg",
+        "within_limits",
+        "settled",
+        "reason",
+        "branches",
+        "elbows",
+        "violations",
+        "position_error_mm",
+        "rotation_error",
+        "projection",
+        "tool_mm",
+    ] {
+        assert!(out.get(name).is_some(), "ik output lacks {name}: {out}");
+    }
+    assert_eq!(out["kind_task"], "EINE_LOESUNG");
+    for name in [
+        "orthonormality_deviation",
+        "degeneracy_residual_mm",
+        "degeneracy_angle_deg",
+        "position_change_mm",
+        "rotation_change",
+        "reach_gap_mm",
+        "reduced",
+        "position_precision_mm",
+        "rotation_precision",
+    ] {
+        assert!(
+            out["projection"].get(name).is_some(),
+            "projection lacks {name}: {out}"
+        );
+    }
+    assert_eq!(
+        out["projection"]["rotation_precision"].as_f64(),
+        Some(FRAME_PRECISION)
+    );
+    // Computed in f64: the projection is rounding only, every solution meets the frame.
+    assert!(
+        num(
+            &out["projection"]["position_change_mm"],
+            "position_change_mm"
+        ) < 1e-9,
+        "{out}"
+    );
+    let errors = vec_of(&out["position_error_mm"], "position_error_mm");
+    assert!(errors.iter().all(|e| *e < 1e-9), "{out}");
+    // Every kind with its Ada name; REDUKTIONSLUESUNG letter for letter as the task spells it.
+    let cases: [(Vec<String>, &str, &str); 4] = [
+        (
+            vec![format!(
+                "--frame={}",
+                frame_json(&fk_frame([10.0, 60.0, -60.0, -60.0, 15.0]))
+            )],
+            "one",
+            "EINE_LOESUNG",
+        ),
+        (
+            vec![format!(
+                "--frame={}",
+                frame_json(&fk_frame([-150.0, 100.0, 0.0, 90.0, -180.0]))
+            )],
+            "two",
+            "ZWEI_LOESUNGEN",
+        ),
+        (
+            vec!["--frame=[[0,0,1,900],[0,-1,0,0],[1,0,0,250]]".into()],
+            "none",
+            "KEINE_LOESUNG",
+        ),
+        (
+            vec![
+                format!(
+                    "--frame={}",
+                    frame_json(&fk_frame([0.0, 90.0, 0.0, 0.0, 0.0]))
+                ),
+                "--current=30,90,0,0,10".into(),
+            ],
+            "reduction",
+            "REDUKTIONSLUESUNG",
+        ),
+    ];
+    for (args, kind, kind_task) in cases {
+        let mut words = vec!["ik"];
+        words.extend(args.iter().map(String::as_str));
+        let out = ok_json(&words);
+        assert_eq!(out["kind"], kind, "{words:?}: {out}");
+        assert_eq!(out["kind_task"], kind_task, "{words:?}: {out}");
+    }
+}
+
+/// Issue 6, item 1: a TCP a hair off the waist axis must not take θ1 from rounding noise and
+/// drop the sideways part of a.
+#[test]
+fn issue6_1_near_the_waist_axis_no_wrong_orientation() {
+    let base = fk_frame([0.0, 84.0, 0.0, 16.646, 0.0]);
+    // The issue's frame: p = (0, 1e-7, 839.2176).
+    let mut frame = base;
+    frame[0][3] = 0.0;
+    frame[1][3] = 1e-7;
+    frame[2][3] = 839.2176;
+    let out = ik_run(&frame, None)
+        .unwrap_or_else(|refusal| panic!("the issue's frame is a pose: {refusal}"));
+    let kind = out["kind"].as_str().unwrap_or_default();
+    assert!(kind == "one" || kind == "two", "{out}");
+    check_solutions_meet(&frame, &out, "issue 6.1 frame");
+    // The class: |p⁰| from 0 through the thresholds to clearly off the axis, in every direction,
+    // with the tool tilted (a⁰ ≠ 0) and nearly vertical. Each gives a solution that meets a and p,
+    // or a typed FRAMEINVALID — never a wrong answer.
+    let near_vertical = fk_frame([0.0, 90.0, 0.0, 1e-5, 0.0]);
+    for (name, start) in [("tilted", base), ("near vertical", near_vertical)] {
+        for radius_mm in [
+            0.0, 1e-12, 1e-10, 1e-9, 2e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2,
+        ] {
+            for heading_deg in [0.0, 45.0, 90.0, 180.0, 250.0] {
+                let (s, c) = f64::to_radians(heading_deg).sin_cos();
+                let mut frame = start;
+                frame[0][3] = radius_mm * c;
+                frame[1][3] = radius_mm * s;
+                let what = format!("{name}: p⁰ = {radius_mm} mm at {heading_deg}°");
+                match ik_run(&frame, None) {
+                    Ok(out) => check_solutions_meet(&frame, &out, &what),
+                    Err(refusal) => assert_eq!(
+                        refusal["refusal"]["kind"], "invalid_frame",
+                        "{what}: {refusal}"
+                    ),
+                }
+            }
+        }
+    }
+}
+
+/// Issue 6, item 2: a pose on a bound with a straight elbow is in range, and a zero-length jog
+/// from it is no move.
+#[test]
+fn issue6_2_poses_on_a_bound_are_solved_and_zero_jogs_accepted() {
+    let on_bounds: [[f64; 5]; 9] = [
+        [0.0, 100.0, 0.0, -45.0, 0.0],   // the issue's: J2 max, straight elbow
+        [33.0, 0.0, -0.001, -90.0, 0.0], // the issue's: J4 min, nearly straight elbow
+        [-150.0, 100.0, 0.0, 90.0, -180.0], // the issue's: J1, J2, J4, J5 on bounds
+        [150.0, -30.0, 0.0, 90.0, 180.0],
+        [0.0, 60.0, -90.0, 90.0, 0.0],
+        [20.0, 45.0, 0.0, -90.0, 180.0],
+        [-45.0, 80.0, -1e-7, 30.0, -180.0],
+        [10.0, 100.0, -90.0, -90.0, 45.0],
+        [0.0, 30.0, -1e-6, 60.0, 90.0],
+    ];
+    for joints in on_bounds {
+        let frame = fk_frame(joints);
+        for current in [None, Some(joints)] {
+            let what = format!("ik of fk{joints:?} with --current {current:?}");
+            let out = ik_run(&frame, current).unwrap_or_else(|refusal| panic!("{what}: {refusal}"));
+            let kind = out["kind"].as_str().unwrap_or_default();
+            assert!(kind != "none", "{what}: kind none, {}", out["reason"]);
+            let within = bools(&out["within_limits"]);
+            let found = solutions(&out)
+                .iter()
+                .zip(&within)
+                // A straight elbow turns 1e-16 of rounding into ~1e-6° of θ2, θ3, θ4 (the FK still
+                // meets the frame to 1e-13 mm): the pose comes back to 1e-5°.
+                .any(|(s, w)| *w && same_pose(s, &joints, 1e-5));
+            assert!(
+                found,
+                "{what}: the pose is not among the in-limit solutions: {out}"
+            );
+            let text = out.to_string();
+            assert!(
+                !text.contains(", 0.000° above") && !text.contains(", 0.000° below"),
+                "{what}: {text}"
+            );
+            check_solutions_meet(&frame, &out, &what);
+        }
+        for axis in ["x", "y", "z"] {
+            let out = jog(&joints, axis, 0.0);
+            assert_close(
+                &vec_of(&out["target_deg"], "target_deg"),
+                &joints,
+                1e-6,
+                &format!("zero jog along {axis} from {joints:?}"),
+            );
+        }
+    }
+    // ik of fk(−150, 100, 0, 90, −180) is "two": the pose itself and the other waist branch.
+    let out = ik_run(&fk_frame([-150.0, 100.0, 0.0, 90.0, -180.0]), None)
+        .unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(out["kind"], "two", "{out}");
+}
+
+/// Issue 6, item 3: a limit refusal names a joint that the reachable (elbow-down) solution of
+/// the branch violates, not the elbow-up one.
+#[test]
+fn issue6_3_refusal_names_the_joint_of_the_reachable_elbow() {
+    let message = refused(&["jog", "--from=0,-20,0,80,0", "--axis=x", "--delta-mm=-10"]);
+    assert!(
+        message.contains("J4") && message.contains("95.526"),
+        "{message}"
+    );
+    assert!(!message.contains("J2"), "{message}");
+    let r = run(&["jog", "--from=0,-20,0,80,0", "--axis=x", "--delta-mm=-10"]);
+    let body: Value = serde_json::from_str(&r.stdout).unwrap_or_default();
+    assert_eq!(
+        body["refusal"]["limit"]["joint"].as_u64(),
+        Some(4),
+        "{body}"
+    );
+    // The same ranking feeds the IK reason: the target frame of that jog (Δ = 0 on the x axis).
+    let mut frame = fk_frame([0.0, -20.0, 0.0, 80.0, 0.0]);
+    frame[0][3] -= 10.0;
+    let out = ik_run(&frame, Some([0.0, -20.0, 0.0, 80.0, 0.0])).unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(out["kind"], "none", "{out}");
+    let reason = out["reason"].as_str().unwrap_or_default();
+    assert!(reason.contains("J4"), "{reason}");
+    // The class: for every refused limit jog, the joint named is violated by an elbow-down
+    // solution of the start's waist branch (checked through `ik` of the jog's target).
+    for (from, axis, delta) in [
+        ([0.0, -20.0, 0.0, 80.0, 0.0], "x", -10.0),
+        ([0.0, -20.0, -5.0, 85.0, 0.0], "x", -20.0),
+        ([0.0, 95.0, -1.0, -30.0, 0.0], "z", 10.0),
+        ([0.0, 60.0, -60.0, -90.0, 0.0], "y", 20.0),
+        ([150.0, 60.0, -60.0, -60.0, 0.0], "y", -20.0),
+        ([0.0, 0.0, -80.0, 85.0, 0.0], "z", -20.0),
+    ] {
+        let args = [
+            "jog".to_owned(),
+            format!("--from={}", list(&from)),
+            format!("--axis={axis}"),
+            format!("--delta-mm={delta:?}"),
+        ];
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = run(&args);
+        if r.code == 0 {
+            continue;
+        }
+        let body: Value = serde_json::from_str(&r.stdout).unwrap_or_default();
+        let refusal = &body["refusal"];
+        if refusal["kind"] != "joint_out_of_limit" {
+            continue;
+        }
+        let joint = refusal["limit"]["joint"].as_u64().unwrap_or(0) as usize;
+        assert!((1..=5).contains(&joint), "{args:?}: {body}");
+        // Rebuild the jog's S' by hand: p moved along the axis, RS turned by Rz(Δ) with
+        // Δ = α − α' taken modulo 180° (the normal and antiparallel cases; none here is on the
+        // axis or has a vertical tool).
+        let start = fk_frame(from);
+        let mut target = start;
+        let k = ["x", "y", "z"].iter().position(|a| *a == axis).unwrap_or(0);
+        target[k][3] += delta;
+        let (alpha, alpha_prime) = (
+            target[1][3].atan2(target[0][3]),
+            start[1][2].atan2(start[0][2]),
+        );
+        let mut d = (alpha - alpha_prime).rem_euclid(std::f64::consts::TAU);
+        if d > std::f64::consts::PI {
+            d -= std::f64::consts::TAU;
+        }
+        if d.abs() > std::f64::consts::FRAC_PI_2 {
+            d -= d.signum() * std::f64::consts::PI;
+        }
+        let target = rotated(&target, [0.0, 0.0, 1.0], d);
+        let out = match ik_run(&target, Some(from)) {
+            Ok(out) => out,
+            Err(refusal) => panic!("{args:?}: S' rebuilt is not a pose: {refusal}"),
+        };
+        let violated_by_reachable_elbow = solutions(&out).iter().enumerate().any(|(i, s)| {
+            out["elbows"][i] == "down"
+                && angle_diff_deg(s[0], from[0]) < 90.0
+                && out["violations"][i]
+                    .as_str()
+                    .is_some_and(|v| v.starts_with(&format!("J{joint} ")))
+        });
+        assert!(
+            violated_by_reachable_elbow,
+            "{args:?}: J{joint} named, but the elbow-down solution of the branch does not violate it: {out}"
+        );
+    }
+}
+
+/// Issue 6, item 4: the kind does not depend on `--current` (θ5's representative).
+#[test]
+fn issue6_4_kind_does_not_depend_on_current() {
+    for joints in [
+        [0.0, 60.0, -60.0, -60.0, -175.0], // the issue's
+        [0.0, 60.0, -60.0, -60.0, 175.0],
+        [30.0, 45.0, -30.0, 10.0, 179.9],
+        [-100.0, 80.0, -20.0, -45.0, -179.9],
+        [0.0, 90.0, 0.0, 0.0, 170.0],
+    ] {
+        let frame = fk_frame(joints);
+        let reference = ik_run(&frame, None).unwrap_or_else(|r| panic!("{r}"));
+        for current in [
+            [0.0, 60.0, -60.0, -60.0, 5.1], // the issue's
+            [0.0, 60.0, -60.0, -60.0, 4.9],
+            joints,
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [
+                joints[0],
+                joints[1],
+                joints[2],
+                joints[3],
+                joints[4] + 180.0,
+            ],
+            [120.0, -20.0, -80.0, 80.0, -170.0],
+            [-140.0, 90.0, -5.0, 0.0, 179.0],
+        ] {
+            let out = ik_run(&frame, Some(current)).unwrap_or_else(|r| panic!("{r}"));
+            let what = format!("ik of fk{joints:?} with --current={current:?}");
+            assert_eq!(
+                out["kind"], reference["kind"],
+                "{what}: {out} vs {reference}"
+            );
+            assert_eq!(out["kind_task"], reference["kind_task"], "{what}");
+            assert_eq!(out["reason"], reference["reason"], "{what}");
+            // (A reduction keeps the current θ1, so which waist branches are in range follows it.)
+            if reference["kind"] != "reduction" {
+                let count = |o: &Value| bools(&o["within_limits"]).iter().filter(|w| **w).count();
+                assert_eq!(count(&out), count(&reference), "{what}");
+            }
+        }
+    }
+}
+
+/// Issue 6, item 5: frames at Ada FLOAT precision (7 significant digits), also in FLOAT'Image's
+/// exponent form, are solved; the distance to the frame solved is reported; a frame clearly off
+/// stays FRAMEINVALID.
+#[test]
+fn issue6_5_frames_at_float_precision_are_solved() {
+    let joints = [10.0, 60.0, -60.0, -60.0, 15.0];
+    let exact = fk_frame(joints);
+    let seven = exact.map(|row| row.map(|v| round_significant(v, 7)));
+    // The three spellings of the same 7-digit frame give the same answer.
+    let plain = ok_json(&["ik", &format!("--frame={}", ada_rows(&exact))]);
+    let json_exponent = ok_json(&["ik", &format!("--frame={}", ada_json(&exact))]);
+    let json = ok_json(&["ik", &format!("--frame={}", frame_json(&seven))]);
+    assert_eq!(plain, json, "FLOAT'Image rows vs JSON");
+    assert_eq!(json_exponent, json, "FLOAT'Image in JSON vs JSON");
+    assert!(
+        ada_rows(&exact).contains(" 3.717649E+02"),
+        "{}",
+        ada_rows(&exact)
+    );
+    assert_eq!(json["kind"], "one", "{json}");
+    let first = vec_of(&json["solutions_deg"][0], "solution");
+    assert!(same_pose(&first, &joints, 1e-4), "{first:?}");
+    check_solutions_meet(&seven, &json, "7-digit frame");
+    let projection = &json["projection"];
+    assert!(
+        num(&projection["orthonormality_deviation"], "orthonormality") > 0.0,
+        "{projection}"
+    );
+    assert!(
+        num(&projection["position_change_mm"], "position_change_mm") > 0.0,
+        "{projection}"
+    );
+    // The class: poses all over the workspace, rounded to 7 digits, are accepted, found again to
+    // the frame's precision, and solved to within the projection reported.
+    for joints in [
+        [10.0, 60.0, -60.0, -60.0, 15.0],
+        [-120.0, 95.0, -85.0, 80.0, -170.0],
+        [0.0, 30.0, -45.0, 20.0, 90.0],
+        [45.0, -20.0, -10.0, -60.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+        [90.0, 60.0, -60.0, -90.0, 0.0],
+        [135.0, 75.0, -30.0, 45.0, -45.0],
+        [-60.0, 20.0, -70.0, 10.0, 120.0],
+    ] {
+        let frame = fk_frame(joints).map(|row| row.map(|v| round_significant(v, 7)));
+        let what = format!("fk{joints:?} to 7 digits");
+        let out = ik_run(&frame, Some(joints)).unwrap_or_else(|r| panic!("{what}: refused: {r}"));
+        assert_ne!(out["kind"], "none", "{what}: {out}");
+        let first = vec_of(&out["solutions_deg"][0], "solution");
+        assert!(same_pose(&first, &joints, 1e-3), "{what}: {first:?}");
+        check_solutions_meet(&frame, &out, &what);
+        let projection = &out["projection"];
+        let (position_change, rotation_change) = (
+            num(&projection["position_change_mm"], "position_change_mm"),
+            num(&projection["rotation_change"], "rotation_change"),
+        );
+        let position_errors = vec_of(&out["position_error_mm"], "position_error_mm");
+        let rotation_errors = vec_of(&out["rotation_error"], "rotation_error");
+        let settled = bools(&out["settled"]);
+        for i in 0..position_errors.len() {
+            // A settled solution moved a joint onto its bound: its distance is its own
+            // (position_error_mm, rotation_error), within the precision (checked above).
+            if settled[i] {
+                continue;
+            }
+            // Otherwise the FK of the answer is the frame solved: as far from the input as the
+            // projection says, up to f64 rounding — and up to ~2e-8 of a rotation element, because
+            // the projection drops a tilt below ~2e-8 rad (glam's `DQuat::from_rotation_arc`
+            // returns the identity when 1 − cos < 2ε; reported to the core).
+            let (position_error, rotation_error) = (position_errors[i], rotation_errors[i]);
+            assert!(
+                position_error <= position_change + 1e-9,
+                "{what}: solution {i}: p off by {position_error} mm, projection moved it {position_change} mm"
+            );
+            assert!(
+                rotation_error <= rotation_change + 3e-8,
+                "{what}: solution {i}: R off by {rotation_error}, projection changed it {rotation_change}"
+            );
+        }
+        // Clearly off: the tool turned 1e-4 rad about the vertical, so a⁰ leaves the arm plane
+        // (poses with a tool far from vertical) — FRAMEINVALID with the reason.
+        let a = column(&fk_frame(joints), 2);
+        if a[0].hypot(a[1]) > 0.1 {
+            let off = rotated(&frame, [0.0, 0.0, 1.0], 1e-4);
+            let refusal = ik_run(&off, None)
+                .expect_err(&format!("{what}: a⁰ 1e-4 rad off p⁰ should be refused"));
+            assert_eq!(refusal["refusal"]["kind"], "invalid_frame", "{refusal}");
+            assert_eq!(
+                refusal["refusal"]["reason"]["kind"], "degenerate",
+                "{refusal}"
+            );
+            let message = refusal["error"].as_str().unwrap_or_default();
+            assert!(message.contains("not parallel"), "{message}");
+        }
+    }
+    // Off by 20× the 7-digit precision (1 µm sideways at ~400 mm) stays invalid.
+    let mut off = exact;
+    let p = column(&exact, 3);
+    let radius = p[0].hypot(p[1]);
+    off[0][3] -= 0.02 * p[1] / radius * 1e-3 * 50.0;
+    off[1][3] += 0.02 * p[0] / radius * 1e-3 * 50.0;
+    let refusal = ik_run(&off, None).expect_err("1 µm off the arm plane");
+    assert!(
+        refusal["error"]
+            .as_str()
+            .is_some_and(|m| m.contains("not parallel")),
+        "{refusal}"
+    );
+}
+
+#[test]
+fn frame_in_ada_exponent_form() {
+    // Ada's FLOAT computes cos 90° as -4.371139E-08: the home-like pose at θ = 0 as it prints.
+    let frame = "[[-4.371139E-08, 0.000000E+00, 1.000000E+00, 5.950000E+02],[ 0.000000E+00,-1.000000E+00, 0.000000E+00, 0.000000E+00],[ 1.000000E+00, 0.000000E+00, 4.371139E-08, 2.500000E+02]]";
+    let out = ok_json(&["ik", &format!("--frame={frame}")]);
+    assert_eq!(out["kind"], "one", "{out}");
+    assert!(
+        same_pose(
+            &vec_of(&out["solutions_deg"][0], "solution"),
+            &[0.0; 5],
+            1e-5
+        ),
+        "{out}"
+    );
+    // The same as 12 numbers: spaces, newlines, commas, semicolons; and with the bottom row.
+    let numbers = "-4.371139E-08  0.000000E+00  1.000000E+00  5.950000E+02\n 0.000000E+00 -1.000000E+00  0.000000E+00  0.000000E+00\n 1.000000E+00  0.000000E+00  4.371139E-08  2.500000E+02";
+    assert_eq!(ok_json(&["ik", &format!("--frame={numbers}")]), out);
+    assert_eq!(
+        ok_json(&["ik", "--frame", numbers]),
+        out,
+        "--frame VALUE with a leading '-'"
+    );
+    let commas = numbers.replace("  ", ",").replace('\n', ";");
+    assert_eq!(
+        ok_json(&["ik", &format!("--frame={commas}")]),
+        out,
+        "{commas}"
+    );
+    assert_eq!(
+        ok_json(&["ik", &format!("--frame={numbers}\n 0 0 0 1")]),
+        out
+    );
+    // Usage errors of the plain form name the count or the entry.
+    usage_error(
+        &["ik", "--frame=1 2 3"],
+        &["--frame", "got 3 numbers", "expected 12"],
+    );
+    usage_error(
+        &["ik", "--frame=0 0 1 595 0 -1 0 0 1 0 0 2.5E+O2"],
+        &["--frame", "entry 12", "not a number"],
+    );
+    usage_error(
+        &["ik", "--frame=0 0 1 595 0 -1 0 0 1 0 0 inf"],
+        &["--frame", "finite"],
+    );
+    usage_error(
+        &["ik", "--frame=0 0 1 595 0 -1 0 0 1 0 0 250 0 0 1 1"],
+        &["--frame", "bottom row"],
+    );
+    usage_error(
+        &["ik", "--frame=0 0 1 1e7 0 -1 0 0 1 0 0 250"],
+        &["--frame", "out of range"],
+    );
+}
+
+/// Every `$ rm501 …` example in docs/CLI.md prints what the page shows.
+#[test]
+fn docs_cli_examples_match_the_binary() {
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md"))
+        .unwrap_or_else(|e| panic!("cannot read docs/CLI.md: {e}"));
+    let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_rm501"))
+        .parent()
+        .map(|p| p.to_path_buf())
+        .unwrap_or_default();
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let mut examples = 0;
+    let mut in_sh = false;
+    let mut blocks: Vec<(String, Vec<String>)> = Vec::new();
+    for line in docs.lines() {
+        if line.starts_with("```") {
+            in_sh = line.trim() == "```sh";
+            continue;
+        }
+        if !in_sh {
+            continue;
+        }
+        if let Some(command) = line.strip_prefix("$ ") {
+            blocks.push((command.to_owned(), Vec::new()));
+        } else if let Some((_, expected)) = blocks.last_mut() {
+            expected.push(line.to_owned());
+        }
+    }
+    for (command, expected) in &blocks {
+        if !command.starts_with("rm501 ") {
+            continue;
+        }
+        examples += 1;
+        let output = Command::new("sh")
+            .arg("-c")
+            .arg(command)
+            .env("PATH", &path)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run sh: {e}"));
+        let (stdout, stderr) = (
+            String::from_utf8_lossy(&output.stdout).into_owned(),
+            String::from_utf8_lossy(&output.stderr).into_owned(),
+        );
+        let actual = if stdout.trim().is_empty() {
+            stderr.trim_end()
+        } else {
+            stdout.trim_end()
+        };
+        let expected = expected.join("\n");
+        assert!(
+            matches_abridged(&expected, actual),
+            "docs/CLI.md: `$ {command}` shows\n{expected}\nbut prints\n{actual}"
+        );
+    }
+    assert!(
+        examples >= 10,
+        "only {examples} examples found in docs/CLI.md"
+    );
+}
+
+/// A piece of an example's text: a number, or one other character.
+#[derive(Debug, Clone, PartialEq)]
+enum Token {
+    Number(f64),
+    Char(char),
+}
+
+/// Splits text into numbers (`-12.5`, `1e-6`, `3.717649E+02`) and single other characters.
+fn tokens(text: &str) -> Vec<Token> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_number = chars[i].is_ascii_digit()
+            || (chars[i] == '-' && chars.get(i + 1).is_some_and(char::is_ascii_digit));
+        if !starts_number {
+            out.push(Token::Char(chars[i]));
+            i += 1;
+            continue;
+        }
+        let start = i;
+        i += 1;
+        while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
+            i += 1;
+        }
+        if i < chars.len() && matches!(chars[i], 'e' | 'E') {
+            let sign = usize::from(chars.get(i + 1).is_some_and(|c| matches!(c, '+' | '-')));
+            if chars.get(i + 1 + sign).is_some_and(char::is_ascii_digit) {
+                i += 1 + sign;
+                while i < chars.len() && chars[i].is_ascii_digit() {
+                    i += 1;
+                }
+            }
+        }
+        let word: String = chars[start..i].iter().collect();
+        // "1.2.3" is no number: keep its characters.
+        match word.trim_end_matches('.').parse::<f64>() {
+            Ok(value) if word.matches('.').count() <= 1 => out.push(Token::Number(value)),
+            _ => out.extend(word.chars().map(Token::Char)),
+        }
+    }
+    out
+}
+
+/// Tokens equal, numbers to rounding (the last digits of an f64 may move with the core's
+/// arithmetic; the docs show real output, not a contract on the 16th digit).
+fn same_tokens(a: &[Token], b: &[Token]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| match (x, y) {
+            (Token::Number(x), Token::Number(y)) => {
+                (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-12
+            }
+            _ => x == y,
+        })
+}
+
+/// `actual` matches `expected`, where a `…` directly between JSON punctuation (`,…,`) stands for
+/// any text (an abridged example); everything else must match, numbers to rounding.
+fn matches_abridged(expected: &str, actual: &str) -> bool {
+    let chars: Vec<char> = expected.chars().collect();
+    let mut pieces = vec![String::new()];
+    for (i, &c) in chars.iter().enumerate() {
+        let wildcard = c == '…'
+            && i > 0
+            && matches!(chars[i - 1], ',' | '{' | '[')
+            && chars
+                .get(i + 1)
+                .is_some_and(|n| matches!(n, ',' | '}' | ']'));
+        if wildcard {
+            pieces.push(String::new());
+        } else if let Some(last) = pieces.last_mut() {
+            last.push(c);
+        }
+    }
+    let actual = tokens(actual);
+    let pieces: Vec<Vec<Token>> = pieces.iter().map(|p| tokens(p)).collect();
+    if pieces.len() == 1 {
+        return same_tokens(&pieces[0], &actual);
+    }
+    let (first, last) = (&pieces[0], &pieces[pieces.len() - 1]);
+    if actual.len() < first.len() + last.len()
+        || !same_tokens(first, &actual[..first.len()])
+        || !same_tokens(last, &actual[actual.len() - last.len()..])
+    {
+        return false;
+    }
+    let mut rest = &actual[first.len()..actual.len() - last.len()];
+    for piece in &pieces[1..pieces.len() - 1] {
+        match (0..=rest.len().saturating_sub(piece.len()))
+            .find(|&at| same_tokens(piece, &rest[at..at + piece.len()]))
+        {
+            Some(at) if piece.len() <= rest.len() => rest = &rest[at + piece.len()..],
+            _ => return false,
+        }
+    }
+    true
+}
+
+#[test]
+fn abridged_examples_match_to_rounding_only() {
+    assert!(matches_abridged(
+        r#"{"a":1.0,…,"z":[0.30000000000000004,2]}"#,
+        r#"{"a":1.0,"b":"x","z":[0.3,2]}"#
+    ));
+    assert!(!matches_abridged(
+        r#"{"a":1.0,…,"z":[0.31,2]}"#,
+        r#"{"a":1.0,"b":"x","z":[0.3,2]}"#
+    ));
+    assert!(!matches_abridged(
+        "J2 would be at 101.583°",
+        "J4 would be at 101.583°"
+    ));
+    assert!(
+        matches_abridged("range -150.0° … 150.0°", "range -150.0° … 150.0°"),
+        "a spaced … is text"
+    );
+    assert!(!matches_abridged(
+        "range -150.0° … 150.0°",
+        "range -150.0° x 150.0°"
+    ));
+    assert!(matches_abridged("x 1e-16 y", "x 0.0 y"));
+    assert!(matches_abridged("3.717649E+02", "371.7649"));
+}

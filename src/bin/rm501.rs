@@ -8,12 +8,14 @@
 mod args;
 
 use args::{Common, Invocation, Request, Subcommand, UsageError};
+use glam::DMat3;
 use rm501_teachbox::correction::{CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
     Elbow, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward, frame_rows,
 };
 use rm501_teachbox::motion::{JointMove, MotionLimits};
-use rm501_teachbox::refusal::{Lang, Refusal};
+use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
+use rm501_teachbox::teachbox::{IkReport, ProjectionReport};
 use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
@@ -24,6 +26,7 @@ rm501 — RM-501 kinematics and the Δ-corrected XYZ jog, as JSON
 Usage:
   rm501 fk  --joints=θ1,θ2,θ3,θ4,θ5 [--tool-mm=D] [--pretty]
   rm501 ik  --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
+  rm501 ik  --frame='nx ox ax px  ny oy ay py  nz oz az pz' …   (12 numbers, row by row)
   rm501 jog --from=θ1,…,θ5 --axis=x|y|z --delta-mm=D [--tool-mm=D] [--pretty]
   rm501 --help | rm501 <subcommand> --help | rm501 --version
 
@@ -52,17 +55,25 @@ rm501 ik — inverse kinematics (Rückwärtsrechnung)
 Usage: rm501 ik --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
 
   --frame     the 3×4 frame as `rm501 fk` prints it (a 4×4 with bottom row [0,0,0,1], or the
-              whole JSON output of `rm501 fk`, is accepted too)
-  --current   current joints (degrees): θ5 is taken nearest the current roll, solutions are
-              ordered nearest first, a reduction solution keeps the current θ1
+              whole JSON output of `rm501 fk`, is accepted too); or 12 plain numbers row by row,
+              separated by spaces, commas or semicolons. Numbers may be in Ada's FLOAT'Image
+              exponent form, e.g. ' 3.717649E+02' or -4.371139E-08
+  --current   current joints (degrees): orders the solutions nearest first, keeps θ1 for a
+              reduction solution; it never changes the kind
   --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
   --pretty    indented JSON
 
-Prints {\"kind\":\"none\"|\"one\"|\"two\"|\"reduction\", \"solutions_deg\":[[…],…],
-        \"within_limits\":[bool,…], \"reason\":null|\"…\", \"branches\":[…], \"elbows\":[…], \"violations\":[…]}
-All geometric solutions are listed, in-limit first; `kind` counts the in-limit ones.
+Prints {\"kind\":\"none\"|\"one\"|\"two\"|\"reduction\", \"kind_task\":\"KEINE_LOESUNG\"|\"EINE_LOESUNG\"|
+        \"ZWEI_LOESUNGEN\"|\"REDUKTIONSLUESUNG\", \"solutions_deg\":[[…],…], \"within_limits\":[bool,…],
+        \"settled\":[bool,…], \"reason\":null|\"…\", \"branches\":[…], \"elbows\":[…], \"violations\":[…],
+        \"position_error_mm\":[…], \"rotation_error\":[…], \"projection\":{…}, \"tool_mm\":…}
+All geometric solutions are listed, in-limit first; `kind` counts the in-limit ones
+(REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG).
+position_error_mm / rotation_error: how far the FK of each solution is from the frame given.
 An unreachable or out-of-limit pose is kind \"none\" with exit 0 and the reason.
-A frame that is not a pose of a 5-axis arm (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.
+Frames are taken to 7 significant digits (relative precision 1e-6, as Ada's FLOAT prints them):
+the nearest valid 5-axis frame is solved and `projection` says how far the input was from it.
+A frame clearly off (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.
 ";
 
 const JOG_HELP: &str = "\
@@ -214,7 +225,9 @@ fn robot_for(common: &Common) -> Robot {
 /// Degrees from the command line → [`Joints`] (the parser already rejected NaN/∞).
 fn joints_from_deg(deg: &[f64; JOINT_COUNT]) -> Result<Joints, Failure> {
     Joints::from_deg(*deg).map_err(|e| {
-        Failure::Refused(Refusal::NotFinite { what: rm501_teachbox::refusal::Quantity::Joint(e.joint) })
+        Failure::Refused(Refusal::NotFinite {
+            what: Quantity::Joint(e.joint),
+        })
     })
 }
 
@@ -241,16 +254,27 @@ fn fk(joints_deg: &[f64; JOINT_COUNT], common: &Common) -> Result<FkOutput, Fail
     })
 }
 
-/// Output of `rm501 ik`.
+/// Output of `rm501 ik`. The per-solution fields are arrays in the order of `solutions_deg`.
 #[derive(Serialize)]
 struct IkOutput {
     kind: &'static str,
+    /// The kind as the task's Ada type spells it: KEINE_LOESUNG, EINE_LOESUNG, ZWEI_LOESUNGEN,
+    /// REDUKTIONSLUESUNG (the task's spelling of REDUKTIONSLÖSUNG).
+    kind_task: &'static str,
     solutions_deg: Vec<[f64; JOINT_COUNT]>,
     within_limits: Vec<bool>,
+    /// Out of range by a rounding amount only and moved onto the bound.
+    settled: Vec<bool>,
     reason: Option<String>,
     branches: Vec<WaistBranch>,
     elbows: Vec<Elbow>,
     violations: Vec<Option<String>>,
+    /// |p(FK of the solution) − p(input frame)|, mm.
+    position_error_mm: Vec<f64>,
+    /// Largest |element| of R(FK of the solution) − R(input frame).
+    rotation_error: Vec<f64>,
+    /// How far the input frame was from the nearest 5-axis frame, which was solved.
+    projection: ProjectionReport,
     tool_mm: f64,
 }
 
@@ -265,20 +289,41 @@ fn ik(
     let result = robot
         .inverse(&base_from_tool, current.as_ref())
         .map_err(|reason| Failure::Refused(Refusal::InvalidFrame { reason }))?;
+    let report = IkReport::from(&result);
     let s = &result.solutions;
+    let reached: Vec<_> = s
+        .iter()
+        .map(|x| forward(&robot.geometry, &x.joints))
+        .collect();
     Ok(IkOutput {
-        kind: result.kind.name(),
-        solutions_deg: s.iter().map(|x| x.joints.deg()).collect(),
-        within_limits: s.iter().map(|x| x.within_limits()).collect(),
-        reason: result.reason.map(|r| r.to_string()),
+        kind: report.kind,
+        kind_task: report.kind_task,
+        solutions_deg: report.solutions_deg,
+        within_limits: report.within_limits,
+        settled: report.settled,
+        reason: report.reason,
         branches: s.iter().map(|x| x.branch).collect(),
         elbows: s.iter().map(|x| x.elbow).collect(),
-        violations: s
+        violations: report.violations,
+        position_error_mm: reached
             .iter()
-            .map(|x| x.violation.map(|v| v.to_string()))
+            .map(|f| (f.translation - base_from_tool.translation).length())
             .collect(),
+        rotation_error: reached
+            .iter()
+            .map(|f| max_abs_difference(&f.matrix3, &base_from_tool.matrix3))
+            .collect(),
+        projection: ProjectionReport::from(&result.projection),
         tool_mm: robot.geometry.tool_mm,
     })
+}
+
+/// Largest |element| of `a − b`.
+fn max_abs_difference(a: &DMat3, b: &DMat3) -> f64 {
+    (*a - *b)
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()))
 }
 
 /// Output of `rm501 jog`: the correction report (flattened) plus the move.
@@ -313,10 +358,7 @@ fn jog(
     let plan = plan_xyz_jog(&robot, &from, axis, delta_mm).map_err(Failure::Refused)?;
     let reached = forward(&robot.geometry, &plan.target);
     let target_frame = plan.correction.frame_target;
-    let orientation_error = (reached.matrix3 - target_frame.matrix3)
-        .to_cols_array()
-        .iter()
-        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let orientation_error = max_abs_difference(&reached.matrix3, &target_frame.matrix3);
     let motion = JointMove::plan(&from, &plan.target, &MotionLimits::default());
     if !motion.duration_secs().is_finite() {
         return Err(Failure::Internal(format!(

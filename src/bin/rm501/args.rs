@@ -121,6 +121,8 @@ pub enum UsageError {
     FrameJson { message: String },
     /// `--frame` is JSON of the wrong shape.
     FrameShape { message: String },
+    /// `--frame` as plain numbers, but not 12 (or 16) of them.
+    FrameCount { found: usize },
 }
 
 impl fmt::Display for UsageError {
@@ -195,6 +197,11 @@ impl fmt::Display for UsageError {
             Self::FrameShape { message } => write!(
                 f,
                 "--frame: {message} (expected a 3×4 array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]] as `rm501 fk` prints it)"
+            ),
+            Self::FrameCount { found } => write!(
+                f,
+                "--frame: got {found} number{}, expected 12 (the rows nx ox ax px, ny oy ay py, nz oz az pz, separated by spaces or commas; 16 with the bottom row 0 0 0 1) or a JSON array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]",
+                if *found == 1 { "" } else { "s" }
             ),
         }
     }
@@ -471,10 +478,63 @@ fn parse_axis(text: &str) -> Result<Axis, UsageError> {
     }
 }
 
-/// The 3×4 frame rows from JSON: `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`. Also accepted: the
-/// task's 4×4 matrix with the bottom row `[0,0,0,1]`, and the whole output of `rm501 fk` (an
-/// object with a `frame` field), so `rm501 ik --frame "$(rm501 fk --joints=…)"` works.
+/// The 3×4 frame rows. Accepted forms:
+/// - JSON `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`, the task's 4×4 matrix with the bottom row
+///   `[0,0,0,1]`, or the whole output of `rm501 fk` (an object with a `frame` field), so
+///   `rm501 ik --frame "$(rm501 fk --joints=…)"` works;
+/// - 12 plain numbers, row by row, separated by whitespace, commas or semicolons (16 with the
+///   bottom row `0 0 0 1`), as an Ada program prints them with `FLOAT'Image` (` 3.717649E+02`).
+///
+/// JSON numbers may use the exponent form too (`3.717649E+02`, `-4.371139E-08`).
 fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
+    let text = text.trim_start_matches('\u{feff}');
+    let (numbers, rows) = if text.trim_start().starts_with(['[', '{']) {
+        parse_frame_json(text)?
+    } else {
+        parse_frame_plain(text)?
+    };
+    for value in numbers.iter().take(3).flatten() {
+        if value.abs() > MAX_ABS_FRAME_ELEMENT {
+            return Err(UsageError::OutOfRange {
+                flag: "frame",
+                value: *value,
+                range: "|element| ≤ 1e6",
+            });
+        }
+    }
+    if rows == 4 && numbers[3] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(UsageError::FrameShape {
+            message: format!(
+                "a 4×4 matrix needs the bottom row [0,0,0,1], got {:?}",
+                numbers[3]
+            ),
+        });
+    }
+    Ok([numbers[0], numbers[1], numbers[2]])
+}
+
+/// 12 or 16 numbers row by row, separated by whitespace, commas or semicolons.
+fn parse_frame_plain(text: &str) -> Result<([[f64; 4]; 4], usize), UsageError> {
+    let words: Vec<&str> = text
+        .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+        .filter(|w| !w.is_empty())
+        .collect();
+    if words.len() != 12 && words.len() != 16 {
+        // A lone word that is no number says more as "not a number".
+        if let [word] = words[..] {
+            parse_number("frame", 1, word)?;
+        }
+        return Err(UsageError::FrameCount { found: words.len() });
+    }
+    let mut numbers = [[0.0; 4]; 4];
+    for (i, word) in words.iter().enumerate() {
+        numbers[i / 4][i % 4] = parse_number("frame", i + 1, word)?;
+    }
+    Ok((numbers, words.len() / 4))
+}
+
+/// The JSON forms of `--frame`.
+fn parse_frame_json(text: &str) -> Result<([[f64; 4]; 4], usize), UsageError> {
     let json: serde_json::Value =
         serde_json::from_str(text).map_err(|e| UsageError::FrameJson {
             message: e.to_string(),
@@ -513,7 +573,7 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
             )));
         }
         for (c, cell) in cells.iter().enumerate() {
-            // serde_json has no NaN/∞ literals, so every number it parses is finite.
+            // serde_json has no NaN/∞ literals, and a number too large for f64 is a parse error.
             let Some(value) = cell.as_f64().filter(|v| v.is_finite()) else {
                 return Err(shape(format!(
                     "element [{}][{}] is {}, not a number",
@@ -522,23 +582,10 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
                     json_kind(cell)
                 )));
             };
-            if value.abs() > MAX_ABS_FRAME_ELEMENT {
-                return Err(UsageError::OutOfRange {
-                    flag: "frame",
-                    value,
-                    range: "|element| ≤ 1e6",
-                });
-            }
             numbers[r][c] = value;
         }
     }
-    if rows.len() == 4 && numbers[3] != [0.0, 0.0, 0.0, 1.0] {
-        return Err(shape(format!(
-            "a 4×4 matrix needs the bottom row [0,0,0,1], got {:?}",
-            numbers[3]
-        )));
-    }
-    Ok([numbers[0], numbers[1], numbers[2]])
+    Ok((numbers, rows.len()))
 }
 
 fn json_kind(value: &serde_json::Value) -> &'static str {
@@ -663,5 +710,44 @@ mod tests {
         for (words, expected) in cases {
             assert_eq!(run(words).as_ref(), Err(expected), "{words:?}");
         }
+    }
+
+    #[test]
+    fn frame_forms_json_exponent_and_plain_numbers() {
+        let expected = [
+            [0.0, 0.0, 1.0, 371.7649],
+            [-4.371139e-8, -1.0, 0.0, 0.0],
+            [1.0, -4.371139e-8, 0.0, 250.0],
+        ];
+        for text in [
+            // JSON, Ada's FLOAT'Image exponent form (leading space for the sign).
+            "[[ 0.000000E+00, 0.000000E+00, 1.000000E+00, 3.717649E+02],[-4.371139E-08,-1.000000E+00, 0.000000E+00, 0.000000E+00],[ 1.000000E+00,-4.371139E-08, 0.000000E+00, 2.500000E+02]]",
+            // 12 numbers row by row, as an Ada program prints them, one row a line.
+            " 0.000000E+00  0.000000E+00  1.000000E+00  3.717649E+02\n-4.371139E-08 -1.000000E+00  0.000000E+00  0.000000E+00\n 1.000000E+00 -4.371139E-08  0.000000E+00  2.500000E+02\n",
+            // Commas and semicolons, and the 4×4 form with its bottom row.
+            "0,0,1,371.7649; -4.371139e-8,-1,0,0; 1,-4.371139e-8,0,250; 0,0,0,1",
+        ] {
+            assert_eq!(parse_frame(text), Ok(expected), "{text:?}");
+        }
+        assert_eq!(
+            parse_frame("1 2 3"),
+            Err(UsageError::FrameCount { found: 3 })
+        );
+        assert_eq!(
+            parse_frame("0 0 1 595 0 -1 0 0 1 0 0 x"),
+            Err(UsageError::NotANumber {
+                flag: "frame",
+                index: 12,
+                text: "x".into()
+            })
+        );
+        assert!(matches!(
+            parse_frame("0 0 1 595 0 -1 0 0 1 0 0 250 0 0 1 1"),
+            Err(UsageError::FrameShape { .. })
+        ));
+        assert!(matches!(
+            parse_frame("0 0 1 595 0 -1 0 0 1 0 0 NaN"),
+            Err(UsageError::NotFinite { index: 12, .. })
+        ));
     }
 }
