@@ -416,7 +416,8 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
         return Err(FrameInvalid::NotOrthonormal { deviation });
     }
     let mut r = m;
-    if deviation > 0.0 {
+    // Orthonormal to rounding (every frame from `forward`): nothing to do.
+    if deviation > 8.0 * f64::EPSILON {
         // Newton's iteration for the polar factor, R ← (R + R⁻ᵀ)/2: quadratic, so from 10⁻⁵ two
         // steps reach rounding; four are a safe fixed count.
         for _ in 0..4 {

@@ -763,7 +763,8 @@ impl Teachbox {
             joints: self.joints,
             base_from_tool,
             moving: self.is_moving(),
-            holding: self.hold.is_some(),
+            // The key is held; after the release the hold brakes with `moving` still set.
+            holding: self.hold.as_ref().is_some_and(|h| !h.releasing),
             waiting: self.waiting.is_some() || self.waiting_hold.is_some(),
             motion: self.current.clone(),
             correction: self.last_correction,
@@ -844,6 +845,7 @@ pub struct Snapshot {
     pub base_from_tool: DAffine3,
     /// A move or hold-to-jog is running.
     pub moving: bool,
+    /// A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
     pub holding: bool,
     /// A command waits behind the running move.
     pub waiting: bool,
@@ -860,7 +862,8 @@ pub struct Snapshot {
 impl Snapshot {
     /// The target of the running move (drawn as a ghost), if one runs.
     pub fn ghost(&self) -> Option<Joints> {
-        self.motion.as_ref().filter(|m| !m.finished && !self.holding).map(|m| *m.planned.plan.target())
+        // A hold (its trace is never empty) has no target.
+        self.motion.as_ref().filter(|m| !m.finished && m.hold_trace.is_empty()).map(|m| *m.planned.plan.target())
     }
 
     /// The state at the UI edge: degrees, public names (the page's `state()` object).
@@ -1058,6 +1061,7 @@ pub struct UiState {
     pub frame: [[f64; 4]; 3],
     pub degeneracy_residual_mm: f64,
     pub moving: bool,
+    /// A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
     pub holding: bool,
     pub waiting: bool,
     pub step: f64,
