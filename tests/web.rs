@@ -229,6 +229,29 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert!(delta_deg.abs() > 1e-3, "with θ1 = 10° an x jog needs a Δ: {delta_deg}");
     let label = numbers(&get(&get(&state, "overlay"), "delta_label_px"), "overlay.delta_label_px");
     assert!(label.iter().all(|v| v.is_finite()), "Δ label at {label:?}");
+    // state().ik is the core's IkReport: the task's kind name, settled solutions, the projection.
+    let ik = get(&state, "ik");
+    for field in [
+        "kind",
+        "kind_task",
+        "solutions_deg",
+        "within_limits",
+        "settled",
+        "branches",
+        "elbows",
+        "violations",
+        "reason",
+        "projection",
+    ] {
+        assert!(js_sys::Reflect::has(&ik, &field.into()).unwrap_or(false), "state().ik lacks {field}");
+    }
+    assert_eq!(get(&ik, "kind_task").as_string().as_deref(), Some("EINE_LOESUNG"));
+    let solution_count = js_sys::Array::from(&get(&ik, "solutions_deg")).length();
+    assert_eq!(js_sys::Array::from(&get(&ik, "settled")).length(), solution_count, "settled per solution");
+    let projection = get(&ik, "projection");
+    for field in ["orthonormality_deviation", "degeneracy_angle_deg", "position_change_mm", "reach_gap_mm", "reduced"] {
+        assert!(js_sys::Reflect::has(&projection, &field.into()).unwrap_or(false), "state().ik.projection lacks {field}");
+    }
 
     // A refused jog sets `error` and leaves the joints alone.
     assert_ok(handle.set_mode(JsValue::from_str("joint")), "setMode joint");
@@ -296,7 +319,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     let home = [0.0, 60.0, -60.0, -60.0, 0.0];
     assert!(halted.iter().zip(home).any(|(a, b)| (a - b).abs() > 1e-3), "halted before reaching home");
 
-    // Hold-to-jog, typed joints, language, view controls.
+    // Hold-to-jog brakes after the release (within every joint's acceleration limit), then rests.
     assert_ok(handle.hold_start(JsValue::from_str("z+")), "holdStart z+");
     assert!(flag(&handle.state(), "holding"));
     for _ in 0..20 {
@@ -304,7 +327,45 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
         assert_ok(handle.frame(time_ms), "frame");
     }
     assert_ok(handle.hold_stop(), "holdStop");
-    assert!(!flag(&handle.state(), "holding"));
+    let released = joints_deg(&handle.state());
+    assert!(flag(&handle.state(), "moving"), "the arm brakes after the release, it does not stop dead");
+    time_ms += FRAME_MS;
+    assert_ok(handle.frame(time_ms), "frame");
+    assert_ne!(joints_deg(&handle.state()), released, "still moving one frame after the release (braking)");
+    let braked = settle(&handle, &mut time_ms).await;
+    assert!(!flag(&braked, "holding"), "the hold ends once the arm has braked");
+    for _ in 0..5 {
+        time_ms += FRAME_MS;
+        assert_ok(handle.frame(time_ms), "frame");
+    }
+    assert_eq!(joints_deg(&handle.state()), joints_deg(&braked), "at rest after braking");
+
+    // Storing needs the arm at rest; "home" is the configured home: not stored over or deleted,
+    // but restoring it as configured (the page's saved positions) is accepted.
+    assert_ok(handle.jog(JsValue::from_str("j1+")), "jog j1+");
+    assert!(flag(&handle.state(), "moving"));
+    assert_refused(handle.store(JsValue::from_str("mid")), "store during a move");
+    assert!(
+        !js_sys::Array::from(&get(&handle.state(), "positions")).iter().any(|p| get(&p, "name").as_string().as_deref() == Some("mid")),
+        "nothing stored during the move"
+    );
+    settle(&handle, &mut time_ms).await;
+    assert_refused(handle.store(JsValue::from_str("home")), "store over home");
+    assert_refused(handle.delete(JsValue::from_str("home")), "delete home");
+    let home_array = || {
+        let array = js_sys::Array::new();
+        for v in [0.0, 60.0, -60.0, -60.0, 0.0] {
+            array.push(&v.into());
+        }
+        array
+    };
+    assert_ok(handle.define_position(JsValue::from_str("home"), home_array().into()), "definePosition home as configured");
+    let other = home_array();
+    other.set(0, 10.0.into());
+    assert_refused(handle.define_position(JsValue::from_str("home"), other.into()), "definePosition home elsewhere");
+    assert_ok(handle.clear_message(), "clearMessage");
+
+    // Typed joints, language, view controls.
     let joints_array = js_sys::Array::new();
     for v in home {
         joints_array.push(&v.into());
@@ -315,6 +376,20 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert_ok(handle.set_language(JsValue::from_str("de")), "setLanguage de");
     let german = assert_refused(handle.jog(JsValue::from_str("j9+")), "jog j9+");
     assert!(german.contains("unbekannte"), "German message: {german}");
+    // The adapter's own messages name things in German (no English identifiers in German text).
+    let short = js_sys::Array::of3(&1.0.into(), &2.0.into(), &3.0.into());
+    for (message, german_word) in [
+        (assert_refused(handle.set_step(JsValue::from_str("zehn")), "setStep('zehn')"), "Schrittweite"),
+        (assert_refused(handle.set_tool(JsValue::from_str("lang")), "setTool('lang')"), "Werkzeuglänge"),
+        (assert_refused(handle.set_override(JsValue::UNDEFINED), "setOverride()"), "Geschwindigkeit"),
+        (assert_refused(handle.move_to_joints(short.into()), "moveToJoints of 3"), "Zielstellung"),
+        (assert_refused(handle.store(JsValue::from_f64(3.0)), "store(3)"), "Positionsname"),
+    ] {
+        assert!(message.starts_with("Abgelehnt") && message.contains(german_word), "German message: {message}");
+        for english in ["step", "tool length", "override ", "moveToJoints", "definePosition", "must be", "got"] {
+            assert!(!message.contains(english), "English {english:?} in the German message {message:?}");
+        }
+    }
     assert_ok(handle.set_language(JsValue::from_str("en")), "setLanguage en");
     for view in ["top", "front", "side", "perspective"] {
         assert_ok(handle.set_view(JsValue::from_str(view)), view);

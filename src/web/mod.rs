@@ -19,7 +19,7 @@ pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
 pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
 
 use crate::kinematics::JOINT_COUNT;
-use crate::refusal::Lang;
+use crate::refusal::{Lang, Quantity};
 use crate::render::{CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
 use crate::teachbox::{Command, JogKey, Mode, MoveOrigin, Snapshot, Teachbox};
 use glam::DVec3;
@@ -355,8 +355,21 @@ fn number_arg(value: &JsValue) -> Option<f64> {
     value.as_f64()
 }
 
+/// A JS value for a message, as JS would write it: `"text"`, `12`, `undefined`, `null`, `[1,2]`.
 fn describe(value: &JsValue) -> String {
-    value.as_string().map_or_else(|| format!("{value:?}"), |s| format!("\"{s}\""))
+    if let Some(text) = value.as_string() {
+        return format!("\"{text}\"");
+    }
+    if let Some(number) = value.as_f64() {
+        return format!("{number}");
+    }
+    if value.is_undefined() {
+        return "undefined".into();
+    }
+    js_sys::JSON::stringify(value)
+        .ok()
+        .and_then(|s| s.as_string())
+        .unwrap_or_else(|| value.js_typeof().as_string().unwrap_or_default())
 }
 
 #[wasm_bindgen(js_class = Teachbox)]
@@ -397,8 +410,8 @@ impl TeachboxHandle {
             Some("joint") => inner.command(Command::SetMode(Mode::Joint)),
             Some("xyz") => inner.command(Command::SetMode(Mode::Xyz)),
             _ => inner.refuse(
-                format!("unknown mode {}: expected \"joint\" or \"xyz\"", describe(&mode)),
-                format!("unbekannter Modus {}: erwartet \"joint\" oder \"xyz\"", describe(&mode)),
+                format!("Refused: unknown mode {}: expected \"joint\" or \"xyz\"", describe(&mode)),
+                format!("Abgelehnt: unbekannter Modus {}: erwartet \"joint\" (Gelenke) oder \"xyz\"", describe(&mode)),
             ),
         })
     }
@@ -408,7 +421,7 @@ impl TeachboxHandle {
     pub fn set_step(&self, step: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| match number_arg(&step) {
             Some(step) => inner.command(Command::SetStep(step)),
-            None => not_a_number(inner, "step", &step),
+            None => not_a_number(inner, Quantity::Step, &step),
         })
     }
 
@@ -417,7 +430,7 @@ impl TeachboxHandle {
     pub fn set_override(&self, percent: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| match number_arg(&percent) {
             Some(percent) => inner.command(Command::SetOverride(percent)),
-            None => not_a_number(inner, "override", &percent),
+            None => not_a_number(inner, Quantity::Override, &percent),
         })
     }
 
@@ -428,8 +441,8 @@ impl TeachboxHandle {
             Some("en") => inner.command(Command::SetLanguage(Lang::En)),
             Some("de") => inner.command(Command::SetLanguage(Lang::De)),
             _ => inner.refuse(
-                format!("unknown language {}: expected \"de\" or \"en\"", describe(&lang)),
-                format!("unbekannte Sprache {}: erwartet \"de\" oder \"en\"", describe(&lang)),
+                format!("Refused: unknown language {}: expected \"de\" or \"en\"", describe(&lang)),
+                format!("Abgelehnt: unbekannte Sprache {}: erwartet \"de\" oder \"en\"", describe(&lang)),
             ),
         })
     }
@@ -439,7 +452,7 @@ impl TeachboxHandle {
     pub fn set_tool(&self, tool_mm: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| match number_arg(&tool_mm) {
             Some(mm) => inner.command(Command::SetToolLength(mm)),
-            None => not_a_number(inner, "tool length", &tool_mm),
+            None => not_a_number(inner, Quantity::ToolLength, &tool_mm),
         })
     }
 
@@ -483,11 +496,11 @@ impl TeachboxHandle {
             Some(deg) => inner.command(Command::MoveToDeg(deg)),
             None => inner.refuse(
                 format!(
-                    "moveToJoints needs an array of {JOINT_COUNT} numbers (degrees), got {}",
+                    "Refused: the target needs an array of {JOINT_COUNT} numbers (joint angles in degrees), got {}",
                     describe(&joints_deg)
                 ),
                 format!(
-                    "moveToJoints braucht ein Feld aus {JOINT_COUNT} Zahlen (Grad), erhalten: {}",
+                    "Abgelehnt: die Zielstellung braucht ein Feld aus {JOINT_COUNT} Zahlen (Gelenkwinkel in Grad), erhalten: {}",
                     describe(&joints_deg)
                 ),
             ),
@@ -510,11 +523,11 @@ impl TeachboxHandle {
             (None, _) => not_a_name(inner, &name),
             (Some(_), None) => inner.refuse(
                 format!(
-                    "definePosition needs an array of {JOINT_COUNT} numbers (degrees), got {}",
+                    "Refused: a position needs an array of {JOINT_COUNT} numbers (joint angles in degrees), got {}",
                     describe(&joints_deg)
                 ),
                 format!(
-                    "definePosition braucht ein Feld aus {JOINT_COUNT} Zahlen (Grad), erhalten: {}",
+                    "Abgelehnt: eine Position braucht ein Feld aus {JOINT_COUNT} Zahlen (Gelenkwinkel in Grad), erhalten: {}",
                     describe(&joints_deg)
                 ),
             ),
@@ -556,11 +569,11 @@ impl TeachboxHandle {
                 _ => {
                     return inner.refuse(
                         format!(
-                            "unknown view {}: expected \"perspective\", \"top\", \"front\" or \"side\"",
+                            "Refused: unknown view {}: expected \"perspective\", \"top\", \"front\" or \"side\"",
                             describe(&view)
                         ),
                         format!(
-                            "unbekannte Ansicht {}: erwartet \"perspective\", \"top\", \"front\" oder \"side\"",
+                            "Abgelehnt: unbekannte Ansicht {}: erwartet \"perspective\" (Perspektive), \"top\" (Draufsicht), \"front\" (vorne) oder \"side\" (Seite)",
                             describe(&view)
                         ),
                     );
@@ -804,23 +817,24 @@ fn parse_joints(value: &JsValue) -> Option<[f64; JOINT_COUNT]> {
 fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
     let name = describe(name);
     inner.refuse(
-        format!("unknown jog key {name}: expected x+, x-, y+, y-, z+, z- or j1+ … j5-"),
-        format!("unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"),
+        format!("Refused: unknown jog key {name}: expected x+, x-, y+, y-, z+, z- or j1+ … j5-"),
+        format!("Abgelehnt: unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"),
     )
 }
 
-fn not_a_number(inner: &mut Inner, what: &str, value: &JsValue) -> JsValue {
+/// A setting given something other than a number; the quantity is named in the message's language.
+fn not_a_number(inner: &mut Inner, what: Quantity, value: &JsValue) -> JsValue {
     let value = describe(value);
     inner.refuse(
-        format!("{what} must be a number, got {value}"),
-        format!("{what} muss eine Zahl sein, erhalten: {value}"),
+        format!("Refused: {} must be a number, got {value}", what.name(Lang::En)),
+        format!("Abgelehnt: {} muss eine Zahl sein, erhalten: {value}", what.name(Lang::De)),
     )
 }
 
 fn not_a_name(inner: &mut Inner, value: &JsValue) -> JsValue {
     let value = describe(value);
     inner.refuse(
-        format!("a position name must be a string, got {value}"),
-        format!("ein Positionsname muss ein Text sein, erhalten: {value}"),
+        format!("Refused: a position name must be a text (string), got {value}"),
+        format!("Abgelehnt: ein Positionsname muss ein Text sein, erhalten: {value}"),
     )
 }
