@@ -38,9 +38,11 @@ pub const LIMIT_SLACK_DEG: f64 = 1e-9;
 /// bound ([`inverse`] "settles" it): near a straight elbow, rounding of 10⁻¹⁶ in c3 becomes ~10⁻⁶°
 /// in θ3, θ2 and θ4, so a pose *on* a bound would otherwise read as out of range.
 pub const SETTLE_BAND_DEG: f64 = 1.0;
-/// `|a⁰| ≤ A0_ZERO_TOL`: the tool is vertical (a⁰ counts as the zero vector).
+/// `|a⁰| ≤ A0_ZERO_TOL`: the tool is vertical (a⁰ counts as the zero vector) for the Δ correction's
+/// cases. (The IK decides on the projected frame, where p⁰ ∥ a⁰ holds exactly; see [`project_frame`].)
 pub const A0_ZERO_TOL: f64 = 1e-9;
-/// `|p⁰| ≤ P0_ZERO_TOL_MM`: the TCP is on the waist axis (p⁰ counts as the zero vector).
+/// `|p⁰| ≤ P0_ZERO_TOL_MM`: the TCP is on the waist axis (p⁰ counts as the zero vector) for the Δ
+/// correction's cases.
 pub const P0_ZERO_TOL_MM: f64 = 1e-9;
 /// Largest |RᵀR − I| element (or |det R − 1|) for which a rotation part counts as orthonormal; the
 /// nearest rotation is then used. Ten times [`FRAME_PRECISION`]: the Gram matrix sums three
@@ -452,9 +454,15 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
         let a_new = if len > 0.5 { a_new / len } else { a }; // len < 0.5: clearly off, rejected below
         (DVec3::new(p0_new.x, p0_new.y, p.z), a_new)
     };
-    let tilt = glam::DQuat::from_rotation_arc(a, a_new);
-    let r_new = DMat3::from_quat(tilt) * r;
-    let tilt_rad = a.cross(a_new).length().atan2(a.dot(a_new)); // not acos: exact for small angles
+    // The smallest rotation taking a to a_new, built from the axis and the angle: glam's
+    // `from_rotation_arc` returns the identity below ~3·10⁻⁸ rad, which would drop small tilts.
+    let axis = a.cross(a_new);
+    let tilt_rad = axis.length().atan2(a.dot(a_new)); // not acos: exact for small angles
+    let r_new = if axis.length() > 0.0 {
+        DMat3::from_axis_angle(axis.normalize(), tilt_rad) * r
+    } else {
+        r
+    };
     let position_change_mm = (p_new - p).length();
     let miss = (position_change_mm / sigma_p).powi(2) + (tilt_rad / sigma_r).powi(2);
     if !(reduced || miss <= 1.0) {
@@ -627,6 +635,10 @@ pub struct IkSolution {
     pub violation: Option<JointOutOfLimit>,
     /// Out of range by a rounding amount and moved onto the bound (see [`SETTLE_BAND_DEG`]).
     pub settled: bool,
+    /// For a settled solution, how far its pose is from the solved frame: TCP (mm) and largest
+    /// rotation element (within the frame's precision); 0 otherwise (exact up to rounding).
+    pub miss_position_mm: f64,
+    pub miss_rotation: f64,
 }
 
 impl IkSolution {
@@ -781,28 +793,149 @@ fn settle(
     limits: &JointLimits,
     frame: &DAffine3,
     precision: (f64, f64),
-) -> Option<Joints> {
+) -> Option<(Joints, (f64, f64))> {
     let clamp = |i: usize, v: f64| v.clamp(limits.min_rad[i], limits.max_rad[i]);
     let out = |i: usize, v: f64| v < limits.min_rad[i] || v > limits.max_rad[i];
     let (a2, a3) = (geometry.upper_arm_mm, geometry.forearm_mm);
     let [t1, mut t2, mut t3, _, t5] = rad;
     for _ in 0..3 {
         if out(2, t3) {
+            // θ3 on its bound, θ2 from the wrist direction.
             t3 = clamp(2, t3);
             t2 = wrap_pi(plane.gamma - (a3 * t3.sin()).atan2(a2 + a3 * t3.cos()));
         }
         if out(1, t2) {
+            // θ2 on its bound, θ3 from the elbow to the wrist point.
             t2 = clamp(1, t2);
             let (er, ez) = (a2 * t2.cos(), a2 * t2.sin());
             t3 = wrap_pi((plane.z_w - ez).atan2(plane.r_w - er) - t2);
         }
+        let t4 = wrap_pi(plane.phi - t2 - t3);
+        if out(3, t4) {
+            // θ4 on its bound with the pitch φ kept: the forearm points at φ − θ4, so the elbow is
+            // the wrist point less the forearm, and θ2, θ3 follow from it.
+            let forearm = wrap_pi(plane.phi - clamp(3, t4));
+            let (er, ez) = (plane.r_w - a3 * forearm.cos(), plane.z_w - a3 * forearm.sin());
+            t2 = ez.atan2(er);
+            t3 = wrap_pi(forearm - t2);
+        }
     }
-    let t4 = wrap_pi(plane.phi - t2 - t3);
-    let joints = Joints { rad: [clamp(0, t1), clamp(1, t2), clamp(2, t3), clamp(3, t4), clamp(4, t5)] };
-    let fk = forward(geometry, &joints);
-    let rotation_miss = (fk.matrix3 - frame.matrix3).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    // θ4 last, from the final θ2 and θ3, so the pitch is kept unless θ4 itself must move.
+    let (t2, t3) = (clamp(1, t2), clamp(2, t3));
+    let t4 = clamp(3, wrap_pi(plane.phi - t2 - t3));
+    let joints = Joints { rad: [clamp(0, t1), t2, t3, t4, clamp(4, t5)] };
     let (sigma_p, sigma_r) = precision;
-    ((fk.translation - frame.translation).length() <= sigma_p && rotation_miss <= sigma_r).then_some(joints)
+    let fits = |j: &Joints| {
+        let miss = pose_miss(geometry, j, frame);
+        (miss.0 <= sigma_p && miss.1 <= sigma_r).then_some((*j, miss))
+    };
+    if let Some(found) = fits(&joints) {
+        return Some(found);
+    }
+    // Several joints on bounds at once (e.g. θ3 = −90° and θ1 = −150° of a 7-digit frame): a few
+    // steps of bound-constrained Gauss–Newton on the pose error, weighted by the precision.
+    fits(&polish(joints, geometry, limits, frame, precision))
+}
+
+/// How far the pose of `joints` is from `frame`: TCP distance (mm) and largest rotation element.
+pub fn pose_miss(geometry: &Geometry, joints: &Joints, frame: &DAffine3) -> (f64, f64) {
+    let fk = forward(geometry, joints);
+    let rotation = (fk.matrix3 - frame.matrix3).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    ((fk.translation - frame.translation).length(), rotation)
+}
+
+/// Bound-constrained Gauss–Newton (damped, projected onto the joint box) on the pose error of
+/// `start` against `frame`, in units of the precision. Four steps at most; used only for solutions
+/// that are out of range by a rounding amount on several bounds.
+fn polish(start: Joints, geometry: &Geometry, limits: &JointLimits, frame: &DAffine3, precision: (f64, f64)) -> Joints {
+    let (sigma_p, sigma_r) = precision;
+    let error = |j: &Joints| -> [f64; 6] {
+        let fk = forward(geometry, j);
+        let dp = (fk.translation - frame.translation) / sigma_p;
+        let m = (fk.matrix3, frame.matrix3);
+        // Small rotation taking the target's axes to the reached ones.
+        let dr = (m.1.x_axis.cross(m.0.x_axis) + m.1.y_axis.cross(m.0.y_axis) + m.1.z_axis.cross(m.0.z_axis)) * (0.5 / sigma_r);
+        [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z]
+    };
+    let norm2 = |e: &[f64; 6]| e.iter().map(|v| v * v).sum::<f64>();
+    let mut q = start.rad;
+    let mut e = error(&Joints { rad: q });
+    for _ in 0..4 {
+        let step = 1e-7;
+        let mut jac = [[0.0; JOINT_COUNT]; 6];
+        for k in 0..JOINT_COUNT {
+            let mut probe = q;
+            probe[k] += step;
+            let ek = error(&Joints { rad: probe });
+            for r in 0..6 {
+                jac[r][k] = (ek[r] - e[r]) / step;
+            }
+        }
+        // (JᵀJ + λ·diag) Δ = −Jᵀe by Gaussian elimination, with the joints that sit on a bound
+        // and would be pushed out of it held (an active set, two passes).
+        let mut held = [false; JOINT_COUNT];
+        let mut delta = [0.0; JOINT_COUNT];
+        for _pass in 0..2 {
+            delta = solve_normal(&jac, &e, &held);
+            let mut changed = false;
+            for i in 0..JOINT_COUNT {
+                let at_min = q[i] <= limits.min_rad[i] && delta[i] < 0.0;
+                let at_max = q[i] >= limits.max_rad[i] && delta[i] > 0.0;
+                if !held[i] && (at_min || at_max) {
+                    held[i] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let next: [f64; JOINT_COUNT] =
+            std::array::from_fn(|i| (q[i] + delta[i]).clamp(limits.min_rad[i], limits.max_rad[i]));
+        if !next.iter().all(|v| v.is_finite()) {
+            break;
+        }
+        let e_next = error(&Joints { rad: next });
+        if norm2(&e_next) >= norm2(&e) {
+            break;
+        }
+        (q, e) = (next, e_next);
+    }
+    Joints { rad: q }
+}
+
+/// Solves (JᵀJ + λ)Δ = −Jᵀe for the joints not `held` (Δ = 0 for those), by Gaussian elimination.
+fn solve_normal(jac: &[[f64; JOINT_COUNT]; 6], e: &[f64; 6], held: &[bool; JOINT_COUNT]) -> [f64; JOINT_COUNT] {
+    let mut a = [[0.0; JOINT_COUNT + 1]; JOINT_COUNT];
+    for i in 0..JOINT_COUNT {
+        if held[i] {
+            a[i][i] = 1.0;
+            continue;
+        }
+        for k in 0..JOINT_COUNT {
+            if !held[k] {
+                a[i][k] = (0..6).map(|r| jac[r][i] * jac[r][k]).sum();
+            }
+        }
+        a[i][i] = a[i][i] * (1.0 + 1e-9) + 1e-12;
+        a[i][JOINT_COUNT] = -(0..6).map(|r| jac[r][i] * e[r]).sum::<f64>();
+    }
+    for col in 0..JOINT_COUNT {
+        let pivot = (col..JOINT_COUNT).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs())).unwrap_or(col);
+        a.swap(col, pivot);
+        if a[col][col].abs() < 1e-300 {
+            return [0.0; JOINT_COUNT];
+        }
+        for row in 0..JOINT_COUNT {
+            if row != col {
+                let f = a[row][col] / a[col][col];
+                for k in col..=JOINT_COUNT {
+                    a[row][k] -= f * a[col][k];
+                }
+            }
+        }
+    }
+    std::array::from_fn(|i| a[i][JOINT_COUNT] / a[i][i])
 }
 
 /// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4), for a
@@ -860,10 +993,14 @@ pub fn inverse_with_precision(
     let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
     let p0_len = norm(p.x, p.y);
     let a0_len = norm(a.x, a.y);
-    let reduction = p0_len <= P0_ZERO_TOL_MM && a0_len <= A0_ZERO_TOL;
-    let front_t1 = if p0_len > P0_ZERO_TOL_MM {
+    // After the projection p⁰ ∥ a⁰ exactly, and both are exactly 0 when the pose is a reduction
+    // within the frame's precision: the direction of any non-zero one is the arm plane.
+    let reduction = projection.reduced;
+    let front_t1 = if reduction {
+        current.map_or(0.0, |c| c.rad[0])
+    } else if p0_len > 0.0 {
         p.y.atan2(p.x)
-    } else if a0_len > A0_ZERO_TOL {
+    } else if a0_len > 0.0 {
         a.y.atan2(a.x)
     } else {
         current.map_or(0.0, |c| c.rad[0])
@@ -923,15 +1060,25 @@ pub fn inverse_with_precision(
                 let t4 = wrap_pi(phi - t2 - t3);
                 let joints = Joints { rad: [t1, t2, t3, t4, t5] };
                 let violation = limits.violation(&joints);
-                let mut solution = IkSolution { joints, branch, elbow, violation, settled: false };
+                let mut solution = IkSolution {
+                    joints,
+                    branch,
+                    elbow,
+                    violation,
+                    settled: false,
+                    miss_position_mm: 0.0,
+                    miss_rotation: 0.0,
+                };
                 if violation.is_some_and(|v| v.excess_deg() <= SETTLE_BAND_DEG) {
-                    if let Some(settled) = settle(joints.rad, &plane, geometry, limits, &frame, precision) {
+                    if let Some((settled, miss)) = settle(joints.rad, &plane, geometry, limits, &frame, precision) {
                         solution = IkSolution {
                             joints: settled,
                             branch,
                             elbow: Elbow::Down, // θ3 is now within J3's range, θ3 ≤ 0
                             violation: None,
                             settled: true,
+                            miss_position_mm: miss.0,
+                            miss_rotation: miss.1,
                         };
                     }
                 }
@@ -943,8 +1090,15 @@ pub fn inverse_with_precision(
                 let t3 = t3_mag;
                 let t2 = wrap_pi(plane.gamma - beta_up);
                 let joints = Joints { rad: [t1, t2, t3, wrap_pi(phi - t2 - t3), t5] };
-                solutions[first + 1] =
-                    IkSolution { joints, branch, elbow: Elbow::Up, violation: limits.violation(&joints), settled: false };
+                solutions[first + 1] = IkSolution {
+                    joints,
+                    branch,
+                    elbow: Elbow::Up,
+                    violation: limits.violation(&joints),
+                    settled: false,
+                    miss_position_mm: 0.0,
+                    miss_rotation: 0.0,
+                };
             }
         }
     }

@@ -161,6 +161,19 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
     }
 }
 
+/// A number a user gave, for a message: as typed when short, else rounded (never 300 digits).
+fn given_text(value: f64) -> String {
+    let plain = format!("{value}");
+    if plain.len() <= 12 {
+        plain
+    } else if (1e-3..1e6).contains(&value.abs()) {
+        let fixed = format!("{value:.6}");
+        fixed.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{value:.3e}")
+    }
+}
+
 impl Refusal {
     /// The message in the given language; the robot did not move.
     pub fn message(&self, lang: Lang) -> String {
@@ -225,6 +238,7 @@ impl Refusal {
             }
             Self::OutOfRange { what, value, min, max } => {
                 let name = what.name(lang);
+                let (value, min, max) = (given_text(*value), given_text(*min), given_text(*max));
                 if de {
                     format!("Abgelehnt: {name} = {value} liegt außerhalb von {min} … {max}")
                 } else {
@@ -233,6 +247,7 @@ impl Refusal {
             }
             Self::NotPositive { what, value, max } => {
                 let name = what.name(lang);
+                let (value, max) = (given_text(*value), given_text(*max));
                 if de {
                     format!("Abgelehnt: {name} muss größer als 0 und höchstens {max} sein (eingegeben: {value})")
                 } else {

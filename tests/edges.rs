@@ -238,8 +238,14 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
             let again = robot.forward(&best.joints);
             let category =
                 if name == "inverse" { "inverse: best misses the pose" } else { "inverse_computed: best misses the pose" };
+            // Exact, up to what the IK reports: the projection onto the nearest 5-axis frame (a
+            // reduction within the precision, say) and a settled solution's own miss.
+            let (pos_tol, rot_tol) = (
+                RECOVER_MM + ik.projection.position_change_mm + best.miss_position_mm,
+                RECOVER_ROT + ik.projection.rotation_change + best.miss_rotation,
+            );
             f.check(
-                pos_gap(&again, &pose) <= RECOVER_MM && rot_gap(&again.matrix3, &pose.matrix3) <= RECOVER_ROT,
+                pos_gap(&again, &pose) <= pos_tol && rot_gap(&again.matrix3, &pose.matrix3) <= rot_tol,
                 category,
                 || {
                     format!(
@@ -398,9 +404,12 @@ fn check_approach_kept(f: &mut Failures, robot: &Robot, frame: &DAffine3, how: &
     for (name, result) in [("inverse", robot.inverse(frame, None)), ("inverse_computed", robot.inverse_computed(frame, None))] {
         let Ok(ik) = result else { continue }; // a typed FrameInvalid is a right answer
         let p = ik.projection;
-        let a_tol = p.rotation_change + 1e-9;
-        let pos_tol = p.position_change_mm + p.reach_gap_mm + p.position_precision_mm + 1e-12;
-        for sol in in_range_solutions(&ik) {
+        for solution in ik.solutions.iter().filter(|s| s.within_limits()) {
+            // What the IK reports: the projection, and a settled solution's own miss (a pose
+            // beyond a bound by a rounding amount is taken on the bound).
+            let a_tol = p.rotation_change + solution.miss_rotation + 1e-9;
+            let sol = solution.joints;
+            let pos_tol = p.position_change_mm + p.reach_gap_mm + solution.miss_position_mm + p.position_precision_mm + 1e-12;
             checked += 1;
             let g = robot.forward(&sol);
             let miss = vec_gap(g.matrix3.z_axis, frame.matrix3.z_axis);
