@@ -103,11 +103,16 @@ function fmt(value, digits) {
   return rounded.toFixed(digits).replace('-', '−');
 }
 
+const SUPERSCRIPT = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
+
+// A small figure: 0 below 1e-12 (f64 rounding), 4 decimals from 0.01, else m·10ⁿ.
 function fmtExp(value) {
   if (value === null || value === undefined) return '—';
   if (Math.abs(value) < 1e-12) return '0';
   if (Math.abs(value) >= 0.01) return fmt(value, 4);
-  return value.toExponential(2).replace('-', '−').replace('e', '·10^').replace('^+', '^');
+  const [mantissa, exponent] = value.toExponential(1).split('e');
+  const power = String(Number(exponent)).replace(/./g, (c) => SUPERSCRIPT[c] ?? c);
+  return `${mantissa.replace('-', '−')}·10${power}`;
 }
 
 function el(tag, props = {}, ...children) {
@@ -164,6 +169,18 @@ function originText(origin) {
     default:
       return origin.kind ?? '';
   }
+}
+
+// How far the frame solved is from the frame given (`state().ik.projection`), on one line.
+function projectionLine(projection) {
+  const part = (key, value) => el('span', { class: 'part' }, `${t(lang, key)} `, el('b', { text: value }));
+  const off = projection.position_change_mm > 1e-6 || projection.reach_gap_mm > 0 || projection.rotation_change > 1e-9;
+  return el('p', { class: `projection${off ? ' off' : ''}`, title: t(lang, 'ik_frame_title') },
+    `${t(lang, 'ik_frame')}: `,
+    part('ik_orthonormality', fmtExp(projection.orthonormality_deviation)), ' · ',
+    part('ik_angle', `${fmtExp(projection.degeneracy_angle_deg)}°`), ' · ',
+    part('ik_tcp_moved', `${fmtExp(projection.position_change_mm)} mm`), ' · ',
+    part('ik_reach_gap', `${fmtExp(projection.reach_gap_mm)} mm`));
 }
 
 // Whether the plan was an XYZ move (then `state().correction` belongs to it).
@@ -326,16 +343,36 @@ class Readouts {
     }
     const items = ik.solutions_deg.map((solution, i) => {
       const inLimits = ik.within_limits[i];
+      const settled = Boolean(ik.settled?.[i]);
       const chosen = target && solution.every((v, k) => Math.abs(v - target[k]) < 1e-6);
-      return el('li', {},
+      const violation = ik.violations?.[i] ?? null;
+      const joint = violation ? /^J\d/.exec(violation)?.[0] : null;
+      const where = [t(lang, 'ik_branch')[ik.branches?.[i]], t(lang, 'ik_elbow')[ik.elbows?.[i]]].filter(Boolean).join(', ');
+      // Out of range by less than the two decimals shown (e.g. an elbow up by 10⁻⁶° at a straight
+      // arm): the row would look in range, so the core's sentence says by how much.
+      const excess = Math.max(0, ...solution.map((v, k) => {
+        const [min, max] = state.limits_deg[k];
+        return Math.max(min - v, v - max);
+      }));
+      const hidden = !inLimits && violation && excess < 0.005;
+      return el('li', { class: settled ? 'settled' : '' },
         `(${solution.map((v) => fmt(v, 2)).join(', ')})° `,
-        el('span', { class: inLimits ? 'ok' : 'bad', text: inLimits ? `✓ ${t(lang, 'in_limits')}` : `✗ ${t(lang, 'out_of_limits')}` }),
-        chosen ? el('span', { class: 'ok', text: lang === 'de' ? ' → gewählt' : ' → chosen' }) : null);
+        el('span', inLimits
+          ? { class: 'ok', text: `✓ ${t(lang, 'in_limits')}` }
+          : { class: 'bad', text: `✗ ${t(lang, 'out_of_limits')}${joint ? ` (${joint})` : ''}`, title: violation ?? '' }),
+        settled ? el('span', { class: 'settled-mark', text: ` ◆ ${t(lang, 'ik_settled')}`, title: t(lang, 'ik_settled_title') }) : null,
+        chosen ? el('span', { class: 'ok', text: ` → ${t(lang, 'chosen')}` }) : null,
+        where ? el('small', { class: 'where', text: ` ${where}` }) : null,
+        hidden ? el('div', { class: 'violation', text: violation }) : null);
     });
     box.replaceChildren(...[
-      el('div', { class: `kind ${ik.kind}`, text: t(lang, 'ik_kinds')[ik.kind] ?? ik.kind }),
+      el('div', { class: `kind ${ik.kind}` },
+        el('code', { class: 'kind-task', text: ik.kind_task ?? '' }),
+        ` – ${t(lang, 'ik_kinds')[ik.kind] ?? ik.kind}`),
+      ik.kind === 'reduction' ? el('p', { class: 'note', text: t(lang, 'ik_reduction_note') }) : null,
       ik.reason ? el('div', { class: 'reason', text: ik.reason }) : null,
       items.length ? el('ol', {}, ...items) : null,
+      ik.projection ? projectionLine(ik.projection) : null,
     ].filter(Boolean));
   }
 
@@ -375,13 +412,25 @@ class Readouts {
   positions(state) {
     const signature = JSON.stringify(state.positions);
     if (this.changed('positions-saved', signature)) savePositions(state.positions);
+    // Storing needs the arm at rest (during a move it would be an intermediate pose).
+    if (this.changed('store-enabled', `${lang}|${state.moving}`)) {
+      const store = $('[data-action="store"]');
+      store.disabled = state.moving;
+      store.title = state.moving ? t(lang, 'store_at_rest') : '';
+    }
     if (!this.changed('positions', `${lang}|${signature}`)) return;
     $('#position-list').replaceChildren(
-      ...state.positions.map((position) => el('li', {},
-        el('span', { text: position.name }),
-        el('button', { type: 'button', 'data-goto': position.name, text: t(lang, 'goto') }),
-        el('button', { type: 'button', 'data-delete': position.name, text: t(lang, 'delete'), title: t(lang, 'delete') }),
-        el('small', { text: `(${position.joints_deg.map((v) => fmt(v, 1)).join(', ')})°` }))),
+      ...state.positions.map((position) => {
+        // "home" is the configured home position: it can be gone to, not stored over or deleted.
+        const builtIn = position.name === HOME_NAME;
+        return el('li', { class: builtIn ? 'builtin' : '' },
+          el('span', { text: position.name }),
+          el('button', { type: 'button', 'data-goto': position.name, text: t(lang, 'goto') }),
+          builtIn
+            ? el('small', { class: 'builtin-tag', text: t(lang, 'home_builtin') })
+            : el('button', { type: 'button', 'data-delete': position.name, text: t(lang, 'delete'), title: t(lang, 'delete') }),
+          el('small', { text: `(${position.joints_deg.map((v) => fmt(v, 1)).join(', ')})°` }));
+      }),
     );
   }
 
@@ -660,12 +709,35 @@ function showFatal(error) {
 // `definePosition` (checked by the core like any target; "home" is built in).
 
 const POSITIONS_KEY = 'rm501.positions.v1';
+/** Saved positions the core refused to restore (out of range, bad name, …), kept, never dropped. */
+const UNRESTORED_KEY = `${POSITIONS_KEY}.unrestored`;
+/** The built-in home position's name (the core's `HOME_NAME`; reserved). */
+const HOME_NAME = 'home';
 
 function savePositions(positions) {
   try {
-    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== 'home')));
+    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== HOME_NAME)));
   } catch {
     // Storage full or disabled (private mode): the positions stay in memory for this visit.
+  }
+}
+
+// A free name for a saved "home" that differs from the built-in one: "home (saved)", "home (saved 2)", …
+function migratedHomeName(handle) {
+  const taken = new Set(handle.state().positions.map((p) => p.name));
+  for (let n = 1; ; n += 1) {
+    const name = n === 1 ? 'home (saved)' : `home (saved ${n})`;
+    if (!taken.has(name)) return name;
+  }
+}
+
+function keepUnrestored(entries) {
+  if (entries.length === 0) return;
+  try {
+    const before = JSON.parse(localStorage.getItem(UNRESTORED_KEY) ?? '[]');
+    localStorage.setItem(UNRESTORED_KEY, JSON.stringify([...(Array.isArray(before) ? before : []), ...entries]));
+  } catch {
+    // nothing more to do: the warning below names them
   }
 }
 
@@ -689,10 +761,22 @@ function restorePositions(handle) {
     console.warn(`rm501: stored positions in localStorage["${POSITIONS_KEY}"] are not a JSON array; kept as "${POSITIONS_KEY}.unreadable"`);
     return;
   }
+  const unrestored = [];
   for (const p of saved) {
-    const refused = p && typeof p.name === 'string' ? handle.definePosition(p.name, p.joints_deg) : 'not a position';
-    if (refused !== null) console.warn(`rm501: saved position ${JSON.stringify(p)} not restored: ${refused}`);
+    let refused = p && typeof p.name === 'string' ? handle.definePosition(p.name, p.joints_deg) : 'not a position';
+    // Before "home" was reserved it could be stored over. The built-in one restores as a no-op; a
+    // different saved "home" is kept under another name rather than lost.
+    if (refused !== null && p?.name?.trim() === HOME_NAME) {
+      const name = migratedHomeName(handle);
+      refused = handle.definePosition(name, p.joints_deg);
+      if (refused === null) console.info(`rm501: the saved position "home" differs from the built-in home; restored as "${name}"`);
+    }
+    if (refused !== null) {
+      unrestored.push(p);
+      console.warn(`rm501: saved position ${JSON.stringify(p)} not restored (kept in localStorage["${UNRESTORED_KEY}"]): ${refused}`);
+    }
   }
+  keepUnrestored(unrestored);
   handle.clearMessage();
 }
 

@@ -33,6 +33,8 @@ const TEXT = {
     store: 'Speichern',
     goto: 'Anfahren',
     delete: 'Löschen',
+    home_builtin: 'Grundstellung, fest',
+    store_at_rest: 'Speichern nur im Stillstand',
     tool: 'Werkzeuglänge d5',
     set: 'Setzen',
     readouts: 'Anzeige',
@@ -92,11 +94,26 @@ const TEXT = {
     step_unit_deg: '°',
     joint_names: ['Drehen (Taille)', 'Schulter', 'Ellbogen', 'Hand Nicken', 'Hand Rollen'],
     ik_kinds: {
-      none: 'KEINE_LOESUNG – keine Lösung',
-      one: 'EINE_LOESUNG – eine Lösung',
-      two: 'ZWEI_LOESUNGEN – zwei Lösungen',
-      reduction: 'REDUKTIONSLOESUNG – Reduktionslösung',
+      none: 'keine Lösung',
+      one: 'eine Lösung',
+      two: 'zwei Lösungen',
+      reduction: 'Reduktionslösung',
     },
+    ik_reduction_note:
+      'REDUKTIONSLUESUNG ist die Schreibweise der Aufgabe für REDUKTIONSLÖSUNG: TCP auf der Drehachse, Werkzeug senkrecht – θ1 ist frei (der aktuelle bleibt), nur θ1 + θ5 liegt fest.',
+    ik_settled: 'auf der Grenze – Rundung',
+    ik_settled_title:
+      'Lag nur um Rundung (höchstens 1°) außerhalb des Bereichs und wurde auf die Grenze gesetzt; die Vorwärtsrechnung trifft die Stellung weiter auf 10⁻⁶ genau.',
+    ik_branch: { front: 'vorn', back: 'hinten' },
+    ik_elbow: { down: 'Ellbogen unten', up: 'Ellbogen oben' },
+    chosen: 'gewählt',
+    ik_frame: 'Stellung geprüft auf 10⁻⁶',
+    ik_frame_title:
+      'Eine Stellung gilt auf 7 gültige Stellen (relativ 10⁻⁶); gelöst wird die nächste gültige 5-Achs-Stellung. Das hier ist ihr Abstand zur gegebenen.',
+    ik_orthonormality: 'Orthonormalität',
+    ik_angle: '5-Achs-Winkel a⁰∠p⁰',
+    ik_tcp_moved: 'TCP verschoben um',
+    ik_reach_gap: 'Reichweitenlücke',
     cases: {
       normal: [
         'Normalfall',
@@ -143,6 +160,8 @@ const TEXT = {
     store: 'Store',
     goto: 'Go to',
     delete: 'Delete',
+    home_builtin: 'home position, built in',
+    store_at_rest: 'Store only at rest',
     tool: 'Tool length d5',
     set: 'Set',
     readouts: 'Readouts',
@@ -202,11 +221,26 @@ const TEXT = {
     step_unit_deg: '°',
     joint_names: ['waist', 'shoulder', 'elbow', 'wrist pitch', 'wrist roll'],
     ik_kinds: {
-      none: 'KEINE_LOESUNG – no solution',
-      one: 'EINE_LOESUNG – one solution',
-      two: 'ZWEI_LOESUNGEN – two solutions',
-      reduction: 'REDUKTIONSLOESUNG – reduction solution',
+      none: 'no solution',
+      one: 'one solution',
+      two: 'two solutions',
+      reduction: 'reduction solution',
     },
+    ik_reduction_note:
+      "REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG (reduction solution): TCP on the waist axis, tool vertical – θ1 is free (the current one is kept), only θ1 + θ5 is fixed.",
+    ik_settled: 'on the bound – rounding',
+    ik_settled_title:
+      'Was outside its range by rounding only (at most 1°) and was moved onto the bound; its forward kinematics still meets the frame to 1e-6.',
+    ik_branch: { front: 'front', back: 'back' },
+    ik_elbow: { down: 'elbow down', up: 'elbow up' },
+    chosen: 'chosen',
+    ik_frame: 'Frame checked to 1e-6',
+    ik_frame_title:
+      'A frame counts to 7 significant digits (1e-6 relative); the nearest valid 5-axis frame is solved. These are its distances from the frame given.',
+    ik_orthonormality: 'orthonormality',
+    ik_angle: '5-axis angle a⁰∠p⁰',
+    ik_tcp_moved: 'TCP moved by',
+    ik_reach_gap: 'reach gap',
     cases: {
       normal: [
         'Normal case',

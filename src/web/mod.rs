@@ -18,8 +18,8 @@ mod stats;
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
 pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
 
-use crate::kinematics::JOINT_COUNT;
-use crate::refusal::{Lang, Quantity};
+use crate::kinematics::{IkResult, JOINT_COUNT, NoSolution};
+use crate::refusal::{Lang, Quantity, Refusal};
 use crate::render::{CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
 use crate::teachbox::{Command, JogKey, Mode, MoveOrigin, Snapshot, Teachbox};
 use glam::DVec3;
@@ -321,12 +321,44 @@ impl Inner {
         let delta_label_px = correction_overlay(&snapshot).and_then(|overlay| project(overlay.delta_label_mm()));
         let tcp_px = project(snapshot.base_from_tool.translation);
         if let serde_json::Value::Object(map) = &mut value {
+            if let (Some(ik), Some(serde_json::Value::Object(ik_json))) = (&snapshot.ik, map.get_mut("ik")) {
+                localize_ik_texts(ik, ik_json, self.lang);
+            }
             map.insert("backend".into(), self.backend.name().into());
             map.insert("overlay".into(), serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }));
         }
         let text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
         js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
     }
+}
+
+/// The IK readout's texts in the page's language: the core's `IkReport` carries `reason` and
+/// `violations` in English (as the CLI prints them); in German they are rebuilt from the typed
+/// values with the German refusal wording, so a German page shows no English sentence.
+fn localize_ik_texts(ik: &IkResult, json: &mut serde_json::Map<String, serde_json::Value>, lang: Lang) {
+    if lang == Lang::En {
+        return;
+    }
+    // The refusal's sentence without its "Abgelehnt: " lead (this is a readout, not a refusal).
+    let sentence = |refusal: Refusal| {
+        let text = refusal.message(lang);
+        text.strip_prefix("Abgelehnt: ").map_or_else(|| text.clone(), str::to_owned)
+    };
+    if let Some(reason) = ik.reason {
+        let text = match reason {
+            NoSolution::Unreachable { .. } => sentence(Refusal::from(reason)),
+            NoSolution::JointOutOfLimit(limit) => {
+                format!("außerhalb des Bereichs: {}", sentence(Refusal::JointOutOfLimit { limit }))
+            }
+        };
+        json.insert("reason".into(), text.into());
+    }
+    let violations: Vec<serde_json::Value> = ik
+        .solutions
+        .iter()
+        .map(|s| s.violation.map_or(serde_json::Value::Null, |limit| sentence(Refusal::JointOutOfLimit { limit }).into()))
+        .collect();
+    json.insert("violations".into(), violations.into());
 }
 
 /// The page's handle on the teachbox and its 3D view (JS name `Teachbox`).

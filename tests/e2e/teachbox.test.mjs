@@ -210,11 +210,15 @@ function backendTests(browser, backend) {
       await page.mouse.down();
       await page.waitForTimeout(1000);
       const during = await state(page);
-      await page.mouse.up();
+      await page.mouse.up(); // pointerup → holdStop: the arm brakes within its joint limits
+      const released = await state(page);
       check(during.holding && during.moving, `holding should be active after 1 s (${during.error})`);
-      await page.waitForFunction(() => !window.teachbox.state().moving, null, { timeout: 1500, polling: 20 });
+      check(released.moving, 'right after the release the arm still brakes (no dead stop)');
+      await page.waitForFunction(() => !window.teachbox.state().moving, null, { timeout: 3000, polling: 20 });
       const after = await state(page);
       check(!after.holding, 'hold ended');
+      check(after.error === null, `a released hold ends without a message: ${after.error}`);
+      check(after.tcp_mm[0] > released.tcp_mm[0], `the TCP moves on while braking: ${released.tcp_mm[0]} → ${after.tcp_mm[0]}`);
       const dx = after.tcp_mm[0] - before.tcp_mm[0];
       check(dx > 1, `TCP should have moved in +x, moved ${dx} mm`);
       check(Math.abs(after.tcp_mm[1] - before.tcp_mm[1]) < 1e-6 && Math.abs(after.tcp_mm[2] - before.tcp_mm[2]) < 1e-6,
@@ -228,8 +232,82 @@ function backendTests(browser, backend) {
       await page.waitForTimeout(700);
       check((await state(page)).holding, 'joint hold active');
       await page.mouse.move(5, 5); // leave the button (pointerleave)
-      await page.waitForFunction(() => !window.teachbox.state().moving, null, { timeout: 1500, polling: 20 });
+      await page.waitForFunction(() => !window.teachbox.state().moving, null, { timeout: 3000, polling: 20 });
       await page.mouse.up();
+      check(!(await state(page)).holding, 'pointerleave ends the hold');
+      assertNoProblems(page);
+    }],
+
+    [`${tag}_hold_into_a_limit_brakes_and_says_so`, async () => {
+      await reset(page);
+      // Joint mode: J2 held up from 60° brakes and stops on its maximum of 100° (HoldAtLimit).
+      await page.click('[data-lang-set="de"]');
+      await page.hover('[data-jog="j2+"]');
+      await page.mouse.down();
+      await page.waitForFunction(() => !window.teachbox.state().holding && window.teachbox.state().message !== null,
+        null, { timeout: 15_000, polling: 50 });
+      await page.mouse.up();
+      const atLimit = await state(page);
+      check(Math.abs(atLimit.joints_deg[1] - 100) < 1e-6, `J2 stops on its maximum: ${atLimit.joints_deg[1]}`);
+      check(atLimit.message.startsWith('Dauerfahrt angehalten') && atLimit.message.includes('J2'), `HoldAtLimit in German: ${atLimit.message}`);
+      await page.waitForFunction(() => document.querySelector('#status-text').textContent.includes('Dauerfahrt angehalten'), null, { timeout: 5000 })
+        .catch(() => {});
+      const shown = await text(page, '#status-text');
+      check(shown.includes('Dauerfahrt angehalten') && shown.includes('J2'), `status line shows the limit stop: ${shown}`);
+      await page.click('[data-lang-set="en"]');
+      // XYZ mode: +x held from home runs into the edge of the reach and brakes before it (HoldEnded).
+      await reset(page);
+      await page.click('[data-mode="xyz"]');
+      await page.hover('[data-jog="x+"]');
+      await page.mouse.down();
+      await page.waitForFunction(() => !window.teachbox.state().holding && window.teachbox.state().message !== null,
+        null, { timeout: 30_000, polling: 50 });
+      await page.mouse.up();
+      const ended = await state(page);
+      check(ended.message.startsWith('Hold-to-jog braked') && ended.message.includes('reach'), `HoldEnded names the reach: ${ended.message}`);
+      await page.waitForFunction(() => document.querySelector('#status-text').textContent.includes('Hold-to-jog braked'), null, { timeout: 5000 })
+        .catch(() => {});
+      check((await text(page, '#status-text')).includes('Hold-to-jog braked'), 'status line shows HoldEnded');
+      await page.waitForTimeout(200);
+      assertClose((await state(page)).joints_deg, ended.joints_deg, 'at rest after the blocked hold');
+      assertNoProblems(page);
+    }],
+
+    [`${tag}_ik_readout_names_the_task_kind_settled_and_projection`, async () => {
+      await reset(page);
+      await page.click('[data-mode="xyz"]');
+      await page.click('[data-jog="y+"]');
+      const s = await waitIdle(page);
+      check(s.ik.kind_task === 'EINE_LOESUNG', `state().ik.kind_task: ${s.ik.kind_task}`);
+      await page.waitForFunction(() => document.querySelector('#ik-readout .kind-task')?.textContent === 'EINE_LOESUNG', null, { timeout: 5000 })
+        .catch(() => {});
+      const kind = await text(page, '#ik-readout .kind');
+      check(kind.includes('EINE_LOESUNG') && kind.includes('one solution'), `kind line: ${kind}`);
+      const projection = await text(page, '#ik-readout .projection');
+      for (const word of ['orthonormality', '5-axis angle', 'TCP moved by', 'reach gap']) {
+        check(projection.includes(word), `projection line lacks "${word}": ${projection}`);
+      }
+      // On a bound with a straight elbow: the solution is settled onto the bound and marked.
+      await page.click('[data-lang-set="de"]');
+      await moveToTyped(page, [0, 100, 0, -45, 0]);
+      const bound = await state(page);
+      check(bound.ik.settled.some(Boolean), `a settled solution at θ = (0, 100, 0, −45, 0): ${JSON.stringify(bound.ik)}`);
+      await page.waitForFunction(() => document.querySelector('#ik-readout .settled-mark') !== null, null, { timeout: 5000 })
+        .catch(() => {});
+      const settledText = await text(page, '#ik-readout');
+      check(settledText.includes('auf der Grenze – Rundung'), `settled mark in German: ${settledText}`);
+      check(!/ would be | above | below /.test(settledText), `no English sentence in the German IK readout: ${settledText}`);
+      await page.locator('.readouts').screenshot({ path: join(outDir, `${tag}-ik-settled-de.png`) });
+      // The reduction: arm straight up, tool up, TCP on the waist axis.
+      await moveToTyped(page, [0, 90, 0, 0, 0]);
+      const reduction = await state(page);
+      check(reduction.ik.kind === 'reduction' && reduction.ik.kind_task === 'REDUKTIONSLUESUNG', `reduction: ${JSON.stringify(reduction.ik)}`);
+      await page.waitForFunction(() => document.querySelector('#ik-readout .note') !== null, null, { timeout: 5000 })
+        .catch(() => {});
+      const note = await text(page, '#ik-readout .note');
+      check(note.includes('REDUKTIONSLUESUNG') && note.includes('REDUKTIONSLÖSUNG'), `spelling note: ${note}`);
+      await page.locator('#ik-readout').screenshot({ path: join(outDir, `${tag}-ik-reduction-de.png`) });
+      await page.click('[data-lang-set="en"]');
       assertNoProblems(page);
     }],
 
@@ -263,6 +341,29 @@ function backendTests(browser, backend) {
       assertClose(back.joints_deg, j1.joints_deg, 'go to P1');
       await page.click('[data-delete="P1"]');
       check(!(await state(page)).positions.some((p) => p.name === 'P1'), 'P1 deleted');
+      // "home" is built in: it can be gone to, but has no delete button and can't be stored over.
+      check(await page.locator('[data-goto="home"]').count() === 1, 'home is listed with Go to');
+      check(await page.locator('[data-delete="home"]').count() === 0, 'home has no delete button');
+      check((await page.evaluate(() => window.teachbox.store('home'))) !== null, 'storing over home is refused');
+      check((await page.evaluate(() => window.teachbox.delete('home'))) !== null, 'deleting home is refused');
+      await page.evaluate(() => window.teachbox.clearMessage());
+      // Storing needs the arm at rest: the button is disabled during a move, the call refused.
+      await page.click('[data-step="50"]');
+      await page.click('[data-mode="joint"]');
+      await page.click('[data-jog="j1+"]');
+      const midMove = await page.evaluate(() => window.teachbox.store('mid-move'));
+      check(midMove !== null && /rest/.test(midMove), `store during a move is refused: ${midMove}`);
+      await page.waitForFunction(() => document.querySelector('[data-action="store"]').disabled, null, { timeout: 5000 })
+        .catch(() => {});
+      check(await page.locator('[data-action="store"]').isDisabled(), 'Store button disabled while moving');
+      await waitIdle(page);
+      await page.waitForFunction(() => !document.querySelector('[data-action="store"]').disabled, null, { timeout: 5000 })
+        .catch(() => {});
+      check(await page.locator('[data-action="store"]').isEnabled(), 'Store button enabled again at rest');
+      check(!(await state(page)).positions.some((p) => p.name === 'mid-move'), 'nothing stored during the move');
+      await page.click('[data-action="home"]');
+      await waitIdle(page);
+      await page.click('[data-step="10"]');
       // Emergency stop mid-move (button), then Space.
       await page.click('[data-step="50"]');
       await page.click('[data-mode="joint"]');
@@ -280,6 +381,55 @@ function backendTests(browser, backend) {
       assertNoProblems(page);
     }],
 
+    [`${tag}_saved_positions_restore_and_keep_an_old_home`, async () => {
+      // Saved before "home" was reserved: a "home" stored over, the built-in one, a good one, and
+      // one out of range. Nothing is lost: the old home comes back under another name, the
+      // out-of-range one is kept aside.
+      const saved = [
+        { name: 'home', joints_deg: [10, 60, -60, -60, 0] },
+        { name: 'home', joints_deg: HOME_DEG },
+        { name: 'P9', joints_deg: [0, 30, -30, 0, 0] },
+        { name: 'bad', joints_deg: [0, 0, 10, 0, 0] },
+      ];
+      // Written before the page's scripts run on the reload (its pagehide saves its own positions
+      // first), once per tab.
+      await page.addInitScript((positions) => {
+        if (sessionStorage.getItem('e2e.old-home-written')) return;
+        sessionStorage.setItem('e2e.old-home-written', '1');
+        localStorage.setItem('rm501.positions.v1', JSON.stringify(positions));
+        localStorage.removeItem('rm501.positions.v1.unrestored');
+      }, saved);
+      await page.reload({ waitUntil: 'load' });
+      await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
+      const s = await state(page);
+      const byName = (name) => s.positions.find((p) => p.name === name);
+      assertClose(byName('home').joints_deg, HOME_DEG, 'the built-in home stays');
+      check(byName('home (saved)'), `the old home is kept as "home (saved)": ${JSON.stringify(s.positions)}`);
+      assertClose(byName('home (saved)').joints_deg, [10, 60, -60, -60, 0], 'home (saved)');
+      check(byName('P9'), 'P9 restored');
+      check(!byName('bad'), 'the out-of-range position is not restored');
+      check(s.error === null && s.message === null, `restoring leaves no message: ${s.message}`);
+      const aside = await page.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1.unrestored') ?? '[]'));
+      check(aside.length === 1 && aside[0].name === 'bad', `kept aside: ${JSON.stringify(aside)}`);
+      // The Home button still goes to the built-in home, goTo("home") agrees.
+      await page.click('[data-goto="home (saved)"]');
+      await waitIdle(page);
+      await page.click('[data-action="home"]');
+      assertClose((await waitIdle(page)).joints_deg, HOME_DEG, 'Home button');
+      // Saved again without "home", and survives the next reload unchanged.
+      await page.waitForFunction(() => JSON.parse(localStorage.getItem('rm501.positions.v1')).some((p) => p.name === 'home (saved)'),
+        null, { timeout: 5000 }).catch(() => {});
+      const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1')));
+      check(!stored.some((p) => p.name === 'home') && stored.some((p) => p.name === 'home (saved)'), `saved: ${JSON.stringify(stored)}`);
+      await page.evaluate(() => {
+        window.teachbox.delete('home (saved)');
+        window.teachbox.delete('P9');
+        localStorage.removeItem('rm501.positions.v1.unrestored');
+        window.teachbox.clearMessage();
+      });
+      assertNoProblems(page);
+    }],
+
     [`${tag}_tablet_layout`, async () => {
       const german = new URL(backend.url);
       german.searchParams.set('lang', 'de');
@@ -293,6 +443,11 @@ function backendTests(browser, backend) {
       const overflow = await tablet.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
       check(overflow <= 0, `no horizontal scrolling on the tablet (${overflow}px too wide)`);
       await screenshot(tablet, `${tag}-tablet.png`);
+      await tablet.waitForFunction(() => document.querySelector('#ik-readout .projection') !== null, null, { timeout: 5000 })
+        .catch(() => {});
+      const ik = await text(tablet, '#ik-readout');
+      check(ik.includes('EINE_LOESUNG') && ik.includes('eine Lösung') && ik.includes('TCP verschoben um'), `German IK readout: ${ik}`);
+      await tablet.locator('section.ik').screenshot({ path: join(outDir, `${tag}-tablet-ik.png`) });
       await tablet.screenshot({ path: join(outDir, `${tag}-tablet-full.png`), fullPage: true });
       assertNoProblems(tablet);
       await tablet.close();
