@@ -1621,16 +1621,16 @@ fn issue6_5_frames_at_float_precision_are_solved() {
                 continue;
             }
             // Otherwise the FK of the answer is the frame solved: as far from the input as the
-            // projection says, up to f64 rounding — and up to ~2e-8 of a rotation element, because
-            // the projection drops a tilt below ~2e-8 rad (glam's `DQuat::from_rotation_arc`
-            // returns the identity when 1 − cos < 2ε; reported to the core).
+            // projection says, up to f64 rounding. (This caught a projection that dropped tilts
+            // below ~2e-8 rad: glam's `DQuat::from_rotation_arc` returns the identity when
+            // 1 − cos < 2ε.)
             let (position_error, rotation_error) = (position_errors[i], rotation_errors[i]);
             assert!(
                 position_error <= position_change + 1e-9,
                 "{what}: solution {i}: p off by {position_error} mm, projection moved it {position_change} mm"
             );
             assert!(
-                rotation_error <= rotation_change + 3e-8,
+                rotation_error <= rotation_change + 1e-12,
                 "{what}: solution {i}: R off by {rotation_error}, projection changed it {rotation_change}"
             );
         }
@@ -1720,11 +1720,15 @@ fn frame_in_ada_exponent_form() {
     );
 }
 
-/// Every `$ rm501 …` example in docs/CLI.md prints what the page shows.
+/// Every `$ rm501 …` example in docs/CLI.md prints what the page shows (numbers to rounding).
+/// `RM501_BLESS_DOCS=1 cargo test --test cli docs_cli` rewrites the examples that differ with the
+/// binary's output (abridged ones, with `,…,`, must be edited by hand).
 #[test]
 fn docs_cli_examples_match_the_binary() {
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md"))
+    let docs_path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md");
+    let docs = std::fs::read_to_string(docs_path)
         .unwrap_or_else(|e| panic!("cannot read docs/CLI.md: {e}"));
+    let bless = std::env::var_os("RM501_BLESS_DOCS").is_some();
     let bin_dir = std::path::Path::new(env!("CARGO_BIN_EXE_rm501"))
         .parent()
         .map(|p| p.to_path_buf())
@@ -1734,27 +1738,30 @@ fn docs_cli_examples_match_the_binary() {
         bin_dir.display(),
         std::env::var("PATH").unwrap_or_default()
     );
-    let mut examples = 0;
+    let lines: Vec<&str> = docs.lines().collect();
+    let mut rewritten: Vec<String> = Vec::with_capacity(lines.len());
+    let (mut examples, mut mismatches) = (0, Vec::new());
     let mut in_sh = false;
-    let mut blocks: Vec<(String, Vec<String>)> = Vec::new();
-    for line in docs.lines() {
+    let mut i = 0;
+    while i < lines.len() {
+        let line = lines[i];
+        rewritten.push(line.to_owned());
+        i += 1;
         if line.starts_with("```") {
             in_sh = line.trim() == "```sh";
             continue;
         }
-        if !in_sh {
+        let Some(command) = line
+            .strip_prefix("$ ")
+            .filter(|c| in_sh && c.starts_with("rm501 "))
+        else {
             continue;
+        };
+        let start = i;
+        while i < lines.len() && !lines[i].starts_with("$ ") && !lines[i].starts_with("```") {
+            i += 1;
         }
-        if let Some(command) = line.strip_prefix("$ ") {
-            blocks.push((command.to_owned(), Vec::new()));
-        } else if let Some((_, expected)) = blocks.last_mut() {
-            expected.push(line.to_owned());
-        }
-    }
-    for (command, expected) in &blocks {
-        if !command.starts_with("rm501 ") {
-            continue;
-        }
+        let expected = lines[start..i].join("\n");
         examples += 1;
         let output = Command::new("sh")
             .arg("-c")
@@ -1771,12 +1778,28 @@ fn docs_cli_examples_match_the_binary() {
         } else {
             stdout.trim_end()
         };
-        let expected = expected.join("\n");
-        assert!(
-            matches_abridged(&expected, actual),
-            "docs/CLI.md: `$ {command}` shows\n{expected}\nbut prints\n{actual}"
-        );
+        let abridged = abridged_pieces(&expected).len() > 1;
+        if matches_abridged(&expected, actual) {
+            rewritten.extend(lines[start..i].iter().map(|l| (*l).to_owned()));
+        } else if bless && !abridged {
+            rewritten.extend(actual.lines().map(str::to_owned));
+        } else {
+            rewritten.extend(lines[start..i].iter().map(|l| (*l).to_owned()));
+            mismatches.push(format!(
+                "`$ {command}` shows\n{expected}\nbut prints\n{actual}"
+            ));
+        }
     }
+    if bless {
+        let mut text = rewritten.join("\n");
+        text.push('\n');
+        std::fs::write(docs_path, text).unwrap_or_else(|e| panic!("cannot write docs/CLI.md: {e}"));
+    }
+    assert!(
+        mismatches.is_empty(),
+        "docs/CLI.md (refresh with RM501_BLESS_DOCS=1):\n{}",
+        mismatches.join("\n\n")
+    );
     assert!(
         examples >= 10,
         "only {examples} examples found in docs/CLI.md"
@@ -1839,9 +1862,9 @@ fn same_tokens(a: &[Token], b: &[Token]) -> bool {
         })
 }
 
-/// `actual` matches `expected`, where a `…` directly between JSON punctuation (`,…,`) stands for
-/// any text (an abridged example); everything else must match, numbers to rounding.
-fn matches_abridged(expected: &str, actual: &str) -> bool {
+/// The text between the wildcards of an example (one piece when it is not abridged): a `…`
+/// directly between JSON punctuation (`,…,`).
+fn abridged_pieces(expected: &str) -> Vec<String> {
     let chars: Vec<char> = expected.chars().collect();
     let mut pieces = vec![String::new()];
     for (i, &c) in chars.iter().enumerate() {
@@ -1857,6 +1880,13 @@ fn matches_abridged(expected: &str, actual: &str) -> bool {
             last.push(c);
         }
     }
+    pieces
+}
+
+/// `actual` matches `expected`, where a `…` directly between JSON punctuation (`,…,`) stands for
+/// any text (an abridged example); everything else must match, numbers to rounding.
+fn matches_abridged(expected: &str, actual: &str) -> bool {
+    let pieces = abridged_pieces(expected);
     let actual = tokens(actual);
     let pieces: Vec<Vec<Token>> = pieces.iter().map(|p| tokens(p)).collect();
     if pieces.len() == 1 {
