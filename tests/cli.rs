@@ -1936,3 +1936,21 @@ fn abridged_examples_match_to_rounding_only() {
     assert!(matches_abridged("x 1e-16 y", "x 0.0 y"));
     assert!(matches_abridged("3.717649E+02", "371.7649"));
 }
+
+/// Issue 6, item 7 (the CLI's part): refusal JSON reports the limits as configured (degrees),
+/// not as radians converted back (`-29.999999999999996`).
+#[test]
+fn issue6_7_refusal_json_reports_the_configured_degrees() {
+    let args = ["jog", "--from=0,-28,-60,60,0", "--axis=z", "--delta-mm=-20"];
+    let message = refused(&args);
+    assert!(
+        message.contains("J2") && message.contains("-30.0°"),
+        "{message}"
+    );
+    let body: Value = serde_json::from_str(&run(&args).stdout).unwrap_or_default();
+    let limit = &body["refusal"]["limit"];
+    assert_eq!(limit["joint"].as_u64(), Some(2), "{body}");
+    assert_eq!(limit["min_deg"].as_f64(), Some(-30.0), "{body}");
+    assert_eq!(limit["max_deg"].as_f64(), Some(100.0), "{body}");
+    assert!(!body.to_string().contains("29.99999"), "{body}");
+}
