@@ -276,7 +276,8 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
             None => Refusal::JointOutOfLimit { limit },
         });
     }
-    let target = chosen.joints;
+    // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
+    let target = if step_mm == 0.0 { *from } else { chosen.joints };
     Ok(XyzJog { correction, ik, target })
 }
 

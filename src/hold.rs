@@ -95,11 +95,15 @@ pub struct HoldJog {
     blocked: Option<HoldEnd>,
     /// Time since the hold started, s.
     pub held_secs: f64,
+    /// The speeds of the override at the hold's start: a hold keeps them to its end, as a planned
+    /// move keeps the timing it started with (a lower override mid-hold would otherwise brake
+    /// with a lower deceleration than the speed was reached with).
+    settings: HoldSettings,
 }
 
 impl HoldJog {
-    /// A hold starting from rest.
-    pub fn new(path: HoldPath, sign: f64) -> Self {
+    /// A hold starting from rest, at the speeds of `settings` (the override of now).
+    pub fn new(path: HoldPath, sign: f64, settings: HoldSettings) -> Self {
         Self {
             path,
             sign: sign.signum(),
@@ -108,6 +112,7 @@ impl HoldJog {
             last_delta: [0.0; JOINT_COUNT],
             blocked: None,
             held_secs: 0.0,
+            settings,
         }
     }
 
@@ -117,8 +122,10 @@ impl HoldJog {
     }
 
     /// Advances one control period from `joints`.
-    pub fn advance(&mut self, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+    pub fn advance(&mut self, robot: &Robot, joints: &Joints) -> HoldStep {
         let h = HOLD_PERIOD_SECS;
+        let settings = self.settings;
+        let settings = &settings;
         self.held_secs += h;
         let step = match self.path {
             HoldPath::Joint(i) => self.advance_joint(i, robot, joints, settings),
@@ -139,12 +146,12 @@ impl HoldJog {
 
     /// Where the arm comes to rest if the key is released now (the hold is simulated to its end;
     /// at most a few seconds of periods).
-    pub fn predicted_stop(&self, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> Joints {
+    pub fn predicted_stop(&self, robot: &Robot, joints: &Joints) -> Joints {
         let mut hold = self.clone();
         hold.releasing = true;
         let mut at = *joints;
         for _ in 0..100_000 {
-            match hold.advance(robot, &at, settings) {
+            match hold.advance(robot, &at) {
                 HoldStep::Moved { joints, .. } => at = joints,
                 HoldStep::Ended(_) => break,
             }

@@ -25,9 +25,11 @@ pub const FRAME_PRECISION: f64 = 1e-6;
 /// the XYZ jog and the readouts solve those, so a jog 0.1 µm beyond the reach is refused rather
 /// than taken stretched. (f64 rounding of these frames is ~10⁻¹⁵ relative.)
 pub const COMPUTED_FRAME_PRECISION: f64 = 1e-12;
-/// Smallest length scale (mm) for the TCP's precision, so a TCP near the base origin is not held
-/// to an absurd absolute precision.
-pub const FRAME_LENGTH_FLOOR_MM: f64 = 1.0;
+/// Smallest length scale (mm) for the TCP's precision: the arm's size (its reach is 595 mm with
+/// the standard tool). Rounding of the rotation elements moves the wrist point through the 215 mm
+/// tool by ~10⁻⁶ × 215 mm whatever |p| is, so a TCP near the base origin must not be held to a
+/// finer absolute precision than the arm itself.
+pub const FRAME_LENGTH_FLOOR_MM: f64 = 500.0;
 /// `|c3| ≤ 1 + C3_CLAMP_TOL` counts as reachable (clamped to ±1): a stretched arm stays reachable.
 /// A wrist point beyond the reach by less than the TCP's precision is also reachable (stretched),
 /// and the gap is reported in [`FrameProjection::reach_gap_mm`].
@@ -349,7 +351,7 @@ impl fmt::Display for FrameInvalid {
                 "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {:.3e}°, more than the frame's precision ({} mm, {:.0e})",
                 angle_rad.to_degrees(),
                 sci_text(*residual_mm),
-                small_mm_text(*position_change_mm),
+                sci_text(*position_change_mm),
                 rotation_change_rad.to_degrees(),
                 sci_text(*position_precision_mm),
                 rotation_precision
@@ -360,7 +362,7 @@ impl fmt::Display for FrameInvalid {
 
 /// A number for a message: six decimals, or scientific notation when that would hide it.
 fn sci_text(x: f64) -> String {
-    if x == 0.0 || x.abs() >= 1e-3 { format!("{x:.6}") } else { format!("{x:.3e}") }
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) { format!("{x:.6}") } else { format!("{x:.3e}") }
 }
 
 /// How far a frame was from the nearest frame the RM-501 can take, which [`inverse`] solves
@@ -449,9 +451,11 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
         let u = DVec2::new(psi.cos(), psi.sin());
         let p0_new = u * p0.dot(u);
         let a0_new = u * a0.dot(u);
+        // a tilted into the plane of u and z. Exactly perpendicular and horizontal, a has no
+        // part in that plane: the nearest such a is 90° away (rejected below).
         let a_new = DVec3::new(a0_new.x, a0_new.y, a.z);
         let len = a_new.length();
-        let a_new = if len > 0.5 { a_new / len } else { a }; // len < 0.5: clearly off, rejected below
+        let a_new = if len > 0.0 { a_new / len } else { DVec3::Z };
         (DVec3::new(p0_new.x, p0_new.y, p.z), a_new)
     };
     // The smallest rotation taking a to a_new, built from the axis and the angle: glam's

@@ -398,7 +398,7 @@ impl Teachbox {
     fn plan_origin(&self) -> Joints {
         if let Some(hold) = &self.hold {
             // A hold-to-jog has no target: it ends where it brakes to rest if released now.
-            return hold.predicted_stop(&self.config.robot, &self.joints, &self.hold_settings());
+            return hold.predicted_stop(&self.config.robot, &self.joints);
         }
         match &self.current {
             Some(m) if !m.finished => *m.planned.plan.target(),
@@ -660,7 +660,7 @@ impl Teachbox {
 
     fn start_hold(&mut self, key: JogKey, sign: f64) {
         self.status = None;
-        self.hold = Some(HoldJog::new(hold_path(key), sign));
+        self.hold = Some(HoldJog::new(hold_path(key), sign, self.hold_settings()));
         self.hold_clock_secs = 0.0;
         let planned = PlannedMove {
             plan: JointMove::plan(&self.joints, &self.joints, &self.limits()),
@@ -709,12 +709,11 @@ impl Teachbox {
     /// Runs the hold's control periods that fit into the time owed.
     fn step_hold(&mut self, dt_secs: f64) {
         self.hold_clock_secs += dt_secs;
-        let settings = self.hold_settings();
         // (A hair of slack so that 0.25 s is 25 periods, not 24 and a remainder.)
         while self.hold_clock_secs >= HOLD_PERIOD_SECS * (1.0 - 1e-9) {
             self.hold_clock_secs = (self.hold_clock_secs - HOLD_PERIOD_SECS).max(0.0);
             let Some(hold) = &mut self.hold else { break };
-            match hold.advance(&self.config.robot, &self.joints, &settings) {
+            match hold.advance(&self.config.robot, &self.joints) {
                 HoldStep::Moved { joints, correction, ik } => {
                     self.joints = joints;
                     if let Some(c) = correction {

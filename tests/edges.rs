@@ -933,3 +933,75 @@ fn item7_no_message_says_zero_excess() {
     }
     tb.handle(Command::MoveToDeg([0.0, 100.0 + 1e-10, -60.0, -60.0, 0.0])).expect("within the limit slack");
 }
+
+/// Review finding: a tool turned about the base z axis away from the arm plane (a⁰ at an angle to
+/// p⁰, up to 90° with a horizontal tool) is a frame clearly off. It must be FRAMEINVALID, never
+/// solved as if the tool were vertical.
+#[test]
+fn frames_turned_out_of_the_arm_plane_are_invalid_not_solved_wrongly() {
+    let robot = Robot::default();
+    // The reviewer's frame: a = (0, 0.968, −0.25) ⟂ p⁰ = (300, 0).
+    let rows = [[-1.0, 0.0, 0.0, 300.0], [0.0, 0.25, 0.968245836552, 0.0], [0.0, 0.968245836552, -0.25, 60.0]];
+    let result = robot.inverse(&affine_from_rows(&rows), None);
+    assert!(matches!(result, Err(FrameInvalid::Degenerate { .. })), "{result:?}");
+    // The whole class: an FK pose turned about z by 0.01°…179.99° at the TCP (p kept).
+    let mut s = Sampler::new(0x0FF_91A7E);
+    let mut f = Failures::default();
+    for _ in 0..N / 5 {
+        let start = s.joints_on_bounds(&robot.limits);
+        let pose = robot.forward(&start);
+        let (p0, a0) = (pose.translation.truncate().length(), pose.matrix3.z_axis.truncate().length());
+        if p0 < 1.0 || a0 < 1e-3 {
+            continue; // a frame with p⁰ or a⁰ ≈ 0 stays valid when turned about z
+        }
+        let turn = s.range(0.01, 179.99).to_radians() * if s.below(2) == 0 { 1.0 } else { -1.0 };
+        let frame = DAffine3 { matrix3: DMat3::from_rotation_z(turn) * pose.matrix3, translation: pose.translation };
+        let at = start.deg();
+        match robot.inverse(&frame, None) {
+            Err(_) => {}
+            Ok(ik) => {
+                let wrong = ik.solutions.iter().filter(|x| x.within_limits()).find(|x| {
+                    let g = robot.forward(&x.joints);
+                    vec_gap(g.matrix3.z_axis, frame.matrix3.z_axis) > 1e-6
+                });
+                f.check(wrong.is_none(), "turned frame solved with a wrong approach", || {
+                    format!("fk({at:?}°) turned by {:.3}°: {}", turn.to_degrees(), ik_text(&ik))
+                });
+            }
+        }
+    }
+    f.finish(N / 5);
+}
+
+/// Review finding: a 7-digit frame of a pose with the TCP near the base origin and J4 on its bound
+/// was refused — the TCP's precision must not fall below the arm's scale.
+#[test]
+fn seven_digit_frames_near_the_base_origin_on_a_bound_are_solved() {
+    let robot = Robot::default();
+    let pose = robot.forward(&deg([33.0, -20.0, -67.0, -90.0, 40.0]));
+    assert!(pose.translation.length() < 10.0, "{}", pose.translation);
+    let ik = robot.inverse(&map_frame(&pose, to_7_digits), None).expect("accepted");
+    assert_ne!(ik.kind, IkKind::None, "{}", ik_text(&ik));
+    // The class: on-bound poses with |p| < 50 mm, rounded to 7 digits and to f32.
+    let mut s = Sampler::new(0xBA5E_0817);
+    let (mut f, mut seen) = (Failures::default(), 0);
+    for _ in 0..N * 2 {
+        let start = s.joints_on_bounds(&robot.limits);
+        let pose = robot.forward(&start);
+        if pose.translation.length() >= 50.0 {
+            continue;
+        }
+        seen += 1;
+        for (how, round) in [("7-digit", to_7_digits as fn(f64) -> f64), ("f32", to_f32)] {
+            let at = start.deg();
+            match robot.inverse(&map_frame(&pose, round), None) {
+                Ok(ik) => f.check(ik.kind != IkKind::None, "kind none near the origin", || {
+                    format!("{how} frame of θ = {at:?}°: {}", ik_text(&ik))
+                }),
+                Err(e) => f.check(false, "rejected near the origin", || format!("{how} frame of θ = {at:?}°: {e}")),
+            };
+        }
+    }
+    assert!(seen > 0, "the sampler reaches the base origin");
+    f.finish(seen);
+}

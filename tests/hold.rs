@@ -225,3 +225,37 @@ fn slow_frames_still_move_the_hold_in_real_time() {
     }
     assert!(support::joint_gap(&fast.joints(), &slow.joints()) < 1e-9, "{:?} vs {:?}", fast.joints().deg(), slow.joints().deg());
 }
+
+#[test]
+fn an_override_change_during_a_hold_takes_effect_with_the_next_hold() {
+    // Review finding: dropping the override mid-hold braked with the lower deceleration (and then
+    // ran on for seconds). A hold keeps the override of its start.
+    let mut tb = Teachbox::default();
+    tb.handle(Command::HoldStart { key: JogKey::Axis(Axis::Y), sign: 1.0 }).unwrap();
+    let mut joints = vec![tb.joints()];
+    for k in 0..600 {
+        if k == 100 {
+            tb.handle(Command::SetOverride(1.0)).unwrap();
+        }
+        if k == 300 {
+            tb.handle(Command::HoldStop).unwrap();
+        }
+        tb.step(HOLD_PERIOD_SECS);
+        joints.push(tb.joints());
+        if k > 300 && !tb.is_moving() {
+            break;
+        }
+    }
+    assert!(!tb.is_moving(), "braked within 3 s of the release");
+    let trace = Trace { joints, status: tb.snapshot().status };
+    check_limits(&trace, 100.0, "override dropped to 1 % mid-hold");
+    assert!(trace.status.is_none(), "{:?}", trace.status);
+    // The next hold runs at 1 %.
+    let before = tb.joints();
+    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    for _ in 0..200 {
+        tb.step(HOLD_PERIOD_SECS);
+    }
+    let moved = (tb.joints().deg()[0] - before.deg()[0]).abs();
+    assert!(moved < 0.5, "1 % of J1's speed for 2 s: {moved}°");
+}
