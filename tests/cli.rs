@@ -1095,10 +1095,20 @@ fn frame_distance(a: &[[f64; 4]; 3], b: &[[f64; 4]; 3]) -> (f64, f64) {
     (rotation, position_sq.sqrt())
 }
 
-/// The TCP precision (mm) of a frame: `FRAME_PRECISION`·max(|p|, 1 mm).
-fn position_precision_mm(frame: &[[f64; 4]; 3]) -> f64 {
-    let p = column(frame, 3);
-    FRAME_PRECISION * (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt().max(1.0)
+/// The TCP precision (mm) `rm501 ik` held a frame to, as it reports it: `FRAME_PRECISION` times
+/// the TCP's distance or the arm's scale. Checked to stay within a micrometre (the arm reaches
+/// under a metre), so "within the precision" below means within 1 µm at most.
+#[track_caller]
+fn position_precision_mm(out: &Value) -> f64 {
+    let sigma = num(
+        &out["projection"]["position_precision_mm"],
+        "position_precision_mm",
+    );
+    assert!(
+        sigma > 0.0 && sigma <= 1e-3,
+        "TCP precision {sigma} mm: {out}"
+    );
+    sigma
 }
 
 /// Checks every solution of an `ik` output against the frame asked for, independently (through
@@ -1117,7 +1127,7 @@ fn check_solutions_meet(frame: &[[f64; 4]; 3], out: &Value, what: &str) {
         all.len(),
         "{what}: settled per solution"
     );
-    let sigma_p = position_precision_mm(frame);
+    let sigma_p = position_precision_mm(out);
     for (i, solution) in all.iter().enumerate() {
         let reached = fk_frame([
             solution[0],
@@ -1408,10 +1418,11 @@ fn issue6_2_poses_on_a_bound_are_solved_and_zero_jogs_accepted() {
         }
         for axis in ["x", "y", "z"] {
             let out = jog(&joints, axis, 0.0);
+            // A zero-length jog is no move at all: the target is the start.
             assert_close(
                 &vec_of(&out["target_deg"], "target_deg"),
                 &joints,
-                1e-6,
+                1e-12,
                 &format!("zero jog along {axis} from {joints:?}"),
             );
         }
