@@ -348,11 +348,11 @@ impl fmt::Display for FrameInvalid {
             ),
             Self::Degenerate { residual_mm, angle_rad, position_change_mm, rotation_change_rad, position_precision_mm, rotation_precision } => write!(
                 f,
-                "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {:.3e}°, more than the frame's precision ({} mm, {:.0e})",
+                "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {}°, more than the frame's precision ({} mm, {:.0e})",
                 angle_rad.to_degrees(),
                 sci_text(*residual_mm),
                 sci_text(*position_change_mm),
-                rotation_change_rad.to_degrees(),
+                sci_text(rotation_change_rad.to_degrees()),
                 sci_text(*position_precision_mm),
                 rotation_precision
             ),
@@ -360,8 +360,8 @@ impl fmt::Display for FrameInvalid {
     }
 }
 
-/// A number for a message: six decimals, or scientific notation when that would hide it.
-fn sci_text(x: f64) -> String {
+/// A number for a message: six decimals, or scientific notation when that would hide it or run long.
+pub fn sci_text(x: f64) -> String {
     if x == 0.0 || (1e-3..1e6).contains(&x.abs()) { format!("{x:.6}") } else { format!("{x:.3e}") }
 }
 
@@ -749,7 +749,8 @@ impl IkResult {
 /// exactly 180° away, the representative within the J5 range. The result may lie outside the J5
 /// range: a move then needs a full wrist turn and is refused (naming J5).
 pub fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
-    let near = nearest_turn(t5, current_rad);
+    // Unchanged when already within half a turn (no rounding of the common case).
+    let near = if (t5 - current_rad).abs() <= std::f64::consts::PI { t5 } else { nearest_turn(t5, current_rad) };
     let other = if near > current_rad { near - 2.0 * std::f64::consts::PI } else { near + 2.0 * std::f64::consts::PI };
     let tie = ((near - current_rad).abs() - std::f64::consts::PI).abs() <= 1e-9;
     if tie && !in_range(limits, 4, near) && in_range(limits, 4, other) { other } else { near }
@@ -1089,20 +1090,10 @@ pub fn inverse_with_precision(
                 solutions.push(solution);
             }
             // One in-range solution per branch (the elbow bends one way only): when the down elbow
-            // is in range, a settled up elbow is the same pose and is dropped back to its original.
+            // is in range and the up elbow settles onto the same pose (a straight arm: |c3| ≈ 1 and
+            // the two elbows coincide up to rounding), the up elbow is a duplicate and is dropped.
             if solutions.len() == first + 2 && solutions[first].within_limits() && solutions[first + 1].settled {
-                let t3 = t3_mag;
-                let t2 = wrap_pi(plane.gamma - beta_up);
-                let joints = Joints { rad: [t1, t2, t3, wrap_pi(phi - t2 - t3), t5] };
-                solutions[first + 1] = IkSolution {
-                    joints,
-                    branch,
-                    elbow: Elbow::Up,
-                    violation: limits.violation(&joints),
-                    settled: false,
-                    miss_position_mm: 0.0,
-                    miss_rotation: 0.0,
-                };
+                solutions.truncate(first + 1);
             }
         }
     }

@@ -153,10 +153,10 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
                 rotation_precision,
             },
         ) => format!(
-            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel ({:.6}° auseinander, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.3e} mm); die nächste 5-Achs-Stellung verschiebt den TCP um {:.3e} mm und kippt das Werkzeug um {:.3e}°, mehr als die Genauigkeit der Stellung ({position_precision_mm:.1e} mm, {rotation_precision:.0e})",
+            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel ({:.6}° auseinander, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.3e} mm); die nächste 5-Achs-Stellung verschiebt den TCP um {:.3e} mm und kippt das Werkzeug um {}°, mehr als die Genauigkeit der Stellung ({position_precision_mm:.1e} mm, {rotation_precision:.0e})",
             angle_rad.to_degrees(),
             position_change_mm,
-            rotation_change_rad.to_degrees()
+            crate::kinematics::sci_text(rotation_change_rad.to_degrees())
         ),
     }
 }

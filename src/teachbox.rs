@@ -324,9 +324,10 @@ impl Status {
         }
     }
 
-    /// Whether this is an error (a refusal) rather than a note.
+    /// Whether this is an error (a refused command: the robot stayed where it was) rather than a
+    /// note (an emergency stop, a hold that braked to rest before a refused pose or on a bound).
     pub fn is_error(&self) -> bool {
-        !matches!(self, Self::Stopped { .. })
+        matches!(self, Self::Refused { .. })
     }
 }
 

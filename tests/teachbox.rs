@@ -241,7 +241,8 @@ fn hold_to_jog_stops_at_a_joint_limit_with_a_message() {
     assert!(!tb.is_moving());
     let j4 = tb.joints().deg()[3];
     assert!(j4 <= 90.0 && j4 > 85.0, "{j4}");
-    assert!(tb.snapshot().ui_state().error.unwrap().contains("J4"));
+    assert!(tb.snapshot().ui_state().message.unwrap().contains("J4"));
+    assert!(tb.snapshot().ui_state().error.is_none(), "a stop on a bound is a note, not a refusal");
 }
 
 #[test]
