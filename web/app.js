@@ -176,7 +176,7 @@ function projectionLine(projection) {
   const part = (key, value) => el('span', { class: 'part' }, `${t(lang, key)} `, el('b', { text: value }));
   const off = projection.position_change_mm > 1e-6 || projection.reach_gap_mm > 0 || projection.rotation_change > 1e-9;
   return el('p', { class: `projection${off ? ' off' : ''}`, title: t(lang, 'ik_frame_title') },
-    `${t(lang, 'ik_frame')}: `,
+    `${t(lang, 'ik_frame')} ${fmtExp(projection.rotation_precision)}: `,
     part('ik_orthonormality', fmtExp(projection.orthonormality_deviation)), ' · ',
     part('ik_angle', `${fmtExp(projection.degeneracy_angle_deg)}°`), ' · ',
     part('ik_tcp_moved', `${fmtExp(projection.position_change_mm)} mm`), ' · ',

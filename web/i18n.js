@@ -100,16 +100,16 @@ const TEXT = {
       reduction: 'Reduktionslösung',
     },
     ik_reduction_note:
-      'REDUKTIONSLUESUNG ist die Schreibweise der Aufgabe für REDUKTIONSLÖSUNG: TCP auf der Drehachse, Werkzeug senkrecht – θ1 ist frei (der aktuelle bleibt), nur θ1 + θ5 liegt fest.',
+      'REDUKTIONSLUESUNG ist die Schreibweise der Aufgabe für REDUKTIONSLÖSUNG: TCP auf der Drehachse, Werkzeug senkrecht – θ1 ist frei (der aktuelle bleibt), nur θ1 − θ5 (Werkzeug nach unten) bzw. θ1 + θ5 (nach oben) liegt fest.',
     ik_settled: 'auf der Grenze – Rundung',
     ik_settled_title:
-      'Lag nur um Rundung (höchstens 1°) außerhalb des Bereichs und wurde auf die Grenze gesetzt; die Vorwärtsrechnung trifft die Stellung weiter auf 10⁻⁶ genau.',
+      'Lag nur um Rundung (höchstens 1°) außerhalb des Bereichs und wurde auf die Grenze gesetzt; die Vorwärtsrechnung trifft die Stellung weiter innerhalb ihrer Genauigkeit.',
     ik_branch: { front: 'vorn', back: 'hinten' },
     ik_elbow: { down: 'Ellbogen unten', up: 'Ellbogen oben' },
     chosen: 'gewählt',
-    ik_frame: 'Stellung geprüft auf 10⁻⁶',
+    ik_frame: 'Stellung geprüft auf',
     ik_frame_title:
-      'Eine Stellung gilt auf 7 gültige Stellen (relativ 10⁻⁶); gelöst wird die nächste gültige 5-Achs-Stellung. Das hier ist ihr Abstand zur gegebenen.',
+      'Eine gegebene Stellung (z. B. aus Ada, FLOAT) gilt auf 7 gültige Stellen (relativ 10⁻⁶), eine hier berechnete auf 10⁻¹²; gelöst wird die nächste gültige 5-Achs-Stellung. Das hier ist ihr Abstand zur gegebenen.',
     ik_orthonormality: 'Orthonormalität',
     ik_angle: '5-Achs-Winkel a⁰∠p⁰',
     ik_tcp_moved: 'TCP verschoben um',
@@ -227,16 +227,16 @@ const TEXT = {
       reduction: 'reduction solution',
     },
     ik_reduction_note:
-      "REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG (reduction solution): TCP on the waist axis, tool vertical – θ1 is free (the current one is kept), only θ1 + θ5 is fixed.",
+      "REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG (reduction solution): TCP on the waist axis, tool vertical – θ1 is free (the current one is kept), only θ1 − θ5 (tool down) or θ1 + θ5 (tool up) is fixed.",
     ik_settled: 'on the bound – rounding',
     ik_settled_title:
-      'Was outside its range by rounding only (at most 1°) and was moved onto the bound; its forward kinematics still meets the frame to 1e-6.',
+      'Was outside its range by rounding only (at most 1°) and was moved onto the bound; its forward kinematics still meets the frame within its precision.',
     ik_branch: { front: 'front', back: 'back' },
     ik_elbow: { down: 'elbow down', up: 'elbow up' },
     chosen: 'chosen',
-    ik_frame: 'Frame checked to 1e-6',
+    ik_frame: 'Frame checked to',
     ik_frame_title:
-      'A frame counts to 7 significant digits (1e-6 relative); the nearest valid 5-axis frame is solved. These are its distances from the frame given.',
+      'A frame given from outside (e.g. from Ada, FLOAT) counts to 7 significant digits (1e-6 relative), one computed here to 1e-12; the nearest valid 5-axis frame is solved. These are its distances from the frame given.',
     ik_orthonormality: 'orthonormality',
     ik_angle: '5-axis angle a⁰∠p⁰',
     ik_tcp_moved: 'TCP moved by',
