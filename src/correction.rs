@@ -11,8 +11,8 @@
 //! and a tool pointing back towards the axis (literal Δ near ±180°: Δ is taken modulo π).
 
 use crate::kinematics::{
-    degeneracy_residual_mm, forward, frame_rows, nearest_roll, Elbow, IkResult, IkSolution, Joints, Robot, A0_ZERO_TOL,
-    P0_ZERO_TOL_MM,
+    A0_ZERO_TOL, Elbow, IkResult, IkSolution, Joints, P0_ZERO_TOL_MM, Robot,
+    degeneracy_residual_mm, forward, frame_rows, nearest_roll,
 };
 use crate::math::{degrees, wrap_pi};
 use crate::refusal::{Quantity, Refusal};
@@ -180,17 +180,28 @@ pub fn correct(frame_from: &DAffine3, tcp_new_mm: DVec3) -> Correction {
     let on_axis = p0_new_mm.length() <= P0_ZERO_TOL_MM;
     let alpha_rad = (!on_axis).then(|| p0_new_mm.y.atan2(p0_new_mm.x));
     let alpha_prime_rad = (!tool_vertical).then(|| a0_uncorrected.y.atan2(a0_uncorrected.x));
-    let delta_literal_rad = alpha_rad.zip(alpha_prime_rad).map(|(al, alp)| wrap_pi(al - alp));
+    let delta_literal_rad = alpha_rad
+        .zip(alpha_prime_rad)
+        .map(|(al, alp)| wrap_pi(al - alp));
     let (case, delta_rad) = match delta_literal_rad {
         _ if tool_vertical => (CorrectionCase::ToolVertical, 0.0),
         None => (CorrectionCase::OnAxis, 0.0),
-        Some(d) if d > FRAC_PI_2 + TIE_TOL_RAD => (CorrectionCase::Antiparallel, d - std::f64::consts::PI),
-        Some(d) if d <= -FRAC_PI_2 + TIE_TOL_RAD => (CorrectionCase::Antiparallel, d + std::f64::consts::PI),
+        Some(d) if d > FRAC_PI_2 + TIE_TOL_RAD => {
+            (CorrectionCase::Antiparallel, d - std::f64::consts::PI)
+        }
+        Some(d) if d <= -FRAC_PI_2 + TIE_TOL_RAD => {
+            (CorrectionCase::Antiparallel, d + std::f64::consts::PI)
+        }
         Some(d) => (CorrectionCase::Normal, d),
     };
-    let frame_uncorrected = DAffine3 { matrix3: frame_from.matrix3, translation: tcp_new_mm };
-    let frame_target =
-        DAffine3 { matrix3: DMat3::from_rotation_z(delta_rad) * frame_from.matrix3, translation: tcp_new_mm };
+    let frame_uncorrected = DAffine3 {
+        matrix3: frame_from.matrix3,
+        translation: tcp_new_mm,
+    };
+    let frame_target = DAffine3 {
+        matrix3: DMat3::from_rotation_z(delta_rad) * frame_from.matrix3,
+        translation: tcp_new_mm,
+    };
     let a_new = frame_target.matrix3.z_axis;
     Correction {
         p0_new_mm,
@@ -226,11 +237,21 @@ pub struct XyzJog {
 /// # Errors
 /// [`Refusal::NotFinite`], [`Refusal::StartOutOfLimit`], [`Refusal::Unreachable`],
 /// [`Refusal::JointOutOfLimit`], [`Refusal::OtherWaistBranchOnly`], [`Refusal::InvalidFrame`].
-pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> Result<XyzJog, Refusal> {
+pub fn plan_xyz_jog(
+    robot: &Robot,
+    from: &Joints,
+    axis: Axis,
+    step_mm: f64,
+) -> Result<XyzJog, Refusal> {
     if !step_mm.is_finite() {
-        return Err(Refusal::NotFinite { what: Quantity::Step });
+        return Err(Refusal::NotFinite {
+            what: Quantity::Step,
+        });
     }
-    robot.limits.check(from).map_err(|limit| Refusal::StartOutOfLimit { limit })?;
+    robot
+        .limits
+        .check(from)
+        .map_err(|limit| Refusal::StartOutOfLimit { limit })?;
     let frame_from = forward(&robot.geometry, from);
     let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
     let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
@@ -243,7 +264,11 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
             let mut rad = s.joints.rad();
             rad[4] = nearest_roll(rad[4], from.get(4), &robot.limits);
             let joints = Joints::from_rad(rad).unwrap_or(s.joints);
-            IkSolution { joints, violation: robot.limits.violation(&joints), ..*s }
+            IkSolution {
+                joints,
+                violation: robot.limits.violation(&joints),
+                ..*s
+            }
         })
         .collect();
     let expected_waist = from.get(0) + correction.delta_rad;
@@ -254,31 +279,50 @@ pub fn plan_xyz_jog(robot: &Robot, from: &Joints, axis: Axis, step_mm: f64) -> R
         .iter()
         .min_by(|x, y| waist_gap(&x.joints).total_cmp(&waist_gap(&y.joints)))
         .map(|s| s.branch);
-    let Some(chosen) = candidates.iter().filter(|s| Some(s.branch) == branch).min_by(|x, y| {
-        x.violation
-            .is_some()
-            .cmp(&y.violation.is_some())
-            .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
-            .then(x.joints.distance_sq(from).total_cmp(&y.joints.distance_sq(from)))
-    }) else {
+    let Some(chosen) = candidates
+        .iter()
+        .filter(|s| Some(s.branch) == branch)
+        .min_by(|x, y| {
+            x.violation
+                .is_some()
+                .cmp(&y.violation.is_some())
+                .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
+                .then(
+                    x.joints
+                        .distance_sq(from)
+                        .total_cmp(&y.joints.distance_sq(from)),
+                )
+        })
+    else {
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
-        let reason = ik.reason.unwrap_or(crate::kinematics::NoSolution::Unreachable {
-            wrist_distance_mm: f64::NAN,
-            min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
-            max_reach_mm: robot.geometry.upper_arm_mm + robot.geometry.forearm_mm,
-        });
+        let reason = ik
+            .reason
+            .unwrap_or(crate::kinematics::NoSolution::Unreachable {
+                wrist_distance_mm: f64::NAN,
+                min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
+                max_reach_mm: robot.geometry.upper_arm_mm + robot.geometry.forearm_mm,
+            });
         return Err(reason.into());
     };
     if let Some(limit) = chosen.violation {
-        let other = candidates.iter().find(|s| s.within_limits() && s.branch != chosen.branch);
+        let other = candidates
+            .iter()
+            .find(|s| s.within_limits() && s.branch != chosen.branch);
         return Err(match other {
-            Some(other) => Refusal::OtherWaistBranchOnly { limit, other_waist_deg: degrees(other.joints.get(0)) },
+            Some(other) => Refusal::OtherWaistBranchOnly {
+                limit,
+                other_waist_deg: degrees(other.joints.get(0)),
+            },
             None => Refusal::JointOutOfLimit { limit },
         });
     }
     // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
     let target = if step_mm == 0.0 { *from } else { chosen.joints };
-    Ok(XyzJog { correction, ik, target })
+    Ok(XyzJog {
+        correction,
+        ik,
+        target,
+    })
 }
 
 #[cfg(test)]
@@ -293,7 +337,10 @@ mod tests {
         let robot = Robot::default();
         let mut j = Joints::from_deg([0.0, 60.0, -60.0, -60.0, 15.0]).unwrap();
         let p = forward(&Geometry::default(), &j).translation;
-        assert!((p - DVec3::new(377.5, 0.0, 254.3301)).length() < 1e-3, "{p}");
+        assert!(
+            (p - DVec3::new(377.5, 0.0, 254.3301)).length() < 1e-3,
+            "{p}"
+        );
         for (delta_deg, waist_deg) in [(3.0327, 3.0327), (3.0158, 6.0485), (2.9826, 9.0311)] {
             let jog = plan_xyz_jog(&robot, &j, Axis::Y, 20.0).unwrap();
             assert_eq!(jog.correction.case, CorrectionCase::Normal);
@@ -317,7 +364,10 @@ mod tests {
         assert!((degrees(c.delta_rad) - (literal + 180.0)).abs() < 1e-9);
         // Pitch and roll are kept: no wrist flip.
         let (s, t) = (start.deg(), jog.target.deg());
-        assert!((s[1] + s[2] + s[3] - t[1] - t[2] - t[3]).abs() < 1e-9 && (s[4] - t[4]).abs() < 1e-9, "{t:?}");
+        assert!(
+            (s[1] + s[2] + s[3] - t[1] - t[2] - t[3]).abs() < 1e-9 && (s[4] - t[4]).abs() < 1e-9,
+            "{t:?}"
+        );
     }
 
     #[test]
@@ -339,25 +389,40 @@ mod tests {
     #[test]
     fn target_on_the_axis_and_the_tie_of_a_start_on_it() {
         let robot = Robot::default();
-        let s = forward(&robot.geometry, &Joints::from_deg([0.0, 60.0, -60.0, -60.0, 0.0]).unwrap());
+        let s = forward(
+            &robot.geometry,
+            &Joints::from_deg([0.0, 60.0, -60.0, -60.0, 0.0]).unwrap(),
+        );
         let on_axis = correct(&s, DVec3::new(0.0, 0.0, s.translation.z));
         assert_eq!(on_axis.case, CorrectionCase::OnAxis);
         assert_eq!((on_axis.alpha_rad, on_axis.delta_rad), (None, 0.0));
         // From a start on the axis a ±y jog has a literal Δ of exactly ±90°: both give +90°.
-        let axis_start = DAffine3 { translation: DVec3::new(0.0, 0.0, 300.0), ..s };
+        let axis_start = DAffine3 {
+            translation: DVec3::new(0.0, 0.0, 300.0),
+            ..s
+        };
         let plus = correct(&axis_start, DVec3::new(0.0, 1.0, 300.0));
         let minus = correct(&axis_start, DVec3::new(0.0, -1.0, 300.0));
         assert_eq!(plus.case, CorrectionCase::Normal);
         assert_eq!(minus.case, CorrectionCase::Antiparallel);
-        assert!((degrees(plus.delta_rad) - 90.0).abs() < 1e-9 && (degrees(minus.delta_rad) - 90.0).abs() < 1e-9);
+        assert!(
+            (degrees(plus.delta_rad) - 90.0).abs() < 1e-9
+                && (degrees(minus.delta_rad) - 90.0).abs() < 1e-9
+        );
         assert!(minus.residual_target_mm().abs() < 1e-9 && plus.residual_target_mm().abs() < 1e-9);
     }
 
     #[test]
     fn only_six_elements_change() {
-        let s = forward(&Geometry::default(), &Joints::from_deg([10.0, 50.0, -40.0, -30.0, 25.0]).unwrap());
+        let s = forward(
+            &Geometry::default(),
+            &Joints::from_deg([10.0, 50.0, -40.0, -30.0, 25.0]).unwrap(),
+        );
         let c = correct(&s, s.translation + DVec3::new(5.0, 30.0, -7.0));
-        let (before, after) = (frame_rows(&c.frame_uncorrected), frame_rows(&c.frame_target));
+        let (before, after) = (
+            frame_rows(&c.frame_uncorrected),
+            frame_rows(&c.frame_target),
+        );
         for r in 0..3 {
             for col in 0..4 {
                 let changed = (before[r][col] - after[r][col]).abs() > 1e-15;
@@ -374,9 +439,13 @@ mod tests {
         // Near θ3 = 0 the (out-of-range) up elbow can be nearer than the down one: the jog must
         // still take the in-range down elbow of the same branch.
         let robot = Robot::default();
-        for (start, axis, step_mm) in [([0.0, 30.0, 0.0, -30.0, 0.0], Axis::Z, -1.0), ([0.0, 10.0, 0.0, 0.0, 0.0], Axis::Z, -1.0)] {
+        for (start, axis, step_mm) in [
+            ([0.0, 30.0, 0.0, -30.0, 0.0], Axis::Z, -1.0),
+            ([0.0, 10.0, 0.0, 0.0, 0.0], Axis::Z, -1.0),
+        ] {
             let from = Joints::from_deg(start).unwrap();
-            let jog = plan_xyz_jog(&robot, &from, axis, step_mm).unwrap_or_else(|e| panic!("{start:?}: {e}"));
+            let jog = plan_xyz_jog(&robot, &from, axis, step_mm)
+                .unwrap_or_else(|e| panic!("{start:?}: {e}"));
             assert!(jog.target.deg()[2] < 0.0, "{:?}", jog.target.deg());
         }
     }

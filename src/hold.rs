@@ -16,8 +16,8 @@
 //! along the path), and the look-ahead also checks the speed limit ahead, where g may be larger
 //! (near a stretched elbow it grows without bound).
 
-use crate::correction::{plan_xyz_jog, Axis, Correction};
-use crate::kinematics::{IkResult, JointOutOfLimit, Joints, Robot, JOINT_COUNT};
+use crate::correction::{Axis, Correction, plan_xyz_jog};
+use crate::kinematics::{IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot};
 use crate::motion::MotionLimits;
 use crate::refusal::Refusal;
 
@@ -71,10 +71,17 @@ pub enum HoldEnd {
 }
 
 /// One control period of a hold.
+// `Moved` carries the increment's correction and IK for the readouts; boxing them would allocate
+// every period of every hold to save a move of a few hundred bytes.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum HoldStep {
     /// The arm moved to `joints` (for an XYZ hold: with the Δ correction and IK of the increment).
-    Moved { joints: Joints, correction: Option<Correction>, ik: Option<IkResult> },
+    Moved {
+        joints: Joints,
+        correction: Option<Correction>,
+        ik: Option<IkResult>,
+    },
     /// The hold is over; the arm rests at the joints of the last `Moved`.
     Ended(HoldEnd),
 }
@@ -162,30 +169,53 @@ impl HoldJog {
     /// Whether the last period's motion is small enough to stop within one period.
     fn can_stop_now(&self, settings: &HoldSettings) -> bool {
         let h2 = HOLD_PERIOD_SECS * HOLD_PERIOD_SECS;
-        (0..JOINT_COUNT).all(|i| self.last_delta[i].abs() <= settings.limits.max_accel_rad_s2[i] * h2 * (1.0 + 1e-9))
+        (0..JOINT_COUNT).all(|i| {
+            self.last_delta[i].abs() <= settings.limits.max_accel_rad_s2[i] * h2 * (1.0 + 1e-9)
+        })
     }
 
     fn end(&mut self, why: HoldEnd) -> HoldStep {
         HoldStep::Ended(self.blocked.take().unwrap_or(why))
     }
 
-    fn advance_joint(&mut self, i: usize, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+    fn advance_joint(
+        &mut self,
+        i: usize,
+        robot: &Robot,
+        joints: &Joints,
+        settings: &HoldSettings,
+    ) -> HoldStep {
         let h = HOLD_PERIOD_SECS;
         let a = settings.limits.max_accel_rad_s2[i];
         let v_max = settings.limits.max_speed_rad_s[i] * settings.joint_speed_fraction;
         let q = joints.get(i);
-        let bound = if self.sign > 0.0 { robot.limits.max_rad[i] } else { robot.limits.min_rad[i] };
+        let bound = if self.sign > 0.0 {
+            robot.limits.max_rad[i]
+        } else {
+            robot.limits.min_rad[i]
+        };
         let free = ((bound - q) * self.sign).max(0.0);
         let v_brake = brake_speed(a, free);
         let wanted = if self.releasing { 0.0 } else { v_max };
-        let v = wanted.clamp(self.speed - a * h, self.speed + a * h).min(v_brake).max(0.0);
-        if v * h <= STOP_EPS * 1e-3 && (self.releasing || free <= STOP_EPS) && self.can_stop_now(settings) {
+        let v = wanted
+            .clamp(self.speed - a * h, self.speed + a * h)
+            .min(v_brake)
+            .max(0.0);
+        if v * h <= STOP_EPS * 1e-3
+            && (self.releasing || free <= STOP_EPS)
+            && self.can_stop_now(settings)
+        {
             let [min_deg, max_deg] = robot.limits.range_deg(i);
             let bound_deg = if self.sign > 0.0 { max_deg } else { min_deg };
             let why = if self.releasing {
                 HoldEnd::Released
             } else {
-                HoldEnd::AtLimit(JointOutOfLimit { joint: i + 1, value_deg: bound_deg, min_deg, max_deg })
+                HoldEnd::AtLimit(JointOutOfLimit {
+                    joint: i + 1,
+                    value_deg: bound_deg,
+                    min_deg,
+                    max_deg,
+                })
             };
             return self.end(why);
         }
@@ -196,29 +226,45 @@ impl HoldJog {
             rad[i] = bound; // rounding of the last braking period
         }
         let next = Joints::from_rad(rad).unwrap_or(*joints);
-        HoldStep::Moved { joints: next, correction: None, ik: None }
+        HoldStep::Moved {
+            joints: next,
+            correction: None,
+            ik: None,
+        }
     }
 
-    fn advance_axis(&mut self, axis: Axis, robot: &Robot, joints: &Joints, settings: &HoldSettings) -> HoldStep {
+    fn advance_axis(
+        &mut self,
+        axis: Axis,
+        robot: &Robot,
+        joints: &Joints,
+        settings: &HoldSettings,
+    ) -> HoldStep {
         let h = HOLD_PERIOD_SECS;
         let s = self.speed;
         let rates = |from: &Joints| -> Result<(Joints, [f64; JOINT_COUNT]), Refusal> {
             let probe = plan_xyz_jog(robot, from, axis, self.sign * PROBE_MM)?;
             let (a, b) = (from.rad(), probe.target.rad());
-            Ok((probe.target, std::array::from_fn(|i| (b[i] - a[i]).abs() / PROBE_MM)))
+            Ok((
+                probe.target,
+                std::array::from_fn(|i| (b[i] - a[i]).abs() / PROBE_MM),
+            ))
         };
         // The path's speed and acceleration caps from every joint's limits and its rate g_i.
         let caps = |g: &[f64; JOINT_COUNT]| -> (f64, f64) {
-            (0..JOINT_COUNT).fold((settings.tcp_speed_mm_s, settings.tcp_accel_mm_s2), |(v, a), i| {
-                if g[i] <= 0.0 {
-                    (v, a)
-                } else {
-                    (
-                        v.min(settings.limits.max_speed_rad_s[i] / g[i]),
-                        a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
-                    )
-                }
-            })
+            (0..JOINT_COUNT).fold(
+                (settings.tcp_speed_mm_s, settings.tcp_accel_mm_s2),
+                |(v, a), i| {
+                    if g[i] <= 0.0 {
+                        (v, a)
+                    } else {
+                        (
+                            v.min(settings.limits.max_speed_rad_s[i] / g[i]),
+                            a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
+                        )
+                    }
+                },
+            )
         };
         let g = match rates(joints) {
             Ok((_, g)) => g,
@@ -259,9 +305,20 @@ impl HoldJog {
                 }
             }
         }
-        let wanted = if self.releasing { 0.0 } else { settings.tcp_speed_mm_s };
-        let v = wanted.clamp(s - a_cap * h, s + a_cap * h).min(v_cap).min(v_brake).max(0.0);
-        if v * h <= STOP_EPS && self.can_stop_now(settings) && (self.releasing || self.blocked.is_some()) {
+        let wanted = if self.releasing {
+            0.0
+        } else {
+            settings.tcp_speed_mm_s
+        };
+        let v = wanted
+            .clamp(s - a_cap * h, s + a_cap * h)
+            .min(v_cap)
+            .min(v_brake)
+            .max(0.0);
+        if v * h <= STOP_EPS
+            && self.can_stop_now(settings)
+            && (self.releasing || self.blocked.is_some())
+        {
             return self.end(HoldEnd::Released);
         }
         // The caps came from g here; g changes over the period (fast near a stretched elbow), so
@@ -292,13 +349,18 @@ impl HoldJog {
             jog = plan_xyz_jog(robot, joints, axis, self.sign * v * h);
         }
         let breach = |jog: &Result<crate::correction::XyzJog, Refusal>| -> f64 {
-            let Ok(planned) = jog else { return f64::INFINITY };
+            let Ok(planned) = jog else {
+                return f64::INFINITY;
+            };
             let (from, to) = (joints.rad(), planned.target.rad());
             (0..JOINT_COUNT).fold(0.0, |worst: f64, i| {
                 let delta = to[i] - from[i];
                 worst
                     .max(delta.abs() / (settings.limits.max_speed_rad_s[i] * h))
-                    .max((delta - self.last_delta[i]).abs() / (settings.limits.max_accel_rad_s2[i] * h * h))
+                    .max(
+                        (delta - self.last_delta[i]).abs()
+                            / (settings.limits.max_accel_rad_s2[i] * h * h),
+                    )
             })
         };
         let mut worst = breach(&jog);
@@ -319,7 +381,11 @@ impl HoldJog {
         match jog {
             Ok(jog) => {
                 self.speed = v;
-                HoldStep::Moved { joints: jog.target, correction: Some(jog.correction), ik: Some(jog.ik) }
+                HoldStep::Moved {
+                    joints: jog.target,
+                    correction: Some(jog.correction),
+                    ik: Some(jog.ik),
+                }
             }
             Err(refusal) => {
                 self.blocked.get_or_insert(HoldEnd::Blocked(refusal));

@@ -122,7 +122,11 @@ impl JointOutOfLimit {
 
     /// The violated bound, degrees.
     pub fn bound_deg(&self) -> f64 {
-        if self.above() { self.max_deg } else { self.min_deg }
+        if self.above() {
+            self.max_deg
+        } else {
+            self.min_deg
+        }
     }
 
     /// The value for a message, with as many decimals as it takes to show that it is beyond the
@@ -134,18 +138,30 @@ impl JointOutOfLimit {
     /// The excess for a message: three decimals, or scientific notation below 0.001° (never "0.000°").
     pub fn excess_text(&self) -> String {
         let e = self.excess_deg();
-        if e >= 5e-4 { format!("{e:.3}") } else { format!("{e:.1e}") }
+        if e >= 5e-4 {
+            format!("{e:.3}")
+        } else {
+            format!("{e:.1e}")
+        }
     }
 
     fn decimals(&self) -> usize {
         let e = self.excess_deg();
-        if e >= 5e-4 { 3 } else { ((-e.log10()).ceil() as usize + 1).clamp(3, 15) }
+        if e >= 5e-4 {
+            3
+        } else {
+            ((-e.log10()).ceil() as usize + 1).clamp(3, 15)
+        }
     }
 }
 
 impl fmt::Display for JointOutOfLimit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let side = if self.above() { "above its maximum" } else { "below its minimum" };
+        let side = if self.above() {
+            "above its maximum"
+        } else {
+            "below its minimum"
+        };
         write!(
             f,
             "J{} would be at {}°, {}° {} of {}° (range {}° … {}°)",
@@ -163,7 +179,11 @@ impl fmt::Display for JointOutOfLimit {
 /// A configured angle for a message: one decimal, more only if the value needs them.
 pub fn deg_text(deg: f64) -> String {
     let one = format!("{deg:.1}");
-    if (one.parse::<f64>().unwrap_or(f64::NAN) - deg).abs() < 1e-9 { one } else { format!("{deg}") }
+    if (one.parse::<f64>().unwrap_or(f64::NAN) - deg).abs() < 1e-9 {
+        one
+    } else {
+        format!("{deg}")
+    }
 }
 
 /// Degrees from radians, rounded to 10⁻⁹° so that a range configured as −30° reads −30, not
@@ -193,12 +213,17 @@ impl JointLimits {
 
     /// The range of joint `index` (0-based) in degrees, as configured: [min, max].
     pub fn range_deg(&self, index: usize) -> [f64; 2] {
-        [configured_deg(self.min_rad[index]), configured_deg(self.max_rad[index])]
+        [
+            configured_deg(self.min_rad[index]),
+            configured_deg(self.max_rad[index]),
+        ]
     }
 
     /// `joints` with every angle clamped into its range.
     pub fn clamp(&self, joints: &Joints) -> Joints {
-        Joints { rad: std::array::from_fn(|i| joints.rad[i].clamp(self.min_rad[i], self.max_rad[i])) }
+        Joints {
+            rad: std::array::from_fn(|i| joints.rad[i].clamp(self.min_rad[i], self.max_rad[i])),
+        }
     }
 
     /// `Ok` when every joint is within its range.
@@ -232,7 +257,9 @@ impl fmt::Display for NotFinite {
 
 impl Joints {
     /// All zero: the arm stretched horizontally along +x.
-    pub const ZERO: Self = Self { rad: [0.0; JOINT_COUNT] };
+    pub const ZERO: Self = Self {
+        rad: [0.0; JOINT_COUNT],
+    };
 
     /// From radians.
     ///
@@ -287,7 +314,11 @@ impl Joints {
 
     /// Squared joint-space distance (radians²), used to rank solutions.
     pub fn distance_sq(&self, other: &Joints) -> f64 {
-        self.rad.iter().zip(other.rad.iter()).map(|(a, b)| (a - b) * (a - b)).sum()
+        self.rad
+            .iter()
+            .zip(other.rad.iter())
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum()
     }
 }
 
@@ -296,13 +327,20 @@ pub fn frame_rows(base_from_tool: &DAffine3) -> [[f64; 4]; 3] {
     let m = base_from_tool.matrix3;
     let p = base_from_tool.translation;
     let (n, o, a) = (m.x_axis, m.y_axis, m.z_axis);
-    [[n.x, o.x, a.x, p.x], [n.y, o.y, a.y, p.y], [n.z, o.z, a.z, p.z]]
+    [
+        [n.x, o.x, a.x, p.x],
+        [n.y, o.y, a.y, p.y],
+        [n.z, o.z, a.z, p.z],
+    ]
 }
 
 /// A pose `base_from_tool` from the task's 3×4 frame rows (no validation: see [`validate_frame`]).
 pub fn affine_from_rows(rows: &[[f64; 4]; 3]) -> DAffine3 {
     let col = |j: usize| DVec3::new(rows[0][j], rows[1][j], rows[2][j]);
-    DAffine3 { matrix3: DMat3::from_cols(col(0), col(1), col(2)), translation: col(3) }
+    DAffine3 {
+        matrix3: DMat3::from_cols(col(0), col(1), col(2)),
+        translation: col(3),
+    }
 }
 
 /// The 5-axis (degeneracy) residual S(2,3)·S(1,4) − S(1,3)·S(2,4) = a_y·p_x − a_x·p_y, in mm.
@@ -346,7 +384,14 @@ impl fmt::Display for FrameInvalid {
                 f,
                 "invalid frame: n, o, a are not an orthonormal right-handed basis (deviation {deviation:.3e}, allowed {ORTHONORMAL_TOL:.0e})"
             ),
-            Self::Degenerate { residual_mm, angle_rad, position_change_mm, rotation_change_rad, position_precision_mm, rotation_precision } => write!(
+            Self::Degenerate {
+                residual_mm,
+                angle_rad,
+                position_change_mm,
+                rotation_change_rad,
+                position_precision_mm,
+                rotation_precision,
+            } => write!(
                 f,
                 "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {}°, more than the frame's precision ({} mm, {:.0e})",
                 angle_rad.to_degrees(),
@@ -362,7 +407,11 @@ impl fmt::Display for FrameInvalid {
 
 /// A number for a message: six decimals, or scientific notation when that would hide it or run long.
 pub fn sci_text(x: f64) -> String {
-    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) { format!("{x:.6}") } else { format!("{x:.3e}") }
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.3e}")
+    }
 }
 
 /// How far a frame was from the nearest frame the RM-501 can take, which [`inverse`] solves
@@ -409,14 +458,17 @@ pub fn position_precision_mm(p: DVec3, precision: f64) -> f64 {
 ///
 /// # Errors
 /// [`FrameInvalid`] with the reason and the figures.
-pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffine3, FrameProjection), FrameInvalid> {
+pub fn project_frame(
+    base_from_tool: &DAffine3,
+    precision: f64,
+) -> Result<(DAffine3, FrameProjection), FrameInvalid> {
     let m = base_from_tool.matrix3;
     let p = base_from_tool.translation;
     if !(m.is_finite() && p.is_finite()) {
         return Err(FrameInvalid::NotFinite);
     }
     let deviation = orthonormality_deviation(&m);
-    if !(deviation <= ORTHONORMAL_TOL) {
+    if deviation.is_nan() || deviation > ORTHONORMAL_TOL {
         return Err(FrameInvalid::NotOrthonormal { deviation });
     }
     let mut r = m;
@@ -441,13 +493,22 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
     };
     let reduced = p0_len <= sigma_p && a0_len <= sigma_r;
     let (p_new, a_new) = if reduced {
-        (DVec3::new(0.0, 0.0, p.z), DVec3::new(0.0, 0.0, a.z.signum()))
+        (
+            DVec3::new(0.0, 0.0, p.z),
+            DVec3::new(0.0, 0.0, a.z.signum()),
+        )
     } else {
         // Doubled angles: a line at ψ (mod π) is the vector at 2ψ; the weighted sum's angle is the
         // least-squares fit of Σ w·sin²(ψ − ψ_i).
-        let doubled = |v: DVec2, sigma: f64| DVec2::new(v.x * v.x - v.y * v.y, 2.0 * v.x * v.y) / (sigma * sigma);
+        let doubled = |v: DVec2, sigma: f64| {
+            DVec2::new(v.x * v.x - v.y * v.y, 2.0 * v.x * v.y) / (sigma * sigma)
+        };
         let sum = doubled(p0, sigma_p) + doubled(a0, sigma_r);
-        let psi = if sum == DVec2::ZERO { p0.y.atan2(p0.x) } else { 0.5 * sum.y.atan2(sum.x) };
+        let psi = if sum == DVec2::ZERO {
+            p0.y.atan2(p0.x)
+        } else {
+            0.5 * sum.y.atan2(sum.x)
+        };
         let u = DVec2::new(psi.cos(), psi.sin());
         let p0_new = u * p0.dot(u);
         let a0_new = u * a0.dot(u);
@@ -479,7 +540,10 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
             rotation_precision: sigma_r,
         });
     }
-    let rotation_change = (r_new - m).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let rotation_change = (r_new - m)
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
     let projection = FrameProjection {
         orthonormality_deviation: deviation,
         degeneracy_residual_mm,
@@ -491,13 +555,22 @@ pub fn project_frame(base_from_tool: &DAffine3, precision: f64) -> Result<(DAffi
         position_precision_mm: sigma_p,
         rotation_precision: sigma_r,
     };
-    Ok((DAffine3 { matrix3: r_new, translation: p_new }, projection))
+    Ok((
+        DAffine3 {
+            matrix3: r_new,
+            translation: p_new,
+        },
+        projection,
+    ))
 }
 
 /// Largest |RᵀR − I| element or |det R − 1|.
 fn orthonormality_deviation(m: &DMat3) -> f64 {
     let gram = m.transpose() * *m - DMat3::IDENTITY;
-    let deviation = gram.to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let deviation = gram
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
     deviation.max((m.determinant() - 1.0).abs())
 }
 
@@ -543,14 +616,22 @@ pub fn link_frames(geometry: &Geometry, joints: &Joints) -> LinkFrames {
     let pitch = |angle: f64| DAffine3::from_rotation_y(-angle);
     let along_x = |len: f64| DAffine3::from_translation(DVec3::new(len, 0.0, 0.0));
     let waist = DAffine3::from_rotation_z(t1);
-    let shoulder =
-        waist * DAffine3::from_translation(DVec3::new(0.0, 0.0, geometry.base_to_shoulder_mm)) * pitch(t2);
+    let shoulder = waist
+        * DAffine3::from_translation(DVec3::new(0.0, 0.0, geometry.base_to_shoulder_mm))
+        * pitch(t2);
     let elbow = shoulder * along_x(geometry.upper_arm_mm) * pitch(t3);
     let wrist = elbow * along_x(geometry.forearm_mm) * pitch(t4);
     let rolled_axes = DAffine3::from_rotation_x(t5) * DAffine3::from_mat3(WRIST_FROM_TOOL_AXES);
     let flange = wrist * along_x(geometry.wrist_to_flange_mm) * rolled_axes;
     let tool = wrist * along_x(geometry.tool_mm) * rolled_axes;
-    LinkFrames { waist, shoulder, elbow, wrist, flange, tool }
+    LinkFrames {
+        waist,
+        shoulder,
+        elbow,
+        wrist,
+        flange,
+        tool,
+    }
 }
 
 /// Forward kinematics (*Vorwärtsrechnung*): joints → pose `base_from_tool` in closed form
@@ -568,14 +649,22 @@ pub fn forward(geometry: &Geometry, joints: &Joints) -> DAffine3 {
     let (s1, c1) = t1.sin_cos();
     let (s5, c5) = t5.sin_cos();
     let (sp, cp) = phi.sin_cos();
-    let Geometry { base_to_shoulder_mm: d1, upper_arm_mm: a2, forearm_mm: a3, tool_mm: d5, .. } =
-        *geometry;
+    let Geometry {
+        base_to_shoulder_mm: d1,
+        upper_arm_mm: a2,
+        forearm_mm: a3,
+        tool_mm: d5,
+        ..
+    } = *geometry;
     let r = a2 * t2.cos() + a3 * (t2 + t3).cos() + d5 * cp;
     let z = d1 + a2 * t2.sin() + a3 * (t2 + t3).sin() + d5 * sp;
     let a = DVec3::new(c1 * cp, s1 * cp, sp);
     let n = DVec3::new(-c1 * sp * c5 + s1 * s5, -s1 * sp * c5 - c1 * s5, cp * c5);
     let o = DVec3::new(c1 * sp * s5 + s1 * c5, s1 * sp * s5 - c1 * c5, -cp * s5);
-    DAffine3 { matrix3: DMat3::from_cols(n, o, a), translation: DVec3::new(c1 * r, s1 * r, z) }
+    DAffine3 {
+        matrix3: DMat3::from_cols(n, o, a),
+        translation: DVec3::new(c1 * r, s1 * r, z),
+    }
 }
 
 /// The robot as the kinematics see it: geometry and joint ranges.
@@ -596,7 +685,11 @@ impl Robot {
     ///
     /// # Errors
     /// [`FrameInvalid`] as [`inverse`].
-    pub fn inverse(&self, base_from_tool: &DAffine3, current: Option<&Joints>) -> Result<IkResult, FrameInvalid> {
+    pub fn inverse(
+        &self,
+        base_from_tool: &DAffine3,
+        current: Option<&Joints>,
+    ) -> Result<IkResult, FrameInvalid> {
         inverse(&self.geometry, &self.limits, base_from_tool, current)
     }
 
@@ -604,8 +697,18 @@ impl Robot {
     ///
     /// # Errors
     /// [`FrameInvalid`] as [`inverse`].
-    pub fn inverse_computed(&self, base_from_tool: &DAffine3, current: Option<&Joints>) -> Result<IkResult, FrameInvalid> {
-        inverse_with_precision(&self.geometry, &self.limits, base_from_tool, current, COMPUTED_FRAME_PRECISION)
+    pub fn inverse_computed(
+        &self,
+        base_from_tool: &DAffine3,
+        current: Option<&Joints>,
+    ) -> Result<IkResult, FrameInvalid> {
+        inverse_with_precision(
+            &self.geometry,
+            &self.limits,
+            base_from_tool,
+            current,
+            COMPUTED_FRAME_PRECISION,
+        )
     }
 }
 
@@ -683,7 +786,11 @@ impl IkKind {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum NoSolution {
     /// The wrist point is out of the arm's reach (|c3| > 1).
-    Unreachable { wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64 },
+    Unreachable {
+        wrist_distance_mm: f64,
+        min_reach_mm: f64,
+        max_reach_mm: f64,
+    },
     /// Geometric solutions exist but each violates a joint limit; this is the one the nearest
     /// solution with the reachable elbow (θ3 ≤ 0) violates.
     JointOutOfLimit(JointOutOfLimit),
@@ -692,7 +799,11 @@ pub enum NoSolution {
 impl fmt::Display for NoSolution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
+            Self::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm,
+                max_reach_mm,
+            } => {
                 let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
                 write!(
                     f,
@@ -721,7 +832,11 @@ pub fn reach_gap_mm(wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64
 /// A small length for a message: four decimals, or scientific notation below 0.1 µm (so a gap of
 /// nanometres never reads as "0.0000 mm").
 pub fn small_mm_text(mm: f64) -> String {
-    if mm.abs() >= 1e-4 || mm == 0.0 { format!("{mm:.4}") } else { format!("{mm:.1e}") }
+    if mm.abs() >= 1e-4 || mm == 0.0 {
+        format!("{mm:.4}")
+    } else {
+        format!("{mm:.1e}")
+    }
 }
 
 /// The result of the Rückwärtsrechnung for a valid frame (the task's `T_RW_LOESUNG`).
@@ -750,10 +865,22 @@ impl IkResult {
 /// range: a move then needs a full wrist turn and is refused (naming J5).
 pub fn nearest_roll(t5: f64, current_rad: f64, limits: &JointLimits) -> f64 {
     // Unchanged when already within half a turn (no rounding of the common case).
-    let near = if (t5 - current_rad).abs() <= std::f64::consts::PI { t5 } else { nearest_turn(t5, current_rad) };
-    let other = if near > current_rad { near - 2.0 * std::f64::consts::PI } else { near + 2.0 * std::f64::consts::PI };
+    let near = if (t5 - current_rad).abs() <= std::f64::consts::PI {
+        t5
+    } else {
+        nearest_turn(t5, current_rad)
+    };
+    let other = if near > current_rad {
+        near - 2.0 * std::f64::consts::PI
+    } else {
+        near + 2.0 * std::f64::consts::PI
+    };
     let tie = ((near - current_rad).abs() - std::f64::consts::PI).abs() <= 1e-9;
-    if tie && !in_range(limits, 4, near) && in_range(limits, 4, other) { other } else { near }
+    if tie && !in_range(limits, 4, near) && in_range(limits, 4, other) {
+        other
+    } else {
+        near
+    }
 }
 
 /// The representative of θ5 + k·360° within the J5 range (the one nearest `reference` if several
@@ -765,7 +892,11 @@ fn roll_in_range(t5: f64, reference_rad: f64, limits: &JointLimits) -> f64 {
     [t5, t5 - tau, t5 + tau]
         .into_iter()
         .filter(|&v| in_range(limits, 4, v))
-        .min_by(|x, y| (x - reference_rad).abs().total_cmp(&(y - reference_rad).abs()))
+        .min_by(|x, y| {
+            (x - reference_rad)
+                .abs()
+                .total_cmp(&(y - reference_rad).abs())
+        })
         .unwrap_or(t5)
 }
 
@@ -820,7 +951,10 @@ fn settle(
             // θ4 on its bound with the pitch φ kept: the forearm points at φ − θ4, so the elbow is
             // the wrist point less the forearm, and θ2, θ3 follow from it.
             let forearm = wrap_pi(plane.phi - clamp(3, t4));
-            let (er, ez) = (plane.r_w - a3 * forearm.cos(), plane.z_w - a3 * forearm.sin());
+            let (er, ez) = (
+                plane.r_w - a3 * forearm.cos(),
+                plane.z_w - a3 * forearm.sin(),
+            );
             t2 = ez.atan2(er);
             t3 = wrap_pi(forearm - t2);
         }
@@ -828,7 +962,9 @@ fn settle(
     // θ4 last, from the final θ2 and θ3, so the pitch is kept unless θ4 itself must move.
     let (t2, t3) = (clamp(1, t2), clamp(2, t3));
     let t4 = clamp(3, wrap_pi(plane.phi - t2 - t3));
-    let joints = Joints { rad: [clamp(0, t1), t2, t3, t4, clamp(4, t5)] };
+    let joints = Joints {
+        rad: [clamp(0, t1), t2, t3, t4, clamp(4, t5)],
+    };
     let (sigma_p, sigma_r) = precision;
     let fits = |j: &Joints| {
         let miss = pose_miss(geometry, j, frame);
@@ -845,21 +981,33 @@ fn settle(
 /// How far the pose of `joints` is from `frame`: TCP distance (mm) and largest rotation element.
 pub fn pose_miss(geometry: &Geometry, joints: &Joints, frame: &DAffine3) -> (f64, f64) {
     let fk = forward(geometry, joints);
-    let rotation = (fk.matrix3 - frame.matrix3).to_cols_array().iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let rotation = (fk.matrix3 - frame.matrix3)
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
     ((fk.translation - frame.translation).length(), rotation)
 }
 
 /// Bound-constrained Gauss–Newton (damped, projected onto the joint box) on the pose error of
 /// `start` against `frame`, in units of the precision. Four steps at most; used only for solutions
 /// that are out of range by a rounding amount on several bounds.
-fn polish(start: Joints, geometry: &Geometry, limits: &JointLimits, frame: &DAffine3, precision: (f64, f64)) -> Joints {
+fn polish(
+    start: Joints,
+    geometry: &Geometry,
+    limits: &JointLimits,
+    frame: &DAffine3,
+    precision: (f64, f64),
+) -> Joints {
     let (sigma_p, sigma_r) = precision;
     let error = |j: &Joints| -> [f64; 6] {
         let fk = forward(geometry, j);
         let dp = (fk.translation - frame.translation) / sigma_p;
         let m = (fk.matrix3, frame.matrix3);
         // Small rotation taking the target's axes to the reached ones.
-        let dr = (m.1.x_axis.cross(m.0.x_axis) + m.1.y_axis.cross(m.0.y_axis) + m.1.z_axis.cross(m.0.z_axis)) * (0.5 / sigma_r);
+        let dr = (m.1.x_axis.cross(m.0.x_axis)
+            + m.1.y_axis.cross(m.0.y_axis)
+            + m.1.z_axis.cross(m.0.z_axis))
+            * (0.5 / sigma_r);
         [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z]
     };
     let norm2 = |e: &[f64; 6]| e.iter().map(|v| v * v).sum::<f64>();
@@ -910,7 +1058,11 @@ fn polish(start: Joints, geometry: &Geometry, limits: &JointLimits, frame: &DAff
 }
 
 /// Solves (JᵀJ + λ)Δ = −Jᵀe for the joints not `held` (Δ = 0 for those), by Gaussian elimination.
-fn solve_normal(jac: &[[f64; JOINT_COUNT]; 6], e: &[f64; 6], held: &[bool; JOINT_COUNT]) -> [f64; JOINT_COUNT] {
+fn solve_normal(
+    jac: &[[f64; JOINT_COUNT]; 6],
+    e: &[f64; 6],
+    held: &[bool; JOINT_COUNT],
+) -> [f64; JOINT_COUNT] {
     let mut a = [[0.0; JOINT_COUNT + 1]; JOINT_COUNT];
     for i in 0..JOINT_COUNT {
         if held[i] {
@@ -926,16 +1078,19 @@ fn solve_normal(jac: &[[f64; JOINT_COUNT]; 6], e: &[f64; 6], held: &[bool; JOINT
         a[i][JOINT_COUNT] = -(0..6).map(|r| jac[r][i] * e[r]).sum::<f64>();
     }
     for col in 0..JOINT_COUNT {
-        let pivot = (col..JOINT_COUNT).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs())).unwrap_or(col);
+        let pivot = (col..JOINT_COUNT)
+            .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
+            .unwrap_or(col);
         a.swap(col, pivot);
         if a[col][col].abs() < 1e-300 {
             return [0.0; JOINT_COUNT];
         }
-        for row in 0..JOINT_COUNT {
+        let pivot_row = a[col];
+        for (row, values) in a.iter_mut().enumerate() {
             if row != col {
-                let f = a[row][col] / a[col][col];
-                for k in col..=JOINT_COUNT {
-                    a[row][k] -= f * a[col][k];
+                let f = values[col] / pivot_row[col];
+                for (x, p) in values[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * p;
                 }
             }
         }
@@ -1010,8 +1165,13 @@ pub fn inverse_with_precision(
     } else {
         current.map_or(0.0, |c| c.rad[0])
     };
-    let Geometry { base_to_shoulder_mm: d1, upper_arm_mm: a2, forearm_mm: a3, tool_mm: d5, .. } =
-        *geometry;
+    let Geometry {
+        base_to_shoulder_mm: d1,
+        upper_arm_mm: a2,
+        forearm_mm: a3,
+        tool_mm: d5,
+        ..
+    } = *geometry;
 
     // Both waist branches share the wrist height z_w, |r_w|, c3 and the elbow offset β; the back
     // branch mirrors the front one (θ1 + π, φ → π − φ, r_w → −r_w, θ5 + π), so the trigonometry is
@@ -1022,14 +1182,21 @@ pub fn inverse_with_precision(
     let phi_front = a.z.atan2(radial);
     // a = (c1·cφ, s1·cφ, sφ); normalising absorbs rounding of a unit vector.
     let len = norm(a.z, radial);
-    let (sp, cp) = if len > 0.0 { (a.z / len, radial / len) } else { phi_front.sin_cos() };
+    let (sp, cp) = if len > 0.0 {
+        (a.z / len, radial / len)
+    } else {
+        phi_front.sin_cos()
+    };
     let r_w_front = c1 * p.x + s1 * p.y - d5 * cp;
     let z_w = p.z - d1 - d5 * sp;
     let wrist_distance_mm = norm(r_w_front, z_w);
     let c3 = (r_w_front * r_w_front + z_w * z_w - a2 * a2 - a3 * a3) / (2.0 * a2 * a3);
     let (min_reach_mm, max_reach_mm) = ((a2 - a3).abs(), a2 + a3);
     let (reach_gap, _) = reach_gap_mm(wrist_distance_mm, min_reach_mm, max_reach_mm);
-    let precision = (projection.position_precision_mm, projection.rotation_precision);
+    let precision = (
+        projection.position_precision_mm,
+        projection.rotation_precision,
+    );
     let mut solutions = Vec::with_capacity(4);
     if c3.abs() <= 1.0 + C3_CLAMP_TOL || reach_gap <= precision.0 {
         if c3.abs() > 1.0 {
@@ -1053,17 +1220,27 @@ pub fn inverse_with_precision(
                 ),
             };
             let t5 = roll_in_range(t5, roll_reference, limits);
-            let plane = ArmPlane { r_w, z_w, gamma: z_w.atan2(r_w), phi };
+            let plane = ArmPlane {
+                r_w,
+                z_w,
+                gamma: z_w.atan2(r_w),
+                phi,
+            };
             let elbows: &[(Elbow, f64, f64)] = if t3_mag == 0.0 {
                 &[(Elbow::Down, 0.0, 0.0)]
             } else {
-                &[(Elbow::Down, -t3_mag, -beta_up), (Elbow::Up, t3_mag, beta_up)]
+                &[
+                    (Elbow::Down, -t3_mag, -beta_up),
+                    (Elbow::Up, t3_mag, beta_up),
+                ]
             };
             let first = solutions.len();
             for &(elbow, t3, beta) in elbows {
                 let t2 = wrap_pi(plane.gamma - beta);
                 let t4 = wrap_pi(phi - t2 - t3);
-                let joints = Joints { rad: [t1, t2, t3, t4, t5] };
+                let joints = Joints {
+                    rad: [t1, t2, t3, t4, t5],
+                };
                 let violation = limits.violation(&joints);
                 let mut solution = IkSolution {
                     joints,
@@ -1074,25 +1251,29 @@ pub fn inverse_with_precision(
                     miss_position_mm: 0.0,
                     miss_rotation: 0.0,
                 };
-                if violation.is_some_and(|v| v.excess_deg() <= SETTLE_BAND_DEG) {
-                    if let Some((settled, miss)) = settle(joints.rad, &plane, geometry, limits, &frame, precision) {
-                        solution = IkSolution {
-                            joints: settled,
-                            branch,
-                            elbow: Elbow::Down, // θ3 is now within J3's range, θ3 ≤ 0
-                            violation: None,
-                            settled: true,
-                            miss_position_mm: miss.0,
-                            miss_rotation: miss.1,
-                        };
-                    }
+                if violation.is_some_and(|v| v.excess_deg() <= SETTLE_BAND_DEG)
+                    && let Some((settled, miss)) =
+                        settle(joints.rad, &plane, geometry, limits, &frame, precision)
+                {
+                    solution = IkSolution {
+                        joints: settled,
+                        branch,
+                        elbow: Elbow::Down, // θ3 is now within J3's range, θ3 ≤ 0
+                        violation: None,
+                        settled: true,
+                        miss_position_mm: miss.0,
+                        miss_rotation: miss.1,
+                    };
                 }
                 solutions.push(solution);
             }
             // One in-range solution per branch (the elbow bends one way only): when the down elbow
             // is in range and the up elbow settles onto the same pose (a straight arm: |c3| ≈ 1 and
             // the two elbows coincide up to rounding), the up elbow is a duplicate and is dropped.
-            if solutions.len() == first + 2 && solutions[first].within_limits() && solutions[first + 1].settled {
+            if solutions.len() == first + 2
+                && solutions[first].within_limits()
+                && solutions[first + 1].settled
+            {
                 solutions.truncate(first + 1);
             }
         }
@@ -1104,20 +1285,36 @@ pub fn inverse_with_precision(
             .is_some()
             .cmp(&y.violation.is_some())
             .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
-            .then(x.joints.distance_sq(&reference).total_cmp(&y.joints.distance_sq(&reference)))
+            .then(
+                x.joints
+                    .distance_sq(&reference)
+                    .total_cmp(&y.joints.distance_sq(&reference)),
+            )
     });
     let in_limits = solutions.iter().filter(|s| s.within_limits()).count();
     let (kind, reason) = match (in_limits, solutions.first()) {
         (0, None) => (
             IkKind::None,
-            Some(NoSolution::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm }),
+            Some(NoSolution::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm,
+                max_reach_mm,
+            }),
         ),
-        (0, Some(nearest)) => (IkKind::None, nearest.violation.map(NoSolution::JointOutOfLimit)),
+        (0, Some(nearest)) => (
+            IkKind::None,
+            nearest.violation.map(NoSolution::JointOutOfLimit),
+        ),
         _ if reduction => (IkKind::Reduction, None),
         (1, _) => (IkKind::One, None),
         _ => (IkKind::Two, None),
     };
-    Ok(IkResult { kind, solutions, reason, projection })
+    Ok(IkResult {
+        kind,
+        solutions,
+        reason,
+        projection,
+    })
 }
 
 #[cfg(test)]
@@ -1129,11 +1326,18 @@ mod tests {
     #[test]
     fn link_frames_agree_with_closed_form() {
         let g = Geometry::default();
-        for deg in [[0.0; 5], [30.0, 60.0, -60.0, -60.0, 15.0], [-120.0, 95.0, -85.0, 80.0, -170.0]] {
+        for deg in [
+            [0.0; 5],
+            [30.0, 60.0, -60.0, -60.0, 15.0],
+            [-120.0, 95.0, -85.0, 80.0, -170.0],
+        ] {
             let j = Joints::from_deg(deg).unwrap();
             let chain = link_frames(&g, &j).tool;
             let closed = forward(&g, &j);
-            assert!(chain.abs_diff_eq(closed, 1e-9), "{deg:?}: {chain:?} vs {closed:?}");
+            assert!(
+                chain.abs_diff_eq(closed, 1e-9),
+                "{deg:?}: {chain:?} vs {closed:?}"
+            );
         }
     }
 }

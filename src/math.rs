@@ -29,7 +29,11 @@ pub enum MathError {
     /// `WURZEL_ERROR`: the radicand is below `−tolerance`.
     NegativeRadicand { value: f64, tolerance: f64 },
     /// `ATAN2_ERROR`: numerator and denominator are both within `tolerance` of 0.
-    Atan2Undefined { numerator: f64, denominator: f64, tolerance: f64 },
+    Atan2Undefined {
+        numerator: f64,
+        denominator: f64,
+        tolerance: f64,
+    },
     /// An argument was NaN or infinite.
     NotFinite,
 }
@@ -40,7 +44,11 @@ impl fmt::Display for MathError {
             Self::NegativeRadicand { value, tolerance } => {
                 write!(f, "square root of {value} (below −{tolerance})")
             }
-            Self::Atan2Undefined { numerator, denominator, tolerance } => write!(
+            Self::Atan2Undefined {
+                numerator,
+                denominator,
+                tolerance,
+            } => write!(
                 f,
                 "atan2({numerator}, {denominator}) is undefined: both are within {tolerance} of 0"
             ),
@@ -84,7 +92,11 @@ pub fn atan2_tol(numerator: f64, denominator: f64, tolerance: f64) -> Result<f64
         return Err(MathError::NotFinite);
     }
     if is_null(numerator, tolerance) && is_null(denominator, tolerance) {
-        return Err(MathError::Atan2Undefined { numerator, denominator, tolerance });
+        return Err(MathError::Atan2Undefined {
+            numerator,
+            denominator,
+            tolerance,
+        });
     }
     Ok(numerator.atan2(denominator))
 }
@@ -122,7 +134,10 @@ mod tests {
     fn wurzel_semantics() {
         assert_eq!(sqrt_tol(4.0, 1e-9), Ok(2.0));
         assert_eq!(sqrt_tol(-1e-10, 1e-9), Ok(0.0));
-        assert!(matches!(sqrt_tol(-1e-3, 1e-9), Err(MathError::NegativeRadicand { .. })));
+        assert!(matches!(
+            sqrt_tol(-1e-3, 1e-9),
+            Err(MathError::NegativeRadicand { .. })
+        ));
         assert_eq!(sqrt_tol(f64::NAN, 1e-9), Err(MathError::NotFinite));
     }
 
@@ -130,7 +145,10 @@ mod tests {
     fn atan2_semantics() {
         assert!((atan2_tol(0.0, -1.0, 1e-9).unwrap() - PI).abs() < 1e-15);
         assert!(atan2_tol(1e-10, -1e-10, 1e-9).is_err());
-        assert_eq!(atan2_tol(f64::INFINITY, 1.0, 1e-9), Err(MathError::NotFinite));
+        assert_eq!(
+            atan2_tol(f64::INFINITY, 1.0, 1e-9),
+            Err(MathError::NotFinite)
+        );
     }
 
     #[test]

@@ -7,7 +7,7 @@
 //! acceleration. The joint ranges form a box, so a straight line between two in-range vectors stays
 //! in range the whole way. Time is an input (`t_secs`); nothing here reads a clock.
 
-use crate::kinematics::{Joints, JOINT_COUNT};
+use crate::kinematics::{JOINT_COUNT, Joints};
 use serde::Serialize;
 
 /// Smallest speed override, percent.
@@ -152,8 +152,12 @@ impl JointMove {
     /// Path parameter s(t) ∈ [0, 1]; 0 before the start, 1 from the end on.
     pub fn progress(&self, t_secs: f64) -> f64 {
         let total = self.duration_secs;
-        if !(t_secs > 0.0) || total <= 0.0 {
-            return if total <= 0.0 && t_secs >= 0.0 { 1.0 } else { 0.0 };
+        if (t_secs.is_nan() || t_secs <= 0.0) || total <= 0.0 {
+            return if total <= 0.0 && t_secs >= 0.0 {
+                1.0
+            } else {
+                0.0
+            };
         }
         if t_secs >= total {
             return 1.0;
@@ -173,7 +177,7 @@ impl JointMove {
     /// Path speed ṡ(t) (1/s).
     pub fn path_speed(&self, t_secs: f64) -> f64 {
         let total = self.duration_secs;
-        if !(t_secs > 0.0) || t_secs >= total {
+        if (t_secs.is_nan() || t_secs <= 0.0) || t_secs >= total {
             return 0.0;
         }
         let ta = self.accel_secs;
@@ -211,7 +215,10 @@ impl JointMove {
     pub fn peaks(&self) -> ([f64; JOINT_COUNT], [f64; JOINT_COUNT]) {
         let (a, b) = (self.start.rad(), self.target.rad());
         let d: [f64; JOINT_COUNT] = std::array::from_fn(|i| (b[i] - a[i]).abs());
-        (d.map(|x| x * self.path_speed), d.map(|x| x * self.path_accel))
+        (
+            d.map(|x| x * self.path_speed),
+            d.map(|x| x * self.path_accel),
+        )
     }
 }
 
@@ -235,7 +242,11 @@ mod tests {
             assert!(acc[i] <= limits.max_accel_rad_s2[i] * (1.0 + 1e-12));
         }
         // J2's own time: 80/40 + 40/160 = 2.25 s; J2 binds both limits here.
-        assert!((m.duration_secs() - 2.25).abs() < 1e-9, "{}", m.duration_secs());
+        assert!(
+            (m.duration_secs() - 2.25).abs() < 1e-9,
+            "{}",
+            m.duration_secs()
+        );
         assert_eq!(m.sample(10.0), b);
         assert_eq!(m.sample(-1.0), a);
     }

@@ -4,7 +4,9 @@
 //! limit and by how much, or why; the UI shows it once in its status line. Quantities are typed
 //! ([`Quantity`]) so that each language names them in its own words.
 
-use crate::kinematics::{deg_text, reach_gap_mm, small_mm_text, FrameInvalid, JointOutOfLimit, NoSolution};
+use crate::kinematics::{
+    FrameInvalid, JointOutOfLimit, NoSolution, deg_text, reach_gap_mm, small_mm_text,
+};
 use serde::Serialize;
 use std::fmt;
 
@@ -77,18 +79,34 @@ pub enum Refusal {
     /// The start of a jog is already outside a joint range.
     StartOutOfLimit { limit: JointOutOfLimit },
     /// The wrist point is out of the arm's reach.
-    Unreachable { wrist_distance_mm: f64, min_reach_mm: f64, max_reach_mm: f64 },
+    Unreachable {
+        wrist_distance_mm: f64,
+        min_reach_mm: f64,
+        max_reach_mm: f64,
+    },
     /// The target frame is not a pose of a 5-axis arm (*FRAMEINVALID*).
     InvalidFrame { reason: FrameInvalid },
     /// The same-branch solution of an XYZ jog violates `limit`; the only in-limit solution turns the
     /// waist to `other_waist_deg`, 180° round: refused rather than swinging the arm.
-    OtherWaistBranchOnly { limit: JointOutOfLimit, other_waist_deg: f64 },
+    OtherWaistBranchOnly {
+        limit: JointOutOfLimit,
+        other_waist_deg: f64,
+    },
     /// A number given was NaN or infinite.
     NotFinite { what: Quantity },
     /// A setting outside its allowed range `min … max`.
-    OutOfRange { what: Quantity, value: f64, min: f64, max: f64 },
+    OutOfRange {
+        what: Quantity,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     /// A setting that must be greater than 0 (and at most `max`).
-    NotPositive { what: Quantity, value: f64, max: f64 },
+    NotPositive {
+        what: Quantity,
+        value: f64,
+        max: f64,
+    },
     /// A jog direction of 0: a jog goes + or −.
     ZeroDirection,
     /// No stored position has that name.
@@ -104,9 +122,15 @@ pub enum Refusal {
 impl From<NoSolution> for Refusal {
     fn from(reason: NoSolution) -> Self {
         match reason {
-            NoSolution::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
-                Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm }
-            }
+            NoSolution::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm,
+                max_reach_mm,
+            } => Self::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm,
+                max_reach_mm,
+            },
             NoSolution::JointOutOfLimit(limit) => Self::JointOutOfLimit { limit },
         }
     }
@@ -126,7 +150,11 @@ fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
             limit.joint,
             limit.value_text(),
             limit.excess_text(),
-            if limit.above() { "über dem Maximum" } else { "unter dem Minimum" },
+            if limit.above() {
+                "über dem Maximum"
+            } else {
+                "unter dem Minimum"
+            },
             deg_text(limit.bound_deg()),
             deg_text(limit.min_deg),
             deg_text(limit.max_deg)
@@ -137,7 +165,9 @@ fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
 fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
     match (lang, reason) {
         (Lang::En, r) => r.to_string(),
-        (Lang::De, FrameInvalid::NotFinite) => "ungültige Stellung: ein Element ist NaN oder unendlich".into(),
+        (Lang::De, FrameInvalid::NotFinite) => {
+            "ungültige Stellung: ein Element ist NaN oder unendlich".into()
+        }
         (Lang::De, FrameInvalid::NotOrthonormal { deviation }) => format!(
             "ungültige Stellung: n, o, a sind keine orthonormale Rechtsbasis (Abweichung {deviation:.3e}, erlaubt {:.0e})",
             crate::kinematics::ORTHONORMAL_TOL
@@ -168,7 +198,10 @@ fn given_text(value: f64) -> String {
         plain
     } else if (1e-3..1e6).contains(&value.abs()) {
         let fixed = format!("{value:.6}");
-        fixed.trim_end_matches('0').trim_end_matches('.').to_string()
+        fixed
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
     } else {
         format!("{value:.3e}")
     }

@@ -17,10 +17,12 @@
 //! reach. A command given during a hold waits until the arm has braked, and is planned from the
 //! predicted stop.
 
-use crate::correction::{plan_xyz_jog, Axis, Correction};
-use crate::hold::{HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep, HOLD_PERIOD_SECS};
-use crate::kinematics::{forward, frame_rows, IkResult, JointOutOfLimit, Joints, Robot, JOINT_COUNT};
-use crate::motion::{JointMove, MotionLimits, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT};
+use crate::correction::{Axis, Correction, plan_xyz_jog};
+use crate::hold::{HOLD_PERIOD_SECS, HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep};
+use crate::kinematics::{
+    IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot, forward, frame_rows,
+};
+use crate::motion::{JointMove, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT, MotionLimits};
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
@@ -153,9 +155,15 @@ pub enum Command {
     /// Tool length d5 in mm (only at rest).
     SetToolLength(f64),
     /// One step of `key` in the direction of `sign` (switches to the key's mode).
-    Jog { key: JogKey, sign: f64 },
+    Jog {
+        key: JogKey,
+        sign: f64,
+    },
     /// Press and hold: jog continuously until [`Command::HoldStop`].
-    HoldStart { key: JogKey, sign: f64 },
+    HoldStart {
+        key: JogKey,
+        sign: f64,
+    },
     HoldStop,
     /// Emergency stop: halt at once, drop what waits.
     EmergencyStop,
@@ -167,7 +175,10 @@ pub enum Command {
     Store(String),
     /// Define a stored position from typed angles (degrees) without moving (RV-M1's `PD`); the
     /// page uses it to restore the positions it saved in the browser.
-    DefinePosition { name: String, joints_deg: [f64; JOINT_COUNT] },
+    DefinePosition {
+        name: String,
+        joints_deg: [f64; JOINT_COUNT],
+    },
     /// Synchronous move to a stored position.
     GoTo(String),
     Delete(String),
@@ -255,7 +266,11 @@ impl MoveState {
         }
         let plan = &self.planned.plan;
         let samples = samples.max(1);
-        let end_secs = if self.stopped { self.elapsed_secs } else { plan.duration_secs() };
+        let end_secs = if self.stopped {
+            self.elapsed_secs
+        } else {
+            plan.duration_secs()
+        };
         (0..=samples)
             .map(|k| {
                 let t = end_secs * k as f64 / samples as f64;
@@ -278,12 +293,20 @@ fn thin_out<T>(v: &mut Vec<T>) {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Status {
-    Refused { refusal: Refusal },
-    Stopped { joints_deg: [f64; JOINT_COUNT] },
+    Refused {
+        refusal: Refusal,
+    },
+    Stopped {
+        joints_deg: [f64; JOINT_COUNT],
+    },
     /// A hold braked and stopped before a pose that is refused.
-    HoldEnded { refusal: Refusal },
+    HoldEnded {
+        refusal: Refusal,
+    },
     /// A joint hold braked and stopped on the joint's bound (`limit.value_deg` is the bound).
-    HoldAtLimit { limit: JointOutOfLimit },
+    HoldAtLimit {
+        limit: JointOutOfLimit,
+    },
 }
 
 impl Status {
@@ -292,15 +315,25 @@ impl Status {
         match (self, lang) {
             (Self::Refused { refusal }, _) => refusal.message(lang),
             (Self::HoldEnded { refusal }, Lang::En) => {
-                format!("Hold-to-jog braked and stopped before a refused pose. {}", refusal.message(lang))
+                format!(
+                    "Hold-to-jog braked and stopped before a refused pose. {}",
+                    refusal.message(lang)
+                )
             }
             (Self::HoldEnded { refusal }, Lang::De) => {
-                format!("Dauerfahrt vor einer abgelehnten Stellung abgebremst. {}", refusal.message(lang))
+                format!(
+                    "Dauerfahrt vor einer abgelehnten Stellung abgebremst. {}",
+                    refusal.message(lang)
+                )
             }
             (Self::HoldAtLimit { limit }, Lang::En) => format!(
                 "Hold-to-jog stopped: J{} is at its {} of {}° (range {}° … {}°)",
                 limit.joint,
-                if limit.value_deg >= limit.max_deg { "maximum" } else { "minimum" },
+                if limit.value_deg >= limit.max_deg {
+                    "maximum"
+                } else {
+                    "minimum"
+                },
                 crate::kinematics::deg_text(limit.value_deg),
                 crate::kinematics::deg_text(limit.min_deg),
                 crate::kinematics::deg_text(limit.max_deg)
@@ -308,7 +341,11 @@ impl Status {
             (Self::HoldAtLimit { limit }, Lang::De) => format!(
                 "Dauerfahrt angehalten: J{} steht auf {} {}° (Bereich {}° … {}°)",
                 limit.joint,
-                if limit.value_deg >= limit.max_deg { "dem Maximum" } else { "dem Minimum" },
+                if limit.value_deg >= limit.max_deg {
+                    "dem Maximum"
+                } else {
+                    "dem Minimum"
+                },
                 crate::kinematics::deg_text(limit.value_deg),
                 crate::kinematics::deg_text(limit.min_deg),
                 crate::kinematics::deg_text(limit.max_deg)
@@ -424,7 +461,9 @@ impl Teachbox {
     pub fn handle(&mut self, command: Command) -> Result<(), Refusal> {
         let result = self.apply(command);
         if let Err(refusal) = &result {
-            self.status = Some(Status::Refused { refusal: refusal.clone() });
+            self.status = Some(Status::Refused {
+                refusal: refusal.clone(),
+            });
         }
         result
     }
@@ -436,14 +475,20 @@ impl Teachbox {
                 self.step = checked_positive(Quantity::Step, step, MAX_STEP)?;
             }
             Command::SetOverride(percent) => {
-                self.override_percent =
-                    checked_range(Quantity::Override, percent, MIN_OVERRIDE_PERCENT, MAX_OVERRIDE_PERCENT)?;
+                self.override_percent = checked_range(
+                    Quantity::Override,
+                    percent,
+                    MIN_OVERRIDE_PERCENT,
+                    MAX_OVERRIDE_PERCENT,
+                )?;
             }
             Command::SetLanguage(lang) => self.lang = lang,
             Command::SetToolLength(mm) => {
                 let mm = checked_positive(Quantity::ToolLength, mm, MAX_TOOL_MM)?;
                 if self.is_moving() {
-                    return Err(Refusal::Busy { what: AtRestOnly::SetToolLength });
+                    return Err(Refusal::Busy {
+                        what: AtRestOnly::SetToolLength,
+                    });
                 }
                 self.config.robot.geometry.tool_mm = mm;
                 self.last_correction = None;
@@ -494,7 +539,9 @@ impl Teachbox {
                     m.finished = true;
                     m.stopped = true;
                 }
-                self.status = Some(Status::Stopped { joints_deg: self.joints.deg() });
+                self.status = Some(Status::Stopped {
+                    joints_deg: self.joints.deg(),
+                });
             }
             Command::Home => {
                 let target = self.config.home;
@@ -502,21 +549,29 @@ impl Teachbox {
                 self.enqueue(planned);
             }
             Command::MoveToDeg(deg) => {
-                let target =
-                    Joints::from_deg(deg).map_err(|e| Refusal::NotFinite { what: Quantity::Joint(e.joint) })?;
+                let target = Joints::from_deg(deg).map_err(|e| Refusal::NotFinite {
+                    what: Quantity::Joint(e.joint),
+                })?;
                 let planned = self.plan_joint_move(target, MoveOrigin::MoveTo)?;
                 self.enqueue(planned);
             }
             Command::Store(name) => {
                 if self.is_moving() {
-                    return Err(Refusal::Busy { what: AtRestOnly::Store });
+                    return Err(Refusal::Busy {
+                        what: AtRestOnly::Store,
+                    });
                 }
                 self.put_position(&name, self.joints)?;
             }
             Command::DefinePosition { name, joints_deg } => {
-                let joints =
-                    Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite { what: Quantity::Joint(e.joint) })?;
-                self.config.robot.limits.check(&joints).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                let joints = Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite {
+                    what: Quantity::Joint(e.joint),
+                })?;
+                self.config
+                    .robot
+                    .limits
+                    .check(&joints)
+                    .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
                 // Restoring "home" as it is configured is a no-op (the page saves every position).
                 let same_as_home = joints.distance_sq(&self.config.home) <= 1e-18;
                 if !(checked_name(&name)? == HOME_NAME && same_as_home) {
@@ -524,13 +579,17 @@ impl Teachbox {
                 }
             }
             Command::GoTo(name) => {
-                let target = self.position(&name).ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
+                let target = self
+                    .position(&name)
+                    .ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
                 let planned = self.plan_joint_move(target, MoveOrigin::GoTo { name })?;
                 self.enqueue(planned);
             }
             Command::Delete(name) => {
                 if name.trim() == HOME_NAME {
-                    return Err(Refusal::ReservedName { name: HOME_NAME.into() });
+                    return Err(Refusal::ReservedName {
+                        name: HOME_NAME.into(),
+                    });
                 }
                 let before = self.positions.len();
                 self.positions.retain(|(n, _)| n != name.trim());
@@ -567,7 +626,10 @@ impl Teachbox {
     /// A stored position by name.
     pub fn position(&self, name: &str) -> Option<Joints> {
         let name = name.trim();
-        self.positions.iter().find(|(n, _)| n == name).map(|(_, j)| *j)
+        self.positions
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, j)| *j)
     }
 
     fn limits(&self) -> MotionLimits {
@@ -584,25 +646,41 @@ impl Teachbox {
             JogKey::Joint(i) => {
                 let mut rad = from.rad();
                 rad[i] += amount.to_radians();
-                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite { what: Quantity::Step })?;
-                robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite {
+                    what: Quantity::Step,
+                })?;
+                robot
+                    .limits
+                    .check(&target)
+                    .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
                 (target, None, self.ik_of(&target, from))
             }
         };
-        let origin = MoveOrigin::Jog { key, sign: amount.signum(), step: amount.abs() };
+        let origin = MoveOrigin::Jog {
+            key,
+            sign: amount.signum(),
+            step: amount.abs(),
+        };
         Ok(self.planned(from, target, origin, correction, ik))
     }
 
     fn plan_joint_move(&self, target: Joints, origin: MoveOrigin) -> Result<PlannedMove, Refusal> {
         let from = self.plan_origin();
-        self.config.robot.limits.check(&target).map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+        self.config
+            .robot
+            .limits
+            .check(&target)
+            .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
         let ik = self.ik_of(&target, &target);
         Ok(self.planned(&from, target, origin, None, ik))
     }
 
     /// The Rückwärtsrechnung of a joint target's pose (for the readout), solved near `near`.
     fn ik_of(&self, target: &Joints, near: &Joints) -> Option<IkResult> {
-        self.config.robot.inverse_computed(&forward(&self.config.robot.geometry, target), Some(near)).ok()
+        self.config
+            .robot
+            .inverse_computed(&forward(&self.config.robot.geometry, target), Some(near))
+            .ok()
     }
 
     fn planned(
@@ -621,7 +699,13 @@ impl Teachbox {
                 forward(geometry, &plan.sample(t)).translation
             })
             .collect();
-        PlannedMove { plan, origin, correction, ik, tcp_path_mm }
+        PlannedMove {
+            plan,
+            origin,
+            correction,
+            ik,
+            tcp_path_mm,
+        }
     }
 
     /// Starts a planned move now, or lets it wait (replacing what waited) behind the running move
@@ -715,7 +799,11 @@ impl Teachbox {
             self.hold_clock_secs = (self.hold_clock_secs - HOLD_PERIOD_SECS).max(0.0);
             let Some(hold) = &mut self.hold else { break };
             match hold.advance(&self.config.robot, &self.joints) {
-                HoldStep::Moved { joints, correction, ik } => {
+                HoldStep::Moved {
+                    joints,
+                    correction,
+                    ik,
+                } => {
                     self.joints = joints;
                     if let Some(c) = correction {
                         self.last_correction = Some(c);
@@ -739,8 +827,12 @@ impl Teachbox {
                     }
                     match why {
                         HoldEnd::Released => {}
-                        HoldEnd::AtLimit(limit) => self.status = Some(Status::HoldAtLimit { limit }),
-                        HoldEnd::Blocked(refusal) => self.status = Some(Status::HoldEnded { refusal }),
+                        HoldEnd::AtLimit(limit) => {
+                            self.status = Some(Status::HoldAtLimit { limit })
+                        }
+                        HoldEnd::Blocked(refusal) => {
+                            self.status = Some(Status::HoldEnded { refusal })
+                        }
                     }
                     self.start_next();
                     if self.hold.is_none() {
@@ -780,7 +872,12 @@ fn checked_range(what: Quantity, value: f64, min: f64, max: f64) -> Result<f64, 
         return Err(Refusal::NotFinite { what });
     }
     if !(min..=max).contains(&value) {
-        return Err(Refusal::OutOfRange { what, value, min, max });
+        return Err(Refusal::OutOfRange {
+            what,
+            value,
+            min,
+            max,
+        });
     }
     Ok(value)
 }
@@ -798,7 +895,9 @@ fn checked_positive(what: Quantity, value: f64, max: f64) -> Result<f64, Refusal
 
 fn checked_sign(sign: f64) -> Result<f64, Refusal> {
     if !sign.is_finite() {
-        return Err(Refusal::NotFinite { what: Quantity::JogDirection });
+        return Err(Refusal::NotFinite {
+            what: Quantity::JogDirection,
+        });
     }
     if sign == 0.0 {
         return Err(Refusal::ZeroDirection);
@@ -827,8 +926,13 @@ fn checked_key(key: JogKey) -> Result<(), Refusal> {
 
 fn checked_name(name: &str) -> Result<String, Refusal> {
     let trimmed = name.trim();
-    if trimmed.is_empty() || trimmed.chars().count() > MAX_NAME_CHARS || trimmed.chars().any(char::is_control) {
-        return Err(Refusal::InvalidName { name: name.to_string() });
+    if trimmed.is_empty()
+        || trimmed.chars().count() > MAX_NAME_CHARS
+        || trimmed.chars().any(char::is_control)
+    {
+        return Err(Refusal::InvalidName {
+            name: name.to_string(),
+        });
     }
     Ok(trimmed.to_string())
 }
@@ -863,12 +967,19 @@ impl Snapshot {
     /// The target of the running move (drawn as a ghost), if one runs.
     pub fn ghost(&self) -> Option<Joints> {
         // A hold (its trace is never empty) has no target.
-        self.motion.as_ref().filter(|m| !m.finished && m.hold_trace.is_empty()).map(|m| *m.planned.plan.target())
+        self.motion
+            .as_ref()
+            .filter(|m| !m.finished && m.hold_trace.is_empty())
+            .map(|m| *m.planned.plan.target())
     }
 
     /// The state at the UI edge: degrees, public names (the page's `state()` object).
     pub fn ui_state(&self) -> UiState {
-        let error = self.status.as_ref().filter(|s| s.is_error()).map(|s| s.message(self.lang));
+        let error = self
+            .status
+            .as_ref()
+            .filter(|s| s.is_error())
+            .map(|s| s.message(self.lang));
         let message = self.status.as_ref().map(|s| s.message(self.lang));
         UiState {
             mode: match self.mode {
@@ -902,7 +1013,10 @@ impl Snapshot {
             positions: self
                 .positions
                 .iter()
-                .map(|(name, j)| PositionReport { name: name.clone(), joints_deg: j.deg() })
+                .map(|(name, j)| PositionReport {
+                    name: name.clone(),
+                    joints_deg: j.deg(),
+                })
                 .collect(),
         }
     }
@@ -990,7 +1104,11 @@ impl From<&IkResult> for IkReport {
                     Elbow::Up => "up",
                 })
                 .collect(),
-            violations: ik.solutions.iter().map(|s| s.violation.map(|v| v.to_string())).collect(),
+            violations: ik
+                .solutions
+                .iter()
+                .map(|s| s.violation.map(|v| v.to_string()))
+                .collect(),
             reason: ik.reason.map(|r| r.to_string()),
             projection: ProjectionReport::from(&ik.projection),
         }
@@ -1029,7 +1147,11 @@ impl From<&MoveState> for PlanReport {
             target_deg: target.deg(),
             duration_secs,
             elapsed_secs: m.elapsed_secs,
-            progress: if m.finished && !m.stopped { 1.0 } else { plan.progress(m.elapsed_secs) },
+            progress: if m.finished && !m.stopped {
+                1.0
+            } else {
+                plan.progress(m.elapsed_secs)
+            },
             stopped: m.stopped,
             leading_joint: plan.leading_joint(),
             finished: m.finished,

@@ -4,15 +4,15 @@
 //! regression test per defect example. No proptest: a deterministic sampler, so the same bodies run
 //! natively and as wasm in headless Chromium (fewer samples there).
 
-mod support;
 #[path = "support/sample.rs"]
 mod sample;
+mod support;
 
 use glam::{DAffine3, DMat3, DQuat, DVec3};
-use rm501_teachbox::correction::{correct, plan_xyz_jog, Axis};
+use rm501_teachbox::correction::{Axis, correct, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
-    affine_from_rows, frame_rows, nearest_roll, FrameInvalid, IkKind, IkResult, JointOutOfLimit, Joints, NoSolution,
-    Robot, JOINT_COUNT, LIMIT_SLACK_DEG,
+    FrameInvalid, IkKind, IkResult, JOINT_COUNT, JointOutOfLimit, Joints, LIMIT_SLACK_DEG,
+    NoSolution, Robot, affine_from_rows, frame_rows, nearest_roll,
 };
 use rm501_teachbox::math::wrap_pi;
 use rm501_teachbox::refusal::{Lang, Refusal};
@@ -44,7 +44,12 @@ const AXES: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
 struct Failures(std::collections::BTreeMap<&'static str, (usize, Vec<String>)>);
 
 impl Failures {
-    fn check(&mut self, ok: bool, category: &'static str, message: impl FnOnce() -> String) -> bool {
+    fn check(
+        &mut self,
+        ok: bool,
+        category: &'static str,
+        message: impl FnOnce() -> String,
+    ) -> bool {
         if !ok {
             let entry = self.0.entry(category).or_default();
             entry.0 += 1;
@@ -62,7 +67,8 @@ impl Failures {
         }
         let mut text = String::new();
         for (category, (count, first)) in &self.0 {
-            text += &format!("\n== {category}: {count} failed checks in {samples} samples; first:\n");
+            text +=
+                &format!("\n== {category}: {count} failed checks in {samples} samples; first:\n");
             for m in first {
                 text += &format!("  - {m}\n");
             }
@@ -77,7 +83,10 @@ impl Failures {
 
 /// Largest |element| difference of two rotation parts.
 fn rot_gap(a: &DMat3, b: &DMat3) -> f64 {
-    (*a - *b).to_cols_array().iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+    (*a - *b)
+        .to_cols_array()
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
 fn pos_gap(a: &DAffine3, b: &DAffine3) -> f64 {
@@ -93,7 +102,13 @@ fn vec_gap(a: DVec3, b: DVec3) -> f64 {
 fn joint_gap_mod_roll(a: &Joints, b: &Joints) -> f64 {
     let (a, b) = (a.rad(), b.rad());
     (0..JOINT_COUNT)
-        .map(|i| if i == 4 { wrap_pi(a[i] - b[i]).abs() } else { (a[i] - b[i]).abs() })
+        .map(|i| {
+            if i == 4 {
+                wrap_pi(a[i] - b[i]).abs()
+            } else {
+                (a[i] - b[i]).abs()
+            }
+        })
         .fold(0.0, f64::max)
 }
 
@@ -111,7 +126,11 @@ fn violated_joints(robot: &Robot, j: &Joints) -> Vec<usize> {
 }
 
 fn in_range_solutions(ik: &IkResult) -> Vec<Joints> {
-    ik.solutions.iter().filter(|s| s.within_limits()).map(|s| s.joints).collect()
+    ik.solutions
+        .iter()
+        .filter(|s| s.within_limits())
+        .map(|s| s.joints)
+        .collect()
 }
 
 /// A short description of an IK result for assertion messages.
@@ -130,7 +149,13 @@ fn ik_text(ik: &IkResult) -> String {
             )
         })
         .collect();
-    format!("kind {:?}, reason {:?}, projection {:?}, solutions [{}]", ik.kind, ik.reason.map(|r| r.to_string()), ik.projection, sols.join("; "))
+    format!(
+        "kind {:?}, reason {:?}, projection {:?}, solutions [{}]",
+        ik.kind,
+        ik.reason.map(|r| r.to_string()),
+        ik.projection,
+        sols.join("; ")
+    )
 }
 
 /// Joints with the TCP exactly on the waist axis (r = 0): θ1, θ2, θ3, θ5 from the bound sampler,
@@ -159,7 +184,11 @@ fn tool_vertical_joints(s: &mut Sampler, robot: &Robot) -> Joints {
 /// θ2 = atan2(a2 + a3·cos θ3, a3·sin θ3) puts the wrist on the axis, φ = ±90°.
 fn axis_and_vertical_joints(s: &mut Sampler, robot: &Robot) -> Joints {
     let g = &robot.geometry;
-    let t3 = if s.chance(0.3) { 0.0 } else { -s.range(0.0, 25.0).to_radians() };
+    let t3 = if s.chance(0.3) {
+        0.0
+    } else {
+        -s.range(0.0, 25.0).to_radians()
+    };
     let t2 = (g.upper_arm_mm + g.forearm_mm * t3.cos()).atan2(g.forearm_mm * t3.sin());
     let t4 = s.sign() * std::f64::consts::FRAC_PI_2 - t2 - t3;
     let t1 = s.joint_on_bounds(&robot.limits, 0);
@@ -207,7 +236,10 @@ fn tilted(frame: &DAffine3, a_new: DVec3) -> DAffine3 {
     } else {
         DQuat::IDENTITY
     };
-    DAffine3 { matrix3: DMat3::from_quat(q) * frame.matrix3, translation: frame.translation }
+    DAffine3 {
+        matrix3: DMat3::from_quat(q) * frame.matrix3,
+        translation: frame.translation,
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -223,21 +255,36 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
         let start = in_limit_sample(&mut s, &robot);
         let pose = robot.forward(&start);
         let at = start.deg();
-        for (name, result) in
-            [("inverse", robot.inverse(&pose, Some(&start))), ("inverse_computed", robot.inverse_computed(&pose, Some(&start)))]
-        {
+        for (name, result) in [
+            ("inverse", robot.inverse(&pose, Some(&start))),
+            (
+                "inverse_computed",
+                robot.inverse_computed(&pose, Some(&start)),
+            ),
+        ] {
             let Ok(ik) = result else {
-                f.check(false, "FK frame rejected", || format!("{name}: θ = {at:?}°: {}", result.unwrap_err()));
+                f.check(false, "FK frame rejected", || {
+                    format!("{name}: θ = {at:?}°: {}", result.unwrap_err())
+                });
                 continue;
             };
-            let category = if name == "inverse" { "inverse: kind none" } else { "inverse_computed: kind none" };
-            if !f.check(ik.kind != IkKind::None, category, || format!("θ = {at:?}°: {}", ik_text(&ik))) {
+            let category = if name == "inverse" {
+                "inverse: kind none"
+            } else {
+                "inverse_computed: kind none"
+            };
+            if !f.check(ik.kind != IkKind::None, category, || {
+                format!("θ = {at:?}°: {}", ik_text(&ik))
+            }) {
                 continue;
             }
             let Some(best) = ik.best() else { continue };
             let again = robot.forward(&best.joints);
-            let category =
-                if name == "inverse" { "inverse: best misses the pose" } else { "inverse_computed: best misses the pose" };
+            let category = if name == "inverse" {
+                "inverse: best misses the pose"
+            } else {
+                "inverse_computed: best misses the pose"
+            };
             // Exact, up to what the IK reports: the projection onto the nearest 5-axis frame (a
             // reduction within the precision, say) and a settled solution's own miss.
             let (pos_tol, rot_tol) = (
@@ -245,7 +292,8 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
                 RECOVER_ROT + ik.projection.rotation_change + best.miss_rotation,
             );
             f.check(
-                pos_gap(&again, &pose) <= pos_tol && rot_gap(&again.matrix3, &pose.matrix3) <= rot_tol,
+                pos_gap(&again, &pose) <= pos_tol
+                    && rot_gap(&again.matrix3, &pose.matrix3) <= rot_tol,
                 category,
                 || {
                     format!(
@@ -262,7 +310,8 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
                 for sol in in_range_solutions(&ik) {
                     let g = robot.forward(&sol);
                     f.check(
-                        pos_gap(&g, &pose) <= RECOVER_MM && rot_gap(&g.matrix3, &pose.matrix3) <= RECOVER_ROT,
+                        pos_gap(&g, &pose) <= RECOVER_MM
+                            && rot_gap(&g.matrix3, &pose.matrix3) <= RECOVER_ROT,
                         "inverse_computed: an in-range solution misses the pose",
                         || {
                             format!(
@@ -277,15 +326,19 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
             }
         }
         if let Ok(ik) = robot.inverse(&pose, None) {
-            f.check(ik.kind != IkKind::None, "inverse without current: kind none", || {
-                format!("θ = {at:?}°: {}", ik_text(&ik))
-            });
+            f.check(
+                ik.kind != IkKind::None,
+                "inverse without current: kind none",
+                || format!("θ = {at:?}°: {}", ik_text(&ik)),
+            );
         }
 
         for axis in AXES {
             match plan_xyz_jog(&robot, &start, axis, 0.0) {
                 Err(e) => {
-                    f.check(false, "zero jog refused", || format!("{axis:?} from θ = {at:?}°: {e}"));
+                    f.check(false, "zero jog refused", || {
+                        format!("{axis:?} from θ = {at:?}°: {e}")
+                    });
                 }
                 Ok(jog) => {
                     let after = robot.forward(&jog.target);
@@ -318,25 +371,42 @@ fn every_in_limit_pose_is_recovered_and_a_zero_jog_is_a_no_op() {
 #[test]
 fn single_precision_and_seven_digit_frames_are_solved_within_the_projection() {
     let robot = Robot::default();
-    let mut s = Sampler::new(0xF10A7_32);
+    let mut s = Sampler::new(0x0F10_A732);
     let mut f = Failures::default();
     for _ in 0..N {
         let start = in_limit_sample(&mut s, &robot);
         let at = start.deg();
         let pose = robot.forward(&start);
-        for (name, frame) in [("f32", map_frame(&pose, to_f32)), ("7 digits", map_frame(&pose, to_7_digits))] {
+        for (name, frame) in [
+            ("f32", map_frame(&pose, to_f32)),
+            ("7 digits", map_frame(&pose, to_7_digits)),
+        ] {
             // The sampled joints are in range and reproduce the rounded frame this closely.
-            let own = format!("(θ itself is {:.1e} mm / {:.1e} from it)", pos_gap(&pose, &frame), rot_gap(&pose.matrix3, &frame.matrix3));
+            let own = format!(
+                "(θ itself is {:.1e} mm / {:.1e} from it)",
+                pos_gap(&pose, &frame),
+                rot_gap(&pose.matrix3, &frame.matrix3)
+            );
             let ik = match robot.inverse(&frame, Some(&start)) {
                 Ok(ik) => ik,
                 Err(e) => {
-                    let category = if name == "f32" { "f32 frame rejected" } else { "7-digit frame rejected" };
+                    let category = if name == "f32" {
+                        "f32 frame rejected"
+                    } else {
+                        "7-digit frame rejected"
+                    };
                     f.check(false, category, || format!("θ = {at:?}° {own}: {e}"));
                     continue;
                 }
             };
-            let category = if name == "f32" { "f32 frame: kind none" } else { "7-digit frame: kind none" };
-            if !f.check(ik.kind != IkKind::None, category, || format!("θ = {at:?}° {own}: {}", ik_text(&ik))) {
+            let category = if name == "f32" {
+                "f32 frame: kind none"
+            } else {
+                "7-digit frame: kind none"
+            };
+            if !f.check(ik.kind != IkKind::None, category, || {
+                format!("θ = {at:?}° {own}: {}", ik_text(&ik))
+            }) {
                 continue;
             }
             let p = ik.projection;
@@ -401,7 +471,10 @@ fn near_threshold_frame(s: &mut Sampler, robot: &Robot) -> (DAffine3, String) {
 /// Returns how many in-range solutions were checked.
 fn check_approach_kept(f: &mut Failures, robot: &Robot, frame: &DAffine3, how: &str) -> usize {
     let mut checked = 0;
-    for (name, result) in [("inverse", robot.inverse(frame, None)), ("inverse_computed", robot.inverse_computed(frame, None))] {
+    for (name, result) in [
+        ("inverse", robot.inverse(frame, None)),
+        ("inverse_computed", robot.inverse_computed(frame, None)),
+    ] {
         let Ok(ik) = result else { continue }; // a typed FrameInvalid is a right answer
         let p = ik.projection;
         for solution in ik.solutions.iter().filter(|s| s.within_limits()) {
@@ -409,7 +482,11 @@ fn check_approach_kept(f: &mut Failures, robot: &Robot, frame: &DAffine3, how: &
             // beyond a bound by a rounding amount is taken on the bound).
             let a_tol = p.rotation_change + solution.miss_rotation + 1e-9;
             let sol = solution.joints;
-            let pos_tol = p.position_change_mm + p.reach_gap_mm + solution.miss_position_mm + p.position_precision_mm + 1e-12;
+            let pos_tol = p.position_change_mm
+                + p.reach_gap_mm
+                + solution.miss_position_mm
+                + p.position_precision_mm
+                + 1e-12;
             checked += 1;
             let g = robot.forward(&sol);
             let miss = vec_gap(g.matrix3.z_axis, frame.matrix3.z_axis);
@@ -417,9 +494,15 @@ fn check_approach_kept(f: &mut Failures, robot: &Robot, frame: &DAffine3, how: &
             let gross = miss > p.rotation_change + p.rotation_precision;
             let category = match (name == "inverse", gross) {
                 (true, true) => "inverse: approach a off by more than the frame precision",
-                (true, false) => "inverse: approach a off by more than rotation_change + 1e-9 (within the precision)",
-                (false, true) => "inverse_computed: approach a off by more than the frame precision",
-                (false, false) => "inverse_computed: approach a off by more than rotation_change + 1e-9 (within the precision)",
+                (true, false) => {
+                    "inverse: approach a off by more than rotation_change + 1e-9 (within the precision)"
+                }
+                (false, true) => {
+                    "inverse_computed: approach a off by more than the frame precision"
+                }
+                (false, false) => {
+                    "inverse_computed: approach a off by more than rotation_change + 1e-9 (within the precision)"
+                }
             };
             f.check(miss <= a_tol, category, || {
                 format!(
@@ -430,7 +513,11 @@ fn check_approach_kept(f: &mut Failures, robot: &Robot, frame: &DAffine3, how: &
                     ik_text(&ik)
                 )
             });
-            let category = if name == "inverse" { "inverse: wrong TCP" } else { "inverse_computed: wrong TCP" };
+            let category = if name == "inverse" {
+                "inverse: wrong TCP"
+            } else {
+                "inverse_computed: wrong TCP"
+            };
             f.check(pos_gap(&g, frame) <= pos_tol, category, || {
                 format!(
                     "{how}: in-range {:?}° misses the TCP by {:.3e} mm (allowed {pos_tol:.3e}): {}",
@@ -451,12 +538,23 @@ fn frames_near_the_axis_or_vertical_never_give_a_wrong_approach() {
     // The issue's example first.
     let mut example = robot.forward(&deg([0.0, 84.0, 0.0, 16.646, 0.0]));
     example.translation = DVec3::new(0.0, 1e-7, 839.2176);
-    assert!(check_approach_kept(&mut f, &robot, &example, "the issue's example") > 0, "the issue's example is solved");
+    assert!(
+        check_approach_kept(&mut f, &robot, &example, "the issue's example") > 0,
+        "the issue's example is solved"
+    );
     // p⁰ just above the f64 frame precision (8.45e-10 mm at 845 mm) and below P0_ZERO_TOL_MM.
     for (py, a0) in [(9e-10, 0.0), (9e-10, 1e-11), (5e-10, 1e-11)] {
-        let mut frame = tilted(&robot.forward(&deg([0.0, 90.0, 0.0, 0.0, 0.0])), DVec3::new(a0, 0.0, 1.0));
+        let mut frame = tilted(
+            &robot.forward(&deg([0.0, 90.0, 0.0, 0.0, 0.0])),
+            DVec3::new(a0, 0.0, 1.0),
+        );
         frame.translation = DVec3::new(0.0, py, 845.0);
-        check_approach_kept(&mut f, &robot, &frame, &format!("fk(0, 90, 0, 0, 0) with p = (0, {py:e}, 845) and a⁰ = ({a0:e}, 0)"));
+        check_approach_kept(
+            &mut f,
+            &robot,
+            &frame,
+            &format!("fk(0, 90, 0, 0, 0) with p = (0, {py:e}, 845) and a⁰ = ({a0:e}, 0)"),
+        );
     }
     let mut s = Sampler::new(0xA0_0A15);
     let mut checked = 0;
@@ -465,7 +563,10 @@ fn frames_near_the_axis_or_vertical_never_give_a_wrong_approach() {
         checked += check_approach_kept(&mut f, &robot, &frame, &how);
     }
     f.finish(N);
-    assert!(checked >= N / 4, "only {checked} in-range solutions checked in {N} frames: the sampler misses the class");
+    assert!(
+        checked >= N / 4,
+        "only {checked} in-range solutions checked in {N} frames: the sampler misses the class"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -485,13 +586,18 @@ fn check_refusal_names_real_cause(
 ) -> bool {
     let (limit, other_waist) = match refusal {
         Refusal::JointOutOfLimit { limit } => (*limit, None),
-        Refusal::OtherWaistBranchOnly { limit, other_waist_deg } => (*limit, Some(*other_waist_deg)),
+        Refusal::OtherWaistBranchOnly {
+            limit,
+            other_waist_deg,
+        } => (*limit, Some(*other_waist_deg)),
         _ => return false,
     };
     let at = start.deg();
     let from = robot.forward(start);
     let c = correct(&from, from.translation + axis.unit() * step_mm);
-    let ik = robot.inverse_computed(&c.frame_target, Some(start)).expect("a jog's target is a valid frame");
+    let ik = robot
+        .inverse_computed(&c.frame_target, Some(start))
+        .expect("a jog's target is a valid frame");
     let waist = start.get(0) + c.delta_rad;
     let candidates: Vec<Joints> = ik
         .solutions
@@ -504,31 +610,50 @@ fn check_refusal_names_real_cause(
         .collect();
     let down: Vec<Joints> = candidates
         .iter()
-        .filter(|j| wrap_pi(j.get(0) - waist).abs() < std::f64::consts::FRAC_PI_2 && j.get(2) <= LIMIT_SLACK_DEG.to_radians())
+        .filter(|j| {
+            wrap_pi(j.get(0) - waist).abs() < std::f64::consts::FRAC_PI_2
+                && j.get(2) <= LIMIT_SLACK_DEG.to_radians()
+        })
         .copied()
         .collect();
     let context = || {
-        format!("{axis:?} jog of {step_mm} mm from θ = {at:?}° refused with “{refusal}”; recomputed: {}", ik_text(&ik))
+        format!(
+            "{axis:?} jog of {step_mm} mm from θ = {at:?}° refused with “{refusal}”; recomputed: {}",
+            ik_text(&ik)
+        )
     };
-    if !f.check(!down.is_empty(), "no θ3 ≤ 0 solution on the branch", context) {
+    if !f.check(
+        !down.is_empty(),
+        "no θ3 ≤ 0 solution on the branch",
+        context,
+    ) {
         return true;
     }
     let named = down.iter().any(|j| {
-        violated_joints(robot, j).contains(&limit.joint) && (j.deg()[limit.joint - 1] - limit.value_deg).abs() < 1e-6
+        violated_joints(robot, j).contains(&limit.joint)
+            && (j.deg()[limit.joint - 1] - limit.value_deg).abs() < 1e-6
     });
-    f.check(named, "the joint named is not violated by the θ3 ≤ 0 elbow", || {
-        format!(
-            "J{} at {}° named, but the θ3 ≤ 0 elbow {:?} violates {:?}: {}",
-            limit.joint,
-            limit.value_deg,
-            down.iter().map(|j| j.deg()).collect::<Vec<_>>(),
-            down.iter().map(|j| violated_joints(robot, j)).collect::<Vec<_>>(),
-            context()
-        )
-    });
+    f.check(
+        named,
+        "the joint named is not violated by the θ3 ≤ 0 elbow",
+        || {
+            format!(
+                "J{} at {}° named, but the θ3 ≤ 0 elbow {:?} violates {:?}: {}",
+                limit.joint,
+                limit.value_deg,
+                down.iter().map(|j| j.deg()).collect::<Vec<_>>(),
+                down.iter()
+                    .map(|j| violated_joints(robot, j))
+                    .collect::<Vec<_>>(),
+                context()
+            )
+        },
+    );
     if let Some(other) = other_waist {
         f.check(
-            candidates.iter().any(|j| violated_joints(robot, j).is_empty() && (j.deg()[0] - other).abs() < 1e-6),
+            candidates
+                .iter()
+                .any(|j| violated_joints(robot, j).is_empty() && (j.deg()[0] - other).abs() < 1e-6),
             "no in-range solution on the other branch",
             || format!("θ1 = {other}°: {}", context()),
         );
@@ -541,7 +666,7 @@ fn limit_refusals_name_a_joint_the_in_range_elbow_violates() {
     let robot = Robot::default();
     let mut f = Failures::default();
     let issue_start = deg([0.0, -20.0, 0.0, 80.0, 0.0]);
-    let r = plan_xyz_jog(&robot, &issue_start, Axis::X, -10.0).err().expect("refused");
+    let r = plan_xyz_jog(&robot, &issue_start, Axis::X, -10.0).expect_err("refused");
     check_refusal_names_real_cause(&mut f, &robot, &issue_start, Axis::X, -10.0, &r);
     let mut s = Sampler::new(0xD0_4E5);
     let mut refusals = 0;
@@ -549,14 +674,17 @@ fn limit_refusals_name_a_joint_the_in_range_elbow_violates() {
         let start = in_limit_sample(&mut s, &robot);
         let axis = s.pick(&AXES);
         let step_mm = s.sign() * s.log_uniform(1e-3, 100.0);
-        if let Err(r) = plan_xyz_jog(&robot, &start, axis, step_mm) {
-            if check_refusal_names_real_cause(&mut f, &robot, &start, axis, step_mm, &r) {
-                refusals += 1;
-            }
+        if let Err(r) = plan_xyz_jog(&robot, &start, axis, step_mm)
+            && check_refusal_names_real_cause(&mut f, &robot, &start, axis, step_mm, &r)
+        {
+            refusals += 1;
         }
     }
     f.finish(N);
-    assert!(refusals >= N / 50, "only {refusals} limit refusals in {N} jogs: the sampler misses the class");
+    assert!(
+        refusals >= N / 50,
+        "only {refusals} limit refusals in {N} jogs: the sampler misses the class"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -566,7 +694,7 @@ fn limit_refusals_name_a_joint_the_in_range_elbow_violates() {
 #[test]
 fn kind_and_in_range_solutions_do_not_depend_on_current() {
     let robot = Robot::default();
-    let mut s = Sampler::new(0xC_0441_E47);
+    let mut s = Sampler::new(0xC044_1E47);
     let mut f = Failures::default();
     let issue = robot.forward(&deg([0.0, 60.0, -60.0, -60.0, -175.0]));
     for k in 0..N {
@@ -582,16 +710,30 @@ fn kind_and_in_range_solutions_do_not_depend_on_current() {
             }
             _ => {
                 let j = in_limit_sample(&mut s, &robot);
-                (map_frame(&robot.forward(&j), to_f32), format!("f32 fk({:?}°)", j.deg()))
+                (
+                    map_frame(&robot.forward(&j), to_f32),
+                    format!("f32 fk({:?}°)", j.deg()),
+                )
             }
         };
-        let Ok(reference) = robot.inverse(&frame, None) else { continue };
+        let Ok(reference) = robot.inverse(&frame, None) else {
+            continue;
+        };
         let expected = in_range_solutions(&reference);
         // Currents: random ones, and rolls near ±180° and half a turn away from each solution's roll.
         let mut currents: Vec<Joints> = (0..3).map(|_| s.joints_on_bounds(&robot.limits)).collect();
         let base = s.joints_on_bounds(&robot.limits).rad();
         for roll_deg in [180.0, -180.0, 179.999_999_9, -179.999_999_9, 179.9, -179.9] {
-            currents.push(Joints::from_rad([base[0], base[1], base[2], base[3], f64::to_radians(roll_deg)]).unwrap());
+            currents.push(
+                Joints::from_rad([
+                    base[0],
+                    base[1],
+                    base[2],
+                    base[3],
+                    f64::to_radians(roll_deg),
+                ])
+                .unwrap(),
+            );
         }
         for sol in reference.solutions.iter().take(2) {
             let mut rad = sol.joints.rad();
@@ -601,16 +743,30 @@ fn kind_and_in_range_solutions_do_not_depend_on_current() {
             }
         }
         for current in &currents {
-            let ik = robot.inverse(&frame, Some(current)).expect("the same frame");
+            let ik = robot
+                .inverse(&frame, Some(current))
+                .expect("the same frame");
             let context = || {
-                format!("{how}, current {:?}°: without current {}; with it {}", current.deg(), ik_text(&reference), ik_text(&ik))
+                format!(
+                    "{how}, current {:?}°: without current {}; with it {}",
+                    current.deg(),
+                    ik_text(&reference),
+                    ik_text(&ik)
+                )
             };
-            if !f.check(ik.kind == reference.kind, "kind depends on current", context) || ik.kind == IkKind::Reduction {
+            if !f.check(
+                ik.kind == reference.kind,
+                "kind depends on current",
+                context,
+            ) || ik.kind == IkKind::Reduction
+            {
                 continue; // (a reduction keeps θ1 from `current`)
             }
             let got = in_range_solutions(&ik);
             let same = got.len() == expected.len()
-                && expected.iter().all(|e| got.iter().any(|g| joint_gap_mod_roll(g, e) <= 1e-9));
+                && expected
+                    .iter()
+                    .all(|e| got.iter().any(|g| joint_gap_mod_roll(g, e) <= 1e-9));
             f.check(same, "in-range solutions depend on current", context);
         }
     }
@@ -628,7 +784,9 @@ fn item1_a_hair_off_the_axis_keeps_the_requested_approach() {
     let robot = Robot::default();
     let mut frame = robot.forward(&deg([0.0, 84.0, 0.0, 16.646, 0.0]));
     frame.translation = DVec3::new(0.0, 1e-7, 839.2176);
-    let ik = robot.inverse(&frame, None).expect("p⁰ is 1e-7 mm off the axis: within the frame's precision");
+    let ik = robot
+        .inverse(&frame, None)
+        .expect("p⁰ is 1e-7 mm off the axis: within the frame's precision");
     // The TCP is on the axis within its precision and a⁰ points to −x: θ1 = 0 reaches it leaning
     // back, θ1 = 180° is out of J1's range.
     assert_eq!(ik.kind, IkKind::One, "{}", ik_text(&ik));
@@ -653,20 +811,32 @@ fn item2_poses_on_a_bound_with_a_straight_elbow_are_solved() {
     let ik = robot.inverse(&pose, Some(&j)).unwrap();
     assert_eq!(ik.kind, IkKind::One, "{}", ik_text(&ik));
     let best = robot.forward(&ik.best().unwrap().joints);
-    assert!(pos_gap(&best, &pose) <= RECOVER_MM && rot_gap(&best.matrix3, &pose.matrix3) <= RECOVER_ROT);
+    assert!(
+        pos_gap(&best, &pose) <= RECOVER_MM && rot_gap(&best.matrix3, &pose.matrix3) <= RECOVER_ROT
+    );
 
     let jog = plan_xyz_jog(&robot, &j, Axis::X, 0.0).unwrap_or_else(|e| panic!("{e}"));
-    assert!(joint_gap(&jog.target, &j) <= NOOP_JOINT_RAD, "{:?}", jog.target.deg());
+    assert!(
+        joint_gap(&jog.target, &j) <= NOOP_JOINT_RAD,
+        "{:?}",
+        jog.target.deg()
+    );
 
     let from = deg([33.0, 0.0, -0.001, -90.0, 0.0]);
     let jog = plan_xyz_jog(&robot, &from, Axis::Z, 0.0).unwrap_or_else(|e| panic!("{e}"));
-    assert!(joint_gap(&jog.target, &from) <= NOOP_JOINT_RAD, "{:?}", jog.target.deg());
+    assert!(
+        joint_gap(&jog.target, &from) <= NOOP_JOINT_RAD,
+        "{:?}",
+        jog.target.deg()
+    );
 
     let j = deg([-150.0, 100.0, 0.0, 90.0, -180.0]);
     let ik = robot.inverse(&robot.forward(&j), None).unwrap();
     assert_eq!(ik.kind, IkKind::Two, "{}", ik_text(&ik));
     assert!(
-        in_range_solutions(&ik).iter().any(|s| (s.deg()[0] + 150.0).abs() < 1e-9),
+        in_range_solutions(&ik)
+            .iter()
+            .any(|s| (s.deg()[0] + 150.0).abs() < 1e-9),
         "no in-range solution at θ1 = −150°: {}",
         ik_text(&ik)
     );
@@ -678,8 +848,10 @@ fn item2_poses_on_a_bound_with_a_straight_elbow_are_solved() {
 fn item3_a_refusal_names_the_joint_of_the_reachable_elbow() {
     let robot = Robot::default();
     let from = deg([0.0, -20.0, 0.0, 80.0, 0.0]);
-    let refusal = plan_xyz_jog(&robot, &from, Axis::X, -10.0).err().expect("refused");
-    let (Refusal::JointOutOfLimit { limit } | Refusal::OtherWaistBranchOnly { limit, .. }) = refusal else {
+    let refusal = plan_xyz_jog(&robot, &from, Axis::X, -10.0).expect_err("refused");
+    let (Refusal::JointOutOfLimit { limit } | Refusal::OtherWaistBranchOnly { limit, .. }) =
+        refusal
+    else {
         panic!("{refusal}")
     };
     assert_eq!(limit.joint, 4, "{refusal}");
@@ -688,9 +860,15 @@ fn item3_a_refusal_names_the_joint_of_the_reachable_elbow() {
     // The same ranking feeds the IK reason.
     let pose = robot.forward(&from);
     let c = correct(&pose, pose.translation - DVec3::X * 10.0);
-    let ik = robot.inverse_computed(&c.frame_target, Some(&from)).unwrap();
+    let ik = robot
+        .inverse_computed(&c.frame_target, Some(&from))
+        .unwrap();
     assert_eq!(ik.kind, IkKind::None, "{}", ik_text(&ik));
-    assert!(matches!(ik.reason, Some(NoSolution::JointOutOfLimit(v)) if v.joint == 4), "{}", ik_text(&ik));
+    assert!(
+        matches!(ik.reason, Some(NoSolution::JointOutOfLimit(v)) if v.joint == 4),
+        "{}",
+        ik_text(&ik)
+    );
 }
 
 /// Item 4: the kind depended on `current` through θ5's representative.
@@ -698,11 +876,25 @@ fn item3_a_refusal_names_the_joint_of_the_reachable_elbow() {
 fn item4_the_kind_does_not_depend_on_the_current_roll() {
     let robot = Robot::default();
     let frame = robot.forward(&deg([0.0, 60.0, -60.0, -60.0, -175.0]));
-    for current in [Some(deg([0.0, 60.0, -60.0, -60.0, 5.1])), Some(deg([0.0, 60.0, -60.0, -60.0, 4.9])), None] {
+    for current in [
+        Some(deg([0.0, 60.0, -60.0, -60.0, 5.1])),
+        Some(deg([0.0, 60.0, -60.0, -60.0, 4.9])),
+        None,
+    ] {
         let ik = robot.inverse(&frame, current.as_ref()).unwrap();
-        assert_eq!(ik.kind, IkKind::One, "current {:?}: {}", current.map(|c| c.deg()), ik_text(&ik));
+        assert_eq!(
+            ik.kind,
+            IkKind::One,
+            "current {:?}: {}",
+            current.map(|c| c.deg()),
+            ik_text(&ik)
+        );
         let best = ik.best().unwrap().joints.deg();
-        assert!((best[4] + 175.0).abs() < 1e-9, "current {:?}: {best:?}", current.map(|c| c.deg()));
+        assert!(
+            (best[4] + 175.0).abs() < 1e-9,
+            "current {:?}: {best:?}",
+            current.map(|c| c.deg())
+        );
     }
 }
 
@@ -713,20 +905,35 @@ fn item5_seven_digit_frames_are_accepted_and_clearly_off_ones_are_not() {
     let j = deg([10.0, 60.0, -60.0, -60.0, 15.0]);
     let exact = robot.forward(&j);
     let frame = map_frame(&exact, to_7_digits);
-    let ik = robot.inverse(&frame, None).unwrap_or_else(|e| panic!("{e}"));
+    let ik = robot
+        .inverse(&frame, None)
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(ik.kind, IkKind::One, "{}", ik_text(&ik));
     let p = ik.projection;
     assert!(p.position_change_mm <= p.position_precision_mm, "{p:?}");
     assert!(p.position_precision_mm < 1e-3, "{p:?}");
-    assert!(p.rotation_change <= 2.0 * p.rotation_precision && p.rotation_precision <= 1e-6, "{p:?}");
-    assert!(p.orthonormality_deviation <= 1e-5 && p.reach_gap_mm == 0.0 && !p.reduced, "{p:?}");
+    assert!(
+        p.rotation_change <= 2.0 * p.rotation_precision && p.rotation_precision <= 1e-6,
+        "{p:?}"
+    );
+    assert!(
+        p.orthonormality_deviation <= 1e-5 && p.reach_gap_mm == 0.0 && !p.reduced,
+        "{p:?}"
+    );
     let best = ik.best().unwrap().joints;
-    assert!(joint_gap(&best, &j) < 1e-3f64.to_radians(), "{:?}", best.deg());
+    assert!(
+        joint_gap(&best, &j) < 1e-3f64.to_radians(),
+        "{:?}",
+        best.deg()
+    );
 
     let mut off = frame;
     off.translation.y += 1.0;
     let err = robot.inverse(&off, None).err();
-    assert!(matches!(err, Some(FrameInvalid::Degenerate { .. })), "{err:?}");
+    assert!(
+        matches!(err, Some(FrameInvalid::Degenerate { .. })),
+        "{err:?}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -735,7 +942,9 @@ fn item5_seven_digit_frames_are_accepted_and_clearly_off_ones_are_not() {
 
 fn refused(tb: &mut Teachbox, command: Command) -> Refusal {
     let c = format!("{command:?}");
-    tb.handle(command).err().unwrap_or_else(|| panic!("{c} accepted"))
+    tb.handle(command)
+        .err()
+        .unwrap_or_else(|| panic!("{c} accepted"))
 }
 
 #[test]
@@ -746,12 +955,22 @@ fn item7_zero_step_and_tool_length_say_greater_than_zero() {
         for command in [Command::SetStep(value), Command::SetToolLength(value)] {
             let r = refused(&mut tb, command.clone());
             let (en, de) = (r.message(Lang::En), r.message(Lang::De));
-            f.check(en.contains("greater than 0"), "no “greater than 0”", || format!("{command:?}: {en}"));
-            f.check(de.contains("größer als 0"), "no “größer als 0”", || format!("{command:?}: {de}"));
+            f.check(
+                en.contains("greater than 0"),
+                "no “greater than 0”",
+                || format!("{command:?}: {en}"),
+            );
+            f.check(
+                de.contains("größer als 0"),
+                "no “größer als 0”",
+                || format!("{command:?}: {de}"),
+            );
             for m in [&en, &de] {
-                f.check(m.chars().count() <= 120 && !m.contains("e-308") && !m.contains("00000000"), "long message", || {
-                    format!("{command:?}: {} characters: {m}", m.chars().count())
-                });
+                f.check(
+                    m.chars().count() <= 120 && !m.contains("e-308") && !m.contains("00000000"),
+                    "long message",
+                    || format!("{command:?}: {} characters: {m}", m.chars().count()),
+                );
             }
         }
     }
@@ -786,8 +1005,18 @@ fn item7_out_of_range_settings_give_short_messages() {
 
 /// English words and identifiers that a German message must not contain.
 const ENGLISH_IN_GERMAN: [&str; 12] = [
-    "tool length", "tool", "length", "override_percent", "step_mm", "tool_mm", "Refused", "the ", " must ", "finite",
-    "direction", "step",
+    "tool length",
+    "tool",
+    "length",
+    "override_percent",
+    "step_mm",
+    "tool_mm",
+    "Refused",
+    "the ",
+    " must ",
+    "finite",
+    "direction",
+    "step",
 ];
 
 #[test]
@@ -804,30 +1033,52 @@ fn item7_german_messages_have_no_english_identifiers() {
         Command::SetOverride(0.0),
         Command::SetOverride(150.0),
         Command::SetOverride(f64::NAN),
-        Command::Jog { key: JogKey::Axis(Axis::X), sign: 0.0 },
-        Command::Jog { key: JogKey::Axis(Axis::X), sign: f64::NAN },
-        Command::Jog { key: JogKey::Joint(7), sign: 1.0 },
-        Command::HoldStart { key: JogKey::Joint(0), sign: 0.0 },
+        Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: 0.0,
+        },
+        Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: f64::NAN,
+        },
+        Command::Jog {
+            key: JogKey::Joint(7),
+            sign: 1.0,
+        },
+        Command::HoldStart {
+            key: JogKey::Joint(0),
+            sign: 0.0,
+        },
         Command::MoveToDeg([0.0, -40.0, 0.0, 0.0, 0.0]),
         Command::MoveToDeg([0.0, f64::NAN, 0.0, 0.0, 0.0]),
     ] {
         refusals.push((format!("{command:?}"), refused(&mut tb, command)));
     }
     // At-rest-only commands during a move.
-    tb.handle(Command::MoveToDeg([40.0, 30.0, -80.0, 20.0, 90.0])).unwrap();
+    tb.handle(Command::MoveToDeg([40.0, 30.0, -80.0, 20.0, 90.0]))
+        .unwrap();
     tb.step(0.05);
     assert!(tb.is_moving());
     for command in [Command::SetToolLength(100.0), Command::Store("p1".into())] {
-        refusals.push((format!("{command:?} while moving"), refused(&mut tb, command)));
+        refusals.push((
+            format!("{command:?} while moving"),
+            refused(&mut tb, command),
+        ));
     }
     for (what, r) in &refusals {
         let de = r.message(Lang::De);
         for word in ENGLISH_IN_GERMAN {
-            assert!(!de.contains(word), "{what}: German message contains “{word}”: {de}");
+            assert!(
+                !de.contains(word),
+                "{what}: German message contains “{word}”: {de}"
+            );
         }
         for lang in [Lang::En, Lang::De] {
             let m = r.message(lang);
-            assert!(!m.contains('_'), "{what}: an identifier in the message: {m}");
+            assert!(
+                !m.contains('_'),
+                "{what}: an identifier in the message: {m}"
+            );
         }
     }
 }
@@ -835,15 +1086,30 @@ fn item7_german_messages_have_no_english_identifiers() {
 #[test]
 fn item7_a_zero_jog_direction_is_not_called_not_finite() {
     for command in [
-        Command::Jog { key: JogKey::Axis(Axis::Y), sign: 0.0 },
-        Command::Jog { key: JogKey::Joint(2), sign: -0.0 },
-        Command::HoldStart { key: JogKey::Axis(Axis::Z), sign: 0.0 },
+        Command::Jog {
+            key: JogKey::Axis(Axis::Y),
+            sign: 0.0,
+        },
+        Command::Jog {
+            key: JogKey::Joint(2),
+            sign: -0.0,
+        },
+        Command::HoldStart {
+            key: JogKey::Axis(Axis::Z),
+            sign: 0.0,
+        },
     ] {
         let mut tb = Teachbox::default();
         let r = refused(&mut tb, command.clone());
         let (en, de) = (r.message(Lang::En), r.message(Lang::De));
-        assert!(en.contains("+ or −") && !en.contains("finite"), "{command:?}: {en}");
-        assert!(de.contains("+ oder −") && !de.contains("endlich"), "{command:?}: {de}");
+        assert!(
+            en.contains("+ or −") && !en.contains("finite"),
+            "{command:?}: {en}"
+        );
+        assert!(
+            de.contains("+ oder −") && !de.contains("endlich"),
+            "{command:?}: {de}"
+        );
         assert!(!tb.is_moving());
     }
 }
@@ -863,7 +1129,11 @@ fn item7_an_emergency_stop_during_a_hold_marks_the_move_stopped() {
         assert!(!snap.moving && !snap.holding, "{key:?}");
         let plan = snap.ui_state().plan.expect("the hold is the last move");
         assert!(plan.stopped && plan.finished, "{key:?}: {plan:?}");
-        assert!(matches!(snap.status, Some(Status::Stopped { .. })), "{key:?}: {:?}", snap.status);
+        assert!(
+            matches!(snap.status, Some(Status::Stopped { .. })),
+            "{key:?}: {:?}",
+            snap.status
+        );
         tb.step(0.5);
         assert_eq!(tb.joints(), joints, "{key:?}: the arm moved after the stop");
     }
@@ -871,33 +1141,66 @@ fn item7_an_emergency_stop_during_a_hold_marks_the_move_stopped() {
 
 #[test]
 fn item7_refusal_limits_are_the_configured_degrees() {
-    let configured = [[-150.0, 150.0], [-30.0, 100.0], [-90.0, 0.0], [-90.0, 90.0], [-180.0, 180.0]];
+    let configured = [
+        [-150.0, 150.0],
+        [-30.0, 100.0],
+        [-90.0, 0.0],
+        [-90.0, 90.0],
+        [-180.0, 180.0],
+    ];
     let mut tb = Teachbox::default();
     for (i, [min, max]) in configured.into_iter().enumerate() {
         for value in [min - 5.0, max + 5.0] {
             let mut target = [0.0, 60.0, -60.0, -60.0, 0.0];
             target[i] = value;
             let r = refused(&mut tb, Command::MoveToDeg(target));
-            let Refusal::JointOutOfLimit { limit } = r else { panic!("{target:?}: {r}") };
+            let Refusal::JointOutOfLimit { limit } = r else {
+                panic!("{target:?}: {r}")
+            };
             assert_eq!(limit.joint, i + 1, "{limit:?}");
-            assert_eq!((limit.min_deg, limit.max_deg), (min, max), "J{}: {limit:?}", i + 1);
+            assert_eq!(
+                (limit.min_deg, limit.max_deg),
+                (min, max),
+                "J{}: {limit:?}",
+                i + 1
+            );
             let json = serde_json::to_string(&r).unwrap();
-            assert!(json.contains(&format!("\"min_deg\":{min:?}")) && json.contains(&format!("\"max_deg\":{max:?}")), "{json}");
+            assert!(
+                json.contains(&format!("\"min_deg\":{min:?}"))
+                    && json.contains(&format!("\"max_deg\":{max:?}")),
+                "{json}"
+            );
         }
     }
     // The exact figure the issue names.
     let r = refused(&mut tb, Command::MoveToDeg([0.0, -31.0, 0.0, 0.0, 0.0]));
-    let Refusal::JointOutOfLimit { limit } = r else { panic!("{r}") };
+    let Refusal::JointOutOfLimit { limit } = r else {
+        panic!("{r}")
+    };
     assert_eq!(limit.min_deg, -30.0);
     assert_eq!(Robot::default().limits.range_deg(1), [-30.0, 100.0]);
 }
 
 #[test]
 fn item7_no_message_says_zero_excess() {
-    let issue = JointOutOfLimit { joint: 2, value_deg: 100.000_000_3, min_deg: -30.0, max_deg: 100.0 };
+    let issue = JointOutOfLimit {
+        joint: 2,
+        value_deg: 100.000_000_3,
+        min_deg: -30.0,
+        max_deg: 100.0,
+    };
     let text = issue.to_string();
-    assert!(!text.contains("0.000° above") && !text.contains("100.000°"), "{text}");
-    let ranges = [[-150.0, 150.0], [-30.0, 100.0], [-90.0, 0.0], [-90.0, 90.0], [-180.0, 180.0]];
+    assert!(
+        !text.contains("0.000° above") && !text.contains("100.000°"),
+        "{text}"
+    );
+    let ranges = [
+        [-150.0, 150.0],
+        [-30.0, 100.0],
+        [-90.0, 0.0],
+        [-90.0, 90.0],
+        [-180.0, 180.0],
+    ];
     for (i, [min, max]) in ranges.into_iter().enumerate() {
         for k in 0..=15 {
             for (bound, side) in [(max, 1.0), (min, -1.0)] {
@@ -905,33 +1208,54 @@ fn item7_no_message_says_zero_excess() {
                 if value == bound {
                     continue; // rounds onto the bound: in range
                 }
-                let limit = JointOutOfLimit { joint: i + 1, value_deg: value, min_deg: min, max_deg: max };
+                let limit = JointOutOfLimit {
+                    joint: i + 1,
+                    value_deg: value,
+                    min_deg: min,
+                    max_deg: max,
+                };
                 let refusals = [
                     Refusal::JointOutOfLimit { limit },
                     Refusal::StartOutOfLimit { limit },
-                    Refusal::OtherWaistBranchOnly { limit, other_waist_deg: 30.0 },
+                    Refusal::OtherWaistBranchOnly {
+                        limit,
+                        other_waist_deg: 30.0,
+                    },
                 ];
                 for r in &refusals {
                     for lang in [Lang::En, Lang::De] {
                         let m = r.message(lang);
-                        for zero in ["0.000° above", "0.000° below", "0.000° über", "0.000° unter"] {
+                        for zero in [
+                            "0.000° above",
+                            "0.000° below",
+                            "0.000° über",
+                            "0.000° unter",
+                        ] {
                             assert!(!m.contains(zero), "{value}: {m}");
                         }
                     }
                 }
                 let shown: f64 = limit.value_text().parse().unwrap();
-                assert!(if side > 0.0 { shown > max } else { shown < min }, "{value} shown as {}", limit.value_text());
+                assert!(
+                    if side > 0.0 { shown > max } else { shown < min },
+                    "{value} shown as {}",
+                    limit.value_text()
+                );
             }
         }
     }
     // Through the pendant: beyond by a hair is refused and says by how much; within the slack is in range.
     let mut tb = Teachbox::default();
-    let r = refused(&mut tb, Command::MoveToDeg([0.0, 100.000_000_3, -60.0, -60.0, 0.0]));
+    let r = refused(
+        &mut tb,
+        Command::MoveToDeg([0.0, 100.000_000_3, -60.0, -60.0, 0.0]),
+    );
     for lang in [Lang::En, Lang::De] {
         let m = r.message(lang);
         assert!(!m.contains("0.000° ") && !m.contains("100.000°"), "{m}");
     }
-    tb.handle(Command::MoveToDeg([0.0, 100.0 + 1e-10, -60.0, -60.0, 0.0])).expect("within the limit slack");
+    tb.handle(Command::MoveToDeg([0.0, 100.0 + 1e-10, -60.0, -60.0, 0.0]))
+        .expect("within the limit slack");
 }
 
 /// Review finding: a tool turned about the base z axis away from the arm plane (a⁰ at an angle to
@@ -941,21 +1265,34 @@ fn item7_no_message_says_zero_excess() {
 fn frames_turned_out_of_the_arm_plane_are_invalid_not_solved_wrongly() {
     let robot = Robot::default();
     // The reviewer's frame: a = (0, 0.968, −0.25) ⟂ p⁰ = (300, 0).
-    let rows = [[-1.0, 0.0, 0.0, 300.0], [0.0, 0.25, 0.968245836552, 0.0], [0.0, 0.968245836552, -0.25, 60.0]];
+    let rows = [
+        [-1.0, 0.0, 0.0, 300.0],
+        [0.0, 0.25, 0.968245836552, 0.0],
+        [0.0, 0.968245836552, -0.25, 60.0],
+    ];
     let result = robot.inverse(&affine_from_rows(&rows), None);
-    assert!(matches!(result, Err(FrameInvalid::Degenerate { .. })), "{result:?}");
+    assert!(
+        matches!(result, Err(FrameInvalid::Degenerate { .. })),
+        "{result:?}"
+    );
     // The whole class: an FK pose turned about z by 0.01°…179.99° at the TCP (p kept).
     let mut s = Sampler::new(0x0FF_91A7E);
     let mut f = Failures::default();
     for _ in 0..N / 5 {
         let start = s.joints_on_bounds(&robot.limits);
         let pose = robot.forward(&start);
-        let (p0, a0) = (pose.translation.truncate().length(), pose.matrix3.z_axis.truncate().length());
+        let (p0, a0) = (
+            pose.translation.truncate().length(),
+            pose.matrix3.z_axis.truncate().length(),
+        );
         if p0 < 1.0 || a0 < 1e-3 {
             continue; // a frame with p⁰ or a⁰ ≈ 0 stays valid when turned about z
         }
         let turn = s.range(0.01, 179.99).to_radians() * if s.below(2) == 0 { 1.0 } else { -1.0 };
-        let frame = DAffine3 { matrix3: DMat3::from_rotation_z(turn) * pose.matrix3, translation: pose.translation };
+        let frame = DAffine3 {
+            matrix3: DMat3::from_rotation_z(turn) * pose.matrix3,
+            translation: pose.translation,
+        };
         let at = start.deg();
         match robot.inverse(&frame, None) {
             Err(_) => {}
@@ -964,9 +1301,17 @@ fn frames_turned_out_of_the_arm_plane_are_invalid_not_solved_wrongly() {
                     let g = robot.forward(&x.joints);
                     vec_gap(g.matrix3.z_axis, frame.matrix3.z_axis) > 1e-6
                 });
-                f.check(wrong.is_none(), "turned frame solved with a wrong approach", || {
-                    format!("fk({at:?}°) turned by {:.3}°: {}", turn.to_degrees(), ik_text(&ik))
-                });
+                f.check(
+                    wrong.is_none(),
+                    "turned frame solved with a wrong approach",
+                    || {
+                        format!(
+                            "fk({at:?}°) turned by {:.3}°: {}",
+                            turn.to_degrees(),
+                            ik_text(&ik)
+                        )
+                    },
+                );
             }
         }
     }
@@ -980,7 +1325,9 @@ fn seven_digit_frames_near_the_base_origin_on_a_bound_are_solved() {
     let robot = Robot::default();
     let pose = robot.forward(&deg([33.0, -20.0, -67.0, -90.0, 40.0]));
     assert!(pose.translation.length() < 10.0, "{}", pose.translation);
-    let ik = robot.inverse(&map_frame(&pose, to_7_digits), None).expect("accepted");
+    let ik = robot
+        .inverse(&map_frame(&pose, to_7_digits), None)
+        .expect("accepted");
     assert_ne!(ik.kind, IkKind::None, "{}", ik_text(&ik));
     // The class: on-bound poses with |p| < 50 mm, rounded to 7 digits and to f32.
     let mut s = Sampler::new(0xBA5E_0817);
@@ -998,7 +1345,9 @@ fn seven_digit_frames_near_the_base_origin_on_a_bound_are_solved() {
                 Ok(ik) => f.check(ik.kind != IkKind::None, "kind none near the origin", || {
                     format!("{how} frame of θ = {at:?}°: {}", ik_text(&ik))
                 }),
-                Err(e) => f.check(false, "rejected near the origin", || format!("{how} frame of θ = {at:?}°: {e}")),
+                Err(e) => f.check(false, "rejected near the origin", || {
+                    format!("{how} frame of θ = {at:?}°: {e}")
+                }),
             };
         }
     }

@@ -10,8 +10,8 @@
 
 #[path = "support/pixels.rs"]
 mod pixels;
-use pixels::window;
 use glam::{DAffine3, DMat3, DVec2, DVec3};
+use pixels::window;
 use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
 use rm501_teachbox::render::{
     CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
@@ -257,7 +257,6 @@ fn check_golden(name: &str, rgba: &[u8]) {
     }
     let _ = std::fs::remove_file(&actual_path);
 }
-
 
 fn background_rgb() -> [u8; 3] {
     palette::BACKGROUND.map(|c| (c * 255.0).round() as u8)

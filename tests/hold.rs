@@ -7,7 +7,7 @@ mod support;
 
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::hold::HOLD_PERIOD_SECS;
-use rm501_teachbox::kinematics::{Joints, Robot, JOINT_COUNT};
+use rm501_teachbox::kinematics::{JOINT_COUNT, Joints, Robot};
 use rm501_teachbox::teachbox::{Command, JogKey, Status, Teachbox};
 use support::deg;
 #[cfg(target_arch = "wasm32")]
@@ -19,7 +19,10 @@ const LIMIT_SLACK: f64 = 1e-6;
 /// Sampled holds: 1500 natively (`HOLD_CASES=12000` for the long run), 25 in the browser.
 #[cfg(not(target_arch = "wasm32"))]
 fn cases() -> usize {
-    std::env::var("HOLD_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(1500)
+    std::env::var("HOLD_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1500)
 }
 #[cfg(target_arch = "wasm32")]
 fn cases() -> usize {
@@ -50,7 +53,10 @@ impl Rng {
 
 fn random_in_limits(rng: &mut Rng) -> Joints {
     let l = Robot::default().limits;
-    Joints::from_rad(std::array::from_fn(|i| rng.range(l.min_rad[i], l.max_rad[i]))).unwrap()
+    Joints::from_rad(std::array::from_fn(|i| {
+        rng.range(l.min_rad[i], l.max_rad[i])
+    }))
+    .unwrap()
 }
 
 /// What one hold did, sampled every control period.
@@ -80,7 +86,10 @@ fn run_hold(start: Joints, key: JogKey, sign: f64, override_percent: f64, hold_s
         tb.step(HOLD_PERIOD_SECS);
         joints.push(tb.joints());
     }
-    Trace { joints, status: tb.snapshot().status }
+    Trace {
+        joints,
+        status: tb.snapshot().status,
+    }
 }
 
 /// Checks every joint's speed and acceleration at the control period, from rest to rest.
@@ -91,12 +100,16 @@ fn check_limits(trace: &Trace, override_percent: f64, what: &str) {
     let q: Vec<[f64; JOINT_COUNT]> = trace.joints.iter().map(Joints::rad).collect();
     // Velocities between samples, with rest before the first and after the last.
     let mut v = vec![[0.0; JOINT_COUNT]];
-    v.extend(q.windows(2).map(|w| std::array::from_fn(|i| (w[1][i] - w[0][i]) / h)));
+    v.extend(
+        q.windows(2)
+            .map(|w| std::array::from_fn(|i| (w[1][i] - w[0][i]) / h)),
+    );
     v.push([0.0; JOINT_COUNT]);
     for (k, pair) in v.windows(2).enumerate() {
-        for i in 0..JOINT_COUNT {
-            let speed = pair[1][i].abs();
-            let accel = (pair[1][i] - pair[0][i]).abs() / h;
+        let (before, now) = (pair[0], pair[1]);
+        for (i, (v0, v1)) in before.iter().zip(now).enumerate() {
+            let speed = v1.abs();
+            let accel = (v1 - v0).abs() / h;
             let v_max = limits.max_speed_rad_s[i] * (1.0 + LIMIT_SLACK);
             let a_max = limits.max_accel_rad_s2[i] * (1.0 + LIMIT_SLACK);
             assert!(
@@ -139,7 +152,11 @@ fn a_hold_obeys_every_joint_limit_for_any_key_override_and_release() {
         let any_override = rng.range(1.0, 100.0);
         let override_percent = rng.pick(&[100.0, 100.0, 50.0, 10.0, any_override]);
         // Long holds run into a joint limit or the edge of the reach and must brake for it.
-        let (short, long, into_a_limit) = (rng.range(0.0, 0.5), rng.range(0.5, 3.0), rng.range(10.0, 40.0));
+        let (short, long, into_a_limit) = (
+            rng.range(0.0, 0.5),
+            rng.range(0.5, 3.0),
+            rng.range(10.0, 40.0),
+        );
         let hold_secs = rng.pick(&[0.01, 0.05, short, long, into_a_limit, into_a_limit]);
         let what = format!(
             "case {case}: from {:?} key {key:?} sign {sign} override {override_percent:.1} % hold {hold_secs:.2} s",
@@ -147,7 +164,11 @@ fn a_hold_obeys_every_joint_limit_for_any_key_override_and_release() {
         );
         let trace = run_hold(start, key, sign, override_percent, hold_secs);
         if std::env::var("HOLD_STATS").is_ok() {
-            eprintln!("{what}: {} periods, {:?}", trace.joints.len(), trace.status.as_ref().map(|s| s.message(Default::default())));
+            eprintln!(
+                "{what}: {} periods, {:?}",
+                trace.joints.len(),
+                trace.status.as_ref().map(|s| s.message(Default::default()))
+            );
         }
         check_limits(&trace, override_percent, &what);
     }
@@ -156,37 +177,71 @@ fn a_hold_obeys_every_joint_limit_for_any_key_override_and_release() {
 #[test]
 fn release_after_one_second_of_y_from_home_brakes_within_limits() {
     // The example: from home, +y held 1 s then released (J1 decelerated at ~450°/s²).
-    let trace = run_hold(rm501_teachbox::teachbox::HOME, JogKey::Axis(Axis::Y), 1.0, 100.0, 1.0);
+    let trace = run_hold(
+        rm501_teachbox::teachbox::HOME,
+        JogKey::Axis(Axis::Y),
+        1.0,
+        100.0,
+        1.0,
+    );
     check_limits(&trace, 100.0, "home +y 1 s");
-    assert!(trace.status.is_none(), "a plain release ends without a message: {:?}", trace.status);
+    assert!(
+        trace.status.is_none(),
+        "a plain release ends without a message: {:?}",
+        trace.status
+    );
 }
 
 #[test]
 fn a_hold_into_the_reach_boundary_brakes_and_stops_with_the_message() {
     // The example: from (0, 80, −10, 20, 0) +x runs into the edge of the reach (J3 reached
     // 672°/s² and stopped at 2818°/s²).
-    let trace = run_hold(deg([0.0, 80.0, -10.0, 20.0, 0.0]), JogKey::Axis(Axis::X), 1.0, 100.0, 30.0);
+    let trace = run_hold(
+        deg([0.0, 80.0, -10.0, 20.0, 0.0]),
+        JogKey::Axis(Axis::X),
+        1.0,
+        100.0,
+        30.0,
+    );
     check_limits(&trace, 100.0, "(0, 80, −10, 20, 0) +x into the reach");
-    let Some(Status::HoldEnded { refusal }) = &trace.status else { panic!("{:?}", trace.status) };
+    let Some(Status::HoldEnded { refusal }) = &trace.status else {
+        panic!("{:?}", trace.status)
+    };
     let text = refusal.to_string();
     assert!(text.contains("unreachable") || text.contains("J"), "{text}");
     // It stopped close to where the path ends (within a millimetre of the edge).
     let robot = Robot::default();
     let last = *trace.joints.last().unwrap();
     let further = rm501_teachbox::correction::plan_xyz_jog(&robot, &last, Axis::X, 1.0);
-    assert!(further.is_err(), "stopped more than 1 mm before the edge: {:?}", last.deg());
+    assert!(
+        further.is_err(),
+        "stopped more than 1 mm before the edge: {:?}",
+        last.deg()
+    );
 }
 
 #[test]
 fn a_joint_hold_brakes_onto_the_bound_and_says_so() {
     for (i, sign) in [(0, 1.0), (1, -1.0), (3, 1.0), (4, -1.0)] {
-        let trace = run_hold(rm501_teachbox::teachbox::HOME, JogKey::Joint(i), sign, 100.0, 20.0);
+        let trace = run_hold(
+            rm501_teachbox::teachbox::HOME,
+            JogKey::Joint(i),
+            sign,
+            100.0,
+            20.0,
+        );
         check_limits(&trace, 100.0, &format!("J{} {sign}", i + 1));
         let last = trace.joints.last().unwrap().deg()[i];
         let [min, max] = Robot::default().limits.range_deg(i);
         let bound = if sign > 0.0 { max } else { min };
-        assert!((last - bound).abs() < 1e-6, "J{} stopped at {last}, bound {bound}", i + 1);
-        let Some(Status::HoldAtLimit { limit }) = &trace.status else { panic!("{:?}", trace.status) };
+        assert!(
+            (last - bound).abs() < 1e-6,
+            "J{} stopped at {last}, bound {bound}",
+            i + 1
+        );
+        let Some(Status::HoldAtLimit { limit }) = &trace.status else {
+            panic!("{:?}", trace.status)
+        };
         assert_eq!(limit.joint, i + 1);
     }
 }
@@ -196,17 +251,33 @@ fn a_long_hold_keeps_its_readouts_live() {
     // More trace points than the cap: the report still ends where the arm is.
     let mut tb = Teachbox::default();
     tb.handle(Command::SetOverride(3.0)).unwrap();
-    tb.handle(Command::HoldStart { key: JogKey::Joint(4), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(4),
+        sign: 1.0,
+    })
+    .unwrap();
     for _ in 0..6000 {
         tb.step(HOLD_PERIOD_SECS);
     }
     let state = tb.snapshot().ui_state();
     let plan = state.plan.unwrap();
-    assert!((plan.target_deg[4] - state.joints_deg[4]).abs() < 1e-12, "{} vs {}", plan.target_deg[4], state.joints_deg[4]);
-    assert!((plan.duration_secs - 60.0).abs() < 0.02, "{}", plan.duration_secs);
+    assert!(
+        (plan.target_deg[4] - state.joints_deg[4]).abs() < 1e-12,
+        "{} vs {}",
+        plan.target_deg[4],
+        state.joints_deg[4]
+    );
+    assert!(
+        (plan.duration_secs - 60.0).abs() < 0.02,
+        "{}",
+        plan.duration_secs
+    );
     assert!(plan.samples.len() <= rm501_teachbox::teachbox::MAX_HOLD_PATH_POINTS);
     let last_sample_t = plan.samples.last().unwrap()[0];
-    assert!(last_sample_t > 59.0, "the plot covers the whole hold: {last_sample_t}");
+    assert!(
+        last_sample_t > 59.0,
+        "the plot covers the whole hold: {last_sample_t}"
+    );
 }
 
 #[test]
@@ -215,7 +286,11 @@ fn slow_frames_still_move_the_hold_in_real_time() {
     let mut fast = Teachbox::default();
     let mut slow = Teachbox::default();
     for tb in [&mut fast, &mut slow] {
-        tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+        tb.handle(Command::HoldStart {
+            key: JogKey::Joint(0),
+            sign: 1.0,
+        })
+        .unwrap();
     }
     for _ in 0..400 {
         fast.step(HOLD_PERIOD_SECS);
@@ -223,7 +298,12 @@ fn slow_frames_still_move_the_hold_in_real_time() {
     for _ in 0..16 {
         slow.step(0.25);
     }
-    assert!(support::joint_gap(&fast.joints(), &slow.joints()) < 1e-9, "{:?} vs {:?}", fast.joints().deg(), slow.joints().deg());
+    assert!(
+        support::joint_gap(&fast.joints(), &slow.joints()) < 1e-9,
+        "{:?} vs {:?}",
+        fast.joints().deg(),
+        slow.joints().deg()
+    );
 }
 
 #[test]
@@ -231,7 +311,11 @@ fn an_override_change_during_a_hold_takes_effect_with_the_next_hold() {
     // Review finding: dropping the override mid-hold braked with the lower deceleration (and then
     // ran on for seconds). A hold keeps the override of its start.
     let mut tb = Teachbox::default();
-    tb.handle(Command::HoldStart { key: JogKey::Axis(Axis::Y), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Axis(Axis::Y),
+        sign: 1.0,
+    })
+    .unwrap();
     let mut joints = vec![tb.joints()];
     for k in 0..600 {
         if k == 100 {
@@ -247,12 +331,19 @@ fn an_override_change_during_a_hold_takes_effect_with_the_next_hold() {
         }
     }
     assert!(!tb.is_moving(), "braked within 3 s of the release");
-    let trace = Trace { joints, status: tb.snapshot().status };
+    let trace = Trace {
+        joints,
+        status: tb.snapshot().status,
+    };
     check_limits(&trace, 100.0, "override dropped to 1 % mid-hold");
     assert!(trace.status.is_none(), "{:?}", trace.status);
     // The next hold runs at 1 %.
     let before = tb.joints();
-    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     for _ in 0..200 {
         tb.step(HOLD_PERIOD_SECS);
     }

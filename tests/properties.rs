@@ -6,12 +6,12 @@ mod support;
 
 use glam::{DAffine3, DMat3, DVec3};
 use proptest::prelude::*;
-use rm501_teachbox::correction::{correct, plan_xyz_jog, Axis};
-use rm501_teachbox::math::wrap_pi;
-use rm501_teachbox::refusal::Refusal;
+use rm501_teachbox::correction::{Axis, correct, plan_xyz_jog};
 use rm501_teachbox::kinematics::{Joints, Robot};
+use rm501_teachbox::math::wrap_pi;
 use rm501_teachbox::motion::{JointMove, MotionLimits};
-use support::{joint_gap, JOINT_TOL_RAD, ORIENT_TOL, POSE_TOL_MM};
+use rm501_teachbox::refusal::Refusal;
+use support::{JOINT_TOL_RAD, ORIENT_TOL, POSE_TOL_MM, joint_gap};
 
 /// Starts closer than this to the waist axis are singular for there-and-back (REFERENCE §5).
 const NEAR_AXIS_MM: f64 = 1.0;

@@ -5,9 +5,9 @@ mod support;
 
 use glam::DVec3;
 use rm501_teachbox::correction::Axis;
-use rm501_teachbox::kinematics::{forward, Joints};
+use rm501_teachbox::kinematics::{Joints, forward};
 use rm501_teachbox::refusal::{Lang, Refusal};
-use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox, HOME};
+use rm501_teachbox::teachbox::{Command, HOME, JogKey, Mode, Teachbox};
 use support::{deg, joint_gap};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -37,10 +37,17 @@ fn home_allows_10_mm_jogs_along_every_axis() {
             let mut tb = Teachbox::default();
             tb.handle(Command::SetStep(10.0)).unwrap();
             let before = tcp(&tb);
-            tb.handle(Command::Jog { key: JogKey::Axis(axis), sign }).unwrap();
+            tb.handle(Command::Jog {
+                key: JogKey::Axis(axis),
+                sign,
+            })
+            .unwrap();
             run_until_still(&mut tb);
             let moved = tcp(&tb) - before;
-            assert!((moved - axis.unit() * 10.0 * sign).length() < 1e-9, "{axis:?}{sign}: {moved}");
+            assert!(
+                (moved - axis.unit() * 10.0 * sign).length() < 1e-9,
+                "{axis:?}{sign}: {moved}"
+            );
         }
     }
 }
@@ -50,7 +57,11 @@ fn xyz_jog_keeps_pitch_and_roll_and_ends_exactly_on_target() {
     let mut tb = Teachbox::default();
     tb.handle(Command::SetStep(20.0)).unwrap();
     let start = tb.joints();
-    tb.handle(Command::Jog { key: JogKey::Axis(Axis::Y), sign: 1.0 }).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Axis(Axis::Y),
+        sign: 1.0,
+    })
+    .unwrap();
     // The command takes effect at once.
     let snap = tb.snapshot();
     assert!(snap.moving);
@@ -60,17 +71,28 @@ fn xyz_jog_keeps_pitch_and_roll_and_ends_exactly_on_target() {
     assert!(correction.residual_uncorrected_mm().abs() > 1.0);
     assert!(correction.residual_target_mm().abs() < 1e-9);
     run_until_still(&mut tb);
-    assert_eq!(tb.joints(), target, "a finished move ends exactly on its target");
+    assert_eq!(
+        tb.joints(),
+        target,
+        "a finished move ends exactly on its target"
+    );
     let (s, t) = (start.deg(), target.deg());
-    assert!((s[1] + s[2] + s[3] - (t[1] + t[2] + t[3])).abs() < 1e-9, "pitch φ kept");
+    assert!(
+        (s[1] + s[2] + s[3] - (t[1] + t[2] + t[3])).abs() < 1e-9,
+        "pitch φ kept"
+    );
     assert!((s[4] - t[4]).abs() < 1e-9, "roll θ5 kept");
-    assert!((t[0] - s[0] - correction.delta_rad.to_degrees()).abs() < 1e-9, "θ1 turns by Δ");
+    assert!(
+        (t[0] - s[0] - correction.delta_rad.to_degrees()).abs() < 1e-9,
+        "θ1 turns by Δ"
+    );
 }
 
 #[test]
 fn all_joints_start_and_stop_together() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::MoveToDeg([40.0, 30.0, -80.0, 20.0, 90.0])).unwrap();
+    tb.handle(Command::MoveToDeg([40.0, 30.0, -80.0, 20.0, 90.0]))
+        .unwrap();
     let duration = tb.snapshot().ui_state().plan.unwrap().duration_secs;
     let (start, target) = (HOME.rad(), deg([40.0, 30.0, -80.0, 20.0, 90.0]).rad());
     let mut t = 0.0;
@@ -82,8 +104,16 @@ fn all_joints_start_and_stop_together() {
             if t < duration - DT_SECS / 2.0 {
                 // Every joint has left its start after the first period and is still short of
                 // its target one period before the end.
-                assert!((now[i] - start[i]).abs() > 0.0, "J{} not yet started at {t}", i + 1);
-                assert!((now[i] - target[i]).abs() > 1e-9, "J{} already stopped at {t} of {duration}", i + 1);
+                assert!(
+                    (now[i] - start[i]).abs() > 0.0,
+                    "J{} not yet started at {t}",
+                    i + 1
+                );
+                assert!(
+                    (now[i] - target[i]).abs() > 1e-9,
+                    "J{} already stopped at {t} of {duration}",
+                    i + 1
+                );
             }
         }
     }
@@ -96,19 +126,28 @@ fn at_most_one_command_waits() {
     let mut tb = Teachbox::default();
     tb.handle(Command::SetStep(10.0)).unwrap();
     for _ in 0..5 {
-        tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+        tb.handle(Command::Jog {
+            key: JogKey::Joint(0),
+            sign: 1.0,
+        })
+        .unwrap();
         tb.step(DT_SECS);
     }
     assert!(tb.snapshot().waiting);
     run_until_still(&mut tb);
     // The running jog finished and the last click waited: two steps, not five.
-    assert!((tb.joints().deg()[0] - 20.0).abs() < 1e-9, "{:?}", tb.joints().deg());
+    assert!(
+        (tb.joints().deg()[0] - 20.0).abs() < 1e-9,
+        "{:?}",
+        tb.joints().deg()
+    );
 }
 
 #[test]
 fn emergency_stop_halts_at_once_and_drops_what_waits() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0])).unwrap();
+    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0]))
+        .unwrap();
     tb.handle(Command::Home).unwrap();
     for _ in 0..20 {
         tb.step(DT_SECS);
@@ -121,7 +160,13 @@ fn emergency_stop_halts_at_once_and_drops_what_waits() {
         tb.step(DT_SECS);
     }
     assert_eq!(tb.joints(), halted);
-    assert!(tb.snapshot().ui_state().message.unwrap().contains("Emergency stop"));
+    assert!(
+        tb.snapshot()
+            .ui_state()
+            .message
+            .unwrap()
+            .contains("Emergency stop")
+    );
 }
 
 #[test]
@@ -130,24 +175,62 @@ fn refusals_leave_the_robot_where_it_was_and_name_the_limit() {
     tb.handle(Command::SetStep(50.0)).unwrap();
     let before = tb.joints();
     // J2 at 60° + 50° = 110° > 100°.
-    let err = tb.handle(Command::Jog { key: JogKey::Joint(1), sign: 1.0 }).unwrap_err();
+    let err = tb
+        .handle(Command::Jog {
+            key: JogKey::Joint(1),
+            sign: 1.0,
+        })
+        .unwrap_err();
     assert!(matches!(&err, Refusal::JointOutOfLimit { limit } if limit.joint == 2));
     let state = tb.snapshot().ui_state();
     let msg = state.error.expect("a message");
-    assert!(msg.contains("J2") && msg.contains("100.0") && msg.contains("10.000"), "{msg}");
+    assert!(
+        msg.contains("J2") && msg.contains("100.0") && msg.contains("10.000"),
+        "{msg}"
+    );
     assert_eq!(tb.joints(), before);
     assert!(!state.moving);
     // German too.
     tb.handle(Command::SetLanguage(Lang::De)).unwrap();
-    assert!(tb.snapshot().ui_state().error.unwrap().contains("über dem Maximum"));
+    assert!(
+        tb.snapshot()
+            .ui_state()
+            .error
+            .unwrap()
+            .contains("über dem Maximum")
+    );
     // Typed angles outside a range, NaN, a bad override: refused, nothing moves.
-    assert!(tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0])).is_err());
-    assert!(tb.handle(Command::MoveToDeg([f64::NAN, 0.0, 0.0, 0.0, 0.0])).is_err());
+    assert!(
+        tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0]))
+            .is_err()
+    );
+    assert!(
+        tb.handle(Command::MoveToDeg([f64::NAN, 0.0, 0.0, 0.0, 0.0]))
+            .is_err()
+    );
     assert!(tb.handle(Command::SetOverride(0.0)).is_err());
     assert!(tb.handle(Command::SetStep(f64::INFINITY)).is_err());
-    assert!(tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: f64::NAN }).is_err());
-    assert!(tb.handle(Command::Jog { key: JogKey::Joint(7), sign: 1.0 }).is_err());
-    assert!(tb.handle(Command::HoldStart { key: JogKey::Joint(5), sign: 1.0 }).is_err());
+    assert!(
+        tb.handle(Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: f64::NAN
+        })
+        .is_err()
+    );
+    assert!(
+        tb.handle(Command::Jog {
+            key: JogKey::Joint(7),
+            sign: 1.0
+        })
+        .is_err()
+    );
+    assert!(
+        tb.handle(Command::HoldStart {
+            key: JogKey::Joint(5),
+            sign: 1.0
+        })
+        .is_err()
+    );
     assert_eq!(JogKey::parse("j6+"), None);
     assert_eq!(JogKey::parse("Y-"), Some((JogKey::Axis(Axis::Y), -1.0)));
     assert_eq!(tb.joints(), before);
@@ -157,20 +240,31 @@ fn refusals_leave_the_robot_where_it_was_and_name_the_limit() {
 #[test]
 fn unreachable_xyz_jog_is_refused_with_the_reach() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::MoveToDeg([0.0, 0.0, 0.0, 0.0, 0.0])).unwrap();
+    tb.handle(Command::MoveToDeg([0.0, 0.0, 0.0, 0.0, 0.0]))
+        .unwrap();
     run_until_still(&mut tb);
     tb.handle(Command::SetStep(1.0)).unwrap();
-    let err = tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: 1.0 }).unwrap_err();
+    let err = tb
+        .handle(Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: 1.0,
+        })
+        .unwrap_err();
     assert!(matches!(err, Refusal::Unreachable { .. }), "{err:?}");
     // Stretched along x, 1 mm further puts the wrist 1 mm beyond a2 + a3 = 380 mm.
-    assert!(err.to_string().contains("381.0000 mm from the shoulder, 1.0000 mm beyond"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("381.0000 mm from the shoulder, 1.0000 mm beyond"),
+        "{err}"
+    );
     assert_eq!(tb.joints(), Joints::ZERO);
 }
 
 #[test]
 fn stored_positions_store_go_to_delete() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::MoveToDeg([30.0, 20.0, -40.0, 10.0, 45.0])).unwrap();
+    tb.handle(Command::MoveToDeg([30.0, 20.0, -40.0, 10.0, 45.0]))
+        .unwrap();
     run_until_still(&mut tb);
     tb.handle(Command::Store("P1".into())).unwrap();
     tb.handle(Command::Home).unwrap();
@@ -179,18 +273,47 @@ fn stored_positions_store_go_to_delete() {
     tb.handle(Command::GoTo("P1".into())).unwrap();
     run_until_still(&mut tb);
     assert_eq!(tb.joints(), deg([30.0, 20.0, -40.0, 10.0, 45.0]));
-    let names: Vec<_> = tb.snapshot().positions.iter().map(|(n, _)| n.clone()).collect();
+    let names: Vec<_> = tb
+        .snapshot()
+        .positions
+        .iter()
+        .map(|(n, _)| n.clone())
+        .collect();
     assert_eq!(names, ["home", "P1"]);
     tb.handle(Command::Delete("P1".into())).unwrap();
-    assert!(matches!(tb.handle(Command::GoTo("P1".into())), Err(Refusal::UnknownPosition { .. })));
-    assert!(matches!(tb.handle(Command::Store("   ".into())), Err(Refusal::InvalidName { .. })));
+    assert!(matches!(
+        tb.handle(Command::GoTo("P1".into())),
+        Err(Refusal::UnknownPosition { .. })
+    ));
+    assert!(matches!(
+        tb.handle(Command::Store("   ".into())),
+        Err(Refusal::InvalidName { .. })
+    ));
     // Defined from typed angles (restoring saved positions): checked like a move target, no motion.
     let here = tb.joints();
-    tb.handle(Command::DefinePosition { name: "P2".into(), joints_deg: [10.0, 20.0, -30.0, 40.0, 50.0] }).unwrap();
-    assert_eq!(tb.position("P2"), Some(deg([10.0, 20.0, -30.0, 40.0, 50.0])));
-    let err = tb.handle(Command::DefinePosition { name: "P3".into(), joints_deg: [0.0, 0.0, 5.0, 0.0, 0.0] }).unwrap_err();
+    tb.handle(Command::DefinePosition {
+        name: "P2".into(),
+        joints_deg: [10.0, 20.0, -30.0, 40.0, 50.0],
+    })
+    .unwrap();
+    assert_eq!(
+        tb.position("P2"),
+        Some(deg([10.0, 20.0, -30.0, 40.0, 50.0]))
+    );
+    let err = tb
+        .handle(Command::DefinePosition {
+            name: "P3".into(),
+            joints_deg: [0.0, 0.0, 5.0, 0.0, 0.0],
+        })
+        .unwrap_err();
     assert!(matches!(err, Refusal::JointOutOfLimit { limit } if limit.joint == 3));
-    assert!(tb.handle(Command::DefinePosition { name: "P3".into(), joints_deg: [f64::NAN; 5] }).is_err());
+    assert!(
+        tb.handle(Command::DefinePosition {
+            name: "P3".into(),
+            joints_deg: [f64::NAN; 5]
+        })
+        .is_err()
+    );
     assert_eq!(tb.position("P3"), None);
     assert_eq!(tb.joints(), here);
     assert!(!tb.is_moving());
@@ -200,14 +323,21 @@ fn stored_positions_store_go_to_delete() {
 fn hold_to_jog_moves_while_held_and_brakes_on_release() {
     let mut tb = Teachbox::default();
     let before = tcp(&tb);
-    tb.handle(Command::HoldStart { key: JogKey::Axis(Axis::Z), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Axis(Axis::Z),
+        sign: 1.0,
+    })
+    .unwrap();
     assert!(tb.is_moving());
     for _ in 0..60 {
         tb.step(DT_SECS);
     }
     let at_release = tcp(&tb);
     tb.handle(Command::HoldStop).unwrap();
-    assert!(tb.is_moving(), "the arm brakes within its acceleration limits, it does not stop dead");
+    assert!(
+        tb.is_moving(),
+        "the arm brakes within its acceleration limits, it does not stop dead"
+    );
     let mut periods = 0;
     while tb.is_moving() {
         tb.step(DT_SECS);
@@ -218,7 +348,11 @@ fn hold_to_jog_moves_while_held_and_brakes_on_release() {
     let rise = after.z - before.z;
     // 1 s at up to 50 mm/s with a 200 mm/s² ramp: 30…50 mm, then at least 50²/(2·200) mm of braking.
     assert!(rise > 30.0 && rise <= 60.0, "{rise}");
-    assert!(after.z - at_release.z > 1.0, "braked over a distance: {}", after.z - at_release.z);
+    assert!(
+        after.z - at_release.z > 1.0,
+        "braked over a distance: {}",
+        after.z - at_release.z
+    );
     assert!((after.x - before.x).abs() < 1e-6 && (after.y - before.y).abs() < 1e-6);
     let held = tb.joints();
     for _ in 0..30 {
@@ -234,7 +368,11 @@ fn hold_to_jog_moves_while_held_and_brakes_on_release() {
 #[test]
 fn hold_to_jog_stops_at_a_joint_limit_with_a_message() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::HoldStart { key: JogKey::Joint(3), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(3),
+        sign: 1.0,
+    })
+    .unwrap();
     for _ in 0..60 * 20 {
         tb.step(DT_SECS);
     }
@@ -242,13 +380,20 @@ fn hold_to_jog_stops_at_a_joint_limit_with_a_message() {
     let j4 = tb.joints().deg()[3];
     assert!(j4 <= 90.0 && j4 > 85.0, "{j4}");
     assert!(tb.snapshot().ui_state().message.unwrap().contains("J4"));
-    assert!(tb.snapshot().ui_state().error.is_none(), "a stop on a bound is a note, not a refusal");
+    assert!(
+        tb.snapshot().ui_state().error.is_none(),
+        "a stop on a bound is a note, not a refusal"
+    );
 }
 
 #[test]
 fn bad_time_steps_are_ignored() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     for dt in [f64::NAN, -1.0, f64::INFINITY, 0.0] {
         tb.step(dt);
     }
@@ -260,14 +405,22 @@ fn bad_time_steps_are_ignored() {
 #[test]
 fn commands_during_a_hold_wait_for_it_to_brake() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     for _ in 0..60 {
         tb.step(DT_SECS);
     }
     let held = tb.joints().deg()[0];
     assert!(held > 10.0, "{held}");
     // A jog during the hold: the hold brakes, the jog waits and starts where the arm came to rest.
-    tb.handle(Command::Jog { key: JogKey::Joint(1), sign: -1.0 }).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(1),
+        sign: -1.0,
+    })
+    .unwrap();
     let mut last = held;
     let mut periods = 0;
     while tb.is_moving() {
@@ -280,14 +433,28 @@ fn commands_during_a_hold_wait_for_it_to_brake() {
     }
     let end = tb.joints().deg();
     assert!(end[0] > held, "braked forward: {end:?}");
-    assert!((end[1] - 50.0).abs() < 1e-9, "the jog ran after the hold: {end:?}");
+    assert!(
+        (end[1] - 50.0).abs() < 1e-9,
+        "the jog ran after the hold: {end:?}"
+    );
     // A second hold brakes the first, then runs.
-    tb.handle(Command::HoldStart { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     for _ in 0..20 {
         tb.step(DT_SECS);
     }
-    tb.handle(Command::HoldStart { key: JogKey::Joint(4), sign: 1.0 }).unwrap();
-    assert!(tb.snapshot().waiting, "the second hold waits for the first to brake");
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(4),
+        sign: 1.0,
+    })
+    .unwrap();
+    assert!(
+        tb.snapshot().waiting,
+        "the second hold waits for the first to brake"
+    );
     for _ in 0..120 {
         tb.step(DT_SECS);
     }
@@ -305,40 +472,71 @@ fn commands_during_a_hold_wait_for_it_to_brake() {
 fn a_refused_jog_keeps_the_mode() {
     let mut tb = Teachbox::default();
     tb.handle(Command::SetStep(100.0)).unwrap();
-    assert!(tb.handle(Command::Jog { key: JogKey::Axis(Axis::X), sign: 1.0 }).is_err());
+    assert!(
+        tb.handle(Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: 1.0
+        })
+        .is_err()
+    );
     let s = tb.snapshot();
-    assert_eq!((s.mode, s.step, s.override_percent), (Mode::Joint, 100.0, 100.0));
+    assert_eq!(
+        (s.mode, s.step, s.override_percent),
+        (Mode::Joint, 100.0, 100.0)
+    );
 }
 
 #[test]
 fn a_waiting_move_takes_the_override_of_its_start_and_keeps_later_messages() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     let first = tb.snapshot().ui_state().plan.unwrap().duration_secs;
-    tb.handle(Command::Jog { key: JogKey::Joint(0), sign: 1.0 }).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
     tb.handle(Command::SetOverride(10.0)).unwrap();
-    assert!(tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0])).is_err());
+    assert!(
+        tb.handle(Command::MoveToDeg([0.0, 0.0, 10.0, 0.0, 0.0]))
+            .is_err()
+    );
     while tb.snapshot().ui_state().plan.unwrap().duration_secs == first {
         tb.step(DT_SECS);
     }
     let second = tb.snapshot().ui_state().plan.unwrap().duration_secs;
     assert!((second - 10.0 * first).abs() < 1e-9, "{first} → {second}");
-    let error = tb.snapshot().ui_state().error.expect("the J3 refusal is still shown");
+    let error = tb
+        .snapshot()
+        .ui_state()
+        .error
+        .expect("the J3 refusal is still shown");
     assert!(error.contains("J3"), "{error}");
 }
 
 #[test]
 fn the_emergency_stop_shows_where_the_move_was_halted() {
     let mut tb = Teachbox::default();
-    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0])).unwrap();
+    tb.handle(Command::MoveToDeg([100.0, 60.0, -60.0, -60.0, 0.0]))
+        .unwrap();
     for _ in 0..20 {
         tb.step(DT_SECS);
     }
     tb.handle(Command::EmergencyStop).unwrap();
     let plan = tb.snapshot().ui_state().plan.unwrap();
-    assert!(plan.stopped && plan.progress > 0.0 && plan.progress < 1.0, "{plan:?}");
+    assert!(
+        plan.stopped && plan.progress > 0.0 && plan.progress < 1.0,
+        "{plan:?}"
+    );
     let last = plan.samples.last().unwrap();
-    assert!((last[1] - tb.joints().deg()[0]).abs() < 1e-9, "the plot ends at the halt: {last:?}");
+    assert!(
+        (last[1] - tb.joints().deg()[0]).abs() < 1e-9,
+        "the plot ends at the halt: {last:?}"
+    );
 }
 
 #[test]

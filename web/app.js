@@ -237,7 +237,9 @@ class Readouts {
         : text ?? t(lang, 'ready');
       $('#status-clear').hidden = !text;
     }
-    const motionKey = state.holding ? 'holding' : state.moving ? 'moving' : 'at_rest';
+    // A released hold brakes within the joints' acceleration limits before it is at rest.
+    const braking = !state.holding && state.moving && state.plan?.origin?.kind === 'hold' && !state.plan.finished;
+    const motionKey = state.holding ? 'holding' : braking ? 'braking' : state.moving ? 'moving' : 'at_rest';
     if (this.changed('motion-flag', `${lang}|${motionKey}|${state.waiting}`)) {
       const flag = $('#status-motion');
       flag.textContent = `● ${t(lang, motionKey)}${state.waiting ? ` · ${t(lang, 'waiting')}` : ''}`;

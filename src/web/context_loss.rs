@@ -33,9 +33,21 @@ impl ContextLossWatch {
             restored_flag.set(true);
             web_sys::console::info_1(&JsValue::from_str("rm501: WebGL2 context restored"));
         });
-        canvas.add_event_listener_with_callback("webglcontextlost", on_lost.as_ref().unchecked_ref()).ok()?;
-        canvas.add_event_listener_with_callback("webglcontextrestored", on_restored.as_ref().unchecked_ref()).ok()?;
-        Some(Self { lost, restored, _on_lost: on_lost, _on_restored: on_restored })
+        canvas
+            .add_event_listener_with_callback("webglcontextlost", on_lost.as_ref().unchecked_ref())
+            .ok()?;
+        canvas
+            .add_event_listener_with_callback(
+                "webglcontextrestored",
+                on_restored.as_ref().unchecked_ref(),
+            )
+            .ok()?;
+        Some(Self {
+            lost,
+            restored,
+            _on_lost: on_lost,
+            _on_restored: on_restored,
+        })
     }
 
     /// The context was lost (and the view not yet dropped for it).
@@ -58,8 +70,14 @@ impl ContextLossWatch {
 /// Loses the canvas' WebGL2 context through `WEBGL_lose_context` and restores it after
 /// `restore_after_ms` (for tests of the recovery). `false` when the extension is missing.
 pub fn simulate_loss(canvas: &HtmlCanvasElement, restore_after_ms: i32) -> bool {
-    let Some(context) = call_method(canvas, "getContext", &[JsValue::from_str("webgl2")]) else { return false };
-    let Some(extension) = call_method(&context, "getExtension", &[JsValue::from_str("WEBGL_lose_context")]) else {
+    let Some(context) = call_method(canvas, "getContext", &[JsValue::from_str("webgl2")]) else {
+        return false;
+    };
+    let Some(extension) = call_method(
+        &context,
+        "getExtension",
+        &[JsValue::from_str("WEBGL_lose_context")],
+    ) else {
         return false;
     };
     if extension.is_null() || extension.is_undefined() {
@@ -70,13 +88,21 @@ pub fn simulate_loss(canvas: &HtmlCanvasElement, restore_after_ms: i32) -> bool 
         call_method(&extension, "restoreContext", &[]);
     });
     web_sys::window().is_some_and(|window| {
-        window.set_timeout_with_callback_and_timeout_and_arguments_0(restore.unchecked_ref(), restore_after_ms).is_ok()
+        window
+            .set_timeout_with_callback_and_timeout_and_arguments_0(
+                restore.unchecked_ref(),
+                restore_after_ms,
+            )
+            .is_ok()
     })
 }
 
 /// `target[name](...args)`, `None` when it is no function or throws.
 fn call_method(target: &JsValue, name: &str, args: &[JsValue]) -> Option<JsValue> {
-    let function: js_sys::Function = js_sys::Reflect::get(target, &JsValue::from_str(name)).ok()?.dyn_into().ok()?;
+    let function: js_sys::Function = js_sys::Reflect::get(target, &JsValue::from_str(name))
+        .ok()?
+        .dyn_into()
+        .ok()?;
     let args: js_sys::Array = args.iter().collect();
     function.apply(target, &args).ok()
 }

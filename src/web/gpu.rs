@@ -48,10 +48,17 @@ pub enum GpuError {
 impl fmt::Display for GpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NoBackend { webgl_compiled: true } => {
-                write!(f, "this browser offers neither WebGPU nor WebGL2: the 3D view cannot start")
+            Self::NoBackend {
+                webgl_compiled: true,
+            } => {
+                write!(
+                    f,
+                    "this browser offers neither WebGPU nor WebGL2: the 3D view cannot start"
+                )
             }
-            Self::NoBackend { webgl_compiled: false } => write!(
+            Self::NoBackend {
+                webgl_compiled: false,
+            } => write!(
                 f,
                 "WebGPU is not available in this browser (no navigator.gpu adapter) and this bundle has no \
                  WebGL2 fallback: load the webgl bundle"
@@ -60,13 +67,25 @@ impl fmt::Display for GpuError {
                 write!(f, "no {} adapter: {detail}", backend.name())
             }
             Self::Surface { backend, detail } => {
-                write!(f, "cannot draw into the canvas with {}: {detail}", backend.name())
+                write!(
+                    f,
+                    "cannot draw into the canvas with {}: {detail}",
+                    backend.name()
+                )
             }
             Self::Device { backend, detail } => {
-                write!(f, "the {} adapter refused a device: {detail}", backend.name())
+                write!(
+                    f,
+                    "the {} adapter refused a device: {detail}",
+                    backend.name()
+                )
             }
             Self::Configuration { backend } => {
-                write!(f, "the canvas offers no surface configuration for the {} adapter", backend.name())
+                write!(
+                    f,
+                    "the canvas offers no surface configuration for the {} adapter",
+                    backend.name()
+                )
             }
         }
     }
@@ -111,32 +130,43 @@ impl GpuContext {
     ///
     /// # Errors
     /// A [`GpuError`] saying which step the browser refused.
-    pub async fn on_canvas(canvas: &HtmlCanvasElement, backends: wgpu::Backends) -> Result<Self, GpuError> {
+    pub async fn on_canvas(
+        canvas: &HtmlCanvasElement,
+        backends: wgpu::Backends,
+    ) -> Result<Self, GpuError> {
         // What `wgpu::util::new_instance_with_webgpu_detection` does, made explicit so the
         // chosen backend is known before the canvas is touched.
         let gl_allowed = cfg!(feature = "webgl") && backends.contains(wgpu::Backends::GL);
-        let webgpu_error =
-            if backends.contains(wgpu::Backends::BROWSER_WEBGPU) && wgpu::util::is_browser_webgpu_supported().await {
-                match Self::webgpu_on_canvas(canvas).await {
-                    Ok(gpu) => return Ok(gpu),
-                    Err(error) if gl_allowed && !matches!(error, GpuError::Surface { .. }) => {
-                        web_sys::console::warn_1(&JsValue::from_str(&format!("rm501: {error}; trying WebGL2")));
-                        Some(error)
-                    }
-                    Err(error) => return Err(error),
+        let webgpu_error = if backends.contains(wgpu::Backends::BROWSER_WEBGPU)
+            && wgpu::util::is_browser_webgpu_supported().await
+        {
+            match Self::webgpu_on_canvas(canvas).await {
+                Ok(gpu) => return Ok(gpu),
+                Err(error) if gl_allowed && !matches!(error, GpuError::Surface { .. }) => {
+                    web_sys::console::warn_1(&JsValue::from_str(&format!(
+                        "rm501: {error}; trying WebGL2"
+                    )));
+                    Some(error)
                 }
-            } else {
-                None
-            };
+                Err(error) => return Err(error),
+            }
+        } else {
+            None
+        };
         if gl_allowed {
-            return Self::webgl2_on_canvas(canvas).await.map_err(|error| match webgpu_error {
-                Some(first) => {
-                    GpuError::Device { backend: WebBackend::WebGl2, detail: format!("{error} (after: {first})") }
-                }
-                None => error,
-            });
+            return Self::webgl2_on_canvas(canvas)
+                .await
+                .map_err(|error| match webgpu_error {
+                    Some(first) => GpuError::Device {
+                        backend: WebBackend::WebGl2,
+                        detail: format!("{error} (after: {first})"),
+                    },
+                    None => error,
+                });
         }
-        Err(GpuError::NoBackend { webgl_compiled: cfg!(feature = "webgl") })
+        Err(GpuError::NoBackend {
+            webgl_compiled: cfg!(feature = "webgl"),
+        })
     }
 
     async fn webgpu_on_canvas(canvas: &HtmlCanvasElement) -> Result<Self, GpuError> {
@@ -145,13 +175,19 @@ impl GpuContext {
         let adapter = instance
             .request_adapter(&adapter_options(None))
             .await
-            .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
+            .map_err(|e| GpuError::NoAdapter {
+                backend,
+                detail: e.to_string(),
+            })?;
         let mut gpu = Self::finish(backend, instance, adapter, None).await?;
         // Only now does the canvas get its (WebGPU) context.
         let surface = gpu
             .instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-            .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
+            .map_err(|e| GpuError::Surface {
+                backend,
+                detail: e.to_string(),
+            })?;
         gpu.surface = Some(surface);
         Ok(gpu)
     }
@@ -162,11 +198,17 @@ impl GpuContext {
         // The GL backend on the web only finds an adapter through a surface.
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
-            .map_err(|e| GpuError::Surface { backend, detail: e.to_string() })?;
+            .map_err(|e| GpuError::Surface {
+                backend,
+                detail: e.to_string(),
+            })?;
         let adapter = instance
             .request_adapter(&adapter_options(Some(&surface)))
             .await
-            .map_err(|e| GpuError::NoAdapter { backend, detail: e.to_string() })?;
+            .map_err(|e| GpuError::NoAdapter {
+                backend,
+                detail: e.to_string(),
+            })?;
         Self::finish(backend, instance, adapter, Some(surface)).await
     }
 
@@ -177,7 +219,8 @@ impl GpuContext {
         surface: Option<wgpu::Surface<'static>>,
     ) -> Result<Self, GpuError> {
         // The renderer stays within WebGL2's limits, so these work on every adapter.
-        let required_limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+        let required_limits =
+            wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("rm501 device"),
@@ -186,12 +229,17 @@ impl GpuContext {
                 ..Default::default()
             })
             .await
-            .map_err(|e| GpuError::Device { backend, detail: e.to_string() })?;
+            .map_err(|e| GpuError::Device {
+                backend,
+                detail: e.to_string(),
+            })?;
         let lost = Arc::new(AtomicBool::new(false));
         let lost_flag = lost.clone();
         device.set_device_lost_callback(move |reason, message| {
             lost_flag.store(true, Ordering::SeqCst);
-            web_sys::console::warn_1(&JsValue::from_str(&format!("rm501: GPU device lost ({reason:?}): {message}")));
+            web_sys::console::warn_1(&JsValue::from_str(&format!(
+                "rm501: GPU device lost ({reason:?}): {message}"
+            )));
         });
         let error_count = Arc::new(AtomicU32::new(0));
         let counter = error_count.clone();
@@ -199,7 +247,16 @@ impl GpuContext {
             counter.fetch_add(1, Ordering::SeqCst);
             web_sys::console::error_1(&JsValue::from_str(&format!("rm501: wgpu error: {error}")));
         }));
-        Ok(Self { backend, instance, adapter, device, queue, surface, lost, error_count })
+        Ok(Self {
+            backend,
+            instance,
+            adapter,
+            device,
+            queue,
+            surface,
+            lost,
+            error_count,
+        })
     }
 
     /// Whether the device-lost callback fired.
@@ -209,10 +266,15 @@ impl GpuContext {
 }
 
 fn instance_for(backends: wgpu::Backends) -> wgpu::Instance {
-    wgpu::Instance::new(wgpu::InstanceDescriptor { backends, ..wgpu::InstanceDescriptor::new_without_display_handle() })
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    })
 }
 
-fn adapter_options<'a>(surface: Option<&'a wgpu::Surface<'static>>) -> wgpu::RequestAdapterOptions<'a, 'static> {
+fn adapter_options<'a>(
+    surface: Option<&'a wgpu::Surface<'static>>,
+) -> wgpu::RequestAdapterOptions<'a, 'static> {
     wgpu::RequestAdapterOptions {
         power_preference: wgpu::PowerPreference::HighPerformance,
         force_fallback_adapter: false,
@@ -241,7 +303,11 @@ impl SurfaceSetup {
     ///
     /// # Errors
     /// [`GpuError::Configuration`] when the surface offers nothing for this adapter.
-    pub fn choose(gpu: &GpuContext, surface: &wgpu::Surface<'_>, size_px: (u32, u32)) -> Result<Self, GpuError> {
+    pub fn choose(
+        gpu: &GpuContext,
+        surface: &wgpu::Surface<'_>,
+        size_px: (u32, u32),
+    ) -> Result<Self, GpuError> {
         let (width, height) = clamp_size(size_px, gpu.device.limits().max_texture_dimension_2d);
         let caps = surface.get_capabilities(&gpu.adapter);
         let backend = gpu.backend;
@@ -254,7 +320,10 @@ impl SurfaceSetup {
         let alpha_mode = if caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::Opaque) {
             wgpu::CompositeAlphaMode::Opaque
         } else {
-            *caps.alpha_modes.first().ok_or(GpuError::Configuration { backend })?
+            *caps
+                .alpha_modes
+                .first()
+                .ok_or(GpuError::Configuration { backend })?
         };
         let config = wgpu::SurfaceConfiguration {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -267,7 +336,10 @@ impl SurfaceSetup {
             view_formats: Vec::new(),
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
-        Ok(Self { config, render_format: format })
+        Ok(Self {
+            config,
+            render_format: format,
+        })
     }
 
     /// Resizes the configuration (clamped to 1…`max_px`); returns whether the size changed.

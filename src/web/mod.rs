@@ -65,8 +65,14 @@ fn install_panic_hook() {
 }
 
 fn panicked_error() -> JsValue {
-    let cause = PANIC_MESSAGE.try_lock().ok().and_then(|m| m.clone()).unwrap_or_else(|| "see the console".into());
-    JsValue::from_str(&format!("the teachbox crashed (Rust panic: {cause}): reload the page"))
+    let cause = PANIC_MESSAGE
+        .try_lock()
+        .ok()
+        .and_then(|m| m.clone())
+        .unwrap_or_else(|| "see the console".into());
+    JsValue::from_str(&format!(
+        "the teachbox crashed (Rust panic: {cause}): reload the page"
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -77,7 +83,13 @@ pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
     let last_move_was_xyz = snapshot.motion.as_ref().is_some_and(|m| {
         matches!(
             m.planned.origin,
-            MoveOrigin::Jog { key: JogKey::Axis(_), .. } | MoveOrigin::Hold { key: JogKey::Axis(_), .. }
+            MoveOrigin::Jog {
+                key: JogKey::Axis(_),
+                ..
+            } | MoveOrigin::Hold {
+                key: JogKey::Axis(_),
+                ..
+            }
         )
     });
     let correction = snapshot.correction.as_ref().filter(|_| last_move_was_xyz)?;
@@ -92,7 +104,11 @@ pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
 /// Everything the renderer draws for one snapshot: the pose, the ghost at the running move's
 /// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line.
 pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
-    let tcp_path_mm = snapshot.motion.as_ref().map(|m| m.planned.tcp_path_mm.clone()).unwrap_or_default();
+    let tcp_path_mm = snapshot
+        .motion
+        .as_ref()
+        .map(|m| m.planned.tcp_path_mm.clone())
+        .unwrap_or_default();
     let straight_line_mm = match (tcp_path_mm.first(), tcp_path_mm.last()) {
         (Some(&first), Some(&last)) if tcp_path_mm.len() >= 2 => Some((first, last)),
         _ => None,
@@ -126,11 +142,23 @@ impl View {
     ) -> Result<Self, GpuError> {
         let mut gpu = GpuContext::on_canvas(canvas, backends).await?;
         let backend = gpu.backend;
-        let surface = gpu.surface.take().ok_or(GpuError::Configuration { backend })?;
+        let surface = gpu
+            .surface
+            .take()
+            .ok_or(GpuError::Configuration { backend })?;
         let setup = SurfaceSetup::choose(&gpu, &surface, size_px)?;
         surface.configure(&gpu.device, &setup.config);
-        let renderer = Renderer::new(&gpu.device, setup.render_format, crate::render::DEFAULT_SAMPLE_COUNT);
-        Ok(Self { gpu, surface, setup, renderer })
+        let renderer = Renderer::new(
+            &gpu.device,
+            setup.render_format,
+            crate::render::DEFAULT_SAMPLE_COUNT,
+        );
+        Ok(Self {
+            gpu,
+            surface,
+            setup,
+            renderer,
+        })
     }
 
     fn max_texture_px(&self) -> u32 {
@@ -149,11 +177,19 @@ impl View {
                 return false;
             }
         };
-        let target = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor { format: Some(self.setup.render_format), ..Default::default() });
+        let target = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.setup.render_format),
+            ..Default::default()
+        });
         let size_px = (frame.texture.width(), frame.texture.height());
-        self.renderer.render(&self.gpu.device, &self.gpu.queue, &target, size_px, scene, camera);
+        self.renderer.render(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &target,
+            size_px,
+            scene,
+            camera,
+        );
         self.gpu.queue.present(frame);
         if suboptimal {
             self.surface.configure(&self.gpu.device, &self.setup.config);
@@ -203,7 +239,9 @@ struct Inner {
 
 impl Inner {
     fn now_ms(&self) -> f64 {
-        self.performance.as_ref().map_or(0.0, web_sys::Performance::now)
+        self.performance
+            .as_ref()
+            .map_or(0.0, web_sys::Performance::now)
     }
 
     /// Sends a command to the core: `null` or the refusal in the current language.
@@ -238,7 +276,9 @@ impl Inner {
     fn frame(&mut self, time_ms: f64) -> bool {
         let start_ms = self.now_ms();
         let dt_secs = match self.last_time_ms {
-            Some(last) if time_ms.is_finite() => ((time_ms - last) / 1000.0).clamp(0.0, MAX_FRAME_DT_SECS),
+            Some(last) if time_ms.is_finite() => {
+                ((time_ms - last) / 1000.0).clamp(0.0, MAX_FRAME_DT_SECS)
+            }
             _ => 0.0,
         };
         if time_ms.is_finite() {
@@ -250,7 +290,10 @@ impl Inner {
         let updated_ms = self.now_ms();
         self.update_times.push(updated_ms - start_ms);
         let mut start_recovery = false;
-        let context_lost = self.context_loss.as_ref().is_some_and(context_loss::ContextLossWatch::is_lost);
+        let context_lost = self
+            .context_loss
+            .as_ref()
+            .is_some_and(context_loss::ContextLossWatch::is_lost);
         if self.view.is_some() && context_lost {
             self.view = None;
             self.recovery = Recovery::WaitForContext;
@@ -274,9 +317,10 @@ impl Inner {
                     Recovery::Idle => true,
                     Recovery::Running => false,
                     Recovery::RetryAt(at_ms) => start_ms >= at_ms,
-                    Recovery::WaitForContext => {
-                        self.context_loss.as_ref().is_none_or(context_loss::ContextLossWatch::is_restored)
-                    }
+                    Recovery::WaitForContext => self
+                        .context_loss
+                        .as_ref()
+                        .is_none_or(context_loss::ContextLossWatch::is_restored),
                 };
                 if due {
                     if let Some(watch) = &self.context_loss {
@@ -292,7 +336,13 @@ impl Inner {
     }
 
     fn resize(&mut self, width_px: f64, height_px: f64) {
-        let side = |v: f64| if v.is_finite() { v.round().clamp(1.0, f64::from(u32::MAX)) as u32 } else { 1 };
+        let side = |v: f64| {
+            if v.is_finite() {
+                v.round().clamp(1.0, f64::from(u32::MAX)) as u32
+            } else {
+                1
+            }
+        };
         let size_px = clamp_size((side(width_px), side(height_px)), self.max_texture_px);
         if size_px == self.size_px {
             return;
@@ -316,16 +366,25 @@ impl Inner {
         }
         let mut value = serde_json::to_value(&ui).map_err(|e| e.to_string())?;
         let project = |point_mm: DVec3| {
-            self.camera.project_to_px(point_mm, self.size_px).filter(|p| p.is_finite()).map(|p| [p.x, p.y])
+            self.camera
+                .project_to_px(point_mm, self.size_px)
+                .filter(|p| p.is_finite())
+                .map(|p| [p.x, p.y])
         };
-        let delta_label_px = correction_overlay(&snapshot).and_then(|overlay| project(overlay.delta_label_mm()));
+        let delta_label_px =
+            correction_overlay(&snapshot).and_then(|overlay| project(overlay.delta_label_mm()));
         let tcp_px = project(snapshot.base_from_tool.translation);
         if let serde_json::Value::Object(map) = &mut value {
-            if let (Some(ik), Some(serde_json::Value::Object(ik_json))) = (&snapshot.ik, map.get_mut("ik")) {
+            if let (Some(ik), Some(serde_json::Value::Object(ik_json))) =
+                (&snapshot.ik, map.get_mut("ik"))
+            {
                 localize_ik_texts(ik, ik_json, self.lang);
             }
             map.insert("backend".into(), self.backend.name().into());
-            map.insert("overlay".into(), serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }));
+            map.insert(
+                "overlay".into(),
+                serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }),
+            );
         }
         let text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
         js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
@@ -335,20 +394,28 @@ impl Inner {
 /// The IK readout's texts in the page's language: the core's `IkReport` carries `reason` and
 /// `violations` in English (as the CLI prints them); in German they are rebuilt from the typed
 /// values with the German refusal wording, so a German page shows no English sentence.
-fn localize_ik_texts(ik: &IkResult, json: &mut serde_json::Map<String, serde_json::Value>, lang: Lang) {
+fn localize_ik_texts(
+    ik: &IkResult,
+    json: &mut serde_json::Map<String, serde_json::Value>,
+    lang: Lang,
+) {
     if lang == Lang::En {
         return;
     }
     // The refusal's sentence without its "Abgelehnt: " lead (this is a readout, not a refusal).
     let sentence = |refusal: Refusal| {
         let text = refusal.message(lang);
-        text.strip_prefix("Abgelehnt: ").map_or_else(|| text.clone(), str::to_owned)
+        text.strip_prefix("Abgelehnt: ")
+            .map_or_else(|| text.clone(), str::to_owned)
     };
     if let Some(reason) = ik.reason {
         let text = match reason {
             NoSolution::Unreachable { .. } => sentence(Refusal::from(reason)),
             NoSolution::JointOutOfLimit(limit) => {
-                format!("außerhalb des Bereichs: {}", sentence(Refusal::JointOutOfLimit { limit }))
+                format!(
+                    "außerhalb des Bereichs: {}",
+                    sentence(Refusal::JointOutOfLimit { limit })
+                )
             }
         };
         json.insert("reason".into(), text.into());
@@ -356,7 +423,11 @@ fn localize_ik_texts(ik: &IkResult, json: &mut serde_json::Map<String, serde_jso
     let violations: Vec<serde_json::Value> = ik
         .solutions
         .iter()
-        .map(|s| s.violation.map_or(serde_json::Value::Null, |limit| sentence(Refusal::JointOutOfLimit { limit }).into()))
+        .map(|s| {
+            s.violation.map_or(serde_json::Value::Null, |limit| {
+                sentence(Refusal::JointOutOfLimit { limit }).into()
+            })
+        })
         .collect();
     json.insert("violations".into(), violations.into());
 }
@@ -409,7 +480,8 @@ impl TeachboxHandle {
     /// Sets up the GPU on `canvas` (WebGPU, else WebGL2 in the webgl bundle) and a teachbox at
     /// the home position. Rejects with a sentence when no GPU backend can be used.
     pub async fn create(canvas: JsValue) -> Result<TeachboxHandle, JsValue> {
-        Self::create_with_backends(canvas, wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL).await
+        Self::create_with_backends(canvas, wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL)
+            .await
     }
 
     /// Advances the teachbox by the time since the last call (clamped to 0.1 s, 0 on the first
@@ -438,13 +510,15 @@ impl TeachboxHandle {
     /// "joint" or "xyz".
     #[wasm_bindgen(js_name = setMode)]
     pub fn set_mode(&self, mode: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match string_arg(&mode).as_deref().map(str::trim) {
+        with_inner(&self.inner, |inner| {
+            match string_arg(&mode).as_deref().map(str::trim) {
             Some("joint") => inner.command(Command::SetMode(Mode::Joint)),
             Some("xyz") => inner.command(Command::SetMode(Mode::Xyz)),
             _ => inner.refuse(
                 format!("Refused: unknown mode {}: expected \"joint\" or \"xyz\"", describe(&mode)),
                 format!("Abgelehnt: unbekannter Modus {}: erwartet \"joint\" (Gelenke) oder \"xyz\"", describe(&mode)),
             ),
+        }
         })
     }
 
@@ -469,13 +543,24 @@ impl TeachboxHandle {
     /// "de" or "en".
     #[wasm_bindgen(js_name = setLanguage)]
     pub fn set_language(&self, lang: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match string_arg(&lang).map(|s| s.trim().to_ascii_lowercase()).as_deref() {
-            Some("en") => inner.command(Command::SetLanguage(Lang::En)),
-            Some("de") => inner.command(Command::SetLanguage(Lang::De)),
-            _ => inner.refuse(
-                format!("Refused: unknown language {}: expected \"de\" or \"en\"", describe(&lang)),
-                format!("Abgelehnt: unbekannte Sprache {}: erwartet \"de\" oder \"en\"", describe(&lang)),
-            ),
+        with_inner(&self.inner, |inner| {
+            match string_arg(&lang)
+                .map(|s| s.trim().to_ascii_lowercase())
+                .as_deref()
+            {
+                Some("en") => inner.command(Command::SetLanguage(Lang::En)),
+                Some("de") => inner.command(Command::SetLanguage(Lang::De)),
+                _ => inner.refuse(
+                    format!(
+                        "Refused: unknown language {}: expected \"de\" or \"en\"",
+                        describe(&lang)
+                    ),
+                    format!(
+                        "Abgelehnt: unbekannte Sprache {}: erwartet \"de\" oder \"en\"",
+                        describe(&lang)
+                    ),
+                ),
+            }
         })
     }
 
@@ -524,7 +609,8 @@ impl TeachboxHandle {
     /// Synchronous move to five joint angles in degrees (a JS array).
     #[wasm_bindgen(js_name = moveToJoints)]
     pub fn move_to_joints(&self, joints_deg: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
+        with_inner(&self.inner, |inner| {
+            match parse_joints(&joints_deg) {
             Some(deg) => inner.command(Command::MoveToDeg(deg)),
             None => inner.refuse(
                 format!(
@@ -536,6 +622,7 @@ impl TeachboxHandle {
                     describe(&joints_deg)
                 ),
             ),
+        }
         })
     }
 
@@ -550,7 +637,8 @@ impl TeachboxHandle {
     /// Define a stored position from a name and five joint angles in degrees, without moving.
     #[wasm_bindgen(js_name = definePosition)]
     pub fn define_position(&self, name: JsValue, joints_deg: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match (string_arg(&name), parse_joints(&joints_deg)) {
+        with_inner(&self.inner, |inner| {
+            match (string_arg(&name), parse_joints(&joints_deg)) {
             (Some(name), Some(joints_deg)) => inner.command(Command::DefinePosition { name, joints_deg }),
             (None, _) => not_a_name(inner, &name),
             (Some(_), None) => inner.refuse(
@@ -563,6 +651,7 @@ impl TeachboxHandle {
                     describe(&joints_deg)
                 ),
             ),
+        }
         })
     }
 
@@ -593,7 +682,10 @@ impl TeachboxHandle {
     #[wasm_bindgen(js_name = setView)]
     pub fn set_view(&self, view: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
-            let preset = match string_arg(&view).map(|s| s.trim().to_ascii_lowercase()).as_deref() {
+            let preset = match string_arg(&view)
+                .map(|s| s.trim().to_ascii_lowercase())
+                .as_deref()
+            {
                 Some("perspective") => ViewPreset::Perspective,
                 Some("top") => ViewPreset::Top,
                 Some("front") => ViewPreset::Front,
@@ -621,7 +713,9 @@ impl TeachboxHandle {
     pub fn orbit(&self, dx_px: f64, dy_px: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
             let rad_per_px = ORBIT_RAD_PER_CANVAS_HEIGHT / inner.size_px.1.max(1) as f32;
-            inner.camera.orbit(-(dx_px as f32) * rad_per_px, dy_px as f32 * rad_per_px);
+            inner
+                .camera
+                .orbit(-(dx_px as f32) * rad_per_px, dy_px as f32 * rad_per_px);
             JsValue::NULL
         })
     }
@@ -670,7 +764,8 @@ impl TeachboxHandle {
                 "skipped_frames": inner.skipped_frames,
                 "recoveries": inner.recoveries,
             });
-            js_sys::JSON::parse(&value.to_string()).unwrap_or_else(|_| JsValue::from_str("cannot build frame stats"))
+            js_sys::JSON::parse(&value.to_string())
+                .unwrap_or_else(|_| JsValue::from_str("cannot build frame stats"))
         })
     }
 
@@ -724,13 +819,17 @@ impl TeachboxHandle {
     ///
     /// # Errors
     /// A sentence (as a `JsValue` string) when `canvas` is no canvas or no backend works.
-    pub async fn create_with_backends(canvas: JsValue, backends: wgpu::Backends) -> Result<TeachboxHandle, JsValue> {
+    pub async fn create_with_backends(
+        canvas: JsValue,
+        backends: wgpu::Backends,
+    ) -> Result<TeachboxHandle, JsValue> {
         install_panic_hook();
         if PANICKED.load(Ordering::SeqCst) {
             return Err(panicked_error());
         }
-        let canvas: HtmlCanvasElement =
-            canvas.dyn_into().map_err(|_| JsValue::from_str("Teachbox.create needs an HTMLCanvasElement"))?;
+        let canvas: HtmlCanvasElement = canvas
+            .dyn_into()
+            .map_err(|_| JsValue::from_str("Teachbox.create needs an HTMLCanvasElement"))?;
         let size_px = (canvas.width().max(1), canvas.height().max(1));
         let view = View::create(&canvas, backends, size_px).await?;
         let backend = view.gpu.backend;
@@ -760,12 +859,18 @@ impl TeachboxHandle {
             skipped_frames: 0,
             performance: web_sys::window().and_then(|w| w.performance()),
         };
-        Ok(TeachboxHandle { inner: Rc::new(RefCell::new(inner)), backend })
+        Ok(TeachboxHandle {
+            inner: Rc::new(RefCell::new(inner)),
+            backend,
+        })
     }
 
     /// The frame-time statistics (for Rust callers and tests).
     pub fn stats(&self) -> Option<FrameStats> {
-        self.inner.try_borrow().ok().map(|inner| inner.times.stats())
+        self.inner
+            .try_borrow()
+            .ok()
+            .map(|inner| inner.times.stats())
     }
 
     /// How many times the GPU was re-created after a loss.
@@ -775,13 +880,18 @@ impl TeachboxHandle {
 
     /// Whether a view (device + surface) is in place right now.
     pub fn has_gpu(&self) -> bool {
-        self.inner.try_borrow().is_ok_and(|inner| inner.view.is_some())
+        self.inner
+            .try_borrow()
+            .is_ok_and(|inner| inner.view.is_some())
     }
 
     /// The surface format and the (sRGB) format the renderer draws in, while a view exists.
     pub fn formats(&self) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
         let inner = self.inner.try_borrow().ok()?;
-        inner.view.as_ref().map(|v| (v.setup.config.format, v.setup.render_format))
+        inner
+            .view
+            .as_ref()
+            .map(|v| (v.setup.config.format, v.setup.render_format))
     }
 
     /// Uncaptured wgpu errors of the present device (each was logged to the console).
@@ -789,19 +899,29 @@ impl TeachboxHandle {
         self.inner
             .try_borrow()
             .ok()
-            .and_then(|inner| inner.view.as_ref().map(|v| v.gpu.error_count.load(Ordering::SeqCst)))
+            .and_then(|inner| {
+                inner
+                    .view
+                    .as_ref()
+                    .map(|v| v.gpu.error_count.load(Ordering::SeqCst))
+            })
             .unwrap_or(0)
     }
 
     /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
     pub fn skipped_frames(&self) -> u64 {
-        self.inner.try_borrow().map_or(0, |inner| inner.skipped_frames)
+        self.inner
+            .try_borrow()
+            .map_or(0, |inner| inner.skipped_frames)
     }
 }
 
 /// Re-creates device, surface and renderer on the same canvas and backend after a loss.
 async fn recover(inner: Rc<RefCell<Inner>>) {
-    let Ok((canvas, backend, size_px)) = inner.try_borrow().map(|i| (i.canvas.clone(), i.backend, i.size_px)) else {
+    let Ok((canvas, backend, size_px)) = inner
+        .try_borrow()
+        .map(|i| (i.canvas.clone(), i.backend, i.size_px))
+    else {
         return;
     };
     // A canvas keeps its context type: WebGPU stays WebGPU, WebGL2 stays WebGL2.
@@ -810,19 +930,25 @@ async fn recover(inner: Rc<RefCell<Inner>>) {
         WebBackend::WebGl2 => wgpu::Backends::GL,
     };
     let result = View::create(&canvas, backends, size_px).await;
-    let Ok(mut inner) = inner.try_borrow_mut() else { return };
+    let Ok(mut inner) = inner.try_borrow_mut() else {
+        return;
+    };
     match result {
         Ok(view) => {
             inner.max_texture_px = view.max_texture_px();
             inner.view = Some(view);
             inner.recovery = Recovery::Idle;
             inner.recoveries += 1;
-            web_sys::console::info_1(&JsValue::from_str("rm501: GPU re-created after a device loss"));
+            web_sys::console::info_1(&JsValue::from_str(
+                "rm501: GPU re-created after a device loss",
+            ));
         }
         Err(error) => {
             let retry_at = inner.now_ms() + RECOVERY_RETRY_MS;
             inner.recovery = Recovery::RetryAt(retry_at);
-            web_sys::console::error_1(&JsValue::from_str(&format!("rm501: GPU re-creation failed: {error}")));
+            web_sys::console::error_1(&JsValue::from_str(&format!(
+                "rm501: GPU re-creation failed: {error}"
+            )));
         }
     }
 }
@@ -850,7 +976,9 @@ fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
     let name = describe(name);
     inner.refuse(
         format!("Refused: unknown jog key {name}: expected x+, x-, y+, y-, z+, z- or j1+ … j5-"),
-        format!("Abgelehnt: unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"),
+        format!(
+            "Abgelehnt: unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"
+        ),
     )
 }
 
@@ -858,8 +986,14 @@ fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
 fn not_a_number(inner: &mut Inner, what: Quantity, value: &JsValue) -> JsValue {
     let value = describe(value);
     inner.refuse(
-        format!("Refused: {} must be a number, got {value}", what.name(Lang::En)),
-        format!("Abgelehnt: {} muss eine Zahl sein, erhalten: {value}", what.name(Lang::De)),
+        format!(
+            "Refused: {} must be a number, got {value}",
+            what.name(Lang::En)
+        ),
+        format!(
+            "Abgelehnt: {} muss eine Zahl sein, erhalten: {value}",
+            what.name(Lang::De)
+        ),
     )
 }
 

@@ -17,7 +17,12 @@ pub struct FrameTimes {
 
 impl Default for FrameTimes {
     fn default() -> Self {
-        Self { ring_ms: [0.0; FRAME_HISTORY], next: 0, len: 0, total_frames: 0 }
+        Self {
+            ring_ms: [0.0; FRAME_HISTORY],
+            next: 0,
+            len: 0,
+            total_frames: 0,
+        }
     }
 }
 
@@ -34,7 +39,11 @@ pub struct FrameStats {
 impl FrameTimes {
     /// Records one frame (non-finite or negative times count as 0).
     pub fn push(&mut self, cpu_ms: f64) {
-        self.ring_ms[self.next] = if cpu_ms.is_finite() { cpu_ms.max(0.0) } else { 0.0 };
+        self.ring_ms[self.next] = if cpu_ms.is_finite() {
+            cpu_ms.max(0.0)
+        } else {
+            0.0
+        };
         self.next = (self.next + 1) % FRAME_HISTORY;
         self.len = (self.len + 1).min(FRAME_HISTORY);
         self.total_frames += 1;

@@ -18,5 +18,9 @@ pub fn deg(d: [f64; 5]) -> Joints {
 
 /// Max |a_i − b_i| in radians.
 pub fn joint_gap(a: &Joints, b: &Joints) -> f64 {
-    a.rad().iter().zip(b.rad().iter()).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.rad()
+        .iter()
+        .zip(b.rad().iter())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }

@@ -4,7 +4,7 @@
 //! `#[path = "support/sample.rs"] mod sample;`.
 #![allow(dead_code)]
 
-use rm501_teachbox::kinematics::{JointLimits, Joints, JOINT_COUNT};
+use rm501_teachbox::kinematics::{JOINT_COUNT, JointLimits, Joints};
 
 /// splitmix64 (Steele, Lea, Flood 2014): 64 bits of state, passes BigCrush, trivially seedable.
 #[derive(Debug, Clone)]
@@ -95,8 +95,12 @@ impl Sampler {
 
     /// Every joint uniform in its range widened by `margin_rad` on both sides (out of limits too).
     pub fn joints_around(&mut self, limits: &JointLimits, margin_rad: f64) -> Joints {
-        let rad: [f64; JOINT_COUNT] =
-            std::array::from_fn(|i| self.range(limits.min_rad[i] - margin_rad, limits.max_rad[i] + margin_rad));
+        let rad: [f64; JOINT_COUNT] = std::array::from_fn(|i| {
+            self.range(
+                limits.min_rad[i] - margin_rad,
+                limits.max_rad[i] + margin_rad,
+            )
+        });
         Joints::from_rad(rad).expect("finite")
     }
 }

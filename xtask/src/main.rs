@@ -27,7 +27,7 @@ usage: cargo xtask <command> [options]
 
 commands:
   setup                    install what the build and the tests need (idempotent)
-  test [--native] [--wasm] [--e2e]
+  test [--native] [--wasm] [--e2e] [--lint]
                            run every test suite (or only the named ones); the last line
                            printed is `N passed, N failed`
   dist                     build the browser site into dist/ and print its sizes

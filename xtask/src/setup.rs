@@ -22,6 +22,7 @@ const NPM_PACKAGES: [&str; 2] = ["binaryen", "playwright-core"];
 pub fn run() -> Result<()> {
     println!("== setup");
     wasm_target()?;
+    lint_components()?;
     wasm_bindgen_cli()?;
     apt_packages()?;
     npm_packages()?;
@@ -59,6 +60,18 @@ fn wasm_target() -> Result<()> {
             }
         }
     }
+}
+
+/// rustfmt and clippy for the lint suite (rustup components; a toolchain without rustup must
+/// bring them).
+fn lint_components() -> Result<()> {
+    let have = |tool: &str| process::output(crate::cargo().args([tool, "--version"])).is_some();
+    if have("fmt") && have("clippy") {
+        println!("setup: rustfmt, clippy: installed");
+        return Ok(());
+    }
+    println!("setup: rustfmt, clippy: adding");
+    process::run(Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]))
 }
 
 /// The wasm-bindgen version that `Cargo.lock` resolves (the CLI must match it exactly).

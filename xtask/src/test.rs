@@ -6,7 +6,9 @@
 //! 2. wasm — the lib's and integration tests' `wasm_bindgen_test`s in headless Chromium
 //!    (wasm-bindgen-test-runner + chromedriver, flags in `webdriver.json`);
 //! 3. e2e — `dist/` served on 127.0.0.1, then `tests/e2e/smoke.mjs` and every
-//!    `tests/e2e/*.test.mjs` with node (playwright-core driving the system Chromium).
+//!    `tests/e2e/*.test.mjs` with node (playwright-core driving the system Chromium);
+//! 4. lint — `cargo fmt --check`, and `cargo clippy --all-targets -D warnings` natively (feature
+//!    `render`) and for wasm32 (feature `webgl`): one test each.
 //!
 //! A suite that fails to build, crashes or prints no result counts as one failed test.
 
@@ -37,6 +39,8 @@ pub struct Selection {
     pub wasm: bool,
     /// Browser end-to-end scripts against `dist/`.
     pub e2e: bool,
+    /// rustfmt and clippy.
+    pub lint: bool,
 }
 
 impl Selection {
@@ -45,35 +49,33 @@ impl Selection {
     /// # Errors
     /// On an unknown argument.
     pub fn from_args(args: &[String]) -> Result<Selection> {
-        let mut selection = Selection {
+        let none = Selection {
             native: false,
             wasm: false,
             e2e: false,
+            lint: false,
         };
+        let mut selection = none;
         for arg in args {
             match arg.as_str() {
                 "--native" => selection.native = true,
                 "--wasm" => selection.wasm = true,
                 "--e2e" => selection.e2e = true,
+                "--lint" => selection.lint = true,
                 other => {
                     return Err(format!(
-                        "unexpected argument `{other}` (use --native, --wasm, --e2e)"
+                        "unexpected argument `{other}` (use --native, --wasm, --e2e, --lint)"
                     )
                     .into());
                 }
             }
         }
-        if selection
-            == (Selection {
-                native: false,
-                wasm: false,
-                e2e: false,
-            })
-        {
+        if selection == none {
             selection = Selection {
                 native: true,
                 wasm: true,
                 e2e: true,
+                lint: true,
             };
         }
         Ok(selection)
@@ -117,6 +119,9 @@ pub fn run(selection: Selection) -> Result<()> {
     }
     if selection.e2e {
         results.push(timed("e2e", e2e));
+    }
+    if selection.lint {
+        results.push(timed("lint", lint));
     }
 
     let mut total = Tally::default();
@@ -205,6 +210,54 @@ fn native() -> (Tally, Vec<String>) {
     let counted = process::run_counted(&mut command, None);
     let mut notes = Vec::new();
     let tally = judge("cargo test", &counted, &mut notes);
+    (tally, notes)
+}
+
+/// rustfmt and clippy, one test each: formatting, clippy natively, clippy for wasm32.
+fn lint() -> (Tally, Vec<String>) {
+    let mut tally = Tally::default();
+    let mut notes = Vec::new();
+    let mut fmt = crate::cargo();
+    fmt.args(["fmt", "--all", "--", "--check"]);
+    let mut native = crate::cargo();
+    native.args([
+        "clippy",
+        "--workspace",
+        "--all-targets",
+        "--features",
+        "rm501-teachbox/render",
+        "--",
+        "-D",
+        "warnings",
+    ]);
+    let mut wasm = crate::cargo();
+    wasm.args([
+        "clippy",
+        "--package",
+        "rm501-teachbox",
+        "--lib",
+        "--tests",
+        "--target",
+        WASM_TARGET,
+        "--features",
+        "webgl",
+        "--",
+        "-D",
+        "warnings",
+    ]);
+    for (label, command) in [
+        ("cargo fmt --check", &mut fmt),
+        ("clippy (native)", &mut native),
+        ("clippy (wasm32)", &mut wasm),
+    ] {
+        match process::run(command) {
+            Ok(()) => tally.passed += 1,
+            Err(error) => {
+                tally.failed += 1;
+                notes.push(format!("{label}: {error}"));
+            }
+        }
+    }
     (tally, notes)
 }
 
@@ -367,12 +420,14 @@ mod tests {
             native: true,
             wasm: true,
             e2e: true,
+            lint: true,
         };
         assert_eq!(Selection::from_args(&[]).ok(), Some(all));
         let wasm_only = Selection {
             native: false,
             wasm: true,
             e2e: false,
+            lint: false,
         };
         assert_eq!(
             Selection::from_args(&args(&["--wasm"])).ok(),
