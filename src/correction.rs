@@ -1,4 +1,4 @@
-//! The Δ correction of an XYZ jog (the task's *Orientierungsanpassung*, REFERENCE.md §5).
+//! The Δ correction of an XYZ jog (the task's *Orientierungsanpassung*, docs/ROBOT.md §5).
 //!
 //! A 5-axis RM-501 can only take poses with a⁰ ∥ p⁰ (a⁰, p⁰: the projections of the approach
 //! vector and of the TCP onto z = 0). After moving the TCP to `p_new` the old orientation RS

@@ -51,7 +51,7 @@ pub const P0_ZERO_TOL_MM: f64 = 1e-9;
 /// products of elements that are each good to the precision.
 pub const ORTHONORMAL_TOL: f64 = 1e-5;
 
-/// Link lengths in millimetres (REFERENCE.md §1). The tool length is a setting.
+/// Link lengths in millimetres (docs/ROBOT.md §1). The tool length is a setting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Geometry {
     /// Table → shoulder axis, `d1`.
@@ -78,7 +78,7 @@ impl Default for Geometry {
     }
 }
 
-/// Joint ranges in radians (REFERENCE.md §1).
+/// Joint ranges in radians (docs/ROBOT.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct JointLimits {
     pub min_rad: [f64; JOINT_COUNT],
@@ -635,7 +635,7 @@ pub fn link_frames(geometry: &Geometry, joints: &Joints) -> LinkFrames {
 }
 
 /// Forward kinematics (*Vorwärtsrechnung*): joints → pose `base_from_tool` in closed form
-/// (REFERENCE.md §2).
+/// (docs/ROBOT.md §2).
 ///
 /// ```
 /// use rm501_teachbox::kinematics::{forward, Geometry, Joints};
@@ -1098,7 +1098,7 @@ fn solve_normal(
     std::array::from_fn(|i| a[i][JOINT_COUNT] / a[i][i])
 }
 
-/// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (REFERENCE.md §4), for a
+/// Inverse kinematics (*Rückwärtsrechnung*) of a pose `base_from_tool` (docs/ROBOT.md §4), for a
 /// frame given from outside: [`inverse_with_precision`] at [`FRAME_PRECISION`].
 ///
 /// ```

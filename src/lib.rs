@@ -2,8 +2,10 @@
 //!
 //! Layers (arrows point one way, see ARCHITECTURE.md):
 //! - pure core, sans-IO, f64 and radians: [`math`] (the task's ROBOTER_MATHE), [`kinematics`]
-//!   (Vorwärts-/Rückwärtsrechnung), [`correction`] (the Δ correction of an XYZ jog),
-//!   [`motion`] (synchronous point-to-point planner), [`teachbox`] (the pendant's state machine);
+//!   (Vorwärts-/Rückwärtsrechnung, frame validation), [`correction`] (the Δ correction of an XYZ
+//!   jog), [`motion`] (synchronous point-to-point planner), [`hold`] (hold-to-jog under the joint
+//!   limits), [`teachbox`] (the pendant's state machine), [`refusal`] (why a command was refused,
+//!   in German and English);
 //! - `render` (feature `render`): turns a teachbox snapshot into wgpu work, f32;
 //! - `web` (feature `web`, wasm32 only): the one wasm-bindgen handle the page talks to.
 

@@ -1,7 +1,7 @@
 //! Joint-interpolated (synchronous) point-to-point motion (*gelenkinterpolierte Bewegung*).
 //!
 //! All joints start and stop at the same instant: one normalised path s(t) ∈ [0, 1] drives every
-//! joint, θ_i(t) = θ_i,start + Δθ_i·s(t) — a straight line in joint space (REFERENCE.md §6,
+//! joint, θ_i(t) = θ_i,start + Δθ_i·s(t) — a straight line in joint space (docs/ROBOT.md §6,
 //! variant b). s(t) is a trapezoid (a triangle for short moves) whose limits come from every joint:
 //! ṡ_max = min_i v_i/|Δθ_i|, s̈_max = min_i a_i/|Δθ_i|, so no joint exceeds its own speed or
 //! acceleration. The joint ranges form a box, so a straight line between two in-range vectors stays

@@ -1,6 +1,6 @@
 //! Process tests of the `rm501` command-line twin: the built binary is run, its stdout parsed as
 //! JSON, its exit status checked (0 ok, 1 refused, 2 bad usage) and its numbers compared with the
-//! reference figures (REFERENCE.md §§2, 4, 5 as copied into docs/CLI.md).
+//! reference figures (docs/ROBOT.md §§2, 4, 5 as copied into docs/CLI.md).
 #![cfg(not(target_arch = "wasm32"))]
 
 use serde_json::Value;
@@ -350,7 +350,7 @@ fn flag_forms_and_negative_numbers() {
 
 #[test]
 fn jog_worked_figures_of_the_reference() {
-    // From θ = (0, 60, −60, −60, 15)° three +20 mm jogs in y: Δ and θ1 as in REFERENCE.md §5.
+    // From θ = (0, 60, −60, −60, 15)° three +20 mm jogs in y: Δ and θ1 as in docs/ROBOT.md §5.
     let mut from = vec![0.0, 60.0, -60.0, -60.0, 15.0];
     for (step, (delta_deg, waist_deg)) in [(3.0327, 3.0327), (3.0158, 6.0485), (2.9826, 9.0311)]
         .into_iter()

@@ -110,7 +110,7 @@ fn home() -> SceneInput {
     SceneInput::new(Geometry::default(), joints([0.0, 60.0, -60.0, -60.0, 0.0]))
 }
 
-/// A +y XYZ jog with the Δ correction (REFERENCE.md §5), computed here from FK/IK so the test
+/// A +y XYZ jog with the Δ correction (docs/ROBOT.md §5), computed here from FK/IK so the test
 /// does not depend on the teachbox: the robot is 60 % along the joint-interpolated move, the
 /// ghost is at the target, the path is curved, the straight line and the overlay are drawn.
 fn jog_scene() -> SceneInput {

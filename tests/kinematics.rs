@@ -1,4 +1,4 @@
-//! Forward/inverse kinematics: table-driven checks against REFERENCE figures and an independent
+//! Forward/inverse kinematics: table-driven checks against the figures of docs/ROBOT.md and an independent
 //! standard-DH chain; IK solution kinds; invalid frames. Runs natively and as wasm in Chromium.
 
 mod support;
@@ -22,7 +22,7 @@ fn dh(theta: f64, d: f64, a: f64, alpha: f64) -> DAffine3 {
         * DAffine3::from_rotation_x(alpha)
 }
 
-/// The RM-501 as the DH chain of REFERENCE §2, q = (θ1, −θ2, −θ3, −θ4 − 90°, θ5).
+/// The RM-501 as the DH chain of docs/ROBOT.md §2, q = (θ1, −θ2, −θ3, −θ4 − 90°, θ5).
 fn dh_chain(joints_deg: [f64; 5], tool_mm: f64) -> DAffine3 {
     let r = f64::to_radians;
     let [t1, t2, t3, t4, t5] = joints_deg;
@@ -58,7 +58,7 @@ fn check_fk(joints_deg: [f64; 5], expected_tcp_mm: [f64; 3], expected_a: Option<
 
 #[test]
 fn forward_kinematics_table() {
-    // (θ in degrees, TCP in mm, approach a) — REFERENCE §2 and §5, and hand-computed poses.
+    // (θ in degrees, TCP in mm, approach a) — docs/ROBOT.md §2 and §5, and hand-computed poses.
     check_fk([0.0; 5], [595.0, 0.0, 250.0], Some([1.0, 0.0, 0.0]));
     check_fk(
         [0.0, 60.0, -60.0, -60.0, 15.0],

@@ -13,7 +13,7 @@ use rm501_teachbox::motion::{JointMove, MotionLimits};
 use rm501_teachbox::refusal::Refusal;
 use support::{JOINT_TOL_RAD, ORIENT_TOL, POSE_TOL_MM, joint_gap};
 
-/// Starts closer than this to the waist axis are singular for there-and-back (REFERENCE §5).
+/// Starts closer than this to the waist axis are singular for there-and-back (docs/ROBOT.md §5).
 const NEAR_AXIS_MM: f64 = 1.0;
 
 fn in_limit_joints() -> impl Strategy<Value = Joints> {
