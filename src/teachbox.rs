@@ -307,6 +307,11 @@ pub enum Status {
     HoldAtLimit {
         limit: JointOutOfLimit,
     },
+    /// `Store` replaced a stored position of that name; its old angles, so nothing is lost unseen.
+    Overwritten {
+        name: String,
+        previous_deg: [f64; JOINT_COUNT],
+    },
 }
 
 impl Status {
@@ -356,6 +361,26 @@ impl Status {
             ),
             (Self::Stopped { joints_deg: j }, Lang::De) => format!(
                 "Not-Halt: angehalten bei θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (
+                Self::Overwritten {
+                    name,
+                    previous_deg: j,
+                },
+                Lang::En,
+            ) => format!(
+                "Position “{name}” overwritten (it was θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (
+                Self::Overwritten {
+                    name,
+                    previous_deg: j,
+                },
+                Lang::De,
+            ) => format!(
+                "Position „{name}“ überschrieben (vorher θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
                 j[0], j[1], j[2], j[3], j[4]
             ),
         }
@@ -561,7 +586,13 @@ impl Teachbox {
                         what: AtRestOnly::Store,
                     });
                 }
-                self.put_position(&name, self.joints)?;
+                if let Some(previous) = self.put_position(&name, self.joints)? {
+                    // Overwriting is what a pendant's store key does; say so, with the old angles.
+                    self.status = Some(Status::Overwritten {
+                        name: name.trim().to_string(),
+                        previous_deg: previous.deg(),
+                    });
+                }
             }
             Command::DefinePosition { name, joints_deg } => {
                 let joints = Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite {
@@ -602,14 +633,14 @@ impl Teachbox {
         Ok(())
     }
 
-    /// Stores `joints` under `name`, replacing a position of the same name.
-    fn put_position(&mut self, name: &str, joints: Joints) -> Result<(), Refusal> {
+    /// Stores `joints` under `name`, replacing a position of the same name (returned).
+    fn put_position(&mut self, name: &str, joints: Joints) -> Result<Option<Joints>, Refusal> {
         let name = checked_name(name)?;
         if name == HOME_NAME {
             return Err(Refusal::ReservedName { name });
         }
         if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
-            slot.1 = joints;
+            return Ok(Some(std::mem::replace(&mut slot.1, joints)));
         } else if self.positions.len() >= MAX_POSITIONS {
             return Err(Refusal::OutOfRange {
                 what: Quantity::StoredPositions,
@@ -620,7 +651,7 @@ impl Teachbox {
         } else {
             self.positions.push((name, joints));
         }
-        Ok(())
+        Ok(None)
     }
 
     /// A stored position by name.

@@ -549,3 +549,25 @@ fn position_names_are_trimmed_everywhere() {
     assert!(tb.position("P1").is_none());
     assert!(tb.handle(Command::SetToolLength(0.0)).is_err());
 }
+
+#[test]
+fn storing_over_a_name_says_so_with_the_old_angles() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::Store("P1".into())).unwrap();
+    assert_eq!(tb.snapshot().status, None, "a new name stores silently");
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
+    tb.step(1e6);
+    tb.handle(Command::Store("P1".into())).unwrap();
+    let state = tb.snapshot().ui_state();
+    let message = state.message.unwrap();
+    assert!(
+        message.contains("overwritten") && message.contains("(0.00, 60.00"),
+        "{message}"
+    );
+    assert!(state.error.is_none(), "a note, not a refusal");
+    assert_eq!(tb.position("P1"), Some(tb.joints()));
+}
