@@ -523,7 +523,8 @@ pub fn project_frame(
     // `from_rotation_arc` returns the identity below ~3·10⁻⁸ rad, which would drop small tilts.
     let axis = a.cross(a_new);
     let tilt_rad = axis.length().atan2(a.dot(a_new)); // not acos: exact for small angles
-    let r_new = if axis.length() > 0.0 {
+    // A tilt at the level of f64 rounding (every frame from `forward`) changes nothing: skip it.
+    let r_new = if tilt_rad > 4.0 * f64::EPSILON {
         DMat3::from_axis_angle(axis.normalize(), tilt_rad) * r
     } else {
         r
