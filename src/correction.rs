@@ -11,8 +11,8 @@
 //! and a tool pointing back towards the axis (literal Δ near ±180°: Δ is taken modulo π).
 
 use crate::kinematics::{
-    A0_ZERO_TOL, Elbow, IkResult, IkSolution, Joints, P0_ZERO_TOL_MM, Robot,
-    degeneracy_residual_mm, forward, frame_rows, nearest_roll,
+    A0_ZERO_TOL, IkResult, IkSolution, Joints, P0_ZERO_TOL_MM, Robot, degeneracy_residual_mm,
+    forward, frame_rows, nearest_roll,
 };
 use crate::math::{degrees, wrap_pi};
 use crate::refusal::{Quantity, Refusal};
@@ -282,17 +282,7 @@ pub fn plan_xyz_jog(
     let Some(chosen) = candidates
         .iter()
         .filter(|s| Some(s.branch) == branch)
-        .min_by(|x, y| {
-            x.violation
-                .is_some()
-                .cmp(&y.violation.is_some())
-                .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
-                .then(
-                    x.joints
-                        .distance_sq(from)
-                        .total_cmp(&y.joints.distance_sq(from)),
-                )
-        })
+        .min_by(|x, y| x.rank(y, from))
     else {
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
         let reason = ik

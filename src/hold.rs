@@ -123,11 +123,6 @@ impl HoldJog {
         }
     }
 
-    /// The present path speed (mm/s or rad/s).
-    pub fn speed(&self) -> f64 {
-        self.speed
-    }
-
     /// Advances one control period from `joints`.
     pub fn advance(&mut self, robot: &Robot, joints: &Joints) -> HoldStep {
         let h = HOLD_PERIOD_SECS;

@@ -219,13 +219,6 @@ impl JointLimits {
         ]
     }
 
-    /// `joints` with every angle clamped into its range.
-    pub fn clamp(&self, joints: &Joints) -> Joints {
-        Joints {
-            rad: std::array::from_fn(|i| joints.rad[i].clamp(self.min_rad[i], self.max_rad[i])),
-        }
-    }
-
     /// `Ok` when every joint is within its range.
     ///
     /// # Errors
@@ -541,10 +534,7 @@ pub fn project_frame(
             rotation_precision: sigma_r,
         });
     }
-    let rotation_change = (r_new - m)
-        .to_cols_array()
-        .iter()
-        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
+    let rotation_change = max_abs_difference(&r_new, &m);
     let projection = FrameProjection {
         orthonormality_deviation: deviation,
         degeneracy_residual_mm,
@@ -567,12 +557,15 @@ pub fn project_frame(
 
 /// Largest |RᵀR − I| element or |det R − 1|.
 fn orthonormality_deviation(m: &DMat3) -> f64 {
-    let gram = m.transpose() * *m - DMat3::IDENTITY;
-    let deviation = gram
+    max_abs_difference(&(m.transpose() * *m), &DMat3::IDENTITY).max((m.determinant() - 1.0).abs())
+}
+
+/// Largest |element| of `a − b` (how far two rotation parts are apart, element by element).
+pub fn max_abs_difference(a: &DMat3, b: &DMat3) -> f64 {
+    (*a - *b)
         .to_cols_array()
         .iter()
-        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
-    deviation.max((m.determinant() - 1.0).abs())
+        .fold(0.0_f64, |acc, v| acc.max(v.abs()))
 }
 
 /// `Ok` when the frame is a pose of a 5-axis arm within [`FRAME_PRECISION`] (see [`project_frame`]).
@@ -750,6 +743,21 @@ pub struct IkSolution {
 }
 
 impl IkSolution {
+    /// The one ranking of solutions (IK order, the reason of a `none`, an XYZ jog's choice within
+    /// its branch): in range first, then the reachable elbow (θ3 ≤ 0; the up elbow is never in
+    /// range, and its violation would name the wrong joint), then nearest to `reference`.
+    pub fn rank(&self, other: &IkSolution, reference: &Joints) -> std::cmp::Ordering {
+        self.violation
+            .is_some()
+            .cmp(&other.violation.is_some())
+            .then((self.elbow == Elbow::Up).cmp(&(other.elbow == Elbow::Up)))
+            .then(
+                self.joints
+                    .distance_sq(reference)
+                    .total_cmp(&other.joints.distance_sq(reference)),
+            )
+    }
+
     /// Every joint within its range.
     pub fn within_limits(&self) -> bool {
         self.violation.is_none()
@@ -982,11 +990,10 @@ fn settle(
 /// How far the pose of `joints` is from `frame`: TCP distance (mm) and largest rotation element.
 pub fn pose_miss(geometry: &Geometry, joints: &Joints, frame: &DAffine3) -> (f64, f64) {
     let fk = forward(geometry, joints);
-    let rotation = (fk.matrix3 - frame.matrix3)
-        .to_cols_array()
-        .iter()
-        .fold(0.0_f64, |acc, v| acc.max(v.abs()));
-    ((fk.translation - frame.translation).length(), rotation)
+    (
+        (fk.translation - frame.translation).length(),
+        max_abs_difference(&fk.matrix3, &frame.matrix3),
+    )
 }
 
 /// Bound-constrained Gauss–Newton (damped, projected onto the joint box) on the pose error of
@@ -1281,17 +1288,7 @@ pub fn inverse_with_precision(
     }
 
     let reference = current.copied().unwrap_or(Joints::ZERO);
-    solutions.sort_by(|x, y| {
-        x.violation
-            .is_some()
-            .cmp(&y.violation.is_some())
-            .then((x.elbow == Elbow::Up).cmp(&(y.elbow == Elbow::Up)))
-            .then(
-                x.joints
-                    .distance_sq(&reference)
-                    .total_cmp(&y.joints.distance_sq(&reference)),
-            )
-    });
+    solutions.sort_by(|x, y| x.rank(y, &reference));
     let in_limits = solutions.iter().filter(|s| s.within_limits()).count();
     let (kind, reason) = match (in_limits, solutions.first()) {
         (0, None) => (

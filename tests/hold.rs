@@ -207,8 +207,11 @@ fn a_hold_into_the_reach_boundary_brakes_and_stops_with_the_message() {
     let Some(Status::HoldEnded { refusal }) = &trace.status else {
         panic!("{:?}", trace.status)
     };
-    let text = refusal.to_string();
-    assert!(text.contains("unreachable") || text.contains("J"), "{text}");
+    // The edge of the reach (the case): the refusal says how far beyond it the next step was.
+    assert!(
+        matches!(refusal, rm501_teachbox::refusal::Refusal::Unreachable { .. }),
+        "{refusal}"
+    );
     // It stopped close to where the path ends (within a millimetre of the edge).
     let robot = Robot::default();
     let last = *trace.joints.last().unwrap();

@@ -8,10 +8,10 @@
 mod args;
 
 use args::{Common, Invocation, Request, Subcommand, UsageError};
-use glam::DMat3;
 use rm501_teachbox::correction::{CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
     Elbow, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward, frame_rows,
+    max_abs_difference,
 };
 use rm501_teachbox::motion::{JointMove, MotionLimits};
 use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
@@ -316,14 +316,6 @@ fn ik(
         projection: ProjectionReport::from(&result.projection),
         tool_mm: robot.geometry.tool_mm,
     })
-}
-
-/// Largest |element| of `a − b`.
-fn max_abs_difference(a: &DMat3, b: &DMat3) -> f64 {
-    (*a - *b)
-        .to_cols_array()
-        .iter()
-        .fold(0.0_f64, |acc, v| acc.max(v.abs()))
 }
 
 /// Output of `rm501 jog`: the correction report (flattened) plus the move.
