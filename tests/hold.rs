@@ -209,7 +209,10 @@ fn a_hold_into_the_reach_boundary_brakes_and_stops_with_the_message() {
     };
     // The edge of the reach (the case): the refusal says how far beyond it the next step was.
     assert!(
-        matches!(refusal, rm501_teachbox::refusal::Refusal::Unreachable { .. }),
+        matches!(
+            refusal,
+            rm501_teachbox::refusal::Refusal::Unreachable { .. }
+        ),
         "{refusal}"
     );
     // It stopped close to where the path ends (within a millimetre of the edge).
