@@ -45,9 +45,11 @@ proptest! {
         let best = ik.best().unwrap();
         prop_assert!(joint_gap(&best.joints, &start) < JOINT_TOL_RAD, "{:?} vs {:?}", best.joints.deg(), start.deg());
         for s in &ik.solutions {
+            // Exact, except a solution settled onto a bound, which reports its own miss (within
+            // the frame's precision: `Robot::inverse` takes a frame to 10⁻⁶).
             let again = robot.forward(&s.joints);
-            prop_assert!((again.translation - pose.translation).length() < POSE_TOL_MM);
-            prop_assert!(again.matrix3.abs_diff_eq(pose.matrix3, ORIENT_TOL));
+            prop_assert!((again.translation - pose.translation).length() < POSE_TOL_MM + s.miss_position_mm, "{:?}", s);
+            prop_assert!(again.matrix3.abs_diff_eq(pose.matrix3, ORIENT_TOL + s.miss_rotation), "{:?}", s);
         }
     }
 
@@ -99,7 +101,8 @@ proptest! {
         prop_assume!(from.translation.x.hypot(from.translation.y) > NEAR_AXIS_MM);
         if let Err(Refusal::JointOutOfLimit { .. } | Refusal::OtherWaistBranchOnly { .. }) = plan_xyz_jog(&robot, &start, axis, step_mm) {
             let c = correct(&from, from.translation + axis.unit() * step_mm);
-            let ik = robot.inverse(&c.frame_target, Some(&start)).unwrap();
+            // The jog solves its own, computed frame at `COMPUTED_FRAME_PRECISION`: so does this.
+            let ik = robot.inverse_computed(&c.frame_target, Some(&start)).unwrap();
             let expected_waist = start.get(0) + c.delta_rad;
             for s in ik.solutions.iter().filter(|s| s.within_limits()) {
                 prop_assert!(
