@@ -1736,7 +1736,7 @@ fn frame_in_ada_exponent_form() {
 /// binary's output (abridged ones, with `,…,`, must be edited by hand).
 #[test]
 fn docs_cli_examples_match_the_binary() {
-    let docs_path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/CLI.md");
+    let docs_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/CLI.md");
     let docs = std::fs::read_to_string(docs_path)
         .unwrap_or_else(|e| panic!("cannot read docs/CLI.md: {e}"));
     let bless = std::env::var_os("RM501_BLESS_DOCS").is_some();

@@ -4,7 +4,7 @@
 //! Exit status: 0 success, 1 a refused request (`{"error": …}` on stdout, the message on stderr),
 //! 2 bad usage (the message on stderr). Degrees and millimetres at this edge, radians inside.
 
-#[path = "rm501/args.rs"]
+
 mod args;
 
 use args::{Common, Invocation, Request, Subcommand, UsageError};
