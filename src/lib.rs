@@ -1,13 +1,31 @@
-//! RM-501 Teachbox: a teach pendant for the Mitsubishi RM-501 "Movemaster II".
+//! RM-501 Teachbox core: a teach pendant for the Mitsubishi RM-501 "Movemaster II".
 //!
-//! Layers (arrows point one way, see ARCHITECTURE.md):
-//! - pure core, sans-IO, f64 and radians: [`math`] (the task's ROBOTER_MATHE), [`kinematics`]
-//!   (Vorwärts-/Rückwärtsrechnung, frame validation), [`correction`] (the Δ correction of an XYZ
-//!   jog), [`motion`] (synchronous point-to-point planner), [`hold`] (hold-to-jog under the joint
-//!   limits), [`teachbox`] (the pendant's state machine), [`refusal`] (why a command was refused,
-//!   in German and English);
-//! - `render` (feature `render`): turns a teachbox snapshot into wgpu work, f32;
-//! - `web` (feature `web`, wasm32 only): the one wasm-bindgen handle the page talks to.
+//! Pure, sans-IO, f64 and radians; depends on glam and serde only. Layers (arrows point one way,
+//! see ARCHITECTURE.md): this crate ← `rm501-render` (wgpu, f32) ← `rm501-web` (wasm-bindgen);
+//! this crate ← `rm501-cli` (the `rm501` binary). Cargo's dependency graph enforces it: this crate
+//! cannot name the renderer or the web adapter, nor wgpu, wasm-bindgen or web-sys (each of these
+//! fails to compile here, checked by the doc tests below):
+//!
+//! ```compile_fail
+//! use rm501_render::Renderer;
+//! ```
+//! ```compile_fail
+//! use rm501_web::TeachboxHandle;
+//! ```
+//! ```compile_fail
+//! use wgpu::Device;
+//! ```
+//! ```compile_fail
+//! use web_sys::Window;
+//! ```
+//!
+//! - [`math`]: the task's ROBOTER_MATHE (BOGEN/GRAD, ISNULL, WURZEL, ATAN2 with a NULLUMGEBUNG);
+//! - [`kinematics`]: Vorwärts-/Rückwärtsrechnung, frame validation and projection, joint limits;
+//! - [`correction`]: the Δ correction of an XYZ jog and the jog planner;
+//! - [`motion`]: the synchronous point-to-point planner;
+//! - [`hold`]: hold-to-jog under every joint's speed and acceleration limit;
+//! - [`teachbox`]: the pendant's state machine (commands in, snapshots out);
+//! - [`refusal`]: why a command was refused, in German and English.
 
 pub mod correction;
 pub mod hold;
@@ -16,12 +34,6 @@ pub mod math;
 pub mod motion;
 pub mod refusal;
 pub mod teachbox;
-
-#[cfg(feature = "render")]
-pub mod render;
-
-#[cfg(all(feature = "web", target_arch = "wasm32"))]
-pub mod web;
 
 // The unit tests also run as wasm in headless Chromium (`cargo xtask test`).
 #[cfg(all(test, target_arch = "wasm32"))]

@@ -6,14 +6,14 @@
 //! with `RM501_UPDATE_GOLDEN=1 cargo test --features render --test golden`; on a mismatch the
 //! actual frame is written next to the golden as `*.actual.png`. Pixel properties that a
 //! broken scene cannot pass sit beside the comparisons. No adapter → the tests fail.
-#![cfg(all(feature = "render", not(target_arch = "wasm32")))]
+#![cfg(not(target_arch = "wasm32"))]
 
 #[path = "support/pixels.rs"]
 mod pixels;
 use glam::{DAffine3, DMat3, DVec2, DVec3};
 use pixels::window;
 use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
-use rm501_teachbox::render::{
+use rm501_render::{
     CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
     render_offscreen_rgba,
 };
@@ -376,7 +376,7 @@ fn jog_top_view_shows_p0_a0_and_the_delta_arc() {
     let overlay = scene.correction.expect("jog has an overlay");
     // The corrected a⁰ arrow (cyan) is visible half-way along it.
     let half = overlay.p0_new_mm
-        + overlay.a0_corrected * 0.5 * f64::from(rm501_teachbox::render::A0_ARROW_MM_PER_UNIT);
+        + overlay.a0_corrected * 0.5 * f64::from(rm501_render::A0_ARROW_MM_PER_UNIT);
     let at = camera
         .project_to_px(half.extend(3.0), SIZE_PX)
         .expect("visible");
@@ -505,7 +505,7 @@ fn resize_and_reuse_a_renderer() {
     ));
     assert!(matches!(
         refused,
-        Err(rm501_teachbox::render::RenderError::NotRgba8(_))
+        Err(rm501_render::RenderError::NotRgba8(_))
     ));
 }
 

@@ -1,8 +1,8 @@
-//! The browser adapter (feature `web`, wasm32 only): the one `#[wasm_bindgen]` handle the page
+//! The browser adapter (crate `rm501-web`, wasm32 only; on other targets the crate is empty): the one `#[wasm_bindgen]` handle the page
 //! talks to, JS name `Teachbox`.
 //!
 //! Data flow: page event → intent method → [`Command`] → [`Teachbox`] → [`Snapshot`] →
-//! [`scene_input`] → [`Renderer`] → canvas. The handle owns a core teachbox, an orbit camera and
+//! [`rm501_render::scene_input`] → [`Renderer`] → canvas. The handle owns a core teachbox, an orbit camera and
 //! the GPU ([`gpu`]); it never reaches into the core's insides, it only sends commands and reads
 //! snapshots. Intent methods never throw for bad input: they return `null` or the error message
 //! (which `state().error` shows too) and leave the robot where it was.
@@ -11,6 +11,8 @@
 //! canvas and backend while the teachbox keeps running. After a Rust panic every method is a no-op
 //! that returns an error string (`hasPanicked()` tells).
 
+#![cfg(target_arch = "wasm32")]
+
 mod context_loss;
 mod gpu;
 mod stats;
@@ -18,10 +20,12 @@ mod stats;
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
 pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
 
-use crate::kinematics::{IkResult, JOINT_COUNT, NoSolution};
-use crate::refusal::{Lang, Quantity, Refusal};
-use crate::render::{CorrectionOverlay, OrbitCamera, Renderer, SceneInput, ViewPreset};
-use crate::teachbox::{Command, JogKey, Mode, MoveOrigin, Snapshot, Teachbox};
+use rm501_teachbox::kinematics::{IkResult, JOINT_COUNT, NoSolution};
+use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
+use rm501_render::{
+    OrbitCamera, Renderer, SceneInput, ViewPreset, correction_overlay, scene_input,
+};
+use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 use glam::DVec3;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -76,54 +80,6 @@ fn panicked_error() -> JsValue {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Snapshot → scene
-
-/// The Δ overlay of a snapshot: shown while the last move was an XYZ jog (single step or hold).
-pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
-    let last_move_was_xyz = snapshot.motion.as_ref().is_some_and(|m| {
-        matches!(
-            m.planned.origin,
-            MoveOrigin::Jog {
-                key: JogKey::Axis(_),
-                ..
-            } | MoveOrigin::Hold {
-                key: JogKey::Axis(_),
-                ..
-            }
-        )
-    });
-    let correction = snapshot.correction.as_ref().filter(|_| last_move_was_xyz)?;
-    Some(CorrectionOverlay {
-        p0_new_mm: correction.p0_new_mm,
-        a0_uncorrected: correction.a0_uncorrected,
-        a0_corrected: correction.a0_corrected,
-        delta_rad: correction.delta_rad,
-    })
-}
-
-/// Everything the renderer draws for one snapshot: the pose, the ghost at the running move's
-/// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line.
-pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
-    let tcp_path_mm = snapshot
-        .motion
-        .as_ref()
-        .map(|m| m.planned.tcp_path_mm.clone())
-        .unwrap_or_default();
-    let straight_line_mm = match (tcp_path_mm.first(), tcp_path_mm.last()) {
-        (Some(&first), Some(&last)) if tcp_path_mm.len() >= 2 => Some((first, last)),
-        _ => None,
-    };
-    SceneInput {
-        geometry: snapshot.robot.geometry,
-        joints: snapshot.joints,
-        ghost_joints: snapshot.ghost(),
-        correction: correction_overlay(snapshot),
-        tcp_path_mm,
-        straight_line_mm,
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
 // The handle
 
 /// What the renderer draws into: the GPU, its canvas surface and configuration, the renderer.
@@ -151,7 +107,7 @@ impl View {
         let renderer = Renderer::new(
             &gpu.device,
             setup.render_format,
-            crate::render::DEFAULT_SAMPLE_COUNT,
+            rm501_render::DEFAULT_SAMPLE_COUNT,
         );
         Ok(Self {
             gpu,

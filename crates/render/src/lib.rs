@@ -1,9 +1,10 @@
-//! The wgpu 3D view of the RM-501 (feature `render`): turns a [`SceneInput`] into GPU work.
+//! The wgpu 3D view of the RM-501 (crate `rm501-render`): turns a core [`Snapshot`] (through
+//! [`scene_input`]) or any [`SceneInput`] into GPU work.
 //!
 //! What a frame shows, world = BKS (z up, mm):
 //! - the table (plane z = 0, a 1 m square with a 50 mm grid) and the BKS axes at the origin:
 //!   **x red, y green, z blue**;
-//! - the robot with its real link lengths, posed by [`crate::kinematics::link_frames`]: dark
+//! - the robot with its real link lengths, posed by [`rm501_teachbox::kinematics::link_frames`]: dark
 //!   base plate, cream base column and shoulder block, dark joint axles, cream upper arm and
 //!   forearm with orange stripes, blue wrist roll housing, two metal gripper fingers that end
 //!   at the TCP;
@@ -31,7 +32,7 @@
 //! ```no_run
 //! # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, view: &wgpu::TextureView, size_px: (u32, u32)) {
 //! use rm501_teachbox::kinematics::{Geometry, Joints};
-//! use rm501_teachbox::render::{OrbitCamera, Renderer, SceneInput, ViewPreset};
+//! use rm501_render::{OrbitCamera, Renderer, SceneInput, ViewPreset};
 //! // Once: the surface's format, 4× MSAA.
 //! let mut renderer = Renderer::new(device, wgpu::TextureFormat::Bgra8Unorm, 4);
 //! let mut camera = OrbitCamera::from_preset(ViewPreset::Perspective);
@@ -47,14 +48,19 @@ mod camera;
 mod mesh;
 mod renderer;
 mod scene;
+mod snapshot;
 
 pub use camera::{OrbitCamera, ViewPreset};
 pub use renderer::{
     DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba,
 };
 pub use scene::{A0_ARROW_MM_PER_UNIT, palette};
+pub use snapshot::{correction_overlay, scene_input};
 
-use crate::kinematics::{Geometry, Joints};
+#[doc(no_inline)]
+pub use rm501_teachbox::teachbox::Snapshot;
+
+use rm501_teachbox::kinematics::{Geometry, Joints};
 use glam::{DVec2, DVec3};
 use std::fmt;
 
@@ -192,103 +198,3 @@ impl fmt::Display for RenderError {
 }
 
 impl std::error::Error for RenderError {}
-
-/// The offscreen path in the browser: WebGPU (or WebGL2 with the `webgl` feature), async
-/// readback through the buffer-mapping promise. Runs under `wasm-bindgen-test-runner` in
-/// headless Chromium with WebGPU enabled (see `webdriver.json`).
-#[cfg(all(test, target_arch = "wasm32"))]
-mod wasm_tests {
-    use super::*;
-    use wasm_bindgen_test::wasm_bindgen_test;
-
-    /// Every browser backend compiled in (WebGPU always, WebGL2 with `wgpu/webgl`) renders
-    /// the home pose and reads it back.
-    #[wasm_bindgen_test]
-    async fn offscreen_render_reads_back_in_the_browser() {
-        let compiled = wgpu::Instance::enabled_backend_features();
-        let mut tested = 0;
-        // WebGL2 needs a canvas for its adapter; the test makes one only with `web` (web-sys).
-        let gl_testable = cfg!(feature = "web");
-        for backends in [wgpu::Backends::BROWSER_WEBGPU, wgpu::Backends::GL] {
-            if compiled.contains(backends) && (backends != wgpu::Backends::GL || gl_testable) {
-                render_home_and_check(backends).await;
-                tested += 1;
-            }
-        }
-        assert!(tested > 0, "no browser backend compiled in");
-    }
-
-    async fn render_home_and_check(backends: wgpu::Backends) {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends,
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
-        #[cfg(feature = "web")]
-        let surface = (backends == wgpu::Backends::GL).then(|| {
-            use wasm_bindgen::JsCast;
-            let canvas: web_sys::HtmlCanvasElement = web_sys::window()
-                .and_then(|window| window.document())
-                .and_then(|document| document.create_element("canvas").ok())
-                .and_then(|element| element.dyn_into().ok())
-                .expect("a canvas element");
-            instance
-                .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
-                .expect("a WebGL2 surface")
-        });
-        #[cfg(not(feature = "web"))]
-        let surface: Option<wgpu::Surface<'static>> = None;
-        let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions {
-                compatible_surface: surface.as_ref(),
-                ..Default::default()
-            })
-            .await
-            .unwrap_or_else(|e| {
-                panic!("no {backends:?} adapter ({e}): run in Chromium with --enable-unsafe-webgpu")
-            });
-        let (device, queue) = adapter
-            .request_device(&wgpu::DeviceDescriptor {
-                label: Some("render wasm test"),
-                required_limits: wgpu::Limits::downlevel_webgl2_defaults()
-                    .using_resolution(adapter.limits()),
-                ..Default::default()
-            })
-            .await
-            .expect("device with WebGL2 limits");
-        let joints = Joints::from_deg([0.0, 60.0, -60.0, -60.0, 0.0]).expect("finite");
-        let scene = SceneInput::new(Geometry::default(), joints);
-        let camera = OrbitCamera::default();
-        let size_px = (128, 96);
-        let rgba = render_offscreen_rgba(&device, &queue, size_px, &scene, &camera)
-            .await
-            .expect("offscreen render");
-        assert_eq!(rgba.len(), 128 * 96 * 4);
-        let background = palette::BACKGROUND.map(|c| (c * 255.0).round() as i32);
-        let is_background = |p: &[u8]| {
-            p.iter()
-                .zip(background)
-                .all(|(&a, b)| (i32::from(a) - b).abs() <= 3)
-        };
-        let drawn = rgba.chunks_exact(4).filter(|p| !is_background(p)).count();
-        assert!(
-            drawn > rgba.len() / 4 / 5,
-            "{backends:?}: only {drawn} pixels differ from the background"
-        );
-        // The cream upper arm is where the camera says it is.
-        let frames = crate::kinematics::link_frames(&scene.geometry, &scene.joints);
-        let arm_mm = frames.shoulder.transform_point3(DVec3::new(
-            0.5 * scene.geometry.upper_arm_mm,
-            0.0,
-            0.0,
-        ));
-        let at = camera
-            .project_to_px(arm_mm, size_px)
-            .expect("in front of the camera");
-        let i = ((at.y.round() as usize) * 128 + at.x.round() as usize) * 4;
-        let [r, g, b] = [rgba[i], rgba[i + 1], rgba[i + 2]].map(i32::from);
-        assert!(
-            r > 120 && r - b > 10,
-            "{backends:?}: upper arm pixel at {at} is ({r}, {g}, {b}), not cream"
-        );
-    }
-}

@@ -3,11 +3,11 @@
 //! timed without a device.
 //!
 //! Colours here are sRGB (as a person picks them); the shader converts them to linear light.
-//! Every link pose comes from [`crate::kinematics::link_frames`]; f64 → f32 happens once, here.
+//! Every link pose comes from [`rm501_teachbox::kinematics::link_frames`]; f64 → f32 happens once, here.
 
 use super::mesh::MeshKind;
 use super::{CorrectionOverlay, SceneInput};
-use crate::kinematics::{Geometry, Joints, link_frames};
+use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 
@@ -665,7 +665,7 @@ mod tests {
         let input = scene([0.0, 60.0, -60.0, -60.0, 0.0]);
         let mut instances = SceneInstances::default();
         instances.build(&input);
-        let tcp = crate::kinematics::forward(&input.geometry, &input.joints)
+        let tcp = rm501_teachbox::kinematics::forward(&input.geometry, &input.joints)
             .translation
             .as_vec3();
         // Some box corner (a fingertip) lies within a few mm of the TCP.

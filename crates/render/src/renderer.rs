@@ -616,13 +616,13 @@ async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), Re
 }
 
 /// Most macrotask turns [`wait_for_map`] waits in the browser before giving up (about 20 s).
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
+#[cfg(target_arch = "wasm32")]
 const MAX_MAP_WAIT_TURNS: u32 = 5_000;
 
-/// In the browser with `web`: poll without blocking and yield a macrotask (`setTimeout(0)`)
+/// In the browser: poll without blocking and yield a macrotask (`setTimeout(0)`)
 /// between polls. WebGPU resolves the mapping promise by itself; WebGL2 (wgpu-core) only sees
 /// its fence signalled after the page returns to the event loop, and only a poll maps.
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
+#[cfg(target_arch = "wasm32")]
 async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), RenderError> {
     for _ in 0..MAX_MAP_WAIT_TURNS {
         let _ = device.poll(wgpu::PollType::Poll);
@@ -639,7 +639,7 @@ async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), Re
 }
 
 /// One macrotask turn: awaits `new Promise(r => setTimeout(r, 0))` (window or worker global).
-#[cfg(all(target_arch = "wasm32", feature = "web"))]
+#[cfg(target_arch = "wasm32")]
 async fn yield_to_event_loop() -> Result<(), RenderError> {
     use wasm_bindgen::{JsCast, JsValue};
     let set_timeout = js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("setTimeout"))
@@ -653,16 +653,6 @@ async fn yield_to_event_loop() -> Result<(), RenderError> {
         .await
         .map(|_| ())
         .map_err(|_| RenderError::Readback("setTimeout promise rejected".into()))
-}
-
-/// In the browser without `web` (WebGPU only: `webgl` implies `web`): the WebGPU mapping
-/// promise calls back and wakes the future; `poll` is a no-op there.
-#[cfg(all(target_arch = "wasm32", not(feature = "web")))]
-async fn wait_for_map(device: &wgpu::Device, mapped: MapFuture) -> Result<(), RenderError> {
-    let _ = device.poll(wgpu::PollType::Poll);
-    mapped
-        .await
-        .map_err(|e| RenderError::Readback(e.to_string()))
 }
 
 /// Shared state of a buffer-mapping callback and the future awaiting it.
@@ -681,7 +671,7 @@ struct MapFuture {
 
 impl MapFuture {
     /// True once the callback has delivered its result.
-    #[cfg_attr(not(all(target_arch = "wasm32", feature = "web")), allow(dead_code))]
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     fn is_complete(&self) -> bool {
         self.slot
             .lock()

@@ -8,15 +8,15 @@
 //!
 //! Pixels are read back from an offscreen texture through a mapped buffer (reading a canvas
 //! from JavaScript gives zeros in headless Chromium).
-#![cfg(all(target_arch = "wasm32", feature = "web"))]
+#![cfg(target_arch = "wasm32")]
 
-#[path = "support/pixels.rs"]
+#[path = "../../render/tests/support/pixels.rs"]
 mod pixels;
 use glam::DVec3;
 use pixels::window;
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
-use rm501_teachbox::render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
-use rm501_teachbox::web::{GpuContext, TeachboxHandle, WebBackend};
+use rm501_render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
+use rm501_web::{GpuContext, TeachboxHandle, WebBackend};
 use std::sync::atomic::Ordering;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{console_log, wasm_bindgen_test, wasm_bindgen_test_configure};

@@ -1,0 +1,50 @@
+//! Snapshot → scene: what the renderer draws for one core [`Snapshot`]. Pure and native-testable
+//! (the web adapter calls it once per frame; the golden images are drawn from real snapshots).
+
+use crate::{CorrectionOverlay, SceneInput};
+use rm501_teachbox::teachbox::{JogKey, MoveOrigin, Snapshot};
+
+/// The Δ overlay of a snapshot: shown while the last move was an XYZ jog (single step or hold).
+pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
+    let last_move_was_xyz = snapshot.motion.as_ref().is_some_and(|m| {
+        matches!(
+            m.planned.origin,
+            MoveOrigin::Jog {
+                key: JogKey::Axis(_),
+                ..
+            } | MoveOrigin::Hold {
+                key: JogKey::Axis(_),
+                ..
+            }
+        )
+    });
+    let correction = snapshot.correction.as_ref().filter(|_| last_move_was_xyz)?;
+    Some(CorrectionOverlay {
+        p0_new_mm: correction.p0_new_mm,
+        a0_uncorrected: correction.a0_uncorrected,
+        a0_corrected: correction.a0_corrected,
+        delta_rad: correction.delta_rad,
+    })
+}
+
+/// Everything the renderer draws for one snapshot: the pose, the ghost at the running move's
+/// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line.
+pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
+    let tcp_path_mm = snapshot
+        .motion
+        .as_ref()
+        .map(|m| m.planned.tcp_path_mm.clone())
+        .unwrap_or_default();
+    let straight_line_mm = match (tcp_path_mm.first(), tcp_path_mm.last()) {
+        (Some(&first), Some(&last)) if tcp_path_mm.len() >= 2 => Some((first, last)),
+        _ => None,
+    };
+    SceneInput {
+        geometry: snapshot.robot.geometry,
+        joints: snapshot.joints,
+        ghost_joints: snapshot.ghost(),
+        correction: correction_overlay(snapshot),
+        tcp_path_mm,
+        straight_line_mm,
+    }
+}
