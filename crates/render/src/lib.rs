@@ -60,8 +60,8 @@ pub use snapshot::{correction_overlay, scene_input};
 #[doc(no_inline)]
 pub use rm501_teachbox::teachbox::Snapshot;
 
-use rm501_teachbox::kinematics::{Geometry, Joints};
 use glam::{DVec2, DVec3};
+use rm501_teachbox::kinematics::{Geometry, Joints};
 use std::fmt;
 
 /// Everything one frame draws, in domain types (f64, mm, radians). Decoupled from the teachbox.

@@ -7,9 +7,9 @@
 
 use super::mesh::MeshKind;
 use super::{CorrectionOverlay, SceneInput};
-use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
+use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 
 /// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm.
 pub const A0_ARROW_MM_PER_UNIT: f32 = 200.0;

@@ -1,10 +1,12 @@
-//! The browser adapter (crate `rm501-web`, wasm32 only; on other targets the crate is empty): the one `#[wasm_bindgen]` handle the page
-//! talks to, JS name `Teachbox`.
+//! The browser adapter (crate `rm501-web`, wasm32 only; on other targets the crate is empty):
+//! the one `#[wasm_bindgen]` handle the page talks to, JS name `Teachbox`.
 //!
-//! Data flow: page event → intent method → [`Command`] → [`Teachbox`] → [`Snapshot`] →
-//! [`rm501_render::scene_input`] → [`Renderer`] → canvas. The handle owns a core teachbox, an orbit camera and
-//! the GPU ([`gpu`]); it never reaches into the core's insides, it only sends commands and reads
-//! snapshots. Intent methods never throw for bad input: they return `null` or the error message
+//! Data flow: page event → intent method → [`Command`] → [`Teachbox`] → [`Snapshot`] (one per
+//! frame) → [`rm501_render::scene_input`] → [`rm501_render::Renderer`] → canvas. By concern:
+//! this file is the handle (intent methods, `state()`), [`view`] the GPU view on the canvas and
+//! its recovery ([`gpu`] device and surface, [`context_loss`] WebGL2 events), [`camera`] input →
+//! orbit camera, [`stats`] the per-frame CPU times. The handle never reaches into the core's
+//! insides, it only sends commands and reads snapshots. Intent methods never throw for bad input: they return `null` or the error message
 //! (which `state().error` shows too) and leave the robot where it was.
 //!
 //! A lost device is noticed in `frame()`; the GPU is then re-created asynchronously on the same
@@ -13,20 +15,21 @@
 
 #![cfg(target_arch = "wasm32")]
 
+mod camera;
 mod context_loss;
 mod gpu;
 mod stats;
+mod view;
 
+pub use camera::{CameraInput, ORBIT_RAD_PER_CANVAS_HEIGHT};
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
-pub use stats::{FRAME_HISTORY, FrameStats, FrameTimes};
+pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsReport, FrameStatsSet, FrameTimes};
+pub use view::{GpuView, RECOVERY_RETRY_MS, View};
 
+use rm501_render::{ViewPreset, correction_overlay, scene_input};
 use rm501_teachbox::kinematics::{IkResult, JOINT_COUNT, NoSolution};
 use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
-use rm501_render::{
-    OrbitCamera, Renderer, SceneInput, ViewPreset, correction_overlay, scene_input,
-};
-use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
-use glam::DVec3;
+use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::Mutex;
@@ -37,13 +40,6 @@ use web_sys::HtmlCanvasElement;
 
 /// Largest time step one `frame()` advances the teachbox by, seconds (a stalled tab must not leap).
 pub const MAX_FRAME_DT_SECS: f64 = 0.1;
-/// Orbit speed: radians per physical pixel of drag, times the canvas height (a drag over the
-/// full height turns the view by half a turn).
-pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
-/// How long `loseDeviceForTest` keeps a WebGL2 context lost, milliseconds.
-const SIMULATED_CONTEXT_LOSS_MS: i32 = 100;
-/// Wait after a failed GPU re-creation before the next try, milliseconds.
-pub const RECOVERY_RETRY_MS: f64 = 2000.0;
 
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
@@ -82,155 +78,37 @@ fn panicked_error() -> JsValue {
 // ---------------------------------------------------------------------------------------------
 // The handle
 
-/// What the renderer draws into: the GPU, its canvas surface and configuration, the renderer.
-struct View {
-    gpu: GpuContext,
-    surface: wgpu::Surface<'static>,
-    setup: SurfaceSetup,
-    renderer: Renderer,
-}
-
-impl View {
-    async fn create(
-        canvas: &HtmlCanvasElement,
-        backends: wgpu::Backends,
-        size_px: (u32, u32),
-    ) -> Result<Self, GpuError> {
-        let mut gpu = GpuContext::on_canvas(canvas, backends).await?;
-        let backend = gpu.backend;
-        let surface = gpu
-            .surface
-            .take()
-            .ok_or(GpuError::Configuration { backend })?;
-        let setup = SurfaceSetup::choose(&gpu, &surface, size_px)?;
-        surface.configure(&gpu.device, &setup.config);
-        let renderer = Renderer::new(
-            &gpu.device,
-            setup.render_format,
-            rm501_render::DEFAULT_SAMPLE_COUNT,
-        );
-        Ok(Self {
-            gpu,
-            surface,
-            setup,
-            renderer,
-        })
-    }
-
-    fn max_texture_px(&self) -> u32 {
-        self.gpu.device.limits().max_texture_dimension_2d
-    }
-
-    /// Draws one frame into the canvas; `false` when the frame was skipped.
-    fn draw(&mut self, scene: &SceneInput, camera: &OrbitCamera) -> bool {
-        use wgpu::CurrentSurfaceTexture as Current;
-        let (frame, suboptimal) = match self.surface.get_current_texture() {
-            Current::Success(frame) => (frame, false),
-            Current::Suboptimal(frame) => (frame, true),
-            Current::Timeout | Current::Occluded | Current::Validation => return false,
-            Current::Outdated | Current::Lost => {
-                self.surface.configure(&self.gpu.device, &self.setup.config);
-                return false;
-            }
-        };
-        let target = frame.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(self.setup.render_format),
-            ..Default::default()
-        });
-        let size_px = (frame.texture.width(), frame.texture.height());
-        self.renderer.render(
-            &self.gpu.device,
-            &self.gpu.queue,
-            &target,
-            size_px,
-            scene,
-            camera,
-        );
-        self.gpu.queue.present(frame);
-        if suboptimal {
-            self.surface.configure(&self.gpu.device, &self.setup.config);
-        }
-        true
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Recovery {
-    /// The view works (or was never lost).
-    Idle,
-    /// A re-creation is on its way.
-    Running,
-    /// The last re-creation failed; try again at this `performance.now()` time.
-    RetryAt(f64),
-    /// The WebGL2 context is lost: wait for the browser's `webglcontextrestored`.
-    WaitForContext,
-}
-
+/// The handle's state, one field per concern.
 struct Inner {
-    canvas: HtmlCanvasElement,
-    backend: WebBackend,
-    view: Option<View>,
-    recovery: Recovery,
-    recoveries: u32,
-    /// WebGL2 only: the canvas' context-loss events.
-    context_loss: Option<context_loss::ContextLossWatch>,
+    /// The canvas, the GPU view on it and its recovery.
+    gpu: GpuView,
     teachbox: Teachbox,
-    /// The language of adapter-made messages (mirrors the teachbox's).
-    lang: Lang,
+    /// The snapshot of the last `frame()` (or `state()`), dropped by every command: one
+    /// snapshot per frame however often the page reads `state()`.
+    snapshot: Option<Snapshot>,
     /// An error the adapter found before the core saw the input (unknown key, bad array, …).
     adapter_error: Option<String>,
-    camera: OrbitCamera,
-    /// The canvas' drawing-buffer size, physical pixels (clamped to the device limit).
-    size_px: (u32, u32),
-    max_texture_px: u32,
-    last_time_ms: Option<f64>,
-    times: FrameTimes,
-    /// The core's share of each frame: `step`, `snapshot`, building the scene input.
-    update_times: FrameTimes,
-    /// The GPU share: instance list, encoding, submit and present (`View::draw`).
-    draw_times: FrameTimes,
-    skipped_frames: u64,
-    performance: Option<web_sys::Performance>,
+    camera: CameraInput,
+    clock: Clock,
+    stats: FrameStatsSet,
 }
 
-impl Inner {
+/// `performance.now()` and the time of the last frame.
+struct Clock {
+    performance: Option<web_sys::Performance>,
+    last_time_ms: Option<f64>,
+}
+
+impl Clock {
     fn now_ms(&self) -> f64 {
         self.performance
             .as_ref()
             .map_or(0.0, web_sys::Performance::now)
     }
 
-    /// Sends a command to the core: `null` or the refusal in the current language.
-    fn command(&mut self, command: Command) -> JsValue {
-        self.adapter_error = None;
-        let language = match command {
-            Command::SetLanguage(lang) => Some(lang),
-            _ => None,
-        };
-        match self.teachbox.handle(command) {
-            Ok(()) => {
-                if let Some(lang) = language {
-                    self.lang = lang;
-                }
-                JsValue::NULL
-            }
-            Err(refusal) => JsValue::from_str(&refusal.message(self.lang)),
-        }
-    }
-
-    /// An input the adapter itself refuses: kept for `state().error`, returned as the message.
-    fn refuse(&mut self, english: String, german: String) -> JsValue {
-        let message = match self.lang {
-            Lang::En => english,
-            Lang::De => german,
-        };
-        self.adapter_error = Some(message.clone());
-        JsValue::from_str(&message)
-    }
-
-    /// Advances the teachbox and draws; returns whether a GPU re-creation should start now.
-    fn frame(&mut self, time_ms: f64) -> bool {
-        let start_ms = self.now_ms();
+    /// The time step to `time_ms` (a `requestAnimationFrame` timestamp), clamped to
+    /// [`MAX_FRAME_DT_SECS`]; 0 on the first call.
+    fn advance(&mut self, time_ms: f64) -> f64 {
         let dt_secs = match self.last_time_ms {
             Some(last) if time_ms.is_finite() => {
                 ((time_ms - last) / 1000.0).clamp(0.0, MAX_FRAME_DT_SECS)
@@ -240,103 +118,89 @@ impl Inner {
         if time_ms.is_finite() {
             self.last_time_ms = Some(time_ms);
         }
+        dt_secs
+    }
+}
+
+impl Inner {
+    /// The present snapshot (built at most once between two commands or frames).
+    fn snapshot(&mut self) -> &Snapshot {
+        let teachbox = &self.teachbox;
+        self.snapshot.get_or_insert_with(|| teachbox.snapshot())
+    }
+
+    /// The language of messages: the teachbox's.
+    fn lang(&mut self) -> Lang {
+        self.snapshot().lang
+    }
+
+    /// Sends a command to the core: `null` or the refusal in the current language.
+    fn command(&mut self, command: Command) -> JsValue {
+        self.adapter_error = None;
+        let result = self.teachbox.handle(command);
+        self.snapshot = None;
+        match result {
+            Ok(()) => JsValue::NULL,
+            Err(refusal) => {
+                let lang = self.lang();
+                JsValue::from_str(&refusal.message(lang))
+            }
+        }
+    }
+
+    /// An input the adapter itself refuses: kept for `state().error`, returned as the message.
+    fn refuse(&mut self, english: String, german: String) -> JsValue {
+        let message = match self.lang() {
+            Lang::En => english,
+            Lang::De => german,
+        };
+        self.adapter_error = Some(message.clone());
+        JsValue::from_str(&message)
+    }
+
+    /// Advances the teachbox and draws; returns whether a GPU re-creation should start now.
+    fn frame(&mut self, time_ms: f64) -> bool {
+        let start_ms = self.clock.now_ms();
+        let dt_secs = self.clock.advance(time_ms);
         self.teachbox.step(dt_secs);
-        let snapshot = self.teachbox.snapshot();
-        let scene = scene_input(&snapshot);
-        let updated_ms = self.now_ms();
-        self.update_times.push(updated_ms - start_ms);
-        let mut start_recovery = false;
-        let context_lost = self
-            .context_loss
-            .as_ref()
-            .is_some_and(context_loss::ContextLossWatch::is_lost);
-        if self.view.is_some() && context_lost {
-            self.view = None;
-            self.recovery = Recovery::WaitForContext;
-        } else if self.view.as_ref().is_some_and(|v| v.gpu.is_lost()) {
-            self.view = None;
-            self.recovery = Recovery::Idle;
+        self.snapshot = None;
+        let scene = scene_input(self.snapshot());
+        let updated_ms = self.clock.now_ms();
+        self.stats.update.push(updated_ms - start_ms);
+        let outcome = self.gpu.frame(&scene, self.camera.camera(), start_ms);
+        if !outcome.drawn {
+            self.stats.skipped_frames += 1;
         }
-        match &mut self.view {
-            Some(view) => {
-                // wgpu-core backends (WebGL2) run callbacks and notice a destroyed device here;
-                // on WebGPU this is a no-op.
-                let _ = view.gpu.device.poll(wgpu::PollType::Poll);
-                if !view.draw(&scene, &self.camera) {
-                    self.skipped_frames += 1;
-                }
-                self.draw_times.push(self.now_ms() - updated_ms);
-            }
-            None => {
-                self.skipped_frames += 1;
-                let due = match self.recovery {
-                    Recovery::Idle => true,
-                    Recovery::Running => false,
-                    Recovery::RetryAt(at_ms) => start_ms >= at_ms,
-                    Recovery::WaitForContext => self
-                        .context_loss
-                        .as_ref()
-                        .is_none_or(context_loss::ContextLossWatch::is_restored),
-                };
-                if due {
-                    if let Some(watch) = &self.context_loss {
-                        watch.reset();
-                    }
-                    self.recovery = Recovery::Running;
-                    start_recovery = true;
-                }
-            }
+        if outcome.had_view {
+            self.stats.draw.push(self.clock.now_ms() - updated_ms);
         }
-        self.times.push(self.now_ms() - start_ms);
-        start_recovery
+        self.stats.total.push(self.clock.now_ms() - start_ms);
+        outcome.start_recovery
     }
 
-    fn resize(&mut self, width_px: f64, height_px: f64) {
-        let side = |v: f64| {
-            if v.is_finite() {
-                v.round().clamp(1.0, f64::from(u32::MAX)) as u32
-            } else {
-                1
-            }
-        };
-        let size_px = clamp_size((side(width_px), side(height_px)), self.max_texture_px);
-        if size_px == self.size_px {
-            return;
-        }
-        self.size_px = size_px;
-        self.canvas.set_width(size_px.0);
-        self.canvas.set_height(size_px.1);
-        if let Some(view) = &mut self.view {
-            let max_px = view.max_texture_px();
-            view.setup.resize(size_px, max_px);
-            view.surface.configure(&view.gpu.device, &view.setup.config);
-        }
-    }
-
-    fn state(&self) -> Result<JsValue, String> {
-        let snapshot = self.teachbox.snapshot();
+    fn state(&mut self) -> Result<JsValue, String> {
+        let size_px = self.gpu.size_px();
+        let backend = self.gpu.backend().name();
+        let adapter_error = self.adapter_error.clone();
+        let snapshot = self.snapshot().clone();
         let mut ui = snapshot.ui_state();
-        if let Some(error) = &self.adapter_error {
+        if let Some(error) = adapter_error {
             ui.error = Some(error.clone());
-            ui.message = Some(error.clone());
+            ui.message = Some(error);
         }
+        let delta_label_px = correction_overlay(&snapshot)
+            .and_then(|overlay| self.camera.project_px(overlay.delta_label_mm(), size_px));
+        let tcp_px = self
+            .camera
+            .project_px(snapshot.base_from_tool.translation, size_px);
         let mut value = serde_json::to_value(&ui).map_err(|e| e.to_string())?;
-        let project = |point_mm: DVec3| {
-            self.camera
-                .project_to_px(point_mm, self.size_px)
-                .filter(|p| p.is_finite())
-                .map(|p| [p.x, p.y])
-        };
-        let delta_label_px =
-            correction_overlay(&snapshot).and_then(|overlay| project(overlay.delta_label_mm()));
-        let tcp_px = project(snapshot.base_from_tool.translation);
         if let serde_json::Value::Object(map) = &mut value {
             if let (Some(ik), Some(serde_json::Value::Object(ik_json))) =
                 (&snapshot.ik, map.get_mut("ik"))
             {
-                localize_ik_texts(ik, ik_json, self.lang);
+                localize_ik_texts(ik, ik_json, snapshot.lang);
             }
-            map.insert("backend".into(), self.backend.name().into());
+            map.insert("backend".into(), backend.into());
             map.insert(
                 "overlay".into(),
                 serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }),
@@ -458,7 +322,7 @@ impl TeachboxHandle {
     /// 1…the device's largest texture.
     pub fn resize(&self, width_px: f64, height_px: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
-            inner.resize(width_px, height_px);
+            inner.gpu.resize(width_px, height_px);
             JsValue::NULL
         })
     }
@@ -668,10 +532,8 @@ impl TeachboxHandle {
     /// down looks from higher up).
     pub fn orbit(&self, dx_px: f64, dy_px: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
-            let rad_per_px = ORBIT_RAD_PER_CANVAS_HEIGHT / inner.size_px.1.max(1) as f32;
-            inner
-                .camera
-                .orbit(-(dx_px as f32) * rad_per_px, dy_px as f32 * rad_per_px);
+            let size_px = inner.gpu.size_px();
+            inner.camera.orbit(dx_px, dy_px, size_px);
             JsValue::NULL
         })
     }
@@ -679,7 +541,7 @@ impl TeachboxHandle {
     /// Zoom: factor > 1 brings the camera closer.
     pub fn zoom(&self, factor: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
-            inner.camera.zoom(factor as f32);
+            inner.camera.zoom(factor);
             JsValue::NULL
         })
     }
@@ -687,8 +549,8 @@ impl TeachboxHandle {
     /// Pan by a drag of (dx, dy) physical pixels: the scene follows the pointer.
     pub fn pan(&self, dx_px: f64, dy_px: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
-            let size_px = inner.size_px;
-            inner.camera.pan(dx_px as f32, dy_px as f32, size_px);
+            let size_px = inner.gpu.size_px();
+            inner.camera.pan(dx_px, dy_px, size_px);
             JsValue::NULL
         })
     }
@@ -702,41 +564,31 @@ impl TeachboxHandle {
         })
     }
 
-    /// CPU time per `frame()`: `{ frames, median_ms, p99_ms, max_ms }` over the last 600 frames.
+    /// CPU time per `frame()` over the last 600 frames: `{frames, median_ms, p99_ms, max_ms,
+    /// update_median_ms, update_p99_ms, draw_median_ms, draw_p99_ms, skipped_frames,
+    /// recoveries}` (`update_*` the core's share: step, snapshot, scene input; `draw_*` the GPU's:
+    /// instances, encode, submit, present).
     #[wasm_bindgen(js_name = frameStats)]
     pub fn frame_stats(&self) -> JsValue {
         with_inner(&self.inner, |inner| {
-            let stats = inner.times.stats();
-            let (update, draw) = (inner.update_times.stats(), inner.draw_times.stats());
-            let value = serde_json::json!({
-                "frames": stats.frames,
-                "median_ms": stats.median_ms,
-                "p99_ms": stats.p99_ms,
-                "max_ms": stats.max_ms,
-                "update_median_ms": update.median_ms,
-                "update_p99_ms": update.p99_ms,
-                "draw_median_ms": draw.median_ms,
-                "draw_p99_ms": draw.p99_ms,
-                "skipped_frames": inner.skipped_frames,
-                "recoveries": inner.recoveries,
-            });
-            js_sys::JSON::parse(&value.to_string())
-                .unwrap_or_else(|_| JsValue::from_str("cannot build frame stats"))
+            let report = inner.stats.report(inner.gpu.recoveries());
+            serde_json::to_string(&report)
+                .ok()
+                .and_then(|text| js_sys::JSON::parse(&text).ok())
+                .unwrap_or_else(|| JsValue::from_str("cannot build frame stats"))
         })
     }
 
-    /// Whether a Rust panic happened (every method is then a no-op).
     /// Forgets the recorded frame times (to measure one stretch, e.g. a single move).
     #[wasm_bindgen(js_name = resetFrameStats)]
     pub fn reset_frame_stats(&self) -> JsValue {
         with_inner(&self.inner, |inner| {
-            inner.times = FrameTimes::default();
-            inner.update_times = FrameTimes::default();
-            inner.draw_times = FrameTimes::default();
+            inner.stats.reset_times();
             JsValue::NULL
         })
     }
 
+    /// Whether a Rust panic happened (every method is then a no-op).
     #[wasm_bindgen(js_name = hasPanicked)]
     pub fn has_panicked(&self) -> bool {
         PANICKED.load(Ordering::SeqCst)
@@ -753,19 +605,9 @@ impl TeachboxHandle {
     /// restores it 100 ms later. The following `frame()` calls notice and re-create the view.
     #[wasm_bindgen(js_name = loseDeviceForTest)]
     pub fn lose_device_for_test(&self) -> JsValue {
-        with_inner(&self.inner, |inner| match (inner.backend, &inner.view) {
-            (_, None) => JsValue::from_str("no GPU to lose: a recovery is under way"),
-            (WebBackend::WebGpu, Some(view)) => {
-                view.gpu.device.destroy();
-                JsValue::NULL
-            }
-            (WebBackend::WebGl2, Some(_)) => {
-                if context_loss::simulate_loss(&inner.canvas, SIMULATED_CONTEXT_LOSS_MS) {
-                    JsValue::NULL
-                } else {
-                    JsValue::from_str("WEBGL_lose_context is not available")
-                }
-            }
+        with_inner(&self.inner, |inner| match inner.gpu.lose_for_test() {
+            Ok(()) => JsValue::NULL,
+            Err(why) => JsValue::from_str(why),
         })
     }
 }
@@ -786,34 +628,19 @@ impl TeachboxHandle {
         let canvas: HtmlCanvasElement = canvas
             .dyn_into()
             .map_err(|_| JsValue::from_str("Teachbox.create needs an HTMLCanvasElement"))?;
-        let size_px = (canvas.width().max(1), canvas.height().max(1));
-        let view = View::create(&canvas, backends, size_px).await?;
-        let backend = view.gpu.backend;
-        let size_px = (view.setup.config.width, view.setup.config.height);
-        let max_texture_px = view.max_texture_px();
-        let context_loss = match backend {
-            WebBackend::WebGl2 => context_loss::ContextLossWatch::on(&canvas),
-            WebBackend::WebGpu => None,
-        };
+        let gpu = GpuView::create(canvas, backends).await?;
+        let backend = gpu.backend();
         let inner = Inner {
-            context_loss,
-            canvas,
-            backend,
-            view: Some(view),
-            recovery: Recovery::Idle,
-            recoveries: 0,
+            gpu,
             teachbox: Teachbox::default(),
-            lang: Lang::En,
+            snapshot: None,
             adapter_error: None,
-            camera: OrbitCamera::default(),
-            size_px,
-            max_texture_px,
-            last_time_ms: None,
-            times: FrameTimes::default(),
-            update_times: FrameTimes::default(),
-            draw_times: FrameTimes::default(),
-            skipped_frames: 0,
-            performance: web_sys::window().and_then(|w| w.performance()),
+            camera: CameraInput::default(),
+            clock: Clock {
+                performance: web_sys::window().and_then(|w| w.performance()),
+                last_time_ms: None,
+            },
+            stats: FrameStatsSet::default(),
         };
         Ok(TeachboxHandle {
             inner: Rc::new(RefCell::new(inner)),
@@ -826,87 +653,56 @@ impl TeachboxHandle {
         self.inner
             .try_borrow()
             .ok()
-            .map(|inner| inner.times.stats())
+            .map(|inner| inner.stats.total.stats())
     }
 
     /// How many times the GPU was re-created after a loss.
     pub fn recoveries(&self) -> u32 {
-        self.inner.try_borrow().map_or(0, |inner| inner.recoveries)
+        self.inner
+            .try_borrow()
+            .map_or(0, |inner| inner.gpu.recoveries())
     }
 
     /// Whether a view (device + surface) is in place right now.
     pub fn has_gpu(&self) -> bool {
         self.inner
             .try_borrow()
-            .is_ok_and(|inner| inner.view.is_some())
+            .is_ok_and(|inner| inner.gpu.view().is_some())
     }
 
     /// The surface format and the (sRGB) format the renderer draws in, while a view exists.
     pub fn formats(&self) -> Option<(wgpu::TextureFormat, wgpu::TextureFormat)> {
         let inner = self.inner.try_borrow().ok()?;
-        inner
-            .view
-            .as_ref()
-            .map(|v| (v.setup.config.format, v.setup.render_format))
+        inner.gpu.view().map(View::formats)
     }
 
     /// Uncaptured wgpu errors of the present device (each was logged to the console).
     pub fn gpu_error_count(&self) -> u32 {
         self.inner
             .try_borrow()
-            .ok()
-            .and_then(|inner| {
-                inner
-                    .view
-                    .as_ref()
-                    .map(|v| v.gpu.error_count.load(Ordering::SeqCst))
-            })
-            .unwrap_or(0)
+            .map_or(0, |inner| inner.gpu.gpu_error_count())
     }
 
     /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
     pub fn skipped_frames(&self) -> u64 {
         self.inner
             .try_borrow()
-            .map_or(0, |inner| inner.skipped_frames)
+            .map_or(0, |inner| inner.stats.skipped_frames)
     }
 }
 
 /// Re-creates device, surface and renderer on the same canvas and backend after a loss.
 async fn recover(inner: Rc<RefCell<Inner>>) {
-    let Ok((canvas, backend, size_px)) = inner
-        .try_borrow()
-        .map(|i| (i.canvas.clone(), i.backend, i.size_px))
+    let Ok((canvas, backends, size_px)) = inner.try_borrow().map(|i| i.gpu.recovery_request())
     else {
         return;
-    };
-    // A canvas keeps its context type: WebGPU stays WebGPU, WebGL2 stays WebGL2.
-    let backends = match backend {
-        WebBackend::WebGpu => wgpu::Backends::BROWSER_WEBGPU,
-        WebBackend::WebGl2 => wgpu::Backends::GL,
     };
     let result = View::create(&canvas, backends, size_px).await;
     let Ok(mut inner) = inner.try_borrow_mut() else {
         return;
     };
-    match result {
-        Ok(view) => {
-            inner.max_texture_px = view.max_texture_px();
-            inner.view = Some(view);
-            inner.recovery = Recovery::Idle;
-            inner.recoveries += 1;
-            web_sys::console::info_1(&JsValue::from_str(
-                "rm501: GPU re-created after a device loss",
-            ));
-        }
-        Err(error) => {
-            let retry_at = inner.now_ms() + RECOVERY_RETRY_MS;
-            inner.recovery = Recovery::RetryAt(retry_at);
-            web_sys::console::error_1(&JsValue::from_str(&format!(
-                "rm501: GPU re-creation failed: {error}"
-            )));
-        }
-    }
+    let now_ms = inner.clock.now_ms();
+    inner.gpu.recovered(result, now_ms);
 }
 
 fn parse_key(name: &JsValue) -> Option<(JogKey, f64)> {

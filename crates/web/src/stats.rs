@@ -68,3 +68,57 @@ impl FrameTimes {
         }
     }
 }
+
+/// Everything `frameStats()` counts: the whole `frame()` call, its core share (step, snapshot,
+/// scene input) and its GPU share (instances, encode, submit, present), skipped frames.
+#[derive(Debug, Clone, Default)]
+pub struct FrameStatsSet {
+    pub total: FrameTimes,
+    /// The core's share of each frame: `step`, `snapshot`, building the scene input.
+    pub update: FrameTimes,
+    /// The GPU share: instance list, encoding, submit and present.
+    pub draw: FrameTimes,
+    /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
+    pub skipped_frames: u64,
+}
+
+/// What `frameStats()` returns to the page (field names are part of the page API).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FrameStatsReport {
+    pub frames: u64,
+    pub median_ms: f64,
+    pub p99_ms: f64,
+    pub max_ms: f64,
+    pub update_median_ms: f64,
+    pub update_p99_ms: f64,
+    pub draw_median_ms: f64,
+    pub draw_p99_ms: f64,
+    pub skipped_frames: u64,
+    pub recoveries: u32,
+}
+
+impl FrameStatsSet {
+    /// The report, with the GPU re-creations counted elsewhere.
+    pub fn report(&self, recoveries: u32) -> FrameStatsReport {
+        let (total, update, draw) = (self.total.stats(), self.update.stats(), self.draw.stats());
+        FrameStatsReport {
+            frames: total.frames,
+            median_ms: total.median_ms,
+            p99_ms: total.p99_ms,
+            max_ms: total.max_ms,
+            update_median_ms: update.median_ms,
+            update_p99_ms: update.p99_ms,
+            draw_median_ms: draw.median_ms,
+            draw_p99_ms: draw.p99_ms,
+            skipped_frames: self.skipped_frames,
+            recoveries,
+        }
+    }
+
+    /// Forgets the recorded times (the skipped-frame count stays, as before).
+    pub fn reset_times(&mut self) {
+        self.total = FrameTimes::default();
+        self.update = FrameTimes::default();
+        self.draw = FrameTimes::default();
+    }
+}

@@ -78,11 +78,10 @@ async fn render_home_and_check(backends: wgpu::Backends) {
     );
     // The cream upper arm is where the camera says it is.
     let frames = rm501_teachbox::kinematics::link_frames(&scene.geometry, &scene.joints);
-    let arm_mm = frames.shoulder.transform_point3(DVec3::new(
-        0.5 * scene.geometry.upper_arm_mm,
-        0.0,
-        0.0,
-    ));
+    let arm_mm =
+        frames
+            .shoulder
+            .transform_point3(DVec3::new(0.5 * scene.geometry.upper_arm_mm, 0.0, 0.0));
     let at = camera
         .project_to_px(arm_mm, size_px)
         .expect("in front of the camera");

@@ -14,8 +14,8 @@
 mod pixels;
 use glam::DVec3;
 use pixels::window;
-use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use rm501_render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
+use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use rm501_web::{GpuContext, TeachboxHandle, WebBackend};
 use std::sync::atomic::Ordering;
 use wasm_bindgen::{JsCast, JsValue};

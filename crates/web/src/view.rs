@@ -1,0 +1,303 @@
+//! The GPU view on the page's canvas and its recovery: device, surface, renderer; a lost device
+//! (WebGPU) or context (WebGL2) is noticed in `frame()` and the view is re-created
+//! asynchronously on the same canvas and backend while the teachbox keeps running.
+
+use crate::context_loss::{self, ContextLossWatch};
+use crate::gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
+use rm501_render::{OrbitCamera, Renderer, SceneInput};
+use std::sync::atomic::Ordering;
+use web_sys::HtmlCanvasElement;
+
+/// How long `loseDeviceForTest` keeps a WebGL2 context lost, milliseconds.
+const SIMULATED_CONTEXT_LOSS_MS: i32 = 100;
+/// Wait after a failed GPU re-creation before the next try, milliseconds.
+pub const RECOVERY_RETRY_MS: f64 = 2000.0;
+
+/// What the renderer draws into: the GPU, its canvas surface and configuration, the renderer.
+pub struct View {
+    gpu: GpuContext,
+    surface: wgpu::Surface<'static>,
+    setup: SurfaceSetup,
+    renderer: Renderer,
+}
+
+impl View {
+    /// Device, surface (configured for `size_px`) and renderer on `canvas`.
+    ///
+    /// # Errors
+    /// When no backend of `backends` gives a device and a usable surface.
+    pub async fn create(
+        canvas: &HtmlCanvasElement,
+        backends: wgpu::Backends,
+        size_px: (u32, u32),
+    ) -> Result<Self, GpuError> {
+        let mut gpu = GpuContext::on_canvas(canvas, backends).await?;
+        let backend = gpu.backend;
+        let surface = gpu
+            .surface
+            .take()
+            .ok_or(GpuError::Configuration { backend })?;
+        let setup = SurfaceSetup::choose(&gpu, &surface, size_px)?;
+        surface.configure(&gpu.device, &setup.config);
+        let renderer = Renderer::new(
+            &gpu.device,
+            setup.render_format,
+            rm501_render::DEFAULT_SAMPLE_COUNT,
+        );
+        Ok(Self {
+            gpu,
+            surface,
+            setup,
+            renderer,
+        })
+    }
+
+    /// The surface format and the (sRGB) format the renderer draws in.
+    pub fn formats(&self) -> (wgpu::TextureFormat, wgpu::TextureFormat) {
+        (self.setup.config.format, self.setup.render_format)
+    }
+
+    fn max_texture_px(&self) -> u32 {
+        self.gpu.device.limits().max_texture_dimension_2d
+    }
+
+    /// Draws one frame into the canvas; `false` when the frame was skipped.
+    fn draw(&mut self, scene: &SceneInput, camera: &OrbitCamera) -> bool {
+        use wgpu::CurrentSurfaceTexture as Current;
+        let (frame, suboptimal) = match self.surface.get_current_texture() {
+            Current::Success(frame) => (frame, false),
+            Current::Suboptimal(frame) => (frame, true),
+            Current::Timeout | Current::Occluded | Current::Validation => return false,
+            Current::Outdated | Current::Lost => {
+                self.surface.configure(&self.gpu.device, &self.setup.config);
+                return false;
+            }
+        };
+        let target = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.setup.render_format),
+            ..Default::default()
+        });
+        let size_px = (frame.texture.width(), frame.texture.height());
+        self.renderer.render(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &target,
+            size_px,
+            scene,
+            camera,
+        );
+        self.gpu.queue.present(frame);
+        if suboptimal {
+            self.surface.configure(&self.gpu.device, &self.setup.config);
+        }
+        true
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Recovery {
+    /// The view works (or was never lost).
+    Idle,
+    /// A re-creation is on its way.
+    Running,
+    /// The last re-creation failed; try again at this `performance.now()` time.
+    RetryAt(f64),
+    /// The WebGL2 context is lost: wait for the browser's `webglcontextrestored`.
+    WaitForContext,
+}
+
+/// What a frame did with the GPU.
+pub struct FrameOutcome {
+    /// A view was in place and tried to draw.
+    pub had_view: bool,
+    /// A frame was drawn into the canvas.
+    pub drawn: bool,
+    /// A re-creation should start now (the caller spawns [`GpuView::create_view`]).
+    pub start_recovery: bool,
+}
+
+/// The canvas, its backend and the view on it (if any), with the recovery state.
+pub struct GpuView {
+    canvas: HtmlCanvasElement,
+    backend: WebBackend,
+    view: Option<View>,
+    recovery: Recovery,
+    recoveries: u32,
+    /// WebGL2 only: the canvas' context-loss events.
+    context_loss: Option<ContextLossWatch>,
+    /// The canvas' drawing-buffer size, physical pixels (clamped to the device limit).
+    size_px: (u32, u32),
+    max_texture_px: u32,
+}
+
+impl GpuView {
+    /// Creates the first view on `canvas` (WebGPU, else WebGL2 when allowed and compiled in).
+    ///
+    /// # Errors
+    /// When no backend gives a device and surface.
+    pub async fn create(
+        canvas: HtmlCanvasElement,
+        backends: wgpu::Backends,
+    ) -> Result<Self, GpuError> {
+        let size_px = (canvas.width().max(1), canvas.height().max(1));
+        let view = View::create(&canvas, backends, size_px).await?;
+        let backend = view.gpu.backend;
+        let size_px = (view.setup.config.width, view.setup.config.height);
+        let max_texture_px = view.max_texture_px();
+        let context_loss = match backend {
+            WebBackend::WebGl2 => ContextLossWatch::on(&canvas),
+            WebBackend::WebGpu => None,
+        };
+        Ok(Self {
+            canvas,
+            backend,
+            view: Some(view),
+            recovery: Recovery::Idle,
+            recoveries: 0,
+            context_loss,
+            size_px,
+            max_texture_px,
+        })
+    }
+
+    pub fn backend(&self) -> WebBackend {
+        self.backend
+    }
+
+    /// The drawing-buffer size, physical pixels.
+    pub fn size_px(&self) -> (u32, u32) {
+        self.size_px
+    }
+
+    pub fn recoveries(&self) -> u32 {
+        self.recoveries
+    }
+
+    /// The view in place right now (none during a recovery).
+    pub fn view(&self) -> Option<&View> {
+        self.view.as_ref()
+    }
+
+    /// Draws `scene` if a view exists; otherwise says whether a recovery is due at `now_ms`.
+    pub fn frame(&mut self, scene: &SceneInput, camera: &OrbitCamera, now_ms: f64) -> FrameOutcome {
+        let context_lost = self
+            .context_loss
+            .as_ref()
+            .is_some_and(ContextLossWatch::is_lost);
+        if self.view.is_some() && context_lost {
+            self.view = None;
+            self.recovery = Recovery::WaitForContext;
+        } else if self.view.as_ref().is_some_and(|v| v.gpu.is_lost()) {
+            self.view = None;
+            self.recovery = Recovery::Idle;
+        }
+        if let Some(view) = &mut self.view {
+            // wgpu-core backends (WebGL2) run callbacks and notice a destroyed device here;
+            // on WebGPU this is a no-op.
+            let _ = view.gpu.device.poll(wgpu::PollType::Poll);
+            return FrameOutcome {
+                had_view: true,
+                drawn: view.draw(scene, camera),
+                start_recovery: false,
+            };
+        }
+        let due = match self.recovery {
+            Recovery::Idle => true,
+            Recovery::Running => false,
+            Recovery::RetryAt(at_ms) => now_ms >= at_ms,
+            Recovery::WaitForContext => self
+                .context_loss
+                .as_ref()
+                .is_none_or(ContextLossWatch::is_restored),
+        };
+        if due {
+            if let Some(watch) = &self.context_loss {
+                watch.reset();
+            }
+            self.recovery = Recovery::Running;
+        }
+        FrameOutcome {
+            had_view: false,
+            drawn: false,
+            start_recovery: due,
+        }
+    }
+
+    /// Sets the drawing-buffer size (physical pixels, clamped to 1…the device's largest texture).
+    pub fn resize(&mut self, width_px: f64, height_px: f64) {
+        let side = |v: f64| {
+            if v.is_finite() {
+                v.round().clamp(1.0, f64::from(u32::MAX)) as u32
+            } else {
+                1
+            }
+        };
+        let size_px = clamp_size((side(width_px), side(height_px)), self.max_texture_px);
+        if size_px == self.size_px {
+            return;
+        }
+        self.size_px = size_px;
+        self.canvas.set_width(size_px.0);
+        self.canvas.set_height(size_px.1);
+        if let Some(view) = &mut self.view {
+            let max_px = view.max_texture_px();
+            view.setup.resize(size_px, max_px);
+            view.surface.configure(&view.gpu.device, &view.setup.config);
+        }
+    }
+
+    /// What a re-creation needs: the same canvas, backend and size.
+    pub fn recovery_request(&self) -> (HtmlCanvasElement, wgpu::Backends, (u32, u32)) {
+        // A canvas keeps its context type: WebGPU stays WebGPU, WebGL2 stays WebGL2.
+        let backends = match self.backend {
+            WebBackend::WebGpu => wgpu::Backends::BROWSER_WEBGPU,
+            WebBackend::WebGl2 => wgpu::Backends::GL,
+        };
+        (self.canvas.clone(), backends, self.size_px)
+    }
+
+    /// Takes the result of a re-creation: the new view, or a retry later.
+    pub fn recovered(&mut self, result: Result<View, GpuError>, now_ms: f64) {
+        match result {
+            Ok(view) => {
+                self.max_texture_px = view.max_texture_px();
+                self.view = Some(view);
+                self.recovery = Recovery::Idle;
+                self.recoveries += 1;
+                web_sys::console::info_1(&"rm501: GPU re-created after a device loss".into());
+            }
+            Err(error) => {
+                self.recovery = Recovery::RetryAt(now_ms + RECOVERY_RETRY_MS);
+                web_sys::console::error_1(
+                    &format!("rm501: GPU re-creation failed: {error}").into(),
+                );
+            }
+        }
+    }
+
+    /// Loses the GPU as a browser would (tests): WebGPU destroys the device; WebGL2 loses the
+    /// context and restores it 100 ms later. `Err` says why nothing was lost.
+    pub fn lose_for_test(&self) -> Result<(), &'static str> {
+        match (self.backend, &self.view) {
+            (_, None) => Err("no GPU to lose: a recovery is under way"),
+            (WebBackend::WebGpu, Some(view)) => {
+                view.gpu.device.destroy();
+                Ok(())
+            }
+            (WebBackend::WebGl2, Some(_)) => {
+                if context_loss::simulate_loss(&self.canvas, SIMULATED_CONTEXT_LOSS_MS) {
+                    Ok(())
+                } else {
+                    Err("WEBGL_lose_context is not available")
+                }
+            }
+        }
+    }
+
+    /// Uncaptured wgpu errors of the present device.
+    pub fn gpu_error_count(&self) -> u32 {
+        self.view
+            .as_ref()
+            .map_or(0, |v| v.gpu.error_count.load(Ordering::SeqCst))
+    }
+}
