@@ -1,8 +1,8 @@
 //! `cargo xtask dist`: build the browser site into `dist/`.
 //!
-//! Two bundles of the library, each `cargo rustc --crate-type cdylib` (so the profile's `lto`
-//! applies) → `wasm-bindgen --target web` → binaryen `wasm-opt -Oz`:
-//! - `dist/pkg/webgpu/` — feature `web` (WebGPU only, small);
+//! Two bundles of the web adapter `rm501-web`, each `cargo rustc --crate-type cdylib` (so the
+//! profile's `lto` applies) → `wasm-bindgen --target web` → binaryen `wasm-opt -Oz`:
+//! - `dist/pkg/webgpu/` — no features (WebGPU only, small);
 //! - `dist/pkg/webgl/`  — feature `webgl` (WebGPU + wgpu's WebGL2 fallback, large).
 //!
 //! Both are named `rm501_teachbox.js` / `rm501_teachbox_bg.wasm`; the page's loader picks one.
@@ -18,6 +18,10 @@ use crate::{Result, repo_root};
 /// The cargo profile of the browser bundles (Cargo.toml: opt-level "z", lto, panic abort).
 const PROFILE: &str = "wasm-release";
 
+/// The package of the browser adapter and the file name of its wasm (`lib` name `rm501_web`).
+const PACKAGE: &str = "rm501-web";
+const LIB_NAME: &str = "rm501_web";
+
 /// Output name of both bundles (`rm501_teachbox.js`, `rm501_teachbox_bg.wasm`).
 const OUT_NAME: &str = "rm501_teachbox";
 
@@ -32,24 +36,25 @@ const WASM_OPT_FEATURES: [&str; 6] = [
     "--enable-multivalue",
 ];
 
-/// One browser bundle: the cargo feature it is built with and its folder under `dist/pkg/`.
+/// One browser bundle: the features of `rm501-web` it is built with and its folder under
+/// `dist/pkg/`.
 #[derive(Clone, Copy, Debug)]
 pub struct Variant {
     /// Folder name under `dist/pkg/`.
     pub name: &'static str,
-    /// The crate feature it is built with.
-    pub feature: &'static str,
+    /// The features of `rm501-web` it is built with.
+    pub features: &'static [&'static str],
 }
 
 /// The two bundles, small first.
 pub const VARIANTS: [Variant; 2] = [
     Variant {
         name: "webgpu",
-        feature: "web",
+        features: &[],
     },
     Variant {
         name: "webgl",
-        feature: "webgl",
+        features: &["webgl"],
     },
 ];
 
@@ -83,11 +88,15 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
     }
     let wasm_bindgen = setup::wasm_bindgen()?;
     let wasm_opt = setup::wasm_opt()?;
+    let wasm = PathBuf::from(setup::metadata()?.target_directory)
+        .join(WASM_TARGET)
+        .join(PROFILE)
+        .join(format!("{LIB_NAME}.wasm"));
 
     let mut sizes = Vec::new();
     for variant in VARIANTS {
         let out_dir = dist.join("pkg").join(variant.name);
-        build_variant(variant, &wasm_bindgen, &wasm_opt, &out_dir)?;
+        build_variant(variant, &wasm_bindgen, &wasm_opt, &wasm, &out_dir)?;
         sizes.push((variant, measure(&out_dir)?));
     }
 
@@ -97,45 +106,46 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
     } else {
         println!("dist: no web/ folder yet, only the bundles are in dist/");
     }
-    std::fs::write(dist.join("sizes.json"), sizes_json(&sizes))?;
+    let json = serde_json::to_string_pretty(&sizes_json(&sizes))?;
+    std::fs::write(dist.join("sizes.json"), json + "\n")?;
     print_sizes(&sizes);
     Ok(sizes)
 }
 
-fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| repo_root().join("target"), PathBuf::from)
-}
-
+/// `cargo rustc` → `wasm-bindgen` → `wasm-opt` for one bundle; `wasm` is what cargo writes.
 fn build_variant(
     variant: Variant,
     wasm_bindgen: &Path,
     wasm_opt: &Path,
+    wasm: &Path,
     out_dir: &Path,
 ) -> Result<()> {
+    let features = variant.features.join(",");
+    let described = if features.is_empty() {
+        "no features".to_owned()
+    } else {
+        format!("features `{features}`")
+    };
     println!(
-        "dist: {} (features `{}`) → {}",
+        "dist: {} ({described}) → {}",
         variant.name,
-        variant.feature,
         out_dir.display()
     );
-    process::run(crate::cargo().args([
+    let mut rustc = crate::cargo();
+    rustc.args([
         "rustc",
         "--package",
-        "rm501-teachbox",
+        PACKAGE,
         "--lib",
         "--profile",
         PROFILE,
         "--target",
         WASM_TARGET,
-        "--features",
-        variant.feature,
-        "--crate-type",
-        "cdylib",
-    ]))?;
-    let wasm = target_dir()
-        .join(WASM_TARGET)
-        .join(PROFILE)
-        .join(format!("{}.wasm", OUT_NAME));
+    ]);
+    if !features.is_empty() {
+        rustc.args(["--features", &features]);
+    }
+    process::run(rustc.args(["--crate-type", "cdylib"]))?;
     process::run(
         Command::new(wasm_bindgen)
             .args([
@@ -147,7 +157,7 @@ fn build_variant(
                 "--out-dir",
             ])
             .arg(out_dir)
-            .arg(&wasm),
+            .arg(wasm),
     )?;
     let bg_wasm = out_dir.join(format!("{OUT_NAME}_bg.wasm"));
     process::run(
@@ -204,24 +214,19 @@ fn measure(out_dir: &Path) -> Result<BundleSizes> {
     })
 }
 
-fn sizes_json(sizes: &[(Variant, BundleSizes)]) -> String {
-    let entries: Vec<String> = sizes
-        .iter()
-        .map(|(variant, size)| {
-            format!(
-                "  \"{}\": {{ \"feature\": \"{}\", \"wasm_bytes\": {}, \"wasm_gzip_bytes\": {}, \
-                 \"js_bytes\": {}, \"js_gzip_bytes\": {}, \"total_gzip_bytes\": {} }}",
-                variant.name,
-                variant.feature,
-                size.wasm_bytes,
-                size.wasm_gzip_bytes,
-                size.js_bytes,
-                size.js_gzip_bytes,
-                size.wasm_gzip_bytes + size.js_gzip_bytes
-            )
-        })
-        .collect();
-    format!("{{\n{}\n}}\n", entries.join(",\n"))
+fn sizes_json(sizes: &[(Variant, BundleSizes)]) -> serde_json::Value {
+    let entries = sizes.iter().map(|(variant, size)| {
+        let entry = serde_json::json!({
+            "features": variant.features,
+            "wasm_bytes": size.wasm_bytes,
+            "wasm_gzip_bytes": size.wasm_gzip_bytes,
+            "js_bytes": size.js_bytes,
+            "js_gzip_bytes": size.js_gzip_bytes,
+            "total_gzip_bytes": size.wasm_gzip_bytes + size.js_gzip_bytes,
+        });
+        (variant.name.to_owned(), entry)
+    });
+    serde_json::Value::Object(entries.collect())
 }
 
 fn kib(bytes: u64) -> String {
@@ -271,14 +276,9 @@ mod tests {
             js_gzip_bytes: 5,
         };
         let json = sizes_json(&[(VARIANTS[0], size), (VARIANTS[1], size)]);
-        assert!(
-            json.contains("\"webgpu\": { \"feature\": \"web\", \"wasm_bytes\": 100"),
-            "{json}"
-        );
-        assert!(
-            json.contains("\"webgl\": { \"feature\": \"webgl\""),
-            "{json}"
-        );
-        assert!(json.contains("\"total_gzip_bytes\": 45 }\n}"), "{json}");
+        assert_eq!(json["webgpu"]["features"], serde_json::json!([]));
+        assert_eq!(json["webgpu"]["wasm_bytes"], 100);
+        assert_eq!(json["webgl"]["features"], serde_json::json!(["webgl"]));
+        assert_eq!(json["webgl"]["total_gzip_bytes"], 45);
     }
 }

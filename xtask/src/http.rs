@@ -1,35 +1,81 @@
-//! A tiny static file server for `dist/` (used by `serve` and by the e2e suite of `test`):
-//! std::net, one thread per connection, GET and HEAD, correct MIME types, no caching.
+//! The static file server for `dist/` (used by `serve` and by the e2e suite of `test`):
+//! tiny_http, a few worker threads, GET and HEAD, correct MIME types, no caching, nothing
+//! outside the root.
 
-use std::io::{BufRead, BufReader, Write};
-use std::net::{SocketAddr, TcpListener, TcpStream};
+use std::fs::File;
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::{Component, Path, PathBuf};
-use std::time::Duration;
+use std::sync::Arc;
 
-/// Largest request head we read; anything longer is refused.
-const MAX_HEAD_BYTES: usize = 16 * 1024;
+use percent_encoding::percent_decode_str;
+use tiny_http::{Header, Method, Request, Response, Server, StatusCode};
 
-/// Serves `root` on `listener` forever (each connection on its own thread).
-pub fn serve(listener: TcpListener, root: PathBuf) -> std::io::Result<()> {
-    for stream in listener.incoming() {
-        let Ok(stream) = stream else { continue };
-        let root = root.clone();
-        std::thread::spawn(move || {
-            let _ = handle(stream, &root);
-        });
-    }
-    Ok(())
+use crate::Result;
+
+/// Threads answering requests (the page loads a handful of files at once).
+const WORKERS: usize = 4;
+
+/// A bound server for one folder.
+pub struct Site {
+    server: Arc<Server>,
+    root: PathBuf,
 }
 
-/// Binds 127.0.0.1 on a free port and serves `root` from a background thread.
-pub fn spawn(root: PathBuf) -> std::io::Result<SocketAddr> {
-    let listener = TcpListener::bind(("127.0.0.1", 0))?;
-    let address = listener.local_addr()?;
-    std::thread::spawn(move || serve(listener, root));
+impl Site {
+    /// Listens on `address` for files below `root`.
+    ///
+    /// # Errors
+    /// When the address cannot be bound.
+    pub fn bind(address: impl ToSocketAddrs, root: PathBuf) -> Result<Site> {
+        let server = Server::http(address).map_err(|error| error.to_string())?;
+        Ok(Site {
+            server: Arc::new(server),
+            root,
+        })
+    }
+
+    /// The address it listens on (the real port when bound to port 0).
+    pub fn address(&self) -> SocketAddr {
+        self.server
+            .server_addr()
+            .to_ip()
+            .unwrap_or_else(|| SocketAddr::from(([127, 0, 0, 1], 0)))
+    }
+
+    /// Answers requests forever.
+    pub fn run(self) {
+        let workers: Vec<_> = (1..WORKERS)
+            .map(|_| {
+                let server = Arc::clone(&self.server);
+                let root = self.root.clone();
+                std::thread::spawn(move || answer_all(&server, &root))
+            })
+            .collect();
+        answer_all(&self.server, &self.root);
+        for worker in workers {
+            let _ = worker.join();
+        }
+    }
+}
+
+/// Binds 127.0.0.1 on a free port and serves `root` from background threads.
+///
+/// # Errors
+/// When no port can be bound.
+pub fn spawn(root: PathBuf) -> Result<SocketAddr> {
+    let site = Site::bind(("127.0.0.1", 0), root)?;
+    let address = site.address();
+    std::thread::spawn(move || site.run());
     Ok(address)
 }
 
-/// The `Content-Type` for a file name.
+fn answer_all(server: &Server, root: &Path) {
+    for request in server.incoming_requests() {
+        answer(request, root);
+    }
+}
+
+/// The `Content-Type` for a file name: the file types of the site, text as UTF-8.
 pub fn mime_type(path: &Path) -> &'static str {
     let extension = path
         .extension()
@@ -46,8 +92,7 @@ pub fn mime_type(path: &Path) -> &'static str {
         Some("jpg" | "jpeg") => "image/jpeg",
         Some("ico") => "image/x-icon",
         Some("webp") => "image/webp",
-        Some("txt" | "md") => "text/plain; charset=utf-8",
-        Some("ts") => "text/plain; charset=utf-8",
+        Some("txt" | "md" | "ts") => "text/plain; charset=utf-8",
         Some("woff2") => "font/woff2",
         _ => "application/octet-stream",
     }
@@ -57,12 +102,12 @@ pub fn mime_type(path: &Path) -> &'static str {
 /// to leave `root` or is malformed.
 pub fn resolve(root: &Path, target: &str) -> Option<PathBuf> {
     let path = target.split(['?', '#']).next()?;
-    let decoded = percent_decode(path)?;
-    if !decoded.starts_with('/') {
+    let decoded = percent_decode_str(path).decode_utf8().ok()?;
+    if !decoded.starts_with('/') || decoded.contains('\0') {
         return None;
     }
     let mut file = root.to_path_buf();
-    for component in Path::new(&decoded).components() {
+    for component in Path::new(decoded.as_ref()).components() {
         match component {
             Component::RootDir | Component::CurDir => {}
             Component::Normal(part) => file.push(part),
@@ -75,98 +120,50 @@ pub fn resolve(root: &Path, target: &str) -> Option<PathBuf> {
     Some(file)
 }
 
-fn percent_decode(text: &str) -> Option<String> {
-    let bytes = text.as_bytes();
-    let mut decoded = Vec::with_capacity(bytes.len());
-    let mut index = 0;
-    while index < bytes.len() {
-        if bytes[index] == b'%' {
-            let hex = text.get(index + 1..index + 3)?;
-            decoded.push(u8::from_str_radix(hex, 16).ok()?);
-            index += 3;
-        } else {
-            decoded.push(bytes[index]);
-            index += 1;
-        }
-    }
-    let decoded = String::from_utf8(decoded).ok()?;
-    (!decoded.contains('\0')).then_some(decoded)
+fn header(name: &str, value: &str) -> Header {
+    Header::from_bytes(name, value).expect("an ASCII header")
 }
 
-fn handle(stream: TcpStream, root: &Path) -> std::io::Result<()> {
-    stream.set_read_timeout(Some(Duration::from_secs(30)))?;
-    let mut reader = BufReader::new(stream.try_clone()?);
-    let mut request_line = String::new();
-    reader.read_line(&mut request_line)?;
-    let mut head_bytes = request_line.len();
-    loop {
-        let mut header = String::new();
-        let read = reader.read_line(&mut header)?;
-        head_bytes += read;
-        if read == 0 || header == "\r\n" || header == "\n" {
-            break;
-        }
-        if head_bytes > MAX_HEAD_BYTES {
-            return respond_text(stream, "431 Request Header Fields Too Large", false);
-        }
+fn answer(request: Request, root: &Path) {
+    if !matches!(request.method(), Method::Get | Method::Head) {
+        let response = text(405).with_header(header("Allow", "GET, HEAD"));
+        let _ = request.respond(response);
+        return;
     }
-    let mut parts = request_line.split_whitespace();
-    let (Some(method), Some(target)) = (parts.next(), parts.next()) else {
-        return respond_text(stream, "400 Bad Request", false);
+    let Some(path) = resolve(root, request.url()) else {
+        let _ = request.respond(text(400));
+        return;
     };
-    let with_body = match method {
-        "GET" => true,
-        "HEAD" => false,
-        _ => return respond_text(stream, "405 Method Not Allowed", true),
+    let file = File::open(&path)
+        .ok()
+        .filter(|file| file.metadata().is_ok_and(|metadata| metadata.is_file()));
+    let Some(file) = file else {
+        let _ = request.respond(text(404));
+        return;
     };
-    let Some(file) = resolve(root, target) else {
-        return respond_text(stream, "400 Bad Request", with_body);
-    };
-    match std::fs::read(&file) {
-        Ok(body) => respond(stream, "200 OK", mime_type(&file), &body, with_body),
-        Err(_) => respond_text(stream, "404 Not Found", with_body),
-    }
+    // HEAD: tiny_http sends the head only. A Content-Length always (no chunked encoding).
+    let response = Response::from_file(file)
+        .with_header(header("Content-Type", mime_type(&path)))
+        .with_header(header("Cache-Control", "no-cache"))
+        .with_header(header("X-Content-Type-Options", "nosniff"))
+        .with_chunked_threshold(usize::MAX);
+    let _ = request.respond(response);
 }
 
-fn respond_text(stream: TcpStream, status: &str, with_body: bool) -> std::io::Result<()> {
-    let body = format!("{status}\n");
-    respond(
-        stream,
-        status,
-        "text/plain; charset=utf-8",
-        body.as_bytes(),
-        with_body,
-    )
-}
-
-fn respond(
-    mut stream: TcpStream,
-    status: &str,
-    content_type: &str,
-    body: &[u8],
-    with_body: bool,
-) -> std::io::Result<()> {
-    let allow = if status.starts_with("405") {
-        "Allow: GET, HEAD\r\n"
-    } else {
-        ""
-    };
-    let head = format!(
-        "HTTP/1.1 {status}\r\nContent-Type: {content_type}\r\nContent-Length: {}\r\n\
-         Cache-Control: no-cache\r\nX-Content-Type-Options: nosniff\r\n{allow}Connection: close\r\n\r\n",
-        body.len()
-    );
-    stream.write_all(head.as_bytes())?;
-    if with_body {
-        stream.write_all(body)?;
-    }
-    stream.flush()
+/// A plain-text response naming its status, e.g. `404 Not Found`.
+fn text(code: u16) -> Response<std::io::Cursor<Vec<u8>>> {
+    let status = StatusCode(code);
+    Response::from_string(format!("{code} {}\n", status.default_reason_phrase()))
+        .with_status_code(status)
+        .with_header(header("Content-Type", "text/plain; charset=utf-8"))
+        .with_header(header("Cache-Control", "no-cache"))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::io::Read;
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
 
     fn request(address: SocketAddr, head: &str) -> String {
         let mut stream = TcpStream::connect(address).expect("connect");
@@ -192,7 +189,7 @@ mod tests {
         );
         assert!(mime_type(Path::new("a.js")).starts_with("text/javascript"));
         assert!(mime_type(Path::new("a.mjs")).starts_with("text/javascript"));
-        assert!(mime_type(Path::new("a.css")).starts_with("text/css"));
+        assert!(mime_type(Path::new("a.CSS")).starts_with("text/css"));
         assert_eq!(mime_type(Path::new("a.svg")), "image/svg+xml");
         assert_eq!(mime_type(Path::new("sizes.json")), "application/json");
         assert_eq!(mime_type(Path::new("noext")), "application/octet-stream");
@@ -205,8 +202,10 @@ mod tests {
         assert_eq!(resolve(root, "/a%20b.css"), Some(root.join("a b.css")));
         assert_eq!(resolve(root, "/../etc/passwd"), None);
         assert_eq!(resolve(root, "/pkg/%2e%2e/%2e%2e/etc/passwd"), None);
+        assert_eq!(resolve(root, "/pkg/..%2f..%2fetc/passwd"), None);
         assert_eq!(resolve(root, "no-slash"), None);
-        assert_eq!(resolve(root, "/bad%zz"), None);
+        assert_eq!(resolve(root, "/nul%00.js"), None);
+        assert_eq!(resolve(root, "/bad%ff"), None);
     }
 
     #[test]
@@ -214,12 +213,19 @@ mod tests {
         let root = temp_site();
         let address = spawn(root.clone()).expect("spawn server");
 
-        let index = request(address, "GET / HTTP/1.1\r\nHost: x\r\n\r\n");
+        let index = request(address, "GET / HTTP/1.1\r\nConnection: close\r\n\r\n");
         assert!(index.starts_with("HTTP/1.1 200 OK\r\n"), "{index}");
-        assert!(index.contains("Content-Type: text/html"), "{index}");
+        assert!(
+            index.contains("Content-Type: text/html; charset=utf-8\r\n"),
+            "{index}"
+        );
         assert!(index.ends_with("<p>hi</p>"), "{index}");
 
-        let wasm_head = request(address, "HEAD /pkg/a.wasm HTTP/1.1\r\n\r\n");
+        let wasm_head = request(
+            address,
+            "HEAD /pkg/a.wasm HTTP/1.1\r\nConnection: close\r\n\r\n",
+        );
+        assert!(wasm_head.starts_with("HTTP/1.1 200 OK\r\n"), "{wasm_head}");
         assert!(
             wasm_head.contains("Content-Type: application/wasm\r\n"),
             "{wasm_head}"
@@ -230,14 +236,29 @@ mod tests {
             "HEAD has no body: {wasm_head}"
         );
 
-        let missing = request(address, "GET /nope.js HTTP/1.1\r\n\r\n");
-        assert!(
-            missing.starts_with("HTTP/1.1 404 Not Found\r\n"),
-            "{missing}"
-        );
+        for target in ["/nope.js", "/pkg"] {
+            let missing = request(
+                address,
+                &format!("GET {target} HTTP/1.1\r\nConnection: close\r\n\r\n"),
+            );
+            assert!(
+                missing.starts_with("HTTP/1.1 404 Not Found\r\n"),
+                "{target}: {missing}"
+            );
+        }
 
-        let post = request(address, "POST / HTTP/1.1\r\nContent-Length: 0\r\n\r\n");
+        let escape = request(
+            address,
+            "GET /pkg/%2e%2e/%2e%2e/etc/passwd HTTP/1.1\r\nConnection: close\r\n\r\n",
+        );
+        assert!(escape.starts_with("HTTP/1.1 400"), "{escape}");
+
+        let post = request(
+            address,
+            "POST / HTTP/1.1\r\nContent-Length: 0\r\nConnection: close\r\n\r\n",
+        );
         assert!(post.starts_with("HTTP/1.1 405"), "{post}");
+        assert!(post.contains("Allow: GET, HEAD\r\n"), "{post}");
 
         let _ = std::fs::remove_dir_all(root);
     }

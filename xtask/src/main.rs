@@ -2,13 +2,15 @@
 //!
 //! - `setup`  makes a fresh machine of this kind ready (wasm target, wasm-bindgen-cli, Chromium,
 //!   lavapipe, npm tools); idempotent.
-//! - `test`   runs every suite (native, wasm in headless Chromium, browser end-to-end) and closes
-//!   with one plain `N passed, N failed` line.
+//! - `test`   runs every suite (native, wasm in headless Chromium, browser end-to-end, lint) and
+//!   closes with one plain `N passed, N failed` line.
 //! - `dist`   builds the browser site into `dist/` (a WebGPU-only and a WebGPU + WebGL2 bundle).
 //! - `serve`  builds `dist/` and serves it on 127.0.0.1.
 //! - `bench`  runs the kinematics benchmark.
 //!
-//! Std-only on purpose: it compiles in seconds on a fresh clone, before anything else is installed.
+//! A few small crates do the generic parts (clap: arguments; cargo_metadata: the locked
+//! wasm-bindgen version and the target directory; serde_json: package.json and sizes.json;
+//! tiny_http: the static server); processes are std's.
 
 mod dist;
 mod http;
@@ -19,39 +21,56 @@ mod test;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::{Parser, Subcommand};
+
 /// Every xtask error ends up as a message printed once in `main`.
 pub type Result<T, E = Box<dyn std::error::Error>> = std::result::Result<T, E>;
 
-const USAGE: &str = "\
-usage: cargo xtask <command> [options]
+/// Build, test and serve the RM-501 Teachbox.
+#[derive(Debug, Parser)]
+#[command(name = "cargo xtask", bin_name = "cargo xtask")]
+struct Cli {
+    #[command(subcommand)]
+    command: Task,
+}
 
-commands:
-  setup                    install what the build and the tests need (idempotent)
-  test [--native] [--wasm] [--e2e] [--lint]
-                           run every test suite (or only the named ones); the last line
-                           printed is `N passed, N failed`
-  dist                     build the browser site into dist/ and print its sizes
-  serve [--port 8080]      build dist/ and serve it on http://127.0.0.1:PORT/
-  bench [-- ARGS...]       cargo bench --bench kinematics, ARGS go to the benchmark
-";
+#[derive(Debug, Subcommand)]
+enum Task {
+    /// Install what the build and the tests need (idempotent).
+    Setup,
+    /// Run every test suite (or only the named ones); the last line printed is
+    /// `N passed, N failed`.
+    Test(test::Selection),
+    /// Build the browser site into dist/ and print its sizes.
+    Dist,
+    /// Build dist/ and serve it on http://127.0.0.1:PORT/.
+    Serve {
+        /// Port on 127.0.0.1.
+        #[arg(short, long, default_value_t = 8080)]
+        port: u16,
+        /// Serve dist/ as it is, without setup and building it first.
+        #[arg(long)]
+        no_build: bool,
+    },
+    /// `cargo bench --bench kinematics`; ARGS go to the benchmark (criterion).
+    Bench {
+        /// Arguments for the benchmark, e.g. a filter (`cargo xtask bench -- inverse`).
+        #[arg(
+            trailing_var_arg = true,
+            allow_hyphen_values = true,
+            value_name = "ARGS"
+        )]
+        args: Vec<String>,
+    },
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some((command, rest)) = args.split_first() else {
-        eprint!("{USAGE}");
-        return ExitCode::FAILURE;
-    };
-    let outcome = match command.as_str() {
-        "setup" => no_options(rest).and_then(|()| setup::run()),
-        "test" => test::Selection::from_args(rest).and_then(test::run),
-        "dist" => no_options(rest).and_then(|()| dist::run().map(|_sizes| ())),
-        "serve" => port_option(rest).and_then(serve),
-        "bench" => bench(rest),
-        "help" | "--help" | "-h" => {
-            print!("{USAGE}");
-            Ok(())
-        }
-        other => Err(format!("unknown command `{other}`\n{USAGE}").into()),
+    let outcome = match Cli::parse().command {
+        Task::Setup => setup::run(),
+        Task::Test(selection) => test::run(selection),
+        Task::Dist => dist::run().map(|_sizes| ()),
+        Task::Serve { port, no_build } => serve(port, no_build),
+        Task::Bench { args } => bench(&args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -79,9 +98,13 @@ pub fn repo_root() -> PathBuf {
 }
 
 /// The `cargo` that runs us (cargo sets `CARGO`), so nested builds use the same toolchain.
+pub fn cargo_path() -> PathBuf {
+    std::env::var_os("CARGO").map_or_else(|| PathBuf::from("cargo"), PathBuf::from)
+}
+
+/// A `cargo` command in the repository root.
 pub fn cargo() -> std::process::Command {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut command = std::process::Command::new(cargo);
+    let mut command = std::process::Command::new(cargo_path());
     command.current_dir(repo_root());
     // Its output reaches the terminal through our pipe: keep cargo's colours for a person.
     if std::io::IsTerminal::is_terminal(&std::io::stdout())
@@ -92,49 +115,30 @@ pub fn cargo() -> std::process::Command {
     command
 }
 
-fn no_options(rest: &[String]) -> Result<()> {
-    match rest.first() {
-        None => Ok(()),
-        Some(option) => Err(format!("unexpected argument `{option}`").into()),
+fn serve(port: u16, no_build: bool) -> Result<()> {
+    if !no_build {
+        dist::run()?;
     }
-}
-
-fn port_option(rest: &[String]) -> Result<u16> {
-    let mut port = 8080;
-    let mut options = rest.iter();
-    while let Some(option) = options.next() {
-        let value = match option.as_str() {
-            "--port" | "-p" => options.next().ok_or("`--port` needs a value")?.as_str(),
-            other => match other.strip_prefix("--port=") {
-                Some(value) => value,
-                None => return Err(format!("unexpected argument `{other}`").into()),
-            },
-        };
-        port = value
-            .parse()
-            .map_err(|_| format!("`{value}` is not a port number"))?;
-    }
-    Ok(port)
-}
-
-fn serve(port: u16) -> Result<()> {
-    dist::run()?;
     let root = repo_root().join("dist");
-    let listener = std::net::TcpListener::bind(("127.0.0.1", port))
+    if !root.join("index.html").is_file() {
+        return Err(format!(
+            "no {}: run `cargo xtask dist`",
+            root.join("index.html").display()
+        )
+        .into());
+    }
+    let server = http::Site::bind(("127.0.0.1", port), root.clone())
         .map_err(|error| format!("cannot listen on 127.0.0.1:{port}: {error}"))?;
     println!(
-        "\nserving {} on http://127.0.0.1:{port}/  (Ctrl-C stops)",
-        root.display()
+        "\nserving {} on http://{}/  (Ctrl-C stops)",
+        root.display(),
+        server.address()
     );
-    http::serve(listener, root)?;
+    server.run();
     Ok(())
 }
 
-fn bench(rest: &[String]) -> Result<()> {
-    let bench_args = match rest.split_first() {
-        Some((first, tail)) if first == "--" => tail,
-        _ => rest,
-    };
+fn bench(args: &[String]) -> Result<()> {
     let mut command = cargo();
     command.args([
         "bench",
@@ -143,8 +147,75 @@ fn bench(rest: &[String]) -> Result<()> {
         "--bench",
         "kinematics",
     ]);
-    if !bench_args.is_empty() {
-        command.arg("--").args(bench_args);
+    if !args.is_empty() {
+        command.arg("--").args(args);
     }
     process::run(&mut command)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    fn parse(args: &[&str]) -> Result<Task, clap::Error> {
+        Cli::try_parse_from(std::iter::once("xtask").chain(args.iter().copied()))
+            .map(|cli| cli.command)
+    }
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn serve_takes_a_port() {
+        for args in [
+            &["serve", "--port", "9000"][..],
+            &["serve", "--port=9000"],
+            &["serve", "-p", "9000"],
+        ] {
+            assert!(
+                matches!(parse(args), Ok(Task::Serve { port: 9000, .. })),
+                "{args:?}"
+            );
+        }
+        assert!(matches!(
+            parse(&["serve"]),
+            Ok(Task::Serve {
+                port: 8080,
+                no_build: false
+            })
+        ));
+        assert!(matches!(
+            parse(&["serve", "--no-build"]),
+            Ok(Task::Serve { no_build: true, .. })
+        ));
+        assert!(parse(&["serve", "--port", "http"]).is_err());
+        assert!(parse(&["serve", "--port", "70000"]).is_err());
+    }
+
+    #[test]
+    fn bench_passes_its_arguments_on() {
+        let args = |task| match task {
+            Ok(Task::Bench { args }) => args,
+            other => panic!("not a bench: {other:?}"),
+        };
+        assert_eq!(args(parse(&["bench"])), Vec::<String>::new());
+        assert_eq!(args(parse(&["bench", "--", "inverse"])), ["inverse"]);
+        assert_eq!(args(parse(&["bench", "inverse"])), ["inverse"]);
+        assert_eq!(
+            args(parse(&["bench", "--", "--save-baseline", "main"])),
+            ["--save-baseline", "main"]
+        );
+    }
+
+    #[test]
+    fn unknown_commands_and_options_are_refused() {
+        assert!(parse(&[]).is_err());
+        assert!(parse(&["deploy"]).is_err());
+        assert!(parse(&["setup", "--fast"]).is_err());
+        assert!(parse(&["dist", "extra"]).is_err());
+        assert!(parse(&["test", "--fast"]).is_err());
+    }
 }

@@ -26,12 +26,14 @@ impl Tally {
 }
 
 /// What a streamed, counted child process did.
-#[derive(Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Counted {
     /// Counts from its `test result:` lines.
     pub tally: Tally,
     /// How many `test result:` lines it printed.
     pub result_lines: u32,
+    /// How many output lines contained the watched marker.
+    pub marker_lines: u32,
     /// `None` when it exited with status 0, else why not.
     pub failure: Option<String>,
 }
@@ -102,17 +104,13 @@ pub fn flush() {
 }
 
 /// Runs the command, streams its stdout and stderr line by line to ours and sums its
-/// `test result:` lines. A `timeout` kills it when it runs longer.
-pub fn run_counted(command: &mut Command, timeout: Option<Duration>) -> Counted {
-    run_counted_watching(command, timeout, "\n").0
-}
-
-/// [`run_counted`], also counting the output lines that contain `marker`.
-pub fn run_counted_watching(
+/// `test result:` lines; also counts the lines that contain `marker`, if one is given. A
+/// `timeout` kills it when it runs longer.
+pub fn run_counted(
     command: &mut Command,
     timeout: Option<Duration>,
-    marker: &'static str,
-) -> (Counted, usize) {
+    marker: Option<&'static str>,
+) -> Counted {
     println!("$ {}", display(command));
     flush();
     let spawned = command
@@ -123,18 +121,13 @@ pub fn run_counted_watching(
     let mut child = match spawned {
         Ok(child) => child,
         Err(error) => {
-            let failure = Some(format!("cannot start: {error}"));
-            return (
-                Counted {
-                    tally: Tally::default(),
-                    result_lines: 0,
-                    failure,
-                },
-                0,
-            );
+            return Counted {
+                failure: Some(format!("cannot start: {error}")),
+                ..Counted::default()
+            };
         }
     };
-    let counts = Arc::new(Mutex::new(Counts::default()));
+    let counts = Arc::new(Mutex::new(Counted::default()));
     let mut readers = Vec::new();
     if let Some(stdout) = child.stdout.take() {
         readers.push(spawn_reader(stdout, false, marker, Arc::clone(&counts)));
@@ -160,35 +153,22 @@ pub fn run_counted_watching(
     for reader in readers {
         let _ = reader.join();
     }
-    let counts = counts
+    let mut counted = counts
         .lock()
-        .map_or_else(|_| Counts::default(), |counts| *counts);
-    let failure = match status {
+        .map_or_else(|_| Counted::default(), |counts| counts.clone());
+    counted.failure = match status {
         Ok(status) if status.success() => None,
         Ok(status) => Some(format!("exited with {status}")),
         Err(reason) => Some(reason),
     };
-    let counted = Counted {
-        tally: counts.tally,
-        result_lines: counts.result_lines,
-        failure,
-    };
-    (counted, counts.marker_lines)
-}
-
-/// What the output readers have seen so far.
-#[derive(Clone, Copy, Debug, Default)]
-struct Counts {
-    tally: Tally,
-    result_lines: u32,
-    marker_lines: usize,
+    counted
 }
 
 fn spawn_reader(
     stream: impl Read + Send + 'static,
     is_stderr: bool,
-    marker: &'static str,
-    counts: Arc<Mutex<Counts>>,
+    marker: Option<&'static str>,
+    counts: Arc<Mutex<Counted>>,
 ) -> std::thread::JoinHandle<()> {
     std::thread::spawn(move || {
         let mut reader = BufReader::new(stream);
@@ -206,17 +186,15 @@ fn spawn_reader(
                     counts.tally.add(tally);
                     counts.result_lines += 1;
                 }
-                if line.contains(marker) {
+                if marker.is_some_and(|marker| line.contains(marker)) {
                     counts.marker_lines += 1;
                 }
             }
+            // The macros (not `stdout().lock()`), so libtest captures them in our own tests.
             if is_stderr {
-                let mut stderr = std::io::stderr().lock();
-                let _ = writeln!(stderr, "{line}");
+                eprintln!("{line}");
             } else {
-                let mut stdout = std::io::stdout().lock();
-                let _ = writeln!(stdout, "{line}");
-                let _ = stdout.flush();
+                println!("{line}");
             }
         }
     })
@@ -308,6 +286,45 @@ mod tests {
         check("running 12 tests", None);
         check("12 passed, 0 failed", None);
         check("test result: nothing here", None);
+    }
+
+    #[test]
+    fn counts_both_streams_and_kills_after_the_timeout() {
+        // No `test result:` line here: this runs inside `cargo test --workspace`, whose own
+        // tally must not see it (parse_test_result has its own tests).
+        let script = "echo 'marker on stdout'; echo 'marker on stderr' >&2; echo other";
+        let counted = run_counted(
+            Command::new("sh").args(["-c", script]),
+            None,
+            Some("marker"),
+        );
+        assert_eq!(counted.tally, Tally::default());
+        assert_eq!((counted.result_lines, counted.marker_lines), (0, 2));
+        assert_eq!(counted.failure, None);
+
+        let failed = run_counted(Command::new("sh").args(["-c", "exit 3"]), None, None);
+        assert!(failed.failure.is_some_and(|reason| reason.contains('3')));
+
+        let started = Instant::now();
+        let slow = run_counted(
+            Command::new("sleep").arg("30"),
+            Some(Duration::from_millis(200)),
+            None,
+        );
+        assert!(started.elapsed() < Duration::from_secs(10));
+        assert!(
+            slow.failure
+                .as_deref()
+                .is_some_and(|reason| reason.starts_with("killed")),
+            "{slow:?}"
+        );
+
+        let missing = run_counted(&mut Command::new("/nonexistent/program"), None, None);
+        assert!(
+            missing
+                .failure
+                .is_some_and(|reason| reason.starts_with("cannot start"))
+        );
     }
 
     #[test]

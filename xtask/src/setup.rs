@@ -15,8 +15,9 @@ pub const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const APT_PACKAGES: [&str; 3] = ["chromium", "chromium-driver", "mesa-vulkan-drivers"];
 
 /// npm packages pinned in `tests/e2e/package.json`: binaryen (wasm-opt; Debian's binaryen 108
-/// writes modules that fail to load) and playwright-core (drives the system Chromium).
-const NPM_PACKAGES: [&str; 2] = ["binaryen", "playwright-core"];
+/// writes modules that fail to load), playwright-core (drives the system Chromium) and
+/// typescript (`tsc`, the type check of the page's JavaScript in the lint suite).
+const NPM_PACKAGES: [&str; 3] = ["binaryen", "playwright-core", "typescript"];
 
 /// Runs every setup step.
 pub fn run() -> Result<()> {
@@ -74,29 +75,46 @@ fn lint_components() -> Result<()> {
     process::run(Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]))
 }
 
-/// The wasm-bindgen version that `Cargo.lock` resolves (the CLI must match it exactly).
-pub fn locked_wasm_bindgen_version() -> Result<String> {
-    let lock_path = repo_root().join("Cargo.lock");
-    let lock = std::fs::read_to_string(&lock_path)
-        .map_err(|error| format!("cannot read {}: {error}", lock_path.display()))?;
-    locked_version(&lock, "wasm-bindgen")
-        .ok_or_else(|| format!("no wasm-bindgen package in {}", lock_path.display()).into())
+/// `cargo metadata` of the workspace (packages as `Cargo.lock` resolves them, target directory).
+///
+/// # Errors
+/// When cargo cannot read the workspace.
+pub fn metadata() -> Result<cargo_metadata::Metadata> {
+    let metadata = cargo_metadata::MetadataCommand::new()
+        .cargo_path(crate::cargo_path())
+        .current_dir(repo_root())
+        .exec()
+        .map_err(|error| format!("cargo metadata: {error}"))?;
+    Ok(metadata)
 }
 
-/// Finds `version = "..."` of the `[[package]]` named `name` in a Cargo.lock text.
-fn locked_version(lock: &str, name: &str) -> Option<String> {
-    let wanted = format!("name = \"{name}\"");
-    lock.split("[[package]]").find_map(|block| {
-        let mut lines = block.lines().map(str::trim);
-        if !lines.clone().any(|line| line == wanted) {
-            return None;
-        }
-        lines.find_map(|line| {
-            line.strip_prefix("version = \"")
-                .and_then(|rest| rest.strip_suffix('"'))
-                .map(str::to_owned)
-        })
-    })
+/// The wasm-bindgen version that `Cargo.lock` resolves (the CLI must match it exactly).
+///
+/// # Errors
+/// When cargo cannot read the workspace or it resolves no single wasm-bindgen.
+pub fn locked_wasm_bindgen_version() -> Result<String> {
+    locked_version(&metadata()?, "wasm-bindgen")
+}
+
+/// The one version of package `name` in the resolved workspace.
+fn locked_version(metadata: &cargo_metadata::Metadata, name: &str) -> Result<String> {
+    let mut versions: Vec<String> = metadata
+        .packages
+        .iter()
+        .filter(|package| package.name.as_str() == name)
+        .map(|package| package.version.to_string())
+        .collect();
+    versions.sort();
+    versions.dedup();
+    match versions.as_slice() {
+        [version] => Ok(version.clone()),
+        [] => Err(format!("the workspace resolves no {name} package").into()),
+        several => Err(format!(
+            "the workspace resolves several {name} versions: {}",
+            several.join(", ")
+        )
+        .into()),
+    }
 }
 
 /// `$CARGO_HOME/bin` (default `~/.cargo/bin`), where `cargo install` puts binaries.
@@ -129,7 +147,17 @@ pub fn wasm_bindgen_test_runner() -> Result<PathBuf> {
 
 /// The npm binaryen `wasm-opt` in `tests/e2e/node_modules`.
 pub fn wasm_opt() -> Result<PathBuf> {
-    let path = e2e_dir().join("node_modules/.bin/wasm-opt");
+    npm_bin("wasm-opt")
+}
+
+/// The npm TypeScript compiler `tsc` in `tests/e2e/node_modules`.
+pub fn tsc() -> Result<PathBuf> {
+    npm_bin("tsc")
+}
+
+/// A program that `npm ci` put in `tests/e2e/node_modules/.bin`.
+fn npm_bin(program: &str) -> Result<PathBuf> {
+    let path = e2e_dir().join("node_modules/.bin").join(program);
     if path.is_file() {
         Ok(path)
     } else {
@@ -205,32 +233,35 @@ fn apt_packages() -> Result<()> {
     process::run(&mut install)
 }
 
-/// Reads `"key": "value"` from a small, known JSON text (package.json); enough for our pins.
-fn json_string(text: &str, key: &str) -> Option<String> {
-    let quoted = format!("\"{key}\"");
-    let after = &text[text.find(&quoted)? + quoted.len()..];
-    let after = after
-        .trim_start()
-        .strip_prefix(':')?
-        .trim_start()
-        .strip_prefix('"')?;
-    Some(after[..after.find('"')?].to_owned())
+/// Reads a JSON file, `None` when it is missing or not JSON.
+fn read_json(path: &Path) -> Option<serde_json::Value> {
+    let text = std::fs::read_to_string(path).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// The exact version `package.json` pins `package` to (devDependencies or dependencies).
+fn pinned_version(manifest: &serde_json::Value, package: &str) -> Option<String> {
+    ["devDependencies", "dependencies"]
+        .iter()
+        .find_map(|section| manifest.get(section)?.get(package)?.as_str())
+        .map(str::to_owned)
+}
+
+/// The `version` of an installed npm package (its own `package.json`).
+fn installed_version(dir: &Path, package: &str) -> Option<String> {
+    let manifest = read_json(&dir.join("node_modules").join(package).join("package.json"))?;
+    manifest.get("version")?.as_str().map(str::to_owned)
 }
 
 fn npm_packages() -> Result<()> {
     let dir = e2e_dir();
-    let manifest = std::fs::read_to_string(dir.join("package.json"))
-        .map_err(|error| format!("cannot read tests/e2e/package.json: {error}"))?;
+    let manifest =
+        read_json(&dir.join("package.json")).ok_or("cannot read tests/e2e/package.json as JSON")?;
     let stale: Vec<&str> = NPM_PACKAGES
         .into_iter()
         .filter(|package| {
-            let pinned = json_string(&manifest, package);
-            let installed = std::fs::read_to_string(
-                dir.join("node_modules").join(package).join("package.json"),
-            )
-            .ok()
-            .and_then(|text| json_string(&text, "version"));
-            pinned.is_none() || pinned != installed
+            let pinned = pinned_version(&manifest, package);
+            pinned.is_none() || pinned != installed_version(&dir, package)
         })
         .collect();
     if stale.is_empty() {
@@ -259,42 +290,49 @@ mod tests {
     use super::*;
 
     #[test]
-    fn finds_the_locked_version_of_a_package() {
-        let lock = "\
-[[package]]
-name = \"wasm-bindgen-shared\"
-version = \"0.2.130\"
-
-[[package]]
-name = \"wasm-bindgen\"
-version = \"0.2.999\"
-source = \"registry+https://github.com/rust-lang/crates.io-index\"
-";
-        assert_eq!(
-            locked_version(lock, "wasm-bindgen").as_deref(),
-            Some("0.2.999")
-        );
-        assert_eq!(locked_version(lock, "wgpu"), None);
-    }
-
-    #[test]
-    fn the_repository_lock_pins_wasm_bindgen() {
-        let version = locked_wasm_bindgen_version().expect("Cargo.lock names wasm-bindgen");
+    fn the_workspace_resolves_one_wasm_bindgen() {
+        let version = locked_wasm_bindgen_version().expect("the workspace uses wasm-bindgen");
         assert!(version.starts_with("0.2."), "{version}");
     }
 
     #[test]
+    fn a_missing_package_is_an_error() {
+        let metadata = metadata().expect("cargo metadata");
+        assert!(locked_version(&metadata, "no-such-package-here").is_err());
+    }
+
+    #[test]
     fn reads_package_json_pins() {
-        let manifest =
-            r#"{ "devDependencies": { "binaryen": "132.0.0", "playwright-core" : "1.65.2" } }"#;
+        let manifest: serde_json::Value = serde_json::from_str(
+            r#"{ "version": "0.0.0", "dependencies": { "typescript": "5.9.3" },
+                 "devDependencies": { "binaryen": "132.0.0", "playwright-core" : "1.65.2" } }"#,
+        )
+        .expect("JSON");
         assert_eq!(
-            json_string(manifest, "binaryen").as_deref(),
+            pinned_version(&manifest, "binaryen").as_deref(),
             Some("132.0.0")
         );
         assert_eq!(
-            json_string(manifest, "playwright-core").as_deref(),
+            pinned_version(&manifest, "playwright-core").as_deref(),
             Some("1.65.2")
         );
-        assert_eq!(json_string(manifest, "version"), None);
+        assert_eq!(
+            pinned_version(&manifest, "typescript").as_deref(),
+            Some("5.9.3")
+        );
+        assert_eq!(pinned_version(&manifest, "version"), None);
+    }
+
+    #[test]
+    fn the_e2e_manifest_pins_every_npm_tool() {
+        let manifest = read_json(&e2e_dir().join("package.json")).expect("tests/e2e/package.json");
+        for package in NPM_PACKAGES {
+            let pinned = pinned_version(&manifest, package)
+                .unwrap_or_else(|| panic!("{package} is not in tests/e2e/package.json"));
+            assert!(
+                pinned.chars().all(|c| c.is_ascii_digit() || c == '.'),
+                "{package} is pinned to `{pinned}`, not an exact version"
+            );
+        }
     }
 }

@@ -1,20 +1,22 @@
 //! `cargo xtask test`: setup, then every suite, then one plain closing line `N passed, N failed`
 //! that sums all suites' `test result:` lines.
 //!
-//! 1. native — `cargo test --workspace --features render` (unit, integration, doc tests;
-//!    golden images through lavapipe);
-//! 2. wasm — the lib's and integration tests' `wasm_bindgen_test`s in headless Chromium
-//!    (wasm-bindgen-test-runner + chromedriver, flags in `webdriver.json`);
+//! 1. native — `cargo test --workspace` (unit, integration, doc tests; the renderer's golden
+//!    images through lavapipe);
+//! 2. wasm — the `wasm_bindgen_test`s of `rm501-teachbox` and `rm501-web` (feature `webgl`) in
+//!    headless Chromium (wasm-bindgen-test-runner + chromedriver, flags in `webdriver.json`);
 //! 3. e2e — `dist/` served on 127.0.0.1, then `tests/e2e/smoke.mjs` and every
 //!    `tests/e2e/*.test.mjs` with node (playwright-core driving the system Chromium);
-//! 4. lint — `cargo fmt --check`, and `cargo clippy --all-targets -D warnings` natively (feature
-//!    `render`) and for wasm32 (feature `webgl`): one test each.
+//! 4. lint — `cargo fmt --check`, `cargo clippy --all-targets -D warnings` natively and for
+//!    wasm32, and `tsc --noEmit -p jsconfig.json` (the page's typed JavaScript): one test each.
 //!
 //! A suite that fails to build, crashes or prints no result counts as one failed test.
 
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
+
+use clap::Args;
 
 use crate::process::{self, Counted, Tally};
 use crate::setup::{self, WASM_TARGET};
@@ -27,58 +29,42 @@ const E2E_SCRIPT_TIMEOUT: Duration = Duration::from_secs(600);
 /// short for a 95 MB debug module on two cores).
 const WASM_TEST_TIMEOUT_SECS: &str = "300";
 
+/// The TypeScript project of the page's JavaScript, in the repository root.
+const JS_CONFIG: &str = "jsconfig.json";
+
 /// Printed by wasm-bindgen-test-runner when it drives a browser (and not Node).
 const BROWSER_MARKER: &str = "Running headless tests in";
 
-/// Which suites to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which suites to run (no flag: all of them).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Args)]
 pub struct Selection {
-    /// `cargo test` natively.
+    /// `cargo test --workspace` natively (golden images on lavapipe).
+    #[arg(long)]
     pub native: bool,
     /// wasm tests in headless Chromium.
+    #[arg(long)]
     pub wasm: bool,
-    /// Browser end-to-end scripts against `dist/`.
+    /// Browser end-to-end scripts against a freshly built `dist/`.
+    #[arg(long)]
     pub e2e: bool,
-    /// rustfmt and clippy.
+    /// rustfmt, clippy (native and wasm32) and the TypeScript check of the page's JavaScript.
+    #[arg(long)]
     pub lint: bool,
 }
 
 impl Selection {
-    /// `--native`, `--wasm`, `--e2e` pick suites; none of them means all.
-    ///
-    /// # Errors
-    /// On an unknown argument.
-    pub fn from_args(args: &[String]) -> Result<Selection> {
-        let none = Selection {
-            native: false,
-            wasm: false,
-            e2e: false,
-            lint: false,
-        };
-        let mut selection = none;
-        for arg in args {
-            match arg.as_str() {
-                "--native" => selection.native = true,
-                "--wasm" => selection.wasm = true,
-                "--e2e" => selection.e2e = true,
-                "--lint" => selection.lint = true,
-                other => {
-                    return Err(format!(
-                        "unexpected argument `{other}` (use --native, --wasm, --e2e, --lint)"
-                    )
-                    .into());
-                }
-            }
-        }
-        if selection == none {
-            selection = Selection {
+    /// Every suite when none was named.
+    fn or_all(self) -> Selection {
+        if self == Selection::default() {
+            Selection {
                 native: true,
                 wasm: true,
                 e2e: true,
                 lint: true,
-            };
+            }
+        } else {
+            self
         }
-        Ok(selection)
     }
 }
 
@@ -95,6 +81,7 @@ struct SuiteResult {
 /// # Errors
 /// When anything failed (after the closing line has been printed).
 pub fn run(selection: Selection) -> Result<()> {
+    let selection = selection.or_all();
     let started = Instant::now();
     let mut results = Vec::new();
 
@@ -200,65 +187,87 @@ fn judge(label: &str, counted: &Counted, notes: &mut Vec<String>) -> Tally {
 
 fn native() -> (Tally, Vec<String>) {
     let mut command = crate::cargo();
-    command.args([
-        "test",
-        "--workspace",
-        "--features",
-        "rm501-teachbox/render",
-        "--no-fail-fast",
-    ]);
-    let counted = process::run_counted(&mut command, None);
+    command.args(["test", "--workspace", "--no-fail-fast"]);
+    let counted = process::run_counted(&mut command, None, None);
     let mut notes = Vec::new();
     let tally = judge("cargo test", &counted, &mut notes);
     (tally, notes)
 }
 
-/// rustfmt and clippy, one test each: formatting, clippy natively, clippy for wasm32.
+/// `cargo` arguments of the wasm32 packages with tests, and the feature that adds wgpu's WebGL2
+/// backend to them.
+const WASM_PACKAGE_ARGS: [&str; 6] = [
+    "--package",
+    "rm501-teachbox",
+    "--package",
+    "rm501-web",
+    "--features",
+    "rm501-web/webgl",
+];
+
+/// One lint check, passed when it returns `Ok`.
+type LintStep = fn() -> Result<()>;
+
+/// One test each: formatting, clippy natively, clippy for wasm32, the TypeScript check.
 fn lint() -> (Tally, Vec<String>) {
     let mut tally = Tally::default();
     let mut notes = Vec::new();
-    let mut fmt = crate::cargo();
-    fmt.args(["fmt", "--all", "--", "--check"]);
-    let mut native = crate::cargo();
-    native.args([
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--features",
-        "rm501-teachbox/render",
-        "--",
-        "-D",
-        "warnings",
-    ]);
-    let mut wasm = crate::cargo();
-    wasm.args([
-        "clippy",
-        "--package",
-        "rm501-teachbox",
-        "--lib",
-        "--tests",
-        "--target",
-        WASM_TARGET,
-        "--features",
-        "webgl",
-        "--",
-        "-D",
-        "warnings",
-    ]);
-    for (label, command) in [
-        ("cargo fmt --check", &mut fmt),
-        ("clippy (native)", &mut native),
-        ("clippy (wasm32)", &mut wasm),
-    ] {
-        match process::run(command) {
+    let steps: [(&str, LintStep); 4] = [
+        ("cargo fmt --check", || {
+            process::run(crate::cargo().args(["fmt", "--all", "--check"]))
+        }),
+        ("clippy (native)", || {
+            process::run(crate::cargo().args([
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]))
+        }),
+        ("clippy (wasm32)", || {
+            process::run(
+                crate::cargo()
+                    .args(["clippy", "--target", WASM_TARGET])
+                    .args(["--package", "rm501-render"])
+                    .args(WASM_PACKAGE_ARGS)
+                    .args(["--all-targets", "--", "-D", "warnings"]),
+            )
+        }),
+        ("types (tsc)", types),
+    ];
+    for (label, step) in steps {
+        match step() {
             Ok(()) => tally.passed += 1,
             Err(error) => {
+                println!("lint: {label}: FAILED: {error}");
                 tally.failed += 1;
                 notes.push(format!("{label}: {error}"));
             }
         }
     }
     (tally, notes)
+}
+
+/// `tsc --noEmit -p jsconfig.json` in the repository root, with the TypeScript pinned in
+/// `tests/e2e/package.json`.
+fn types() -> Result<()> {
+    let root = repo_root();
+    if !root.join(JS_CONFIG).is_file() {
+        return Err(format!(
+            "no {JS_CONFIG} in {}: the type check of the page's JavaScript has nothing to \
+             check (it must exist, with the files to check and `checkJs`)",
+            root.display()
+        )
+        .into());
+    }
+    let tsc = setup::tsc()?;
+    process::run(
+        Command::new(tsc)
+            .current_dir(&root)
+            .args(["--noEmit", "--project", JS_CONFIG]),
+    )
 }
 
 fn chromedriver() -> Option<PathBuf> {
@@ -306,18 +315,13 @@ fn wasm() -> (Tally, Vec<String>) {
         .env("WASM_BINDGEN_TEST_TIMEOUT", WASM_TEST_TIMEOUT_SECS)
         // `--lib --tests`: no doc tests and no benches in wasm; native-only integration tests
         // carry `#![cfg(not(target_arch = "wasm32"))]` and compile to nothing.
-        .args([
-            "test",
-            "--package",
-            "rm501-teachbox",
-            "--target",
-            WASM_TARGET,
-        ])
-        .args(["--features", "webgl", "--lib", "--tests", "--no-fail-fast"]);
-    let counted = process::run_counted_watching(&mut command, None, BROWSER_MARKER);
-    let mut tally = judge("cargo test (wasm)", &counted.0, &mut notes);
-    let ran = counted.0.tally.passed + counted.0.tally.failed;
-    if ran > 0 && counted.1 == 0 {
+        .args(["test", "--target", WASM_TARGET])
+        .args(WASM_PACKAGE_ARGS)
+        .args(["--lib", "--tests", "--no-fail-fast"]);
+    let counted = process::run_counted(&mut command, None, Some(BROWSER_MARKER));
+    let mut tally = judge("cargo test (wasm)", &counted, &mut notes);
+    let ran = counted.tally.passed + counted.tally.failed;
+    if ran > 0 && counted.marker_lines == 0 {
         tally.failed += 1;
         notes.push("the wasm tests ran outside a browser".into());
     }
@@ -382,7 +386,7 @@ fn e2e() -> (Tally, Vec<String>) {
             .env("RM501_URL", &url)
             .env("RM501_OUT", &out_dir)
             .arg(&script);
-        let counted = process::run_counted(&mut command, Some(E2E_SCRIPT_TIMEOUT));
+        let counted = process::run_counted(&mut command, Some(E2E_SCRIPT_TIMEOUT), None);
         tally.add(judge(&label, &counted, &mut notes));
     }
     (tally, notes)
@@ -410,10 +414,6 @@ fn e2e_scripts() -> Vec<PathBuf> {
 mod tests {
     use super::*;
 
-    fn args(list: &[&str]) -> Vec<String> {
-        list.iter().map(|arg| (*arg).to_owned()).collect()
-    }
-
     #[test]
     fn no_flag_selects_every_suite() {
         let all = Selection {
@@ -422,18 +422,46 @@ mod tests {
             e2e: true,
             lint: true,
         };
-        assert_eq!(Selection::from_args(&[]).ok(), Some(all));
+        assert_eq!(Selection::default().or_all(), all);
         let wasm_only = Selection {
-            native: false,
             wasm: true,
-            e2e: false,
-            lint: false,
+            ..Selection::default()
         };
+        assert_eq!(wasm_only.or_all(), wasm_only);
+    }
+
+    #[test]
+    fn flags_pick_suites() {
+        #[derive(clap::Parser)]
+        struct Wrapper {
+            #[command(flatten)]
+            selection: Selection,
+        }
+        let parse = |args: &[&str]| {
+            <Wrapper as clap::Parser>::try_parse_from(
+                std::iter::once("test").chain(args.iter().copied()),
+            )
+            .map(|wrapper| wrapper.selection)
+        };
+        let picked = parse(&["--native", "--lint"]).expect("known flags");
         assert_eq!(
-            Selection::from_args(&args(&["--wasm"])).ok(),
-            Some(wasm_only)
+            picked,
+            Selection {
+                native: true,
+                lint: true,
+                ..Selection::default()
+            }
         );
-        assert!(Selection::from_args(&args(&["--fast"])).is_err());
+        assert!(parse(&["--fast"]).is_err());
+    }
+
+    #[test]
+    fn without_jsconfig_the_type_check_fails_with_a_reason() {
+        if repo_root().join(JS_CONFIG).is_file() {
+            return;
+        }
+        let error = types().expect_err("no jsconfig.json").to_string();
+        assert!(error.contains("no jsconfig.json"), "{error}");
     }
 
     #[test]
@@ -445,6 +473,7 @@ mod tests {
                 failed: 0,
             },
             result_lines: 1,
+            marker_lines: 0,
             failure: Some("exited with signal 11".into()),
         };
         assert_eq!(
@@ -460,6 +489,7 @@ mod tests {
                 failed: 2,
             },
             result_lines: 1,
+            marker_lines: 0,
             failure: Some("exited with 101".into()),
         };
         assert_eq!(
@@ -472,6 +502,7 @@ mod tests {
         let silent = Counted {
             tally: Tally::default(),
             result_lines: 0,
+            marker_lines: 0,
             failure: None,
         };
         assert_eq!(
