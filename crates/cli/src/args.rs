@@ -1,17 +1,20 @@
-//! Hand-written command-line parsing for `rm501` (no clap: the dependency list stays small).
+//! The command line of `rm501`, declared with clap (derive); the help is generated from it.
 //!
-//! Flags take `--name=value` or `--name value`. A value may start with a single `-` (negative
-//! numbers such as `--from -10,60,-60,-60,15`); a following word that starts with `--` is taken as
-//! the next flag, so a missing value is reported as missing rather than swallowing the next flag.
-//! Every problem is a typed [`UsageError`] that names the flag; nothing here panics.
+//! Flags take `--name=value` or `--name value`. A value may start with `-` (negative numbers such
+//! as `--from -10,60,-60,-60,15`, a frame in Ada's exponent form `-4.371139E-08 …`); a value that
+//! starts with `--` is the next flag, reported as a missing value. The typed value parsers below
+//! check every number (NaN/∞, bounds, counts, the `--frame` forms) and return a [`ValueError`];
+//! clap adds the flag and the value to the message. Nothing here panics.
 
+use clap::builder::TypedValueParser;
+use clap::error::ErrorKind;
+use clap::{Args, Parser, Subcommand};
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::JOINT_COUNT;
-use std::ffi::OsString;
+use rm501_teachbox::teachbox::MAX_TOOL_MM;
+use std::ffi::{OsStr, OsString};
 use std::fmt;
 
-/// Largest accepted `--tool-mm` (a tool a metre long is already far beyond the RM-501's payload).
-pub const MAX_TOOL_MM: f64 = 1000.0;
 /// Largest accepted |joint angle| in degrees: far beyond any joint range, small enough that the
 /// messages about it stay readable.
 pub const MAX_ABS_ANGLE_DEG: f64 = 1e6;
@@ -20,101 +23,276 @@ pub const MAX_ABS_FRAME_ELEMENT: f64 = 1e6;
 /// Largest accepted |`--delta-mm`|: ten metres, far beyond the arm's reach of under a metre.
 pub const MAX_DELTA_MM: f64 = 10_000.0;
 
-/// A subcommand of `rm501`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Subcommand {
-    Fk,
-    Ik,
-    Jog,
+const ABOUT: &str = "rm501 — RM-501 kinematics and the Δ-corrected XYZ jog, as JSON on stdout";
+
+const MAIN_AFTER_HELP: &str = "\
+Angles in degrees: θ1 waist, θ2 elevation of the upper arm, θ3 elbow, θ4 pitch (θ2, θ3, θ4 all
+\"positive up\"), θ5 roll; lengths in millimetres. Flags take --name=value or --name value;
+negative numbers work in both forms (--from -10,60,-60,-60,15). `rm501 <COMMAND> --help` tells
+what each subcommand prints.
+
+Examples:
+  rm501 fk --joints=0,0,0,0,0
+  rm501 ik --frame \"$(rm501 fk --joints=10,60,-60,-60,15)\" --current=10,60,-60,-60,15
+  rm501 jog --from=0,60,-60,-60,15 --axis=y --delta-mm=20
+
+Exit status:
+  0  success (an ik pose with no solution too: kind \"none\")
+  1  refused: {\"error\": \"…\", \"refusal\": {\"kind\": …}} on stdout, rm501: <message> on stderr
+  2  bad usage: the message on stderr names the flag and what is wrong
+  3  internal failure (a bug): rm501: internal error: <message> on stderr";
+
+const FK_ABOUT: &str = "Forward kinematics (Vorwärtsrechnung): the frame of five joint angles";
+
+const FK_AFTER_HELP: &str = "\
+Prints {\"joints_deg\":[θ1,θ2,θ3,θ4,θ5], \"frame\":[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]],
+        \"tool_mm\":D, \"within_limits\":bool, \"violation\":null|\"…\"}
+The frame is computed also for joints outside their ranges; violation names the joint.
+Example: rm501 fk --joints=0,0,0,0,0   → p = (595, 0, 250), a = (1, 0, 0)";
+
+const IK_ABOUT: &str = "Inverse kinematics (Rückwärtsrechnung): every joint solution of a frame";
+
+const IK_AFTER_HELP: &str = "\
+Prints {\"kind\":\"none\"|\"one\"|\"two\"|\"reduction\",
+        \"kind_task\":\"KEINE_LOESUNG\"|\"EINE_LOESUNG\"|\"ZWEI_LOESUNGEN\"|\"REDUKTIONSLUESUNG\",
+        \"solutions_deg\":[[θ1,θ2,θ3,θ4,θ5]], \"within_limits\":[bool], \"settled\":[bool],
+        \"reason\":null|\"…\", \"branches\", \"elbows\", \"violations\", \"position_error_mm\",
+        \"rotation_error\", \"projection\", \"tool_mm\":D}
+All geometric solutions are listed, in-limit first; kind counts the in-limit ones
+(REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG).
+position_error_mm / rotation_error: how far the FK of each solution is from the frame given.
+An unreachable or out-of-limit pose is kind \"none\" with exit 0 and the reason.
+Frames are taken to 7 significant digits (relative precision 1e-6, as Ada's FLOAT prints them):
+the nearest valid 5-axis frame is solved and projection says how far the input was from it.
+A frame clearly off (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.";
+
+const JOG_ABOUT: &str = "One XYZ jog with the Δ correction (Orientierungsanpassung)";
+
+const JOG_AFTER_HELP: &str = "\
+Prints α, α', the literal Δ and the applied Δ (degrees; null where undefined), the case
+(normal | antiparallel | tool_vertical | on_axis), the frames S, [RS | p_new] and S', the joint
+target, and the synchronous move's duration_secs and leading_joint (null for a zero move).
+Refused (exit 1): unreachable, blocked by a joint limit, or a start outside the joint ranges.";
+
+const FRAME_HELP: &str = "\
+The 3×4 frame as `rm501 fk` prints it: [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]
+(a 4×4 with bottom row [0,0,0,1], or the whole JSON output of `rm501 fk`, is accepted
+too); or 12 plain numbers row by row, separated by spaces, commas or semicolons (16 with
+the bottom row 0 0 0 1). Numbers may be in Ada's FLOAT'Image exponent form, e.g.
+' 3.717649E+02' or -4.371139E-08; |element| ≤ 1e6";
+
+fn tool_help() -> String {
+    format!("Wrist-pitch axis → TCP length in mm, 0 < D ≤ {MAX_TOOL_MM} (default 215)")
 }
 
-impl Subcommand {
-    /// The name typed on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Fk => "fk",
-            Self::Ik => "ik",
-            Self::Jog => "jog",
-        }
-    }
-
-    /// The subcommand named `name`, if any.
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "fk" => Some(Self::Fk),
-            "ik" => Some(Self::Ik),
-            "jog" => Some(Self::Jog),
-            _ => None,
-        }
-    }
-
-    /// The flags this subcommand accepts (each takes a value, except `--pretty`).
-    fn flags(self) -> &'static [&'static str] {
-        match self {
-            Self::Fk => &["joints", "tool-mm", "pretty"],
-            Self::Ik => &["frame", "current", "tool-mm", "pretty"],
-            Self::Jog => &["from", "axis", "delta-mm", "tool-mm", "pretty"],
-        }
-    }
+fn joints_help(what: &str) -> String {
+    format!(
+        "{what}: five joint angles in degrees, comma-separated, |angle| ≤ {MAX_ABS_ANGLE_DEG:e}"
+    )
 }
 
-/// Flags that are switches (take no value).
-const SWITCHES: &[&str] = &["pretty"];
+/// `rm501`: its subcommand.
+#[derive(Debug, Parser)]
+#[command(
+    name = "rm501",
+    version,
+    about = ABOUT,
+    after_help = MAIN_AFTER_HELP,
+    subcommand_required = true,
+    arg_required_else_help = false,
+    max_term_width = 100
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
 
-/// A command-line problem (exit status 2). Every variant names what was wrong.
+/// A subcommand with its flags.
+#[derive(Debug, Clone, PartialEq, Subcommand)]
+pub enum Command {
+    #[command(about = FK_ABOUT, after_help = FK_AFTER_HELP, next_line_help = true)]
+    Fk(FkArgs),
+    #[command(about = IK_ABOUT, after_help = IK_AFTER_HELP, next_line_help = true)]
+    Ik(IkArgs),
+    #[command(about = JOG_ABOUT, after_help = JOG_AFTER_HELP, next_line_help = true)]
+    Jog(JogArgs),
+}
+
+/// Flags of `rm501 fk`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct FkArgs {
+    #[arg(
+        long,
+        value_name = "θ1,θ2,θ3,θ4,θ5",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_joints),
+        help = joints_help("The pose")
+    )]
+    pub joints: [f64; JOINT_COUNT],
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Flags of `rm501 ik`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct IkArgs {
+    #[arg(
+        long,
+        value_name = "FRAME",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_frame),
+        help = FRAME_HELP
+    )]
+    pub frame: [[f64; 4]; 3],
+    #[arg(
+        long,
+        value_name = "θ1,θ2,θ3,θ4,θ5",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_joints),
+        help = format!(
+            "{}.\nOrders the solutions nearest first and keeps θ1 for a reduction solution;\n\
+             it never changes the kind",
+            joints_help("The current joints")
+        )
+    )]
+    pub current: Option<[f64; JOINT_COUNT]>,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// Flags of `rm501 jog`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct JogArgs {
+    #[arg(
+        long,
+        value_name = "θ1,θ2,θ3,θ4,θ5",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_joints),
+        help = format!("{};\nit must be within the joint ranges", joints_help("The start"))
+    )]
+    pub from: [f64; JOINT_COUNT],
+    #[arg(
+        long,
+        value_name = "x|y|z",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_axis),
+        help = "Base-frame axis to move the TCP along (x, y or z; X, Y, Z too)"
+    )]
+    pub axis: Axis,
+    #[arg(
+        long = "delta-mm",
+        value_name = "D",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_delta_mm),
+        help = format!("Signed step in millimetres, |D| ≤ {MAX_DELTA_MM}")
+    )]
+    pub delta_mm: f64,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+/// The flags every subcommand takes.
+#[derive(Debug, Clone, Copy, PartialEq, Args)]
+pub struct Common {
+    /// `--tool-mm`, if given (else the default geometry's tool length).
+    #[arg(
+        long = "tool-mm",
+        value_name = "D",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_tool_mm),
+        help = tool_help()
+    )]
+    pub tool_mm: Option<f64>,
+    /// `--pretty`: indented JSON.
+    #[arg(long, help = "Indented JSON")]
+    pub pretty: bool,
+}
+
+/// How parsing the command line ended other than with a subcommand to run.
 #[derive(Debug, Clone, PartialEq)]
-pub enum UsageError {
-    /// No subcommand was given.
-    NoSubcommand,
-    /// The first word is not `fk`, `ik`, `jog` or a global flag.
-    UnknownSubcommand { name: String },
-    /// A flag the subcommand does not know.
-    UnknownFlag {
-        subcommand: Subcommand,
-        flag: String,
-    },
-    /// A word that is not a flag.
-    UnexpectedArgument {
-        subcommand: Option<Subcommand>,
-        argument: String,
-    },
-    /// A required flag is absent.
-    MissingFlag {
-        subcommand: Subcommand,
-        flag: &'static str,
-    },
-    /// A flag without its value.
-    MissingValue { flag: &'static str },
-    /// A switch given a value (`--pretty=yes`).
-    UnexpectedValue { flag: &'static str },
-    /// The same flag twice.
-    DuplicateFlag { flag: &'static str },
-    /// An argument is not valid Unicode.
-    NotUnicode { argument: String },
+pub enum Early {
+    /// `--help`, `help`, `--version`: the text for stdout (exit 0).
+    Print(String),
+    /// Bad usage: clap's message for stderr (exit 2), starting with `error:`.
+    Usage(String),
+}
+
+/// Parses the whole command line (program name first).
+///
+/// # Errors
+/// [`Early::Print`] for help and version, [`Early::Usage`] for a usage error.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Command, Early> {
+    let args: Vec<OsString> = args.into_iter().collect();
+    let error = match Cli::try_parse_from(&args) {
+        Ok(cli) => return Ok(cli.command),
+        Err(error) => error,
+    };
+    let error = match error.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => error,
+        _ => help_asked(&args).unwrap_or(error),
+    };
+    let text = error.render().to_string();
+    match error.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Early::Print(text)),
+        _ => Err(Early::Usage(text)),
+    }
+}
+
+/// The help of the subcommand when `-h`/`--help` follows it: clap stops at the first error, so
+/// without this `rm501 fk --joints=1,2 -h` would report the bad `--joints` instead of the help.
+fn help_asked(args: &[OsString]) -> Option<clap::Error> {
+    let subcommand = args.get(1)?;
+    if !args[2..].iter().any(|a| a == "-h" || a == "--help") {
+        return None;
+    }
+    let program = args[0].clone();
+    Cli::try_parse_from([program, subcommand.clone(), "--help".into()])
+        .err()
+        .filter(|e| e.kind() == ErrorKind::DisplayHelp)
+}
+
+/// A typed value parser: `parse` on the value, after two checks clap's `Fn(&str)` parsers lack
+/// (a value that is the next flag, a value that is not UTF-8). Each failure becomes clap's
+/// "invalid value 'V' for '--flag <NAME>': <the ValueError>".
+#[derive(Clone)]
+struct Checked<T>(fn(&str) -> Result<T, ValueError>);
+
+impl<T: Clone + Send + Sync + 'static> TypedValueParser for Checked<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<T, clap::Error> {
+        let outcome = match value.to_str() {
+            None => Err(ValueError::NotUnicode),
+            Some(text) if text.starts_with("--") => Err(ValueError::FlagAsValue),
+            Some(text) => (self.0)(text),
+        };
+        // clap's own `Fn(&str)` parser formats the error: the flag, the value and the reason.
+        let shown = value.to_string_lossy();
+        (move |_: &str| outcome.clone()).parse_ref(cmd, arg, OsStr::new(shown.as_ref()))
+    }
+}
+
+/// Why a flag's value is not accepted (bad usage, exit status 2). The message leaves the flag
+/// and the value to clap.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ValueError {
+    /// The word after the flag is the next flag (`--joints --pretty`).
+    FlagAsValue,
+    /// The value is not valid Unicode.
+    NotUnicode,
     /// A list with the wrong number of entries.
-    WrongCount {
-        flag: &'static str,
-        expected: usize,
-        found: usize,
-    },
-    /// An entry that does not parse as a number (1-based `index` within the list).
-    NotANumber {
-        flag: &'static str,
-        index: usize,
-        text: String,
-    },
+    WrongCount { expected: usize, found: usize },
+    /// An entry that does not parse as a number (1-based `index` within a list).
+    NotANumber { index: Option<usize>, text: String },
     /// NaN or ±∞.
-    NotFinite {
-        flag: &'static str,
-        index: usize,
-        text: String,
-    },
+    NotFinite { index: Option<usize>, text: String },
     /// A number outside its allowed range.
-    OutOfRange {
-        flag: &'static str,
-        value: f64,
-        range: &'static str,
-    },
+    OutOfRange { value: f64, range: String },
     /// `--axis` other than x, y or z.
     BadAxis { text: String },
     /// `--frame` is not valid JSON.
@@ -125,360 +303,149 @@ pub enum UsageError {
     FrameCount { found: usize },
 }
 
-impl fmt::Display for UsageError {
+/// "entry 3 'x'" in a list, "'x'" for a single number.
+struct Entry<'a>(Option<usize>, &'a str);
+
+impl fmt::Display for Entry<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(index) => write!(f, "entry {index} '{}'", self.1),
+            None => write!(f, "'{}'", self.1),
+        }
+    }
+}
+
+impl fmt::Display for ValueError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NoSubcommand => write!(f, "no subcommand given (expected fk, ik or jog)"),
-            Self::UnknownSubcommand { name } => {
-                write!(f, "unknown subcommand '{name}' (expected fk, ik or jog)")
-            }
-            Self::UnknownFlag { subcommand, flag } => {
-                let known: Vec<String> = subcommand
-                    .flags()
-                    .iter()
-                    .map(|n| format!("--{n}"))
-                    .collect();
+            Self::FlagAsValue => write!(
+                f,
+                "missing value (a word starting with -- is a flag, not a value)"
+            ),
+            Self::NotUnicode => write!(f, "not valid UTF-8"),
+            Self::WrongCount { expected: 1, found } => write!(f, "expected 1 number, got {found}"),
+            Self::WrongCount { expected, found } => {
                 write!(
                     f,
-                    "{}: unknown flag '{flag}' (known: {})",
-                    subcommand.name(),
-                    known.join(", ")
+                    "expected {expected} comma-separated numbers, got {found}"
                 )
             }
-            Self::UnexpectedArgument {
-                subcommand: Some(s),
-                argument,
-            } => {
-                write!(
-                    f,
-                    "{}: unexpected argument '{argument}' (values go with a flag, e.g. --name=value)",
-                    s.name()
-                )
+            Self::NotANumber { index, text } => {
+                write!(f, "{} is not a number", Entry(*index, text))
             }
-            Self::UnexpectedArgument {
-                subcommand: None,
-                argument,
-            } => {
-                write!(f, "unexpected argument '{argument}'")
+            Self::NotFinite { index, text } => write!(
+                f,
+                "{} is not a finite number (NaN and infinity are not allowed)",
+                Entry(*index, text)
+            ),
+            Self::OutOfRange { value, range } => {
+                write!(f, "{value:?} is out of range (allowed: {range})")
             }
-            Self::MissingFlag { subcommand, flag } => {
-                write!(f, "{}: missing required flag --{flag}", subcommand.name())
-            }
-            Self::MissingValue { flag } => write!(f, "--{flag}: missing value"),
-            Self::UnexpectedValue { flag } => write!(f, "--{flag}: takes no value"),
-            Self::DuplicateFlag { flag } => write!(f, "--{flag}: given more than once"),
-            Self::NotUnicode { argument } => write!(f, "argument '{argument}' is not valid UTF-8"),
-            Self::WrongCount {
-                flag,
-                expected,
-                found,
-            } => {
-                write!(
-                    f,
-                    "--{flag}: expected {expected} comma-separated numbers, got {found}"
-                )
-            }
-            Self::NotANumber { flag, index, text } => {
-                write!(f, "--{flag}: entry {index} '{text}' is not a number")
-            }
-            Self::NotFinite { flag, index, text } => {
-                write!(
-                    f,
-                    "--{flag}: entry {index} '{text}' is not a finite number (NaN and infinity are not allowed)"
-                )
-            }
-            Self::OutOfRange { flag, value, range } => {
-                write!(f, "--{flag}: {value:?} is out of range (allowed: {range})")
-            }
-            Self::BadAxis { text } => {
-                write!(f, "--axis: '{text}' is not an axis (expected x, y or z)")
-            }
-            Self::FrameJson { message } => write!(f, "--frame: not valid JSON: {message}"),
+            Self::BadAxis { text } => write!(f, "'{text}' is not an axis (expected x, y or z)"),
+            Self::FrameJson { message } => write!(f, "not valid JSON: {message}"),
             Self::FrameShape { message } => write!(
                 f,
-                "--frame: {message} (expected a 3×4 array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]] as `rm501 fk` prints it)"
+                "{message} (expected a 3×4 array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]] as `rm501 fk` prints it)"
             ),
             Self::FrameCount { found } => write!(
                 f,
-                "--frame: got {found} number{}, expected 12 (the rows nx ox ax px, ny oy ay py, nz oz az pz, separated by spaces or commas; 16 with the bottom row 0 0 0 1) or a JSON array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]",
+                "got {found} number{}, expected 12 (the rows nx ox ax px, ny oy ay py, nz oz az pz, separated by spaces or commas; 16 with the bottom row 0 0 0 1) or a JSON array [[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]",
                 if *found == 1 { "" } else { "s" }
             ),
         }
     }
 }
 
-impl std::error::Error for UsageError {}
+impl std::error::Error for ValueError {}
 
-/// What the command line asks for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Invocation {
-    /// `--help`: the tool's help, or a subcommand's.
-    Help(Option<Subcommand>),
-    /// `--version`.
-    Version,
-    /// A subcommand with its parsed flags.
-    Run(Request),
-}
-
-/// Common output settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Common {
-    /// `--tool-mm`, if given (else the default geometry's tool length).
-    pub tool_mm: Option<f64>,
-    /// `--pretty`: indented JSON.
-    pub pretty: bool,
-}
-
-/// A parsed subcommand.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Request {
-    Fk {
-        joints_deg: [f64; JOINT_COUNT],
-        common: Common,
-    },
-    Ik {
-        frame_rows: [[f64; 4]; 3],
-        current_deg: Option<[f64; JOINT_COUNT]>,
-        common: Common,
-    },
-    Jog {
-        from_deg: [f64; JOINT_COUNT],
-        axis: Axis,
-        delta_mm: f64,
-        common: Common,
-    },
-}
-
-/// Parses the arguments after the program name.
-///
-/// # Errors
-/// The first [`UsageError`] found.
-pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Invocation, UsageError> {
-    let args: Vec<String> = args
-        .into_iter()
-        .map(|a| {
-            a.into_string().map_err(|bad| UsageError::NotUnicode {
-                argument: bad.to_string_lossy().into_owned(),
-            })
-        })
-        .collect::<Result<_, _>>()?;
-    let Some((first, rest)) = args.split_first() else {
-        return Err(UsageError::NoSubcommand);
-    };
-    match first.as_str() {
-        "-h" | "--help" | "help" => {
-            // `rm501 --help jog` and `rm501 help jog` show the subcommand's help.
-            let topic = rest.first().and_then(|name| Subcommand::from_name(name));
-            return Ok(Invocation::Help(topic));
-        }
-        "-V" | "--version" => return Ok(Invocation::Version),
-        _ => {}
-    }
-    let Some(subcommand) = Subcommand::from_name(first) else {
-        return Err(if first.starts_with('-') {
-            UsageError::UnexpectedArgument {
-                subcommand: None,
-                argument: first.clone(),
-            }
-        } else {
-            UsageError::UnknownSubcommand {
-                name: first.clone(),
-            }
-        });
-    };
-    if rest.iter().any(|a| a == "-h" || a == "--help") {
-        return Ok(Invocation::Help(Some(subcommand)));
-    }
-    let flags = Flags::collect(subcommand, rest)?;
-    let common = Common {
-        tool_mm: flags.get("tool-mm").map(parse_tool_mm).transpose()?,
-        pretty: flags.has("pretty"),
-    };
-    let request = match subcommand {
-        Subcommand::Fk => Request::Fk {
-            joints_deg: parse_joints("joints", flags.require("joints")?)?,
-            common,
-        },
-        Subcommand::Ik => Request::Ik {
-            frame_rows: parse_frame(flags.require("frame")?)?,
-            current_deg: flags
-                .get("current")
-                .map(|c| parse_joints("current", c))
-                .transpose()?,
-            common,
-        },
-        Subcommand::Jog => Request::Jog {
-            from_deg: parse_joints("from", flags.require("from")?)?,
-            axis: parse_axis(flags.require("axis")?)?,
-            delta_mm: parse_delta_mm(flags.require("delta-mm")?)?,
-            common,
-        },
-    };
-    Ok(Invocation::Run(request))
-}
-
-/// The flags of one subcommand, as (name, value) pairs; switches have an empty value.
-struct Flags {
-    subcommand: Subcommand,
-    values: Vec<(&'static str, String)>,
-}
-
-impl Flags {
-    fn collect(subcommand: Subcommand, args: &[String]) -> Result<Self, UsageError> {
-        let mut values: Vec<(&'static str, String)> = Vec::new();
-        let mut words = args.iter();
-        while let Some(word) = words.next() {
-            let Some(body) = word.strip_prefix("--") else {
-                return Err(UsageError::UnexpectedArgument {
-                    subcommand: Some(subcommand),
-                    argument: word.clone(),
-                });
-            };
-            let (name, inline_value) = match body.split_once('=') {
-                Some((n, v)) => (n, Some(v.to_owned())),
-                None => (body, None),
-            };
-            let Some(&flag) = subcommand.flags().iter().find(|&&known| known == name) else {
-                return Err(UsageError::UnknownFlag {
-                    subcommand,
-                    flag: format!("--{name}"),
-                });
-            };
-            if values.iter().any(|(seen, _)| *seen == flag) {
-                return Err(UsageError::DuplicateFlag { flag });
-            }
-            let value = if SWITCHES.contains(&flag) {
-                if inline_value.is_some() {
-                    return Err(UsageError::UnexpectedValue { flag });
-                }
-                String::new()
-            } else if let Some(v) = inline_value {
-                v
-            } else {
-                match words.as_slice().first() {
-                    Some(next) if !next.starts_with("--") => {
-                        let v = next.clone();
-                        words.next();
-                        v
-                    }
-                    _ => return Err(UsageError::MissingValue { flag }),
-                }
-            };
-            values.push((flag, value));
-        }
-        Ok(Self { subcommand, values })
-    }
-
-    fn get(&self, flag: &str) -> Option<&str> {
-        self.values
-            .iter()
-            .find(|(name, _)| *name == flag)
-            .map(|(_, v)| v.as_str())
-    }
-
-    fn has(&self, flag: &str) -> bool {
-        self.get(flag).is_some()
-    }
-
-    fn require(&self, flag: &'static str) -> Result<&str, UsageError> {
-        self.get(flag).ok_or(UsageError::MissingFlag {
-            subcommand: self.subcommand,
-            flag,
-        })
-    }
-}
-
-/// One finite number; `index` is 1-based within its list (for the message).
-fn parse_number(flag: &'static str, index: usize, text: &str) -> Result<f64, UsageError> {
+/// One finite number; `index` is its 1-based place in a list (for the message).
+fn parse_number(index: Option<usize>, text: &str) -> Result<f64, ValueError> {
     let trimmed = text.trim();
-    let value: f64 = trimmed.parse().map_err(|_| UsageError::NotANumber {
-        flag,
+    let value: f64 = trimmed.parse().map_err(|_| ValueError::NotANumber {
         index,
         text: trimmed.to_owned(),
     })?;
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(UsageError::NotFinite {
-            flag,
+        Err(ValueError::NotFinite {
             index,
             text: trimmed.to_owned(),
         })
     }
 }
 
-/// A comma-separated list of exactly `N` finite numbers.
-fn parse_list<const N: usize>(flag: &'static str, text: &str) -> Result<[f64; N], UsageError> {
+/// A comma-separated list of exactly `N` finite numbers (spaces around entries ignored).
+fn parse_list<const N: usize>(text: &str) -> Result<[f64; N], ValueError> {
     let parts: Vec<&str> = if text.trim().is_empty() {
         Vec::new()
     } else {
         text.split(',').collect()
     };
     if parts.len() != N {
-        return Err(UsageError::WrongCount {
-            flag,
+        return Err(ValueError::WrongCount {
             expected: N,
             found: parts.len(),
         });
     }
     let mut out = [0.0; N];
     for (i, part) in parts.iter().enumerate() {
-        out[i] = parse_number(flag, i + 1, part)?;
+        out[i] = parse_number((N > 1).then_some(i + 1), part)?;
     }
     Ok(out)
 }
 
-/// θ1…θ5 in degrees.
-fn parse_joints(flag: &'static str, text: &str) -> Result<[f64; JOINT_COUNT], UsageError> {
-    let joints_deg = parse_list::<JOINT_COUNT>(flag, text)?;
+/// θ1…θ5 in degrees (`--joints`, `--current`, `--from`).
+fn parse_joints(text: &str) -> Result<[f64; JOINT_COUNT], ValueError> {
+    let joints_deg = parse_list::<JOINT_COUNT>(text)?;
     match joints_deg.iter().find(|v| v.abs() > MAX_ABS_ANGLE_DEG) {
-        Some(&value) => Err(UsageError::OutOfRange {
-            flag,
+        Some(&value) => Err(ValueError::OutOfRange {
             value,
-            range: "|angle| ≤ 1e6°",
+            range: format!("|angle| ≤ {MAX_ABS_ANGLE_DEG:e}°"),
         }),
         None => Ok(joints_deg),
     }
 }
 
-fn parse_tool_mm(text: &str) -> Result<f64, UsageError> {
-    let [value] = parse_list::<1>("tool-mm", text)?;
+/// `--tool-mm`: 0 < D ≤ [`MAX_TOOL_MM`].
+fn parse_tool_mm(text: &str) -> Result<f64, ValueError> {
+    let [value] = parse_list::<1>(text)?;
     if value > 0.0 && value <= MAX_TOOL_MM {
         Ok(value)
     } else {
-        Err(UsageError::OutOfRange {
-            flag: "tool-mm",
+        Err(ValueError::OutOfRange {
             value,
-            range: "0 < tool-mm ≤ 1000",
+            range: format!("0 < D ≤ {MAX_TOOL_MM}"),
         })
     }
 }
 
-fn parse_delta_mm(text: &str) -> Result<f64, UsageError> {
-    let [value] = parse_list::<1>("delta-mm", text)?;
+/// `--delta-mm`: |D| ≤ [`MAX_DELTA_MM`].
+fn parse_delta_mm(text: &str) -> Result<f64, ValueError> {
+    let [value] = parse_list::<1>(text)?;
     if value.abs() <= MAX_DELTA_MM {
         Ok(value)
     } else {
-        Err(UsageError::OutOfRange {
-            flag: "delta-mm",
+        Err(ValueError::OutOfRange {
             value,
-            range: "−10000 … 10000",
+            range: format!("−{MAX_DELTA_MM} … {MAX_DELTA_MM}"),
         })
     }
 }
 
-fn parse_axis(text: &str) -> Result<Axis, UsageError> {
+/// `--axis`: x, y or z, either case, spaces ignored.
+fn parse_axis(text: &str) -> Result<Axis, ValueError> {
     match text.trim().to_ascii_lowercase().as_str() {
         "x" => Ok(Axis::X),
         "y" => Ok(Axis::Y),
         "z" => Ok(Axis::Z),
-        _ => Err(UsageError::BadAxis {
+        _ => Err(ValueError::BadAxis {
             text: text.to_owned(),
         }),
     }
 }
 
-/// The 3×4 frame rows. Accepted forms:
+/// The 3×4 frame rows of `--frame`. Accepted forms:
 /// - JSON `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`, the task's 4×4 matrix with the bottom row
 ///   `[0,0,0,1]`, or the whole output of `rm501 fk` (an object with a `frame` field), so
 ///   `rm501 ik --frame "$(rm501 fk --joints=…)"` works;
@@ -486,7 +453,7 @@ fn parse_axis(text: &str) -> Result<Axis, UsageError> {
 ///   bottom row `0 0 0 1`), as an Ada program prints them with `FLOAT'Image` (` 3.717649E+02`).
 ///
 /// JSON numbers may use the exponent form too (`3.717649E+02`, `-4.371139E-08`).
-fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
+fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], ValueError> {
     let text = text.trim_start_matches('\u{feff}');
     let (numbers, rows) = if text.trim_start().starts_with(['[', '{']) {
         parse_frame_json(text)?
@@ -495,15 +462,14 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
     };
     for value in numbers.iter().take(3).flatten() {
         if value.abs() > MAX_ABS_FRAME_ELEMENT {
-            return Err(UsageError::OutOfRange {
-                flag: "frame",
+            return Err(ValueError::OutOfRange {
                 value: *value,
-                range: "|element| ≤ 1e6",
+                range: format!("|element| ≤ {MAX_ABS_FRAME_ELEMENT:e}"),
             });
         }
     }
     if rows == 4 && numbers[3] != [0.0, 0.0, 0.0, 1.0] {
-        return Err(UsageError::FrameShape {
+        return Err(ValueError::FrameShape {
             message: format!(
                 "a 4×4 matrix needs the bottom row [0,0,0,1], got {:?}",
                 numbers[3]
@@ -514,7 +480,7 @@ fn parse_frame(text: &str) -> Result<[[f64; 4]; 3], UsageError> {
 }
 
 /// 12 or 16 numbers row by row, separated by whitespace, commas or semicolons.
-fn parse_frame_plain(text: &str) -> Result<([[f64; 4]; 4], usize), UsageError> {
+fn parse_frame_plain(text: &str) -> Result<([[f64; 4]; 4], usize), ValueError> {
     let words: Vec<&str> = text
         .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
         .filter(|w| !w.is_empty())
@@ -522,24 +488,24 @@ fn parse_frame_plain(text: &str) -> Result<([[f64; 4]; 4], usize), UsageError> {
     if words.len() != 12 && words.len() != 16 {
         // A lone word that is no number says more as "not a number".
         if let [word] = words[..] {
-            parse_number("frame", 1, word)?;
+            parse_number(None, word)?;
         }
-        return Err(UsageError::FrameCount { found: words.len() });
+        return Err(ValueError::FrameCount { found: words.len() });
     }
     let mut numbers = [[0.0; 4]; 4];
     for (i, word) in words.iter().enumerate() {
-        numbers[i / 4][i % 4] = parse_number("frame", i + 1, word)?;
+        numbers[i / 4][i % 4] = parse_number(Some(i + 1), word)?;
     }
     Ok((numbers, words.len() / 4))
 }
 
 /// The JSON forms of `--frame`.
-fn parse_frame_json(text: &str) -> Result<([[f64; 4]; 4], usize), UsageError> {
+fn parse_frame_json(text: &str) -> Result<([[f64; 4]; 4], usize), ValueError> {
     let json: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| UsageError::FrameJson {
+        serde_json::from_str(text).map_err(|e| ValueError::FrameJson {
             message: e.to_string(),
         })?;
-    let shape = |message: String| UsageError::FrameShape { message };
+    let shape = |message: String| ValueError::FrameShape { message };
     let rows_json = match &json {
         serde_json::Value::Object(map) => match map.get("frame") {
             Some(inner) => inner,
@@ -602,9 +568,27 @@ fn json_kind(value: &serde_json::Value) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::CommandFactory;
 
-    fn run(words: &[&str]) -> Result<Invocation, UsageError> {
-        parse(words.iter().map(OsString::from))
+    fn parse_words(words: &[&str]) -> Result<Command, Early> {
+        parse(
+            std::iter::once("rm501")
+                .chain(words.iter().copied())
+                .map(OsString::from),
+        )
+    }
+
+    /// The usage message of `words` (panics on anything else).
+    fn usage(words: &[&str]) -> String {
+        match parse_words(words) {
+            Err(Early::Usage(text)) => text,
+            other => panic!("{words:?}: expected a usage error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_declaration_is_consistent() {
+        Cli::command().debug_assert();
     }
 
     #[test]
@@ -625,91 +609,221 @@ mod tests {
                 "Y",
                 "--delta-mm",
                 "-5",
+                "--tool-mm",
+                "100",
+            ][..],
+            &[
+                "jog",
+                "--delta-mm",
+                "-5",
+                "--axis= y ",
+                "--from",
+                " -10, 60 ,-60,-60, 15",
+                "--pretty",
             ][..],
         ] {
-            match run(words) {
-                Ok(Invocation::Run(Request::Jog {
-                    from_deg,
+            match parse_words(words) {
+                Ok(Command::Jog(JogArgs {
+                    from,
                     axis,
                     delta_mm,
                     ..
                 })) => {
-                    assert_eq!(from_deg, expected);
-                    assert_eq!(axis, Axis::Y);
-                    assert_eq!(delta_mm, -5.0);
+                    assert_eq!(from, expected, "{words:?}");
+                    assert_eq!(axis, Axis::Y, "{words:?}");
+                    assert_eq!(delta_mm, -5.0, "{words:?}");
                 }
                 other => panic!("{words:?}: {other:?}"),
             }
         }
+        assert_eq!(
+            parse_words(&["fk", "--joints=0,0,0,0,0", "--tool-mm=100", "--pretty"]),
+            Ok(Command::Fk(FkArgs {
+                joints: [0.0; 5],
+                common: Common {
+                    tool_mm: Some(100.0),
+                    pretty: true
+                }
+            }))
+        );
     }
 
     #[test]
-    fn errors_name_the_flag() {
-        let cases: &[(&[&str], UsageError)] = &[
-            (&[], UsageError::NoSubcommand),
-            (
-                &["fk", "--joints=1,2,3"],
-                UsageError::WrongCount {
-                    flag: "joints",
-                    expected: 5,
-                    found: 3,
-                },
-            ),
-            (
-                &["fk", "--joints"],
-                UsageError::MissingValue { flag: "joints" },
-            ),
+    fn the_value_parsers_say_what_is_wrong() {
+        assert_eq!(
+            parse_joints("1,2,3"),
+            Err(ValueError::WrongCount {
+                expected: 5,
+                found: 3
+            })
+        );
+        assert_eq!(
+            parse_joints(""),
+            Err(ValueError::WrongCount {
+                expected: 5,
+                found: 0
+            })
+        );
+        assert_eq!(
+            parse_joints("1,2,x,4,5"),
+            Err(ValueError::NotANumber {
+                index: Some(3),
+                text: "x".into()
+            })
+        );
+        assert_eq!(
+            parse_joints("1,2,3,4,"),
+            Err(ValueError::NotANumber {
+                index: Some(5),
+                text: "".into()
+            })
+        );
+        assert_eq!(
+            parse_joints("1,nan,3,4,5"),
+            Err(ValueError::NotFinite {
+                index: Some(2),
+                text: "nan".into()
+            })
+        );
+        assert!(matches!(
+            parse_joints("1,2,3,4,1e7"),
+            Err(ValueError::OutOfRange { value, .. }) if value == 1e7
+        ));
+        assert_eq!(
+            parse_joints(" 1e6, -1e6,0,0,0 "),
+            Ok([1e6, -1e6, 0.0, 0.0, 0.0])
+        );
+        assert_eq!(parse_tool_mm(&MAX_TOOL_MM.to_string()), Ok(MAX_TOOL_MM));
+        for bad in ["0", "-5", "1000.0001"] {
+            assert!(
+                matches!(parse_tool_mm(bad), Err(ValueError::OutOfRange { .. })),
+                "{bad}"
+            );
+        }
+        assert_eq!(
+            parse_tool_mm("5,6"),
+            Err(ValueError::WrongCount {
+                expected: 1,
+                found: 2
+            })
+        );
+        assert_eq!(
+            parse_tool_mm("abc").map_err(|e| e.to_string()),
+            Err("'abc' is not a number".to_owned())
+        );
+        assert_eq!(parse_delta_mm("-10000"), Ok(-MAX_DELTA_MM));
+        assert!(matches!(
+            parse_delta_mm("10000.5"),
+            Err(ValueError::OutOfRange { .. })
+        ));
+        assert_eq!(parse_axis(" Z "), Ok(Axis::Z));
+        assert_eq!(
+            parse_axis("w"),
+            Err(ValueError::BadAxis { text: "w".into() })
+        );
+    }
+
+    #[test]
+    fn usage_errors_name_the_flag_and_the_fault() {
+        let cases: &[(&[&str], &[&str])] = &[
+            (&[], &["requires a subcommand", "fk, ik, jog"]),
+            (&["move"], &["unrecognized subcommand 'move'"]),
+            (&["fk"], &["required arguments", "--joints"]),
+            (&["fk", "--joints"], &["'--joints", "a value is required"]),
             (
                 &["fk", "--joints", "--tool-mm=5"],
-                UsageError::MissingValue { flag: "joints" },
-            ),
-            (
-                &["fk"],
-                UsageError::MissingFlag {
-                    subcommand: Subcommand::Fk,
-                    flag: "joints",
-                },
+                &["'--joints", "'--tool-mm=5'", "missing value"],
             ),
             (
                 &["fk", "--joints=1,2,3,4,5", "--joints=1,2,3,4,5"],
-                UsageError::DuplicateFlag { flag: "joints" },
+                &["'--joints", "cannot be used multiple times"],
             ),
             (
-                &["fk", "--joints=1,2,x,4,5"],
-                UsageError::NotANumber {
-                    flag: "joints",
-                    index: 3,
-                    text: "x".into(),
-                },
-            ),
-            (
-                &["fk", "--joints=1,2,3,4,"],
-                UsageError::NotANumber {
-                    flag: "joints",
-                    index: 5,
-                    text: "".into(),
-                },
-            ),
-            (
-                &["fk", "--joints=1,nan,3,4,5"],
-                UsageError::NotFinite {
-                    flag: "joints",
-                    index: 2,
-                    text: "nan".into(),
-                },
+                &["fk", "--joints=1,2,3"],
+                &[
+                    "invalid value '1,2,3' for '--joints",
+                    "expected 5 comma-separated numbers, got 3",
+                ],
             ),
             (
                 &["fk", "--joints=1,2,3,4,5", "--pretty=1"],
-                UsageError::UnexpectedValue { flag: "pretty" },
+                &["unexpected value '1' for '--pretty'"],
+            ),
+            (
+                &["fk", "--joints=1,2,3,4,5", "--angles=1"],
+                &["unexpected argument '--angles'"],
+            ),
+            (
+                &["ik", "--frame=0 0 1 595 0 -1 0 0 1 0 0 x"],
+                &["'--frame", "entry 12 'x' is not a number"],
+            ),
+            (
+                &["ik", "--frame=[[0,0,1,595]]", "--current=1,2"],
+                &["'--frame", "1 rows, expected 3"],
             ),
             (
                 &["jog", "--from=0,0,0,0,0", "--axis=w", "--delta-mm=1"],
-                UsageError::BadAxis { text: "w".into() },
+                &["'--axis", "'w' is not an axis"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=x", "--delta-mm=2e4"],
+                &["'--delta-mm", "20000.0 is out of range"],
             ),
         ];
-        for (words, expected) in cases {
-            assert_eq!(run(words).as_ref(), Err(expected), "{words:?}");
+        for (words, needles) in cases {
+            let text = usage(words);
+            assert!(text.starts_with("error: "), "{words:?}: {text}");
+            for needle in *needles {
+                assert!(text.contains(needle), "{words:?}: {needle:?} not in {text}");
+            }
         }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_value_that_is_not_utf8_names_its_flag() {
+        use std::os::unix::ffi::OsStringExt;
+        let words = [
+            OsString::from("rm501"),
+            OsString::from("fk"),
+            OsString::from_vec(b"--joints=\xff,0,0,0,0".to_vec()),
+        ];
+        match parse(words) {
+            Err(Early::Usage(text)) => {
+                assert!(
+                    text.contains("'--joints") && text.contains("UTF-8"),
+                    "{text}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn help_and_version_are_printed() {
+        for words in [
+            &["--help"][..],
+            &["-h"],
+            &["help"],
+            &["fk", "--help"],
+            &["ik", "-h"],
+            &["help", "jog"],
+            // Help wins over a bad value before it, and over a value taken for a flag.
+            &["fk", "--joints=1,2", "-h"],
+            &["jog", "--from", "--help"],
+        ] {
+            assert!(
+                matches!(parse_words(words), Err(Early::Print(text)) if text.contains("Usage: rm501")),
+                "{words:?}"
+            );
+        }
+        assert_eq!(
+            parse_words(&["--version"]),
+            Err(Early::Print(format!(
+                "rm501 {}\n",
+                env!("CARGO_PKG_VERSION")
+            )))
+        );
     }
 
     #[test]
@@ -726,28 +840,50 @@ mod tests {
             " 0.000000E+00  0.000000E+00  1.000000E+00  3.717649E+02\n-4.371139E-08 -1.000000E+00  0.000000E+00  0.000000E+00\n 1.000000E+00 -4.371139E-08  0.000000E+00  2.500000E+02\n",
             // Commas and semicolons, and the 4×4 form with its bottom row.
             "0,0,1,371.7649; -4.371139e-8,-1,0,0; 1,-4.371139e-8,0,250; 0,0,0,1",
+            // The whole output of `rm501 fk`.
+            "{\"joints_deg\":[0,0,0,0,0],\"frame\":[[0,0,1,371.7649],[-4.371139e-8,-1,0,0],[1,-4.371139e-8,0,250]]}",
         ] {
             assert_eq!(parse_frame(text), Ok(expected), "{text:?}");
         }
+        // A value starting with '-' after `--frame VALUE`.
+        let words = [
+            "ik",
+            "--frame",
+            "-4.371139e-8 -1 0 0  0 0 1 371.7649  1 0 0 250",
+        ];
+        assert!(
+            matches!(parse_words(&words), Ok(Command::Ik(_))),
+            "{words:?}"
+        );
         assert_eq!(
             parse_frame("1 2 3"),
-            Err(UsageError::FrameCount { found: 3 })
+            Err(ValueError::FrameCount { found: 3 })
         );
         assert_eq!(
             parse_frame("0 0 1 595 0 -1 0 0 1 0 0 x"),
-            Err(UsageError::NotANumber {
-                flag: "frame",
-                index: 12,
+            Err(ValueError::NotANumber {
+                index: Some(12),
                 text: "x".into()
             })
         );
         assert!(matches!(
             parse_frame("0 0 1 595 0 -1 0 0 1 0 0 250 0 0 1 1"),
-            Err(UsageError::FrameShape { .. })
+            Err(ValueError::FrameShape { .. })
         ));
         assert!(matches!(
             parse_frame("0 0 1 595 0 -1 0 0 1 0 0 NaN"),
-            Err(UsageError::NotFinite { index: 12, .. })
+            Err(ValueError::NotFinite {
+                index: Some(12),
+                ..
+            })
+        ));
+        assert!(matches!(
+            parse_frame("[[0,0,1,1e7],[0,-1,0,0],[1,0,0,250]]"),
+            Err(ValueError::OutOfRange { .. })
+        ));
+        assert!(matches!(
+            parse_frame("[[0,0,1,595],[0,-1,0,0]"),
+            Err(ValueError::FrameJson { .. })
         ));
     }
 }

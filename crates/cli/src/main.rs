@@ -1,13 +1,14 @@
 //! `rm501`: the command-line twin of the teachbox — forward kinematics, inverse kinematics and one
 //! Δ-corrected XYZ jog, as JSON on stdout (the reference is docs/CLI.md).
 //!
-//! Exit status: 0 success, 1 a refused request (`{"error": …}` on stdout, the message on stderr),
-//! 2 bad usage (the message on stderr). Degrees and millimetres at this edge, radians inside.
-
+//! Exit status: 0 success, 1 a refused request (`{"error": …, "refusal": …}` on stdout, the
+//! message on stderr), 2 bad usage (clap's message on stderr, naming the flag), 3 an internal
+//! failure (a bug: the message on stderr). Degrees and millimetres at this edge, radians inside.
+//! The command line and its help are declared in `args` (clap).
 
 mod args;
 
-use args::{Common, Invocation, Request, Subcommand, UsageError};
+use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs};
 use rm501_teachbox::correction::{CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
     Elbow, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward, frame_rows,
@@ -20,115 +21,36 @@ use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
 
-const MAIN_HELP: &str = "\
-rm501 — RM-501 kinematics and the Δ-corrected XYZ jog, as JSON
-
-Usage:
-  rm501 fk  --joints=θ1,θ2,θ3,θ4,θ5 [--tool-mm=D] [--pretty]
-  rm501 ik  --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
-  rm501 ik  --frame='nx ox ax px  ny oy ay py  nz oz az pz' …   (12 numbers, row by row)
-  rm501 jog --from=θ1,…,θ5 --axis=x|y|z --delta-mm=D [--tool-mm=D] [--pretty]
-  rm501 --help | rm501 <subcommand> --help | rm501 --version
-
-Angles in degrees (θ2 elevation of the upper arm, θ3 elbow, θ4 pitch, all \"positive up\"),
-lengths in millimetres. Flags take --name=value or --name value.
-Exit status: 0 ok, 1 refused (JSON {\"error\": …} on stdout, message on stderr), 2 bad usage.
-";
-
-const FK_HELP: &str = "\
-rm501 fk — forward kinematics (Vorwärtsrechnung)
-
-Usage: rm501 fk --joints=θ1,θ2,θ3,θ4,θ5 [--tool-mm=D] [--pretty]
-
-  --joints    five joint angles in degrees
-  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
-  --pretty    indented JSON
-
-Prints {\"joints_deg\":[…], \"frame\":[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]],
-        \"tool_mm\":…, \"within_limits\":bool, \"violation\":null|\"…\"}
-Example: rm501 fk --joints=0,0,0,0,0   → p = (595, 0, 250), a = (1, 0, 0)
-";
-
-const IK_HELP: &str = "\
-rm501 ik — inverse kinematics (Rückwärtsrechnung)
-
-Usage: rm501 ik --frame='[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]' [--current=θ1,…,θ5] [--tool-mm=D] [--pretty]
-
-  --frame     the 3×4 frame as `rm501 fk` prints it (a 4×4 with bottom row [0,0,0,1], or the
-              whole JSON output of `rm501 fk`, is accepted too); or 12 plain numbers row by row,
-              separated by spaces, commas or semicolons. Numbers may be in Ada's FLOAT'Image
-              exponent form, e.g. ' 3.717649E+02' or -4.371139E-08
-  --current   current joints (degrees): orders the solutions nearest first, keeps θ1 for a
-              reduction solution; it never changes the kind
-  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
-  --pretty    indented JSON
-
-Prints {\"kind\":\"none\"|\"one\"|\"two\"|\"reduction\", \"kind_task\":\"KEINE_LOESUNG\"|\"EINE_LOESUNG\"|
-        \"ZWEI_LOESUNGEN\"|\"REDUKTIONSLUESUNG\", \"solutions_deg\":[[…],…], \"within_limits\":[bool,…],
-        \"settled\":[bool,…], \"reason\":null|\"…\", \"branches\":[…], \"elbows\":[…], \"violations\":[…],
-        \"position_error_mm\":[…], \"rotation_error\":[…], \"projection\":{…}, \"tool_mm\":…}
-All geometric solutions are listed, in-limit first; `kind` counts the in-limit ones
-(REDUKTIONSLUESUNG is the task's spelling of REDUKTIONSLÖSUNG).
-position_error_mm / rotation_error: how far the FK of each solution is from the frame given.
-An unreachable or out-of-limit pose is kind \"none\" with exit 0 and the reason.
-Frames are taken to 7 significant digits (relative precision 1e-6, as Ada's FLOAT prints them):
-the nearest valid 5-axis frame is solved and `projection` says how far the input was from it.
-A frame clearly off (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.
-";
-
-const JOG_HELP: &str = "\
-rm501 jog — one XYZ jog with the Δ correction (Orientierungsanpassung)
-
-Usage: rm501 jog --from=θ1,…,θ5 --axis=x|y|z --delta-mm=D [--tool-mm=D] [--pretty]
-
-  --from      start joints in degrees (must be within the joint ranges)
-  --axis      base-frame axis to move the TCP along
-  --delta-mm  signed step in millimetres, |D| ≤ 10000
-  --tool-mm   wrist-pitch axis → TCP length, 0 < D ≤ 1000 (default 215)
-  --pretty    indented JSON
-
-Prints α, α', the literal Δ and the applied Δ (degrees; null where undefined), the case
-(normal | antiparallel | tool_vertical | on_axis), the frames S, [RS | p_new] and S', the joint
-target, and the synchronous move's duration_secs and leading_joint (null for a zero move).
-Refused (exit 1): unreachable, blocked by a joint limit, or a start outside the joint ranges.
-";
-
 fn main() -> ExitCode {
-    match args::parse(std::env::args_os().skip(1)) {
-        Ok(Invocation::Help(topic)) => {
-            let text = match topic {
-                None => MAIN_HELP,
-                Some(Subcommand::Fk) => FK_HELP,
-                Some(Subcommand::Ik) => IK_HELP,
-                Some(Subcommand::Jog) => JOG_HELP,
-            };
+    match args::parse(std::env::args_os()) {
+        Ok(command) => run(&command),
+        Err(Early::Print(text)) => {
             print_stdout(text.trim_end());
             ExitCode::SUCCESS
         }
-        Ok(Invocation::Version) => {
-            print_stdout(&format!("rm501 {}", env!("CARGO_PKG_VERSION")));
-            ExitCode::SUCCESS
+        Err(Early::Usage(text)) => {
+            // clap's message starts with "error:"; the prefix names the tool as refusals do.
+            print_stderr(&format!("rm501: {}", text.trim_end()));
+            ExitCode::from(2)
         }
-        Ok(Invocation::Run(request)) => run(&request),
-        Err(error) => usage_failure(&error),
     }
 }
 
 /// Runs one subcommand and prints its JSON (or its refusal).
-fn run(request: &Request) -> ExitCode {
-    match request {
-        Request::Fk { joints_deg, common } => emit(fk(joints_deg, common), common.pretty),
-        Request::Ik {
-            frame_rows,
-            current_deg,
+fn run(command: &Command) -> ExitCode {
+    match command {
+        Command::Fk(FkArgs { joints, common }) => emit(fk(joints, common), common.pretty),
+        Command::Ik(IkArgs {
+            frame,
+            current,
             common,
-        } => emit(ik(frame_rows, current_deg.as_ref(), common), common.pretty),
-        Request::Jog {
-            from_deg,
+        }) => emit(ik(frame, current.as_ref(), common), common.pretty),
+        Command::Jog(JogArgs {
+            from,
             axis,
             delta_mm,
             common,
-        } => emit(jog(from_deg, *axis, *delta_mm, common), common.pretty),
+        }) => emit(jog(from, *axis, *delta_mm, common), common.pretty),
     }
 }
 
@@ -188,19 +110,6 @@ fn to_json<T: Serialize>(value: &T, pretty: bool) -> Result<String, String> {
 fn internal_failure(message: &str) -> ExitCode {
     print_stderr(&format!("rm501: internal error: {message}"));
     ExitCode::from(3)
-}
-
-fn usage_failure(error: &UsageError) -> ExitCode {
-    // Point at the subcommand's help when the command line named one.
-    let subcommand = std::env::args_os()
-        .nth(1)
-        .and_then(|a| a.to_str().and_then(Subcommand::from_name));
-    let hint = match subcommand {
-        Some(s) => format!("Run 'rm501 {} --help' for usage.", s.name()),
-        None => "Run 'rm501 --help' for usage.".to_owned(),
-    };
-    print_stderr(&format!("rm501: error: {error}\n{hint}"));
-    ExitCode::from(2)
 }
 
 /// Writes a line to stdout; a closed pipe (`rm501 … | head -c0`) is not a panic.

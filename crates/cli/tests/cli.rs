@@ -1,5 +1,5 @@
 //! Process tests of the `rm501` command-line twin: the built binary is run, its stdout parsed as
-//! JSON, its exit status checked (0 ok, 1 refused, 2 bad usage) and its numbers compared with the
+//! JSON, its exit status checked (0 ok, 1 refused, 2 bad usage; 3, an internal failure, never) and its numbers compared with the
 //! reference figures (docs/ROBOT.md §§2, 4, 5 as copied into docs/CLI.md).
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -78,7 +78,8 @@ fn refused(args: &[&str]) -> String {
     message.to_owned()
 }
 
-/// Runs `args`, expects bad usage: exit 2, nothing on stdout, every needle in stderr.
+/// Runs `args`, expects bad usage: exit 2, nothing on stdout, `rm501: error: ` and every needle
+/// in stderr.
 #[track_caller]
 fn usage_error(args: &[&str], needles: &[&str]) {
     let r = run(args);
@@ -91,6 +92,11 @@ fn usage_error(args: &[&str], needles: &[&str]) {
         r.stdout.is_empty(),
         "rm501 {args:?}: stdout should be empty, got {}",
         r.stdout
+    );
+    assert!(
+        r.stderr.starts_with("rm501: error: "),
+        "rm501 {args:?}: stderr should start with 'rm501: error: ', got {:?}",
+        r.stderr
     );
     for needle in needles {
         assert!(
@@ -755,11 +761,28 @@ fn ik_refuses_invalid_frames() {
 fn usage_errors_exit_2_and_name_the_flag() {
     let good_frame = "--frame=[[0,0,1,595],[0,-1,0,0],[1,0,0,250]]";
     let cases: &[(&[&str], &[&str])] = &[
-        (&[], &["no subcommand"]),
-        (&["frobnicate"], &["unknown subcommand", "frobnicate"]),
-        (&["--frobnicate"], &["--frobnicate"]),
-        (&["fk"], &["missing", "--joints"]),
-        (&["fk", "--joints"], &["--joints", "missing value"]),
+        (&[], &["requires a subcommand", "fk, ik, jog"]),
+        (
+            &["frobnicate"],
+            &["unrecognized subcommand", "'frobnicate'"],
+        ),
+        (
+            &["--frobnicate"],
+            &["unexpected argument", "'--frobnicate'"],
+        ),
+        (
+            &["fk"],
+            &["required arguments were not provided", "--joints"],
+        ),
+        (&["fk", "--joints"], &["'--joints", "a value is required"]),
+        (
+            &["fk", "--joints", "--tool-mm=5"],
+            &["'--joints", "'--tool-mm=5'", "missing value"],
+        ),
+        (
+            &["fk", "--joints", "--pretty"],
+            &["'--joints", "'--pretty'", "missing value"],
+        ),
         (
             &["fk", "--joints=1,2,3"],
             &["--joints", "expected 5", "got 3"],
@@ -789,17 +812,24 @@ fn usage_errors_exit_2_and_name_the_flag() {
         ),
         (
             &["fk", "--joints=0,0,0,0,0", "--bogus=1"],
-            &["unknown flag", "--bogus"],
+            &["unexpected argument", "'--bogus'"],
         ),
         (
             &["fk", "--joints=0,0,0,0,0", "--frame=[]"],
-            &["unknown flag", "--frame"],
+            &["unexpected argument", "'--frame'"],
         ),
         (
             &["fk", "--joints=0,0,0,0,0", "--joints=0,0,0,0,0"],
-            &["--joints", "more than once"],
+            &["'--joints", "cannot be used multiple times"],
         ),
-        (&["fk", "0,0,0,0,0"], &["unexpected argument"]),
+        (
+            &["fk", "--joints=0,0,0,0,0", "--pretty", "--pretty"],
+            &["'--pretty'", "cannot be used multiple times"],
+        ),
+        (
+            &["fk", "0,0,0,0,0"],
+            &["unexpected argument", "'0,0,0,0,0'"],
+        ),
         (
             &["fk", "--joints=0,0,0,0,0", "--tool-mm=0"],
             &["--tool-mm", "out of range"],
@@ -822,9 +852,12 @@ fn usage_errors_exit_2_and_name_the_flag() {
         ),
         (
             &["fk", "--joints=0,0,0,0,0", "--pretty=yes"],
-            &["--pretty", "no value"],
+            &["'--pretty'", "unexpected value 'yes'"],
         ),
-        (&["ik"], &["missing", "--frame"]),
+        (
+            &["ik"],
+            &["required arguments were not provided", "--frame"],
+        ),
         (
             &["ik", "--frame=[[0,0,1,595],[0,-1,0,0]"],
             &["--frame", "JSON"],
@@ -864,13 +897,16 @@ fn usage_errors_exit_2_and_name_the_flag() {
         ),
         (
             &["jog", "--from=0,60,-60,-60,15", "--axis=x"],
-            &["missing", "--delta-mm"],
+            &["required arguments were not provided", "--delta-mm"],
         ),
         (
             &["jog", "--from=0,60,-60,-60,15", "--delta-mm=1"],
-            &["missing", "--axis"],
+            &["required arguments were not provided", "--axis"],
         ),
-        (&["jog", "--axis=x", "--delta-mm=1"], &["missing", "--from"]),
+        (
+            &["jog", "--axis=x", "--delta-mm=1"],
+            &["required arguments were not provided", "--from"],
+        ),
         (
             &[
                 "jog",
@@ -901,7 +937,7 @@ fn usage_errors_exit_2_and_name_the_flag() {
                 "--delta-mm=1",
                 "--joints=0,0,0,0,0",
             ],
-            &["unknown flag", "--joints"],
+            &["unexpected argument", "'--joints'"],
         ),
     ];
     for (args, needles) in cases {
@@ -923,6 +959,8 @@ fn help_and_version() {
             &["rm501 jog", "--from", "--axis", "--delta-mm"],
         ),
         (&["help", "jog"], &["rm501 jog"]),
+        (&["fk", "--joints", "--help"], &["rm501 fk"]),
+        (&["help", "help"], &["Usage"]),
         (&["--version"], &["rm501", env!("CARGO_PKG_VERSION")]),
         (&["-V"], &[env!("CARGO_PKG_VERSION")]),
     ];
@@ -938,6 +976,93 @@ fn help_and_version() {
                 r.stdout.contains(needle),
                 "rm501 {args:?}: stdout lacks {needle:?}: {}",
                 r.stdout
+            );
+        }
+    }
+}
+
+/// The help is clap's, generated from one declaration: `-h`, `--help` and `rm501 help <sub>` print
+/// the same text, which tells units, conventions, what each subcommand prints and the exit
+/// statuses, in lines of at most 100 characters.
+#[test]
+fn help_texts_agree_and_explain() {
+    let main = run(&["--help"]).stdout;
+    for (args, same) in [
+        (&["-h"][..], &["--help"][..]),
+        (&["help"], &["--help"]),
+        (&["fk", "-h"], &["fk", "--help"]),
+        (&["help", "fk"], &["fk", "--help"]),
+        (&["ik", "-h"], &["ik", "--help"]),
+        (&["help", "ik"], &["ik", "--help"]),
+        (&["jog", "-h"], &["jog", "--help"]),
+        (&["help", "jog"], &["jog", "--help"]),
+    ] {
+        assert_eq!(
+            run(args).stdout,
+            run(same).stdout,
+            "rm501 {args:?} vs {same:?}"
+        );
+    }
+    for needle in [
+        "degrees",
+        "millimetres",
+        "positive up",
+        "--name=value or --name value",
+        "0  success",
+        "1  refused",
+        "2  bad usage",
+        "3  internal failure",
+    ] {
+        assert!(
+            main.contains(needle),
+            "rm501 --help lacks {needle:?}: {main}"
+        );
+    }
+    let cases: &[(&str, &[&str])] = &[
+        (
+            "fk",
+            &[
+                "--joints",
+                "--tool-mm",
+                "--pretty",
+                "\"within_limits\"",
+                "1000",
+            ],
+        ),
+        (
+            "ik",
+            &[
+                "--frame",
+                "--current",
+                "FLOAT'Image",
+                "\"kind_task\"",
+                "exit 1",
+            ],
+        ),
+        (
+            "jog",
+            &["--from", "--axis", "--delta-mm", "10000", "duration_secs"],
+        ),
+    ];
+    for (subcommand, needles) in cases {
+        let help = run(&[subcommand, "--help"]).stdout;
+        for needle in *needles {
+            assert!(
+                help.contains(needle),
+                "rm501 {subcommand} --help lacks {needle:?}: {help}"
+            );
+        }
+    }
+    for args in [
+        &["--help"][..],
+        &["fk", "--help"],
+        &["ik", "--help"],
+        &["jog", "--help"],
+    ] {
+        for line in run(args).stdout.lines() {
+            assert!(
+                line.chars().count() <= 100 && line == line.trim_end(),
+                "rm501 {args:?}: line too long or with trailing spaces: {line:?}"
             );
         }
     }
@@ -987,6 +1112,20 @@ fn hostile_inputs_never_panic() {
             "--tool-mm=1e-300",
         ],
         &["ik", "--frame=\u{feff}[]"],
+        // Odd words for the command-line parser.
+        &["--"],
+        &["-"],
+        &[""],
+        &["fk", ""],
+        &["fk", "--"],
+        &["fk", "--", "--joints=0,0,0,0,0"],
+        &["fk", "--joints=0,0,0,0,0", "--"],
+        &["fk", "---joints=0,0,0,0,0"],
+        &["fk", "--=0"],
+        &["fk", "-j", "0,0,0,0,0"],
+        &["fk", "--joints", "-"],
+        &["fk", "--joints", "--"],
+        &["help", "frobnicate"],
     ];
     for args in cases {
         let r = run(args);
@@ -1019,7 +1158,7 @@ fn non_unicode_argument_is_a_usage_error() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("UTF-8") && !stderr.contains("panicked"),
+        stderr.contains("UTF-8") && stderr.contains("--joints") && !stderr.contains("panicked"),
         "{stderr}"
     );
 }
@@ -1731,7 +1870,8 @@ fn frame_in_ada_exponent_form() {
     );
 }
 
-/// Every `$ rm501 …` example in docs/CLI.md prints what the page shows (numbers to rounding).
+/// Every `$ rm501 …` example in docs/CLI.md prints what the page shows (numbers to rounding; the
+/// help texts, `$ rm501 … --help`, letter for letter and never abridged).
 /// `RM501_BLESS_DOCS=1 cargo test --test cli docs_cli` rewrites the examples that differ with the
 /// binary's output (abridged ones, with `,…,`, must be edited by hand).
 #[test]
@@ -1789,8 +1929,14 @@ fn docs_cli_examples_match_the_binary() {
         } else {
             stdout.trim_end()
         };
-        let abridged = abridged_pieces(&expected).len() > 1;
-        if matches_abridged(&expected, actual) {
+        let help = command.ends_with(" --help");
+        let abridged = !help && abridged_pieces(&expected).len() > 1;
+        let matches = if help {
+            expected.trim_end() == actual
+        } else {
+            matches_abridged(&expected, actual)
+        };
+        if matches {
             rewritten.extend(lines[start..i].iter().map(|l| (*l).to_owned()));
         } else if bless && !abridged {
             rewritten.extend(actual.lines().map(str::to_owned));
@@ -1815,6 +1961,17 @@ fn docs_cli_examples_match_the_binary() {
         examples >= 10,
         "only {examples} examples found in docs/CLI.md"
     );
+    for help in [
+        "$ rm501 --help",
+        "$ rm501 fk --help",
+        "$ rm501 ik --help",
+        "$ rm501 jog --help",
+    ] {
+        assert!(
+            lines.contains(&help),
+            "docs/CLI.md shows no `{help}` (add the line in a ```sh block and bless)"
+        );
+    }
 }
 
 /// A piece of an example's text: a number, or one other character.
