@@ -145,12 +145,18 @@ fn corpus() -> Vec<Vec<String>> {
     }
     calls.push(vec![
         "ik".into(),
-        format!("--frame={}", fk_frame(&[0.0, 60.0, -60.0, -60.0, -175.0], None)),
+        format!(
+            "--frame={}",
+            fk_frame(&[0.0, 60.0, -60.0, -60.0, -175.0], None)
+        ),
         "--current=0,60,-60,-60,5.1".into(),
     ]);
     calls.push(vec![
         "ik".into(),
-        format!("--frame={}", fk_frame(&[0.0, 60.0, -60.0, -60.0, 15.0], Some(120.0))),
+        format!(
+            "--frame={}",
+            fk_frame(&[0.0, 60.0, -60.0, -60.0, 15.0], Some(120.0))
+        ),
         "--tool-mm=120".into(),
     ]);
     calls.push(s(&[
@@ -162,7 +168,10 @@ fn corpus() -> Vec<Vec<String>> {
     calls.push(s(&["ik", "--frame=[[0,0,1,500],[0,-1,0,100],[1,0,0,250]]"]));
     calls.push(s(&["ik", "--frame=[[1,0,0,500],[0,1,0,0],[0,0,1,250]]"]));
     calls.push(s(&["ik", "--frame=[[0,0,1,595],[0,-1,0,0],[1,0,0.1,250]]"]));
-    calls.push(s(&["ik", "--frame=[[0,0,1,0],[0,-1,0,1e-7],[1,0,0,839.2176]]"]));
+    calls.push(s(&[
+        "ik",
+        "--frame=[[0,0,1,0],[0,-1,0,1e-7],[1,0,0,839.2176]]",
+    ]));
     calls.push(s(&[
         "ik",
         "--frame= 0.000000E+00  0.000000E+00  1.000000E+00  5.950000E+02 -0.000000E+00 -1.000000E+00  0.000000E+00  0.000000E+00  1.000000E+00 -0.000000E+00  0.000000E+00  2.500000E+02",
@@ -237,14 +246,34 @@ fn corpus() -> Vec<Vec<String>> {
         &["ik", "--frame=[[1,2],[3]]"],
         &["ik", "--frame=[[0,0,1,595],[0,-1,0,0]"],
         &["ik", "--frame=1 2 3"],
-        &["ik", "--frame=[[0,0,1,595],[0,-1,0,0],[1,0,0,250]]", "--current=1,2"],
+        &[
+            "ik",
+            "--frame=[[0,0,1,595],[0,-1,0,0],[1,0,0,250]]",
+            "--current=1,2",
+        ],
         &["jog", "--from=0,60,-60,-60,15", "--axis=w", "--delta-mm=1"],
         &["jog", "--from=0,60,-60,-60,15", "--axis=y"],
         &["jog", "--from=0,60,-60,-60,15", "--delta-mm=1"],
         &["jog", "--axis=y", "--delta-mm=1"],
-        &["jog", "--from=0,60,-60,-60,15", "--axis=y", "--delta-mm=20000"],
-        &["jog", "--from=0,60,-60,-60,15", "--axis=y", "--delta-mm=abc"],
-        &["jog", "--from=0,60,-60,-60,15", "--axis=y", "--delta-mm=1", "extra"],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=y",
+            "--delta-mm=20000",
+        ],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=y",
+            "--delta-mm=abc",
+        ],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=y",
+            "--delta-mm=1",
+            "extra",
+        ],
         &["move"],
         &[],
     ] {
@@ -332,7 +361,10 @@ fn cli_behaviour_matches_the_record() {
     );
     let mut failures = Vec::new();
     for (rec, (obs, args)) in recorded.iter().zip(observed.iter().zip(&calls)) {
-        assert_eq!(rec["args"], obs["args"], "the corpus changed: record it again");
+        assert_eq!(
+            rec["args"], obs["args"],
+            "the corpus changed: record it again"
+        );
         let json_of = |entry: &Value| {
             let mut entry = entry.clone();
             if let Some(text) = entry["stdout"].as_str() {

@@ -1,22 +1,25 @@
 //! Golden-image tests of the 3D renderer (native, wgpu Vulkan backend: lavapipe on CPU).
 //!
-//! Fixed poses are rendered offscreen at 256×192 and compared with `tests/golden/*.png`
+//! Real teachbox snapshots (home, a Δ-corrected jog in mid-move, mapped by
+//! `rm501_render::scene_input` as the page maps them) and fixed poses are rendered offscreen at 256×192 and compared with `tests/golden/*.png`
 //! (mean absolute difference per channel < [`MAX_MEAN_ABS_DIFF`], fewer than
 //! [`MAX_OUTLIER_FRACTION`] of the pixels off by more than [`OUTLIER_THRESHOLD`]). Regenerate
-//! with `RM501_UPDATE_GOLDEN=1 cargo test --features render --test golden`; on a mismatch the
+//! with `RM501_UPDATE_GOLDEN=1 cargo test -p rm501-render --test golden`; on a mismatch the
 //! actual frame is written next to the golden as `*.actual.png`. Pixel properties that a
 //! broken scene cannot pass sit beside the comparisons. No adapter → the tests fail.
 #![cfg(not(target_arch = "wasm32"))]
 
 #[path = "support/pixels.rs"]
 mod pixels;
-use glam::{DAffine3, DMat3, DVec2, DVec3};
+use glam::DVec3;
 use pixels::window;
-use rm501_teachbox::kinematics::{Geometry, JointLimits, Joints, forward, inverse, link_frames};
 use rm501_render::{
-    CorrectionOverlay, OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
-    render_offscreen_rgba,
+    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
+    render_offscreen_rgba, scene_input,
 };
+use rm501_teachbox::correction::Axis;
+use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
+use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -106,52 +109,45 @@ fn joints(deg: [f64; 5]) -> Joints {
     Joints::from_deg(deg).expect("finite test angles")
 }
 
+/// The pendant as it opens: a real teachbox snapshot at home, mapped as the page maps it.
 fn home() -> SceneInput {
-    SceneInput::new(Geometry::default(), joints([0.0, 60.0, -60.0, -60.0, 0.0]))
+    scene_input(&Teachbox::default().snapshot())
 }
 
-/// A +y XYZ jog with the Δ correction (docs/ROBOT.md §5), computed here from FK/IK so the test
-/// does not depend on the teachbox: the robot is 60 % along the joint-interpolated move, the
-/// ghost is at the target, the path is curved, the straight line and the overlay are drawn.
+/// A +y XYZ jog with the Δ correction (docs/ROBOT.md §5) on a real teachbox, drawn from its
+/// snapshot as the page draws it: from θ = (−20, 60, −60, −60, 15)° 100 mm in +y, 60 % of the
+/// way through the joint-interpolated move — the ghost at the target, the curved TCP path, the
+/// straight start → target line and the Δ overlay.
 fn jog_scene() -> SceneInput {
-    let geometry = Geometry::default();
-    let start = joints([-20.0, 60.0, -60.0, -60.0, 15.0]);
-    let start_pose = forward(&geometry, &start);
-    let p_new = start_pose.translation + DVec3::new(0.0, 200.0, 0.0);
-    let a = start_pose.matrix3.z_axis;
-    let delta_rad = p_new.y.atan2(p_new.x) - a.y.atan2(a.x);
-    let target_pose = DAffine3 {
-        matrix3: DMat3::from_rotation_z(delta_rad) * start_pose.matrix3,
-        translation: p_new,
-    };
-    let ik = inverse(
-        &geometry,
-        &JointLimits::default(),
-        &target_pose,
-        Some(&start),
-    )
-    .expect("valid frame");
-    let target = ik.best().expect("the jog target is reachable").joints;
-    let lerp = |s: f64| {
-        let (from, to) = (start.rad(), target.rad());
-        Joints::from_rad(std::array::from_fn(|i| from[i] + (to[i] - from[i]) * s)).expect("finite")
-    };
-    let a0 = DVec2::new(a.x, a.y);
-    SceneInput {
-        geometry,
-        joints: lerp(0.6),
-        ghost_joints: Some(target),
-        correction: Some(CorrectionOverlay {
-            p0_new_mm: p_new.truncate(),
-            a0_uncorrected: a0,
-            a0_corrected: DVec2::from_angle(delta_rad).rotate(a0),
-            delta_rad,
-        }),
-        tcp_path_mm: (0..=40)
-            .map(|k| forward(&geometry, &lerp(f64::from(k) / 40.0)).translation)
-            .collect(),
-        straight_line_mm: Some((start_pose.translation, p_new)),
+    let mut teachbox = Teachbox::default();
+    let commands = [
+        Command::MoveToDeg([-20.0, 60.0, -60.0, -60.0, 15.0]),
+        Command::SetMode(Mode::Xyz),
+        Command::SetStep(100.0),
+    ];
+    for command in commands {
+        teachbox.handle(command).expect("accepted");
+        for _ in 0..1000 {
+            teachbox.step(0.01);
+        }
     }
+    teachbox
+        .handle(Command::Jog {
+            key: JogKey::Axis(Axis::Y),
+            sign: 1.0,
+        })
+        .expect("the jog is reachable");
+    let duration_secs = teachbox
+        .snapshot()
+        .motion
+        .expect("a move runs")
+        .planned
+        .plan
+        .duration_secs();
+    teachbox.step(0.6 * duration_secs);
+    let snapshot = teachbox.snapshot();
+    assert!(snapshot.moving, "still on its way");
+    scene_input(&snapshot)
 }
 
 fn perspective() -> OrbitCamera {
