@@ -3,7 +3,8 @@
 //!
 //! 1. native — `cargo test --workspace` (unit, integration, doc tests; the renderer's golden
 //!    images through lavapipe);
-//! 2. wasm — the `wasm_bindgen_test`s of `rm501-teachbox` and `rm501-web` (feature `webgl`) in
+//! 2. wasm — the `wasm_bindgen_test`s of `rm501-teachbox`, `rm501-render` and `rm501-web`
+//!    (feature `webgl`) in
 //!    headless Chromium (wasm-bindgen-test-runner + chromedriver, flags in `webdriver.json`);
 //! 3. e2e — `dist/` served on 127.0.0.1, then `tests/e2e/smoke.mjs` and every
 //!    `tests/e2e/*.test.mjs` with node (playwright-core driving the system Chromium);
@@ -196,9 +197,11 @@ fn native() -> (Tally, Vec<String>) {
 
 /// `cargo` arguments of the wasm32 packages with tests, and the feature that adds wgpu's WebGL2
 /// backend to them.
-const WASM_PACKAGE_ARGS: [&str; 6] = [
+const WASM_PACKAGE_ARGS: [&str; 8] = [
     "--package",
     "rm501-teachbox",
+    "--package",
+    "rm501-render",
     "--package",
     "rm501-web",
     "--features",
@@ -230,9 +233,9 @@ fn lint() -> (Tally, Vec<String>) {
             process::run(
                 crate::cargo()
                     .args(["clippy", "--target", WASM_TARGET])
-                    .args(["--package", "rm501-render"])
                     .args(WASM_PACKAGE_ARGS)
-                    .args(["--all-targets", "--", "-D", "warnings"]),
+                    // Not the benches: criterion is native-only (`cargo xtask bench`).
+                    .args(["--lib", "--tests", "--", "-D", "warnings"]),
             )
         }),
         ("types (tsc)", types),
