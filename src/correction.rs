@@ -27,13 +27,13 @@ pub const TIE_TOL_RAD: f64 = 1e-9;
 /// n_x, o_x, a_x, n_y, o_y, a_y.
 pub const CHANGED_ELEMENTS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)];
 
-/// A base-frame (BKS) axis to jog along.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Axis {
-    X,
-    Y,
-    Z,
+crate::named_enum! {
+    /// A base-frame (BKS) axis to jog along.
+    pub enum Axis {
+        X = "x",
+        Y = "y",
+        Z = "z",
+    }
 }
 
 impl Axis {
@@ -45,42 +45,22 @@ impl Axis {
             Self::Z => DVec3::Z,
         }
     }
-
-    /// "x", "y" or "z".
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::X => "x",
-            Self::Y => "y",
-            Self::Z => "z",
-        }
-    }
 }
 
-/// Which rule decided Δ (precedence: tool vertical, on axis, antiparallel, normal).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CorrectionCase {
-    /// Δ = α − α' wrapped into (−90°, 90°]: the literal formula.
-    Normal,
-    /// The tool points back towards the waist axis: the literal Δ exceeds 90° in size, the applied
-    /// Δ is taken modulo π (otherwise the wrist would flip by 180°).
-    Antiparallel,
-    /// a⁰ ≈ 0: α' is undefined (ATAN2_ERROR); no correction is needed, Δ = 0, and θ5 absorbs the
-    /// waist turn so the orientation stays exactly.
-    ToolVertical,
-    /// p⁰_new ≈ 0: α is undefined and the 5-axis condition holds trivially; Δ = 0, θ1 comes from a⁰.
-    OnAxis,
-}
-
-impl CorrectionCase {
-    /// The CLI/JS name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Normal => "normal",
-            Self::Antiparallel => "antiparallel",
-            Self::ToolVertical => "tool_vertical",
-            Self::OnAxis => "on_axis",
-        }
+crate::named_enum! {
+    /// Which rule decided Δ (precedence: tool vertical, on axis, antiparallel, normal).
+    pub enum CorrectionCase {
+        /// Δ = α − α' wrapped into (−90°, 90°]: the literal formula.
+        Normal = "normal",
+        /// The tool points back towards the waist axis: the literal Δ exceeds 90° in size, the
+        /// applied Δ is taken modulo π (otherwise the wrist would flip by 180°).
+        Antiparallel = "antiparallel",
+        /// a⁰ ≈ 0: α' is undefined (ATAN2_ERROR); no correction is needed, Δ = 0, and θ5 absorbs
+        /// the waist turn so the orientation stays exactly.
+        ToolVertical = "tool_vertical",
+        /// p⁰_new ≈ 0: α is undefined and the 5-axis condition holds trivially; Δ = 0, θ1 comes
+        /// from a⁰.
+        OnAxis = "on_axis",
     }
 }
 
@@ -128,7 +108,7 @@ impl Correction {
             alpha_prime_deg: self.alpha_prime_rad.map(degrees),
             delta_literal_deg: self.delta_literal_rad.map(degrees),
             delta_deg: degrees(self.delta_rad),
-            case: self.case.name(),
+            case: self.case,
             p0_new_mm: self.p0_new_mm.to_array(),
             a0_uncorrected: self.a0_uncorrected.to_array(),
             a0_corrected: self.a0_corrected.to_array(),
@@ -149,7 +129,7 @@ pub struct CorrectionReport {
     pub alpha_prime_deg: Option<f64>,
     pub delta_literal_deg: Option<f64>,
     pub delta_deg: f64,
-    pub case: &'static str,
+    pub case: CorrectionCase,
     pub p0_new_mm: [f64; 2],
     pub a0_uncorrected: [f64; 2],
     pub a0_corrected: [f64; 2],

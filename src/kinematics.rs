@@ -706,24 +706,24 @@ impl Robot {
     }
 }
 
-/// Which of the two waist angles a solution uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WaistBranch {
-    /// θ1 = atan2(p_y, p_x) (or from a⁰ / the current θ1 when p⁰ ≈ 0): the arm faces the TCP.
-    Front,
-    /// θ1 + 180°: the arm leans back over the waist axis.
-    Back,
+crate::named_enum! {
+    /// Which of the two waist angles a solution uses.
+    pub enum WaistBranch {
+        /// θ1 = atan2(p_y, p_x) (or from a⁰ / the current θ1 when p⁰ ≈ 0): the arm faces the TCP.
+        Front = "front",
+        /// θ1 + 180°: the arm leans back over the waist axis.
+        Back = "back",
+    }
 }
 
-/// The sign of the elbow angle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Elbow {
-    /// θ3 ≤ 0: the only elbow the RM-501 can reach.
-    Down,
-    /// θ3 > 0: geometrically valid, outside the RM-501's elbow range.
-    Up,
+crate::named_enum! {
+    /// The sign of the elbow angle.
+    pub enum Elbow {
+        /// θ3 ≤ 0: the only elbow the RM-501 can reach.
+        Down = "down",
+        /// θ3 > 0: geometrically valid, outside the RM-501's elbow range.
+        Up = "up",
+    }
 }
 
 /// One geometric IK solution.
@@ -764,28 +764,39 @@ impl IkSolution {
     }
 }
 
-/// The solution kinds of the task's `T_RW_LOESUNGSTYP`, counting in-limit solutions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum IkKind {
-    /// `KEINE_LOESUNG`.
-    None,
-    /// `EINE_LOESUNG`.
-    One,
-    /// `ZWEI_LOESUNGEN` (one per waist branch).
-    Two,
-    /// `REDUKTIONSLOESUNG`: TCP on the waist axis with the tool vertical; θ1 is free and kept.
-    Reduction,
+crate::named_enum! {
+    /// The solution kinds of the task's `T_RW_LOESUNGSTYP`, counting in-limit solutions.
+    pub enum IkKind {
+        /// `KEINE_LOESUNG`.
+        None = "none",
+        /// `EINE_LOESUNG`.
+        One = "one",
+        /// `ZWEI_LOESUNGEN` (one per waist branch).
+        Two = "two",
+        /// `REDUKTIONSLOESUNG`: TCP on the waist axis with the tool vertical; θ1 is free and kept.
+        Reduction = "reduction",
+    }
+}
+
+crate::named_enum! {
+    /// [`IkKind`] as the task's Ada type spells it (`REDUKTIONSLUESUNG` is the task's spelling of
+    /// REDUKTIONSLÖSUNG, i.e. REDUKTIONSLOESUNG).
+    pub enum IkKindTask {
+        KeineLoesung = "KEINE_LOESUNG",
+        EineLoesung = "EINE_LOESUNG",
+        ZweiLoesungen = "ZWEI_LOESUNGEN",
+        Reduktionsloesung = "REDUKTIONSLUESUNG",
+    }
 }
 
 impl IkKind {
-    /// The CLI/JS name: "none", "one", "two", "reduction".
-    pub fn name(self) -> &'static str {
+    /// The task's name of this kind.
+    pub fn task(self) -> IkKindTask {
         match self {
-            Self::None => "none",
-            Self::One => "one",
-            Self::Two => "two",
-            Self::Reduction => "reduction",
+            Self::None => IkKindTask::KeineLoesung,
+            Self::One => IkKindTask::EineLoesung,
+            Self::Two => IkKindTask::ZweiLoesungen,
+            Self::Reduction => IkKindTask::Reduktionsloesung,
         }
     }
 }

@@ -27,6 +27,9 @@
 //! - [`teachbox`]: the pendant's state machine (commands in, snapshots out);
 //! - [`refusal`]: why a command was refused, in German and English.
 
+#[macro_use]
+mod names;
+
 pub mod correction;
 pub mod hold;
 pub mod kinematics;

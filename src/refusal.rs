@@ -10,13 +10,14 @@ use crate::kinematics::{
 use serde::Serialize;
 use std::fmt;
 
-/// The UI language (*Sprache*).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Lang {
-    #[default]
-    En,
-    De,
+crate::named_enum! {
+    /// The UI language (*Sprache*).
+    #[derive(Default)]
+    pub enum Lang {
+        #[default]
+        En = "en",
+        De = "de",
+    }
 }
 
 /// A quantity a refusal is about, named in each language.

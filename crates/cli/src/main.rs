@@ -9,10 +9,10 @@
 mod args;
 
 use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs};
-use rm501_teachbox::correction::{CorrectionReport, plan_xyz_jog};
+use rm501_teachbox::correction::{Axis, CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
-    Elbow, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward, frame_rows,
-    max_abs_difference,
+    Elbow, IkKind, IkKindTask, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward,
+    frame_rows, max_abs_difference,
 };
 use rm501_teachbox::motion::{JointMove, MotionLimits};
 use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
@@ -166,10 +166,10 @@ fn fk(joints_deg: &[f64; JOINT_COUNT], common: &Common) -> Result<FkOutput, Fail
 /// Output of `rm501 ik`. The per-solution fields are arrays in the order of `solutions_deg`.
 #[derive(Serialize)]
 struct IkOutput {
-    kind: &'static str,
+    kind: IkKind,
     /// The kind as the task's Ada type spells it: KEINE_LOESUNG, EINE_LOESUNG, ZWEI_LOESUNGEN,
     /// REDUKTIONSLUESUNG (the task's spelling of REDUKTIONSLÖSUNG).
-    kind_task: &'static str,
+    kind_task: IkKindTask,
     solutions_deg: Vec<[f64; JOINT_COUNT]>,
     within_limits: Vec<bool>,
     /// Out of range by a rounding amount only and moved onto the bound.
@@ -205,8 +205,8 @@ fn ik(
         .map(|x| forward(&robot.geometry, &x.joints))
         .collect();
     Ok(IkOutput {
-        kind: report.kind,
-        kind_task: report.kind_task,
+        kind: result.kind,
+        kind_task: result.kind.task(),
         solutions_deg: report.solutions_deg,
         within_limits: report.within_limits,
         settled: report.settled,
@@ -231,12 +231,12 @@ fn ik(
 #[derive(Serialize)]
 struct JogOutput {
     from_deg: [f64; JOINT_COUNT],
-    axis: &'static str,
+    axis: Axis,
     delta_mm: f64,
     tool_mm: f64,
     #[serde(flatten)]
     correction: CorrectionReport,
-    ik_kind: &'static str,
+    ik_kind: IkKind,
     target_deg: [f64; JOINT_COUNT],
     /// FK of the target joints: equals `frame_target` up to rounding.
     frame_reached: [[f64; 4]; 3],
@@ -269,11 +269,11 @@ fn jog(
     }
     Ok(JogOutput {
         from_deg: *from_deg,
-        axis: axis.name(),
+        axis,
         delta_mm,
         tool_mm: robot.geometry.tool_mm,
         correction: plan.correction.report(),
-        ik_kind: plan.ik.kind.name(),
+        ik_kind: plan.ik.kind,
         target_deg: plan.target.deg(),
         frame_reached: frame_rows(&reached),
         reached_position_error_mm: (reached.translation - target_frame.translation).length(),
