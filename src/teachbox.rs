@@ -16,6 +16,23 @@
 //! brakes to rest, and it brakes early enough to stop before a joint limit or the edge of the
 //! reach. A command given during a hold waits until the arm has braked, and is planned from the
 //! predicted stop.
+//!
+//! **The motion state** is one enum, `Motion`, with what waits held inside it:
+//!
+//! - `Idle { last }`: at rest, with the move or hold that ended last (for the plot);
+//! - `Moving { run, waiting }`: a planned move runs to its target;
+//! - `Holding { hold }`: a hold-to-jog runs with its key held; nothing waits (a motion command
+//!   releases the hold and waits in `Braking`);
+//! - `Braking { hold, waiting }`: a released hold brakes to rest under the joint limits (the
+//!   same key pressed again holds on: back to `Holding`, dropping what waited).
+//!
+//! `waiting` is at most one command (`Waiting::Move`, planned at once, or `Waiting::Hold`), in
+//! the one place the state has for it; a newer command replaces it, and it starts when the move
+//! or the braking ends. A hold is its own variant (the controller, its clock and its trace), not
+//! a plan; whether its key is held is the variant, not a flag. The emergency stop turns any
+//! state into `Idle`, keeping what ran as halted and dropping what waited.
+//! [`Snapshot::motion_phase`] names the state; [`Snapshot::motion`] is a view of the running or
+//! last move or hold, built from it.
 
 use crate::correction::{Axis, Correction, plan_xyz_jog};
 use crate::hold::{HOLD_PERIOD_SECS, HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep};
@@ -209,59 +226,33 @@ pub struct PlannedMove {
     pub tcp_path_mm: Vec<DVec3>,
 }
 
-/// The running (or last) move and how far it got.
+/// The running (or last) move or hold-to-jog and how far it got: the snapshot's view of the
+/// teachbox's motion state (built by [`Teachbox::snapshot`], never stored).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MoveState {
+    /// The move. A hold-to-jog has no plan: its `plan` is the zero-length move at the hold's
+    /// start, and `tcp_path_mm` is the TCP path it traced so far.
     pub planned: PlannedMove,
     pub elapsed_secs: f64,
     pub finished: bool,
     /// For a hold-to-jog (which has no plan): the joints as they went, (seconds, joints), at most
-    /// [`MAX_HOLD_PATH_POINTS`] (thinned evenly as the hold goes on).
+    /// [`MAX_HOLD_PATH_POINTS`] (thinned evenly as the hold goes on); empty for a planned move.
     pub hold_trace: Vec<(f64, Joints)>,
-    /// For a hold-to-jog: the joints now (or where it ended), whatever the trace kept.
+    /// For a hold-to-jog: the joints now (or where it ended); `None` for a planned move.
     pub hold_last: Option<Joints>,
-    /// Control periods since the last trace point, and the spacing of trace points (periods).
-    hold_periods: (usize, usize),
     /// Halted by the emergency stop at `elapsed_secs`.
     pub stopped: bool,
 }
 
 impl MoveState {
-    fn new(planned: PlannedMove, finished: bool) -> Self {
-        Self {
-            planned,
-            elapsed_secs: 0.0,
-            finished,
-            hold_trace: Vec::new(),
-            hold_last: None,
-            hold_periods: (0, HOLD_TRACE_EVERY),
-            stopped: false,
-        }
-    }
-
-    /// One control period of a hold: the time, the joints now, and (every few periods) a trace
-    /// point; at the cap, every other point is dropped and the spacing doubles.
-    fn record_hold(&mut self, dt_secs: f64, joints: Joints, tcp_mm: DVec3) {
-        self.elapsed_secs += dt_secs;
-        self.hold_last = Some(joints);
-        let (count, every) = &mut self.hold_periods;
-        *count += 1;
-        if *count < *every {
-            return;
-        }
-        *count = 0;
-        if self.hold_trace.len() >= MAX_HOLD_PATH_POINTS {
-            thin_out(&mut self.hold_trace);
-            thin_out(&mut self.planned.tcp_path_mm);
-            *every *= 2;
-        }
-        self.hold_trace.push((self.elapsed_secs, joints));
-        self.planned.tcp_path_mm.push(tcp_mm);
+    /// Whether this is a hold-to-jog (the one test for it: its origin).
+    pub fn is_hold(&self) -> bool {
+        matches!(self.planned.origin, MoveOrigin::Hold { .. })
     }
 
     /// Joint angles over time for a plot: `samples + 1` points of the plan, or a hold's trace.
     pub fn joint_samples(&self, samples: usize) -> Vec<(f64, Joints)> {
-        if !self.hold_trace.is_empty() {
+        if self.is_hold() {
             return self.hold_trace.clone();
         }
         let plan = &self.planned.plan;
@@ -277,6 +268,219 @@ impl MoveState {
                 (t, plan.sample(t))
             })
             .collect()
+    }
+}
+
+/// Where the motion state machine is (see [`Teachbox`]'s state, [`Snapshot::motion_phase`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionPhase {
+    /// At rest; nothing waits.
+    Idle,
+    /// A planned move runs; a command may wait behind it.
+    Moving,
+    /// A hold-to-jog key is held; nothing waits.
+    Holding,
+    /// A released hold-to-jog brakes to rest; a command may wait for it.
+    Braking,
+}
+
+/// A command that waits for the running motion to end: at most one, held by the state
+/// ([`Motion::Moving`] or [`Motion::Braking`]) and replaced by a newer one.
+// A planned move is some 700 bytes, a waiting hold two words; there is one per teachbox.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+enum Waiting {
+    /// A move, planned at once from where the running motion ends (re-timed when it starts).
+    Move(PlannedMove),
+    /// A hold-to-jog, started when the arm is at rest.
+    Hold { key: JogKey, sign: f64 },
+}
+
+/// A planned move and how far it got.
+#[derive(Debug, Clone, PartialEq)]
+struct PlanRun {
+    planned: PlannedMove,
+    elapsed_secs: f64,
+}
+
+impl PlanRun {
+    fn view(&self, finished: bool, stopped: bool) -> MoveState {
+        MoveState {
+            planned: self.planned.clone(),
+            elapsed_secs: self.elapsed_secs,
+            finished,
+            hold_trace: Vec::new(),
+            hold_last: None,
+            stopped,
+        }
+    }
+}
+
+/// What a hold-to-jog did: its key, where it started, and the joints and TCP as they went.
+#[derive(Debug, Clone, PartialEq)]
+struct HoldTrace {
+    key: JogKey,
+    /// +1 or −1.
+    sign: f64,
+    start: Joints,
+    /// Time of the control periods run so far, s.
+    elapsed_secs: f64,
+    /// (seconds, joints), at most [`MAX_HOLD_PATH_POINTS`]; the first is the start.
+    points: Vec<(f64, Joints)>,
+    /// The TCP at each of `points`.
+    tcp_path_mm: Vec<DVec3>,
+    /// The joints now (or where the hold ended), whatever `points` kept.
+    last: Joints,
+    /// Control periods since the last point, and the spacing of points (periods).
+    periods: (usize, usize),
+}
+
+impl HoldTrace {
+    fn new(key: JogKey, sign: f64, start: Joints, tcp_mm: DVec3) -> Self {
+        Self {
+            key,
+            sign,
+            start,
+            elapsed_secs: 0.0,
+            points: vec![(0.0, start)],
+            tcp_path_mm: vec![tcp_mm],
+            last: start,
+            periods: (0, HOLD_TRACE_EVERY),
+        }
+    }
+
+    /// One control period: the time, the joints now, and (every few periods) a point; at the
+    /// cap, every other point is dropped and the spacing doubles.
+    fn record(&mut self, dt_secs: f64, joints: Joints, tcp_mm: DVec3) {
+        self.elapsed_secs += dt_secs;
+        self.last = joints;
+        let (count, every) = &mut self.periods;
+        *count += 1;
+        if *count < *every {
+            return;
+        }
+        *count = 0;
+        if self.points.len() >= MAX_HOLD_PATH_POINTS {
+            thin_out(&mut self.points);
+            thin_out(&mut self.tcp_path_mm);
+            *every *= 2;
+        }
+        self.points.push((self.elapsed_secs, joints));
+        self.tcp_path_mm.push(tcp_mm);
+    }
+
+    fn view(&self, finished: bool, stopped: bool) -> MoveState {
+        MoveState {
+            planned: PlannedMove {
+                // Only the view has a plan (of zero length, at the start): a hold has none.
+                plan: JointMove::plan(&self.start, &self.start, &MotionLimits::default()),
+                origin: MoveOrigin::Hold {
+                    key: self.key,
+                    sign: self.sign,
+                },
+                correction: None,
+                ik: None,
+                tcp_path_mm: self.tcp_path_mm.clone(),
+            },
+            elapsed_secs: self.elapsed_secs,
+            finished,
+            hold_trace: self.points.clone(),
+            hold_last: Some(self.last),
+            stopped,
+        }
+    }
+}
+
+/// A running hold-to-jog: the controller, the simulated time owed to its control periods, and
+/// its trace.
+#[derive(Debug, Clone, PartialEq)]
+struct HoldRun {
+    /// The controller. Its `releasing` flag is not state: it is set from the [`Motion`] variant
+    /// (`Braking`) before every control period.
+    jog: HoldJog,
+    /// Simulated time owed to the control periods, s.
+    clock_secs: f64,
+    trace: HoldTrace,
+}
+
+impl HoldRun {
+    /// Whether this hold is of `key` in the direction of `sign` (±1).
+    fn is(&self, key: JogKey, sign: f64) -> bool {
+        self.jog.path == hold_path(key) && self.jog.sign == sign
+    }
+}
+
+/// The move or hold that ended last (kept for the plot and the readouts).
+// One per teachbox, like the state it is part of: boxing would save nothing worth an allocation.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+enum Finished {
+    /// A planned move: at its target (`elapsed_secs` is its duration), or halted by the
+    /// emergency stop (`stopped`) at `elapsed_secs`.
+    Move { run: PlanRun, stopped: bool },
+    /// A hold-to-jog: braked to rest or onto a bound, or halted by the emergency stop.
+    Hold { trace: HoldTrace, stopped: bool },
+}
+
+impl Finished {
+    fn view(&self) -> MoveState {
+        match self {
+            Self::Move { run, stopped } => run.view(true, *stopped),
+            Self::Hold { trace, stopped } => trace.view(true, *stopped),
+        }
+    }
+}
+
+/// The teachbox's motion: exactly one of these. A waiting command has one place (`Moving` and
+/// `Braking` hold at most one); a held hold has none (any command releases it into `Braking`).
+// A moving state with a waiting move is two planned moves; there is one state per teachbox.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+enum Motion {
+    /// At rest, with the move or hold that ended last (none yet after the start).
+    Idle { last: Option<Finished> },
+    /// A planned move runs to its target; `waiting` starts when it is there.
+    Moving {
+        run: PlanRun,
+        waiting: Option<Waiting>,
+    },
+    /// A hold-to-jog runs with its key held.
+    Holding { hold: HoldRun },
+    /// A released hold-to-jog brakes to rest under the joint limits; `waiting` starts when the
+    /// arm is at rest.
+    Braking {
+        hold: HoldRun,
+        waiting: Option<Waiting>,
+    },
+}
+
+impl Motion {
+    fn phase(&self) -> MotionPhase {
+        match self {
+            Self::Idle { .. } => MotionPhase::Idle,
+            Self::Moving { .. } => MotionPhase::Moving,
+            Self::Holding { .. } => MotionPhase::Holding,
+            Self::Braking { .. } => MotionPhase::Braking,
+        }
+    }
+
+    fn waiting(&self) -> Option<&Waiting> {
+        match self {
+            Self::Moving { waiting, .. } | Self::Braking { waiting, .. } => waiting.as_ref(),
+            Self::Idle { .. } | Self::Holding { .. } => None,
+        }
+    }
+
+    /// The snapshot's view: the running move or hold, or the last one.
+    fn view(&self) -> Option<MoveState> {
+        match self {
+            Self::Idle { last } => last.as_ref().map(Finished::view),
+            Self::Moving { run, .. } => Some(run.view(false, false)),
+            Self::Holding { hold } | Self::Braking { hold, .. } => {
+                Some(hold.trace.view(false, false))
+            }
+        }
     }
 }
 
@@ -402,12 +606,8 @@ pub struct Teachbox {
     override_percent: f64,
     lang: Lang,
     joints: Joints,
-    current: Option<MoveState>,
-    waiting: Option<PlannedMove>,
-    hold: Option<HoldJog>,
-    /// Simulated time owed to the hold's control periods, s.
-    hold_clock_secs: f64,
-    waiting_hold: Option<(JogKey, f64)>,
+    /// The one motion state (idle, moving, holding, braking) with what waits.
+    motion: Motion,
     last_correction: Option<Correction>,
     last_ik: Option<IkResult>,
     status: Option<Status>,
@@ -430,11 +630,7 @@ impl Teachbox {
             step: 10.0,
             override_percent: MAX_OVERRIDE_PERCENT,
             lang: Lang::En,
-            current: None,
-            waiting: None,
-            hold: None,
-            hold_clock_secs: 0.0,
-            waiting_hold: None,
+            motion: Motion::Idle { last: None },
             last_correction: None,
             last_ik: None,
             status: None,
@@ -452,20 +648,31 @@ impl Teachbox {
         self.joints
     }
 
-    /// A move is running, waiting or a hold-to-jog is active.
+    /// A move is running or a hold-to-jog is active (held or braking); what waits waits behind
+    /// one of them.
     pub fn is_moving(&self) -> bool {
-        self.current.as_ref().is_some_and(|m| !m.finished) || self.hold.is_some()
+        self.motion_phase() != MotionPhase::Idle
+    }
+
+    /// Where the motion state machine is.
+    pub fn motion_phase(&self) -> MotionPhase {
+        self.motion.phase()
+    }
+
+    /// Takes the motion state out to move it into its next state (idle in the meantime).
+    fn take_motion(&mut self) -> Motion {
+        std::mem::replace(&mut self.motion, Motion::Idle { last: None })
     }
 
     /// The joints the robot will be at when the running move ends.
     fn plan_origin(&self) -> Joints {
-        if let Some(hold) = &self.hold {
+        match &self.motion {
             // A hold-to-jog has no target: it ends where it brakes to rest if released now.
-            return hold.predicted_stop(&self.config.robot, &self.joints);
-        }
-        match &self.current {
-            Some(m) if !m.finished => *m.planned.plan.target(),
-            _ => self.joints,
+            Motion::Holding { hold } | Motion::Braking { hold, .. } => {
+                hold.jog.predicted_stop(&self.config.robot, &self.joints)
+            }
+            Motion::Moving { run, .. } => *run.planned.plan.target(),
+            Motion::Idle { .. } => self.joints,
         }
     }
 
@@ -531,39 +738,56 @@ impl Teachbox {
                 let sign = checked_sign(sign)?;
                 checked_key(key)?;
                 self.mode = key.mode();
-                self.waiting = None;
-                match &mut self.hold {
-                    // The same key pressed again while braking: hold on.
-                    Some(hold) if hold.path == hold_path(key) && hold.sign == sign => {
-                        hold.releasing = false;
-                        self.waiting_hold = None;
+                let waiting = Some(Waiting::Hold { key, sign });
+                self.motion = match self.take_motion() {
+                    // The same key pressed again while braking: hold on (what waited is dropped).
+                    Motion::Holding { hold } | Motion::Braking { hold, .. }
+                        if hold.is(key, sign) =>
+                    {
+                        Motion::Holding { hold }
                     }
                     // Another hold: brake this one first.
-                    Some(hold) => {
-                        hold.releasing = true;
-                        self.waiting_hold = Some((key, sign));
+                    Motion::Holding { hold } | Motion::Braking { hold, .. } => {
+                        Motion::Braking { hold, waiting }
                     }
-                    None if self.current.as_ref().is_some_and(|m| !m.finished) => {
-                        self.waiting_hold = Some((key, sign));
-                    }
-                    None => self.start_hold(key, sign),
-                }
+                    Motion::Moving { run, .. } => Motion::Moving { run, waiting },
+                    Motion::Idle { .. } => self.start_hold(key, sign),
+                };
             }
             Command::HoldStop => {
-                self.waiting_hold = None;
-                if let Some(hold) = &mut self.hold {
-                    hold.releasing = true;
-                }
+                // Releases the hold; a hold that waits is dropped (its key is up), a move stays.
+                let unless_hold =
+                    |w: Option<Waiting>| w.filter(|w| !matches!(w, Waiting::Hold { .. }));
+                self.motion = match self.take_motion() {
+                    Motion::Holding { hold } => Motion::Braking {
+                        hold,
+                        waiting: None,
+                    },
+                    Motion::Braking { hold, waiting } => Motion::Braking {
+                        hold,
+                        waiting: unless_hold(waiting),
+                    },
+                    Motion::Moving { run, waiting } => Motion::Moving {
+                        run,
+                        waiting: unless_hold(waiting),
+                    },
+                    idle @ Motion::Idle { .. } => idle,
+                };
             }
             Command::EmergencyStop => {
-                self.waiting = None;
-                self.waiting_hold = None;
                 // Halts at once, without braking: the one command allowed to break the limits.
-                self.hold = None;
-                if let Some(m) = self.current.as_mut().filter(|m| !m.finished) {
-                    m.finished = true;
-                    m.stopped = true;
-                }
+                // What waited is dropped with the running state.
+                let last = match self.take_motion() {
+                    Motion::Idle { last } => last,
+                    Motion::Moving { run, .. } => Some(Finished::Move { run, stopped: true }),
+                    Motion::Holding { hold } | Motion::Braking { hold, .. } => {
+                        Some(Finished::Hold {
+                            trace: hold.trace,
+                            stopped: true,
+                        })
+                    }
+                };
+                self.motion = Motion::Idle { last };
                 self.status = Some(Status::Stopped {
                     joints_deg: self.joints.deg(),
                 });
@@ -632,7 +856,6 @@ impl Teachbox {
         }
         Ok(())
     }
-
     /// Stores `joints` under `name`, replacing a position of the same name (returned).
     fn put_position(&mut self, name: &str, joints: Joints) -> Result<Option<Joints>, Refusal> {
         let name = checked_name(name)?;
@@ -684,7 +907,7 @@ impl Teachbox {
                     .limits
                     .check(&target)
                     .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-                (target, None, self.ik_of(&target, from))
+                (target, None, ik_near(robot, &target, from))
             }
         };
         let origin = MoveOrigin::Jog {
@@ -702,16 +925,8 @@ impl Teachbox {
             .limits
             .check(&target)
             .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-        let ik = self.ik_of(&target, &target);
+        let ik = ik_near(&self.config.robot, &target, &target);
         Ok(self.planned(&from, target, origin, None, ik))
-    }
-
-    /// The Rückwärtsrechnung of a joint target's pose (for the readout), solved near `near`.
-    fn ik_of(&self, target: &Joints, near: &Joints) -> Option<IkResult> {
-        self.config
-            .robot
-            .inverse_computed(&forward(&self.config.robot.geometry, target), Some(near))
-            .ok()
     }
 
     fn planned(
@@ -740,20 +955,26 @@ impl Teachbox {
     }
 
     /// Starts a planned move now, or lets it wait (replacing what waited) behind the running move
-    /// or the braking hold.
+    /// or the hold, which it releases.
     fn enqueue(&mut self, planned: PlannedMove) {
-        self.waiting_hold = None;
-        if let Some(hold) = &mut self.hold {
-            hold.releasing = true;
-            self.waiting = Some(planned);
-        } else if self.current.as_ref().is_some_and(|m| !m.finished) {
-            self.waiting = Some(planned);
-        } else {
-            self.start(planned, true);
-        }
+        let waiting = Some(Waiting::Move(planned));
+        self.motion = match self.take_motion() {
+            Motion::Holding { hold } | Motion::Braking { hold, .. } => {
+                Motion::Braking { hold, waiting }
+            }
+            Motion::Moving { run, .. } => Motion::Moving { run, waiting },
+            Motion::Idle { .. } => {
+                let Some(Waiting::Move(planned)) = waiting else {
+                    unreachable!("a move was just put there")
+                };
+                self.start(planned, true)
+            }
+        };
     }
 
-    fn start(&mut self, mut planned: PlannedMove, clear_status: bool) {
+    /// The state after starting a planned move from where the arm is: moving, or (a move of
+    /// zero length) at rest on its target.
+    fn start(&mut self, mut planned: PlannedMove, clear_status: bool) -> Motion {
         // Re-timed with the override of now (it may have changed while the move waited); the
         // joint path, and so the drawn TCP path, stay the same. A move that waited behind a hold
         // starts where the hold braked to (its prediction, up to rounding).
@@ -767,27 +988,43 @@ impl Teachbox {
         if clear_status {
             self.status = None;
         }
-        let finished = planned.plan.duration_secs() <= 0.0;
-        if finished {
-            self.joints = *planned.plan.target();
+        let run = PlanRun {
+            planned,
+            elapsed_secs: 0.0,
+        };
+        if run.planned.plan.duration_secs() <= 0.0 {
+            self.joints = *run.planned.plan.target();
+            Motion::Idle {
+                last: Some(Finished::Move {
+                    run,
+                    stopped: false,
+                }),
+            }
+        } else {
+            Motion::Moving { run, waiting: None }
         }
-        self.current = Some(MoveState::new(planned, finished));
     }
 
-    fn start_hold(&mut self, key: JogKey, sign: f64) {
+    /// The state after starting a hold-to-jog from where the arm is.
+    fn start_hold(&mut self, key: JogKey, sign: f64) -> Motion {
         self.status = None;
-        self.hold = Some(HoldJog::new(hold_path(key), sign, self.hold_settings()));
-        self.hold_clock_secs = 0.0;
-        let planned = PlannedMove {
-            plan: JointMove::plan(&self.joints, &self.joints, &self.limits()),
-            origin: MoveOrigin::Hold { key, sign },
-            correction: None,
-            ik: None,
-            tcp_path_mm: vec![forward(&self.config.robot.geometry, &self.joints).translation],
-        };
-        let mut state = MoveState::new(planned, false);
-        state.hold_trace.push((0.0, self.joints));
-        self.current = Some(state);
+        let tcp = forward(&self.config.robot.geometry, &self.joints).translation;
+        Motion::Holding {
+            hold: HoldRun {
+                jog: HoldJog::new(hold_path(key), sign, self.hold_settings()),
+                clock_secs: 0.0,
+                trace: HoldTrace::new(key, sign, self.joints, tcp),
+            },
+        }
+    }
+
+    /// The state after a move or hold ended (`last`): the waiting move or hold, if any.
+    fn start_next(&mut self, last: Finished, waiting: Option<Waiting>) -> Motion {
+        match waiting {
+            Some(Waiting::Move(next)) => self.start(next, false),
+            Some(Waiting::Hold { key, sign }) => self.start_hold(key, sign),
+            None => Motion::Idle { last: Some(last) },
+        }
     }
 
     /// Advances time by `dt_secs` (negative, NaN or infinite steps are ignored).
@@ -795,41 +1032,49 @@ impl Teachbox {
         if !(dt_secs.is_finite() && dt_secs > 0.0) {
             return;
         }
-        if self.hold.is_some() {
-            self.step_hold(dt_secs.min(MAX_HOLD_CATCHUP_SECS));
-            return;
-        }
-        let Some(m) = &mut self.current else { return };
-        if m.finished {
-            return;
-        }
-        m.elapsed_secs += dt_secs;
-        self.joints = m.planned.plan.sample(m.elapsed_secs);
-        if m.elapsed_secs >= m.planned.plan.duration_secs() {
-            m.elapsed_secs = m.planned.plan.duration_secs();
-            m.finished = true;
-            self.joints = *m.planned.plan.target();
-            self.start_next();
-        }
-    }
-
-    /// After a move or hold ended: the waiting move or hold, if any.
-    fn start_next(&mut self) {
-        if let Some(next) = self.waiting.take() {
-            self.start(next, false);
-        } else if let Some((key, sign)) = self.waiting_hold.take() {
-            self.start_hold(key, sign);
+        match &mut self.motion {
+            Motion::Idle { .. } => {}
+            Motion::Holding { .. } | Motion::Braking { .. } => {
+                self.step_hold(dt_secs.min(MAX_HOLD_CATCHUP_SECS));
+            }
+            Motion::Moving { run, .. } => {
+                run.elapsed_secs += dt_secs;
+                let plan = &run.planned.plan;
+                self.joints = plan.sample(run.elapsed_secs);
+                if run.elapsed_secs >= plan.duration_secs() {
+                    run.elapsed_secs = plan.duration_secs();
+                    self.joints = *plan.target();
+                    let Motion::Moving { run, waiting } = self.take_motion() else {
+                        unreachable!("matched as moving")
+                    };
+                    let last = Finished::Move {
+                        run,
+                        stopped: false,
+                    };
+                    self.motion = self.start_next(last, waiting);
+                }
+            }
         }
     }
 
     /// Runs the hold's control periods that fit into the time owed.
     fn step_hold(&mut self, dt_secs: f64) {
-        self.hold_clock_secs += dt_secs;
+        let (hold, braking) = match &mut self.motion {
+            Motion::Holding { hold } => (hold, false),
+            Motion::Braking { hold, .. } => (hold, true),
+            Motion::Idle { .. } | Motion::Moving { .. } => return,
+        };
+        let robot = &self.config.robot;
+        hold.clock_secs += dt_secs;
         // (A hair of slack so that 0.25 s is 25 periods, not 24 and a remainder.)
-        while self.hold_clock_secs >= HOLD_PERIOD_SECS * (1.0 - 1e-9) {
-            self.hold_clock_secs = (self.hold_clock_secs - HOLD_PERIOD_SECS).max(0.0);
-            let Some(hold) = &mut self.hold else { break };
-            match hold.advance(&self.config.robot, &self.joints) {
+        let why = loop {
+            if hold.clock_secs < HOLD_PERIOD_SECS * (1.0 - 1e-9) {
+                return;
+            }
+            hold.clock_secs = (hold.clock_secs - HOLD_PERIOD_SECS).max(0.0);
+            // The state says whether the key is held; the controller only reads it.
+            hold.jog.releasing = braking;
+            match hold.jog.advance(robot, &self.joints) {
                 HoldStep::Moved {
                     joints,
                     correction,
@@ -841,42 +1086,38 @@ impl Teachbox {
                     }
                     if let Some(ik) = ik {
                         self.last_ik = Some(ik);
-                    } else if matches!(hold.path, HoldPath::Joint(_)) {
-                        self.last_ik = self.ik_of(&joints, &joints);
+                    } else if matches!(hold.jog.path, HoldPath::Joint(_)) {
+                        self.last_ik = ik_near(robot, &joints, &joints);
                     }
-                    let tcp = forward(&self.config.robot.geometry, &joints).translation;
-                    if let Some(m) = &mut self.current {
-                        m.record_hold(HOLD_PERIOD_SECS, joints, tcp);
-                    }
+                    let tcp = forward(&robot.geometry, &joints).translation;
+                    hold.trace.record(HOLD_PERIOD_SECS, joints, tcp);
                 }
-                HoldStep::Ended(why) => {
-                    self.hold = None;
-                    self.hold_clock_secs = 0.0;
-                    if let Some(m) = &mut self.current {
-                        m.finished = true;
-                        m.hold_last = Some(self.joints);
-                    }
-                    match why {
-                        HoldEnd::Released => {}
-                        HoldEnd::AtLimit(limit) => {
-                            self.status = Some(Status::HoldAtLimit { limit })
-                        }
-                        HoldEnd::Blocked(refusal) => {
-                            self.status = Some(Status::HoldEnded { refusal })
-                        }
-                    }
-                    self.start_next();
-                    if self.hold.is_none() {
-                        break;
-                    }
-                }
+                HoldStep::Ended(why) => break why,
             }
+        };
+        // The arm rests at the joints of the last period; the rest of the time owed is dropped.
+        let (mut trace, waiting) = match self.take_motion() {
+            Motion::Holding { hold } => (hold.trace, None),
+            Motion::Braking { hold, waiting } => (hold.trace, waiting),
+            Motion::Idle { .. } | Motion::Moving { .. } => unreachable!("matched as a hold"),
+        };
+        trace.last = self.joints;
+        match why {
+            HoldEnd::Released => {}
+            HoldEnd::AtLimit(limit) => self.status = Some(Status::HoldAtLimit { limit }),
+            HoldEnd::Blocked(refusal) => self.status = Some(Status::HoldEnded { refusal }),
         }
+        let last = Finished::Hold {
+            trace,
+            stopped: false,
+        };
+        self.motion = self.start_next(last, waiting);
     }
 
     /// Everything a UI needs for one frame.
     pub fn snapshot(&self) -> Snapshot {
         let base_from_tool = forward(&self.config.robot.geometry, &self.joints);
+        let motion_phase = self.motion_phase();
         Snapshot {
             mode: self.mode,
             step: self.step,
@@ -885,17 +1126,25 @@ impl Teachbox {
             robot: self.config.robot,
             joints: self.joints,
             base_from_tool,
-            moving: self.is_moving(),
+            moving: motion_phase != MotionPhase::Idle,
             // The key is held; after the release the hold brakes with `moving` still set.
-            holding: self.hold.as_ref().is_some_and(|h| !h.releasing),
-            waiting: self.waiting.is_some() || self.waiting_hold.is_some(),
-            motion: self.current.clone(),
+            holding: motion_phase == MotionPhase::Holding,
+            waiting: self.motion.waiting().is_some(),
+            motion_phase,
+            motion: self.motion.view(),
             correction: self.last_correction,
             ik: self.last_ik.clone(),
             status: self.status.clone(),
             positions: self.positions.clone(),
         }
     }
+}
+
+/// The Rückwärtsrechnung of a joint target's pose (for the readout), solved near `near`.
+fn ik_near(robot: &Robot, target: &Joints, near: &Joints) -> Option<IkResult> {
+    robot
+        .inverse_computed(&forward(&robot.geometry, target), Some(near))
+        .ok()
 }
 
 fn checked_range(what: Quantity, value: f64, min: f64, max: f64) -> Result<f64, Refusal> {
@@ -982,9 +1231,12 @@ pub struct Snapshot {
     pub moving: bool,
     /// A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
     pub holding: bool,
-    /// A command waits behind the running move.
+    /// A command waits behind the running move or the braking hold.
     pub waiting: bool,
-    /// The running or last move.
+    /// Where the motion state machine is (`moving`, `holding` and `waiting` follow from it and
+    /// the one waiting command).
+    pub motion_phase: MotionPhase,
+    /// The running or last move or hold-to-jog.
     pub motion: Option<MoveState>,
     /// The Δ correction of the last XYZ jog.
     pub correction: Option<Correction>,
@@ -997,10 +1249,10 @@ pub struct Snapshot {
 impl Snapshot {
     /// The target of the running move (drawn as a ghost), if one runs.
     pub fn ghost(&self) -> Option<Joints> {
-        // A hold (its trace is never empty) has no target.
+        // A hold has no target.
         self.motion
             .as_ref()
-            .filter(|m| !m.finished && m.hold_trace.is_empty())
+            .filter(|_| self.motion_phase == MotionPhase::Moving)
             .map(|m| *m.planned.plan.target())
     }
 
@@ -1168,9 +1420,10 @@ impl From<&MoveState> for PlanReport {
     fn from(m: &MoveState) -> Self {
         let plan = &m.planned.plan;
         // A hold-to-jog has no plan: report what it did so far.
-        let (target, duration_secs) = match m.hold_last.or(m.hold_trace.last().map(|(_, j)| *j)) {
-            Some(last) => (last, m.elapsed_secs),
-            None => (*plan.target(), plan.duration_secs()),
+        let (target, duration_secs) = if m.is_hold() {
+            (m.hold_last.unwrap_or(*plan.start()), m.elapsed_secs)
+        } else {
+            (*plan.target(), plan.duration_secs())
         };
         Self {
             origin: m.planned.origin.clone(),
@@ -1230,4 +1483,191 @@ pub struct UiState {
     pub error: Option<String>,
     pub message: Option<String>,
     pub positions: Vec<PositionReport>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    const DT_SECS: f64 = 1.0 / 60.0;
+
+    fn hold(key: JogKey) -> Command {
+        Command::HoldStart { key, sign: 1.0 }
+    }
+
+    fn jog(key: JogKey) -> Command {
+        Command::Jog { key, sign: 1.0 }
+    }
+
+    /// A teachbox holding J1+ for half a second.
+    fn holding_j1() -> Teachbox {
+        let mut tb = Teachbox::default();
+        tb.handle(hold(JogKey::Joint(0))).unwrap();
+        for _ in 0..30 {
+            tb.step(DT_SECS);
+        }
+        assert!(
+            matches!(tb.motion, Motion::Holding { .. }),
+            "{:?}",
+            tb.motion
+        );
+        tb
+    }
+
+    #[test]
+    fn a_command_during_a_hold_waits_in_the_one_place_and_replaces_what_waited() {
+        let mut tb = holding_j1();
+        // A jog releases the hold and waits for the braking.
+        tb.handle(jog(JogKey::Joint(1))).unwrap();
+        let Motion::Braking {
+            waiting: Some(Waiting::Move(planned)),
+            ..
+        } = &tb.motion
+        else {
+            panic!("{:?}", tb.motion)
+        };
+        assert!(matches!(planned.origin, MoveOrigin::Jog { .. }));
+        // Another hold replaces the jog; Home replaces that hold.
+        tb.handle(hold(JogKey::Joint(4))).unwrap();
+        assert!(matches!(
+            tb.motion.waiting(),
+            Some(Waiting::Hold {
+                key: JogKey::Joint(4),
+                ..
+            })
+        ));
+        tb.handle(Command::Home).unwrap();
+        assert!(matches!(
+            tb.motion.waiting(),
+            Some(Waiting::Move(PlannedMove {
+                origin: MoveOrigin::Home,
+                ..
+            }))
+        ));
+        // Releasing keeps a waiting move (only a waiting hold's key is up).
+        tb.handle(Command::HoldStop).unwrap();
+        assert!(matches!(
+            tb.motion,
+            Motion::Braking {
+                waiting: Some(Waiting::Move(_)),
+                ..
+            }
+        ));
+        let snap = tb.snapshot();
+        assert_eq!(snap.motion_phase, MotionPhase::Braking);
+        assert!(snap.moving && !snap.holding && snap.waiting);
+        assert_eq!(snap.ghost(), None, "a braking hold has no target");
+        // The same key again holds on and drops what waited.
+        tb.handle(hold(JogKey::Joint(0))).unwrap();
+        assert!(
+            matches!(tb.motion, Motion::Holding { .. }),
+            "{:?}",
+            tb.motion
+        );
+        assert!(!tb.snapshot().waiting);
+    }
+
+    #[test]
+    fn what_waits_starts_when_the_braking_ends() {
+        let mut tb = holding_j1();
+        tb.handle(Command::Home).unwrap();
+        let mut phases = vec![tb.motion_phase()];
+        while tb.is_moving() {
+            tb.step(DT_SECS);
+            if phases.last() != Some(&tb.motion_phase()) {
+                phases.push(tb.motion_phase());
+            }
+        }
+        use MotionPhase::*;
+        assert_eq!(phases, [Braking, Moving, Idle]);
+        assert_eq!(tb.joints(), HOME);
+        let Motion::Idle {
+            last:
+                Some(Finished::Move {
+                    run,
+                    stopped: false,
+                }),
+        } = &tb.motion
+        else {
+            panic!("{:?}", tb.motion)
+        };
+        assert_eq!(run.planned.origin, MoveOrigin::Home);
+    }
+
+    #[test]
+    fn a_hold_waiting_behind_a_move_is_dropped_by_its_release_and_replaced_by_a_jog() {
+        let mut tb = Teachbox::default();
+        tb.handle(jog(JogKey::Joint(0))).unwrap();
+        tb.handle(hold(JogKey::Joint(4))).unwrap();
+        assert!(matches!(
+            tb.motion,
+            Motion::Moving {
+                waiting: Some(Waiting::Hold { .. }),
+                ..
+            }
+        ));
+        tb.handle(Command::HoldStop).unwrap();
+        assert!(matches!(tb.motion, Motion::Moving { waiting: None, .. }));
+        tb.handle(hold(JogKey::Joint(4))).unwrap();
+        tb.handle(jog(JogKey::Joint(0))).unwrap();
+        assert!(matches!(
+            tb.motion,
+            Motion::Moving {
+                waiting: Some(Waiting::Move(_)),
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn the_emergency_stop_clears_everything_and_keeps_what_ran_as_halted() {
+        // During a braking hold with a waiting move.
+        let mut tb = holding_j1();
+        tb.handle(jog(JogKey::Joint(1))).unwrap();
+        tb.step(DT_SECS);
+        tb.handle(Command::EmergencyStop).unwrap();
+        let Motion::Idle {
+            last:
+                Some(Finished::Hold {
+                    trace,
+                    stopped: true,
+                }),
+        } = &tb.motion
+        else {
+            panic!("{:?}", tb.motion)
+        };
+        assert_eq!(trace.last, tb.joints());
+        let snap = tb.snapshot();
+        assert_eq!(snap.motion_phase, MotionPhase::Idle);
+        assert!(!snap.moving && !snap.holding && !snap.waiting);
+        let view = snap.motion.unwrap();
+        assert!(view.is_hold() && view.finished && view.stopped);
+        // During a move with a waiting hold.
+        let mut tb = Teachbox::default();
+        tb.handle(jog(JogKey::Joint(0))).unwrap();
+        tb.handle(hold(JogKey::Joint(4))).unwrap();
+        tb.step(DT_SECS);
+        tb.handle(Command::EmergencyStop).unwrap();
+        assert!(matches!(
+            tb.motion,
+            Motion::Idle {
+                last: Some(Finished::Move { stopped: true, .. })
+            }
+        ));
+        let halted = tb.joints();
+        tb.step(1.0);
+        assert_eq!(tb.joints(), halted);
+        // At rest it changes nothing but the message: a finished move stays finished.
+        tb.handle(Command::Jog {
+            key: JogKey::Joint(0),
+            sign: -1.0,
+        })
+        .unwrap();
+        tb.step(1e6);
+        let before = tb.motion.clone();
+        tb.handle(Command::EmergencyStop).unwrap();
+        assert_eq!(tb.motion, before);
+    }
 }

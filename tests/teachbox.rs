@@ -7,7 +7,7 @@ use glam::DVec3;
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::{Joints, forward};
 use rm501_teachbox::refusal::{Lang, Refusal};
-use rm501_teachbox::teachbox::{Command, HOME, JogKey, Mode, Teachbox};
+use rm501_teachbox::teachbox::{Command, HOME, JogKey, Mode, MotionPhase, Teachbox};
 use support::{deg, joint_gap};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -570,4 +570,42 @@ fn storing_over_a_name_says_so_with_the_old_angles() {
     );
     assert!(state.error.is_none(), "a note, not a refusal");
     assert_eq!(tb.position("P1"), Some(tb.joints()));
+}
+
+#[test]
+fn the_motion_phase_names_the_state_and_the_flags_follow_it() {
+    let mut tb = Teachbox::default();
+    let flags = |tb: &Teachbox| {
+        let s = tb.snapshot();
+        (s.motion_phase, s.moving, s.holding, s.waiting)
+    };
+    assert_eq!(flags(&tb), (MotionPhase::Idle, false, false, false));
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
+    assert_eq!(flags(&tb), (MotionPhase::Moving, true, false, false));
+    tb.handle(Command::HoldStart {
+        key: JogKey::Joint(4),
+        sign: 1.0,
+    })
+    .unwrap();
+    assert_eq!(flags(&tb), (MotionPhase::Moving, true, false, true));
+    // The hold that waited starts when the move is at its target.
+    while tb.snapshot().motion_phase == MotionPhase::Moving {
+        tb.step(DT_SECS);
+    }
+    assert!((tb.joints().deg()[0] - 10.0).abs() < 1e-9);
+    assert_eq!(flags(&tb), (MotionPhase::Holding, true, true, false));
+    tb.step(0.5);
+    tb.handle(Command::HoldStop).unwrap();
+    assert_eq!(flags(&tb), (MotionPhase::Braking, true, false, false));
+    assert_eq!(tb.snapshot().ghost(), None);
+    run_until_still(&mut tb);
+    assert_eq!(flags(&tb), (MotionPhase::Idle, false, false, false));
+    assert_eq!(
+        serde_json::to_string(&MotionPhase::Braking).unwrap(),
+        "\"braking\""
+    );
 }
