@@ -124,6 +124,7 @@ impl Correction {
 
 /// [`Correction`] at the edge: degrees, 3×4 frames as rows, public names.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct CorrectionReport {
     pub alpha_deg: Option<f64>,
     pub alpha_prime_deg: Option<f64>,

@@ -25,7 +25,9 @@
 //! - [`motion`]: the synchronous point-to-point planner;
 //! - [`hold`]: hold-to-jog under every joint's speed and acceleration limit;
 //! - [`teachbox`]: the pendant's state machine (commands in, snapshots out);
-//! - [`refusal`]: why a command was refused, in German and English.
+//! - [`refusal`]: why a command was refused, in German and English (the one text catalogue);
+//! - [`page`]: the page edge's types (`state()`, `config()`, `frameStats()`), from which the
+//!   TypeScript declarations of `web/types/` are generated.
 
 #[macro_use]
 mod names;
@@ -35,6 +37,7 @@ pub mod hold;
 pub mod kinematics;
 pub mod math;
 pub mod motion;
+pub mod page;
 pub mod refusal;
 pub mod teachbox;
 

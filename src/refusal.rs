@@ -14,9 +14,9 @@ crate::named_enum! {
     /// The UI language (*Sprache*).
     #[derive(Default)]
     pub enum Lang {
+        De = "de",
         #[default]
         En = "en",
-        De = "de",
     }
 }
 
@@ -71,6 +71,30 @@ pub enum AtRestOnly {
     Store,
 }
 
+/// A named choice of the page's API (the names come from the core's enums).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Choice {
+    /// `setMode`: [`crate::teachbox::Mode`].
+    Mode,
+    /// `setLanguage`: [`Lang`].
+    Language,
+    /// `setView`: [`crate::page::View`].
+    View,
+    /// `jog`, `holdStart`: `x+` … `z-`, `j1+` … `j5-`.
+    JogKey,
+}
+
+/// What an array of joint angles was given for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointAnglesFor {
+    /// `moveToJoints`: the target of a move.
+    Target,
+    /// `definePosition`: a stored position.
+    Position,
+}
+
 /// A refused command.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -118,6 +142,14 @@ pub enum Refusal {
     ReservedName { name: String },
     /// The command needs the robot at rest.
     Busy { what: AtRestOnly },
+    /// The page named a choice that does not exist; `given` as the caller wrote it.
+    UnknownChoice { what: Choice, given: String },
+    /// Something other than a number where a number belongs; `given` as the caller wrote it.
+    NotANumber { what: Quantity, given: String },
+    /// Not an array of the five joint angles (degrees); `given` as the caller wrote it.
+    NotJointAngles { what: JointAnglesFor, given: String },
+    /// A position name that is not a text; `given` as the caller wrote it.
+    NameNotText { given: String },
 }
 
 impl From<NoSolution> for Refusal {
@@ -189,6 +221,83 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
             position_change_mm,
             crate::kinematics::sci_text(rotation_change_rad.to_degrees())
         ),
+    }
+}
+
+/// A joint-limit violation as a readout sentence (the IK panel's per-solution note).
+pub fn limit_sentence(limit: &JointOutOfLimit, lang: Lang) -> String {
+    limit_text(limit, lang)
+}
+
+/// Why a pose has no in-range solution, as a readout sentence (no "Refused:" lead).
+pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
+    match (lang, reason) {
+        (Lang::En, r) => r.to_string(),
+        (Lang::De, NoSolution::Unreachable { .. }) => {
+            let text = Refusal::from(*reason).message(lang);
+            text.strip_prefix(DE_LEAD)
+                .map_or(text.clone(), str::to_owned)
+        }
+        (Lang::De, NoSolution::JointOutOfLimit(limit)) => {
+            format!("außerhalb des Bereichs: {}", limit_text(limit, lang))
+        }
+    }
+}
+
+/// The lead of every refusal.
+const EN_LEAD: &str = "Refused: ";
+const DE_LEAD: &str = "Abgelehnt: ";
+
+/// `"a", "b" or "c"` / `"a" (A), "b" oder "c"`: the names of a choice, with German glosses.
+fn choice_list(choice: Choice, lang: Lang) -> String {
+    let quoted: Vec<(String, Option<&str>)> = match choice {
+        Choice::Mode => crate::teachbox::Mode::ALL
+            .iter()
+            .map(|m| {
+                let gloss = match m {
+                    crate::teachbox::Mode::Joint => Some("Gelenke"),
+                    crate::teachbox::Mode::Xyz => None,
+                };
+                (format!("\"{}\"", m.name()), gloss)
+            })
+            .collect(),
+        Choice::Language => Lang::names().map(|n| (format!("\"{n}\""), None)).collect(),
+        Choice::View => crate::page::View::ALL
+            .iter()
+            .map(|v| {
+                let gloss = match v {
+                    crate::page::View::Perspective => "Perspektive",
+                    crate::page::View::Top => "Draufsicht",
+                    crate::page::View::Front => "vorne",
+                    crate::page::View::Side => "Seite",
+                };
+                (format!("\"{}\"", v.name()), Some(gloss))
+            })
+            .collect(),
+        Choice::JogKey => {
+            let mut keys: Vec<(String, Option<&str>)> = crate::correction::Axis::names()
+                .flat_map(|a| [format!("{a}+"), format!("{a}-")])
+                .map(|k| (k, None))
+                .collect();
+            keys.push((format!("j1+ … j{}-", crate::kinematics::JOINT_COUNT), None));
+            keys
+        }
+    };
+    let items: Vec<String> = quoted
+        .into_iter()
+        .map(|(name, gloss)| match (lang, gloss) {
+            (Lang::De, Some(gloss)) => format!("{name} ({gloss})"),
+            _ => name,
+        })
+        .collect();
+    let last_word = match lang {
+        Lang::En => " or ",
+        Lang::De => " oder ",
+    };
+    match items.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{}{last_word}{last}", rest.join(", ")),
+        None => String::new(),
     }
 }
 
@@ -330,6 +439,48 @@ impl Refusal {
                     "Abgelehnt: eine Position lässt sich nur im Stillstand speichern (während einer Bewegung wäre es eine Zwischenstellung)".into()
                 }
             },
+            Self::UnknownChoice { what, given } => {
+                let list = choice_list(*what, lang);
+                let noun = match (what, lang) {
+                    (Choice::Mode, Lang::En) => "unknown mode",
+                    (Choice::Mode, Lang::De) => "unbekannter Modus",
+                    (Choice::Language, Lang::En) => "unknown language",
+                    (Choice::Language, Lang::De) => "unbekannte Sprache",
+                    (Choice::View, Lang::En) => "unknown view",
+                    (Choice::View, Lang::De) => "unbekannte Ansicht",
+                    (Choice::JogKey, Lang::En) => "unknown jog key",
+                    (Choice::JogKey, Lang::De) => "unbekannte Tipptaste",
+                };
+                if de {
+                    format!("{DE_LEAD}{noun} {given}: erwartet {list}")
+                } else {
+                    format!("{EN_LEAD}{noun} {given}: expected {list}")
+                }
+            }
+            Self::NotANumber { what, given } => {
+                let name = what.name(lang);
+                if de {
+                    format!("{DE_LEAD}{name} muss eine Zahl sein, erhalten: {given}")
+                } else {
+                    format!("{EN_LEAD}{name} must be a number, got {given}")
+                }
+            }
+            Self::NotJointAngles { what, given } => {
+                let n = crate::kinematics::JOINT_COUNT;
+                match (what, lang) {
+                    (JointAnglesFor::Target, Lang::En) => format!("{EN_LEAD}the target needs an array of {n} numbers (joint angles in degrees), got {given}"),
+                    (JointAnglesFor::Target, Lang::De) => format!("{DE_LEAD}die Zielstellung braucht ein Feld aus {n} Zahlen (Gelenkwinkel in Grad), erhalten: {given}"),
+                    (JointAnglesFor::Position, Lang::En) => format!("{EN_LEAD}a position needs an array of {n} numbers (joint angles in degrees), got {given}"),
+                    (JointAnglesFor::Position, Lang::De) => format!("{DE_LEAD}eine Position braucht ein Feld aus {n} Zahlen (Gelenkwinkel in Grad), erhalten: {given}"),
+                }
+            }
+            Self::NameNotText { given } => {
+                if de {
+                    format!("{DE_LEAD}ein Positionsname muss ein Text sein, erhalten: {given}")
+                } else {
+                    format!("{EN_LEAD}a position name must be a text (string), got {given}")
+                }
+            }
         }
     }
 }

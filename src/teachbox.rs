@@ -37,26 +37,46 @@
 use crate::correction::{Axis, Correction, plan_xyz_jog};
 use crate::hold::{HOLD_PERIOD_SECS, HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep};
 use crate::kinematics::{
-    IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot, forward, frame_rows,
+    Elbow, IkKind, IkKindTask, IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot, WaistBranch,
+    forward, frame_rows,
 };
 use crate::motion::{JointMove, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT, MotionLimits};
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
 
-/// Jog mode of the pendant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Mode {
-    /// Jog single joints (the earlier teachbox).
-    Joint,
-    /// Jog the TCP along the base-frame (BKS) axes with the orientation kept (*xyz-Modus*).
-    Xyz,
+crate::named_enum! {
+    /// Jog mode of the pendant.
+    pub enum Mode {
+        /// Jog single joints (the earlier teachbox).
+        Joint = "joint",
+        /// Jog the TCP along the base-frame (BKS) axes with the orientation kept (*xyz-Modus*).
+        Xyz = "xyz",
+    }
 }
 
-/// A jog key: a joint (0-based index) or a base axis.
+crate::named_enum! {
+    /// The unit of the step: degrees in joint mode, millimetres in XYZ mode.
+    pub enum StepUnit {
+        Deg = "deg",
+        Mm = "mm",
+    }
+}
+
+impl Mode {
+    /// The unit of a step in this mode.
+    pub fn step_unit(self) -> StepUnit {
+        match self {
+            Self::Joint => StepUnit::Deg,
+            Self::Xyz => StepUnit::Mm,
+        }
+    }
+}
+
+/// A jog key: a joint (0-based index: `{"joint": 0}` is J1) or a base axis (`{"axis": "x"}`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub enum JogKey {
     Joint(usize),
     Axis(Axis),
@@ -73,11 +93,9 @@ impl JogKey {
         } else {
             return None;
         };
-        let key = match body {
-            "x" => Self::Axis(Axis::X),
-            "y" => Self::Axis(Axis::Y),
-            "z" => Self::Axis(Axis::Z),
-            _ => {
+        let key = match Axis::from_name(body) {
+            Some(axis) => Self::Axis(axis),
+            None => {
                 let n: usize = body.strip_prefix('j')?.parse().ok()?;
                 if !(1..=JOINT_COUNT).contains(&n) {
                     return None;
@@ -109,6 +127,9 @@ pub const MAX_POSITIONS: usize = 100;
 pub const PATH_SAMPLES: usize = 48;
 /// Points per planned move in the UI's joint-angle plot.
 pub const PLOT_SAMPLES: usize = 64;
+/// An IK solution is the one a move took when it is this close to the move's target in every
+/// joint, radians (the jog's θ5 choice moves a solution's roll by whole turns only).
+pub const CHOSEN_TOL_RAD: f64 = 1e-9;
 /// Most points kept of a hold-to-jog's trace (TCP path and joints): at the cap every other point
 /// is dropped, so a hold of any length keeps its whole history at a coarser spacing.
 pub const MAX_HOLD_PATH_POINTS: usize = 2000;
@@ -206,6 +227,7 @@ pub enum Command {
 /// What started a move (shown in the UI and the plot).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub enum MoveOrigin {
     Jog { key: JogKey, sign: f64, step: f64 },
     Hold { key: JogKey, sign: f64 },
@@ -271,18 +293,18 @@ impl MoveState {
     }
 }
 
-/// Where the motion state machine is (see [`Teachbox`]'s state, [`Snapshot::motion_phase`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MotionPhase {
-    /// At rest; nothing waits.
-    Idle,
-    /// A planned move runs; a command may wait behind it.
-    Moving,
-    /// A hold-to-jog key is held; nothing waits.
-    Holding,
-    /// A released hold-to-jog brakes to rest; a command may wait for it.
-    Braking,
+crate::named_enum! {
+    /// Where the motion state machine is (see [`Teachbox`]'s state, [`Snapshot::motion_phase`]).
+    pub enum MotionPhase {
+        /// At rest; nothing waits.
+        Idle = "idle",
+        /// A planned move runs; a command may wait behind it.
+        Moving = "moving",
+        /// A hold-to-jog key is held; nothing waits.
+        Holding = "holding",
+        /// A released hold-to-jog brakes to rest; a command may wait for it.
+        Braking = "braking",
+    }
 }
 
 /// A command that waits for the running motion to end: at most one, held by the state
@@ -1256,7 +1278,56 @@ impl Snapshot {
             .map(|m| *m.planned.plan.target())
     }
 
-    /// The state at the UI edge: degrees, public names (the page's `state()` object).
+    /// Whether [`Snapshot::correction`] belongs to the running or last move: it was an XYZ jog
+    /// or an XYZ hold (then the Δ overlay is drawn and the readout is current).
+    pub fn correction_is_current(&self) -> bool {
+        self.correction.is_some()
+            && self.motion.as_ref().is_some_and(|m| {
+                matches!(
+                    m.planned.origin,
+                    MoveOrigin::Jog {
+                        key: JogKey::Axis(_),
+                        ..
+                    } | MoveOrigin::Hold {
+                        key: JogKey::Axis(_),
+                        ..
+                    }
+                )
+            })
+    }
+
+    /// Which of the IK solutions the running or last move took (its target), if any: the
+    /// solution within [`CHOSEN_TOL_RAD`] of the target in every joint (θ5 modulo a turn).
+    pub fn chosen_solution(&self) -> Option<usize> {
+        let target = *self.motion.as_ref()?.planned.plan.target();
+        let ik = self.ik.as_ref()?;
+        let gap = |joints: &Joints| {
+            joints
+                .rad()
+                .iter()
+                .zip(target.rad())
+                .enumerate()
+                .map(|(i, (a, b))| {
+                    let d = a - b;
+                    if i == JOINT_COUNT - 1 {
+                        crate::math::wrap_pi(d).abs()
+                    } else {
+                        d.abs()
+                    }
+                })
+                .fold(0.0, f64::max)
+        };
+        ik.solutions
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (i, gap(&s.joints)))
+            .filter(|&(_, g)| g <= CHOSEN_TOL_RAD)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// The state at the UI edge: degrees, public names (the page's `state()` object), every
+    /// text in the snapshot's language.
     pub fn ui_state(&self) -> UiState {
         let error = self
             .status
@@ -1265,10 +1336,7 @@ impl Snapshot {
             .map(|s| s.message(self.lang));
         let message = self.status.as_ref().map(|s| s.message(self.lang));
         UiState {
-            mode: match self.mode {
-                Mode::Joint => "joint",
-                Mode::Xyz => "xyz",
-            },
+            mode: self.mode,
             joints_deg: self.joints.deg(),
             tcp_mm: self.base_from_tool.translation.to_array(),
             frame: frame_rows(&self.base_from_tool),
@@ -1277,19 +1345,18 @@ impl Snapshot {
             holding: self.holding,
             waiting: self.waiting,
             step: self.step,
-            step_unit: match self.mode {
-                Mode::Joint => "deg",
-                Mode::Xyz => "mm",
-            },
+            step_unit: self.mode.step_unit(),
             override_percent: self.override_percent,
-            lang: match self.lang {
-                Lang::En => "en",
-                Lang::De => "de",
-            },
+            lang: self.lang,
             tool_mm: self.robot.geometry.tool_mm,
             limits_deg: std::array::from_fn(|i| self.robot.limits.range_deg(i)),
             correction: self.correction.as_ref().map(Correction::report),
-            ik: self.ik.as_ref().map(IkReport::from),
+            ik: self.ik.as_ref().map(|ik| IkReport {
+                chosen: self.chosen_solution(),
+                ..IkReport::new(ik, self.lang)
+            }),
+            correction_current: self.correction_is_current(),
+            motion_phase: self.motion_phase,
             plan: self.motion.as_ref().map(PlanReport::from),
             error,
             message,
@@ -1307,28 +1374,35 @@ impl Snapshot {
 
 /// The IK result at the edge (the CLI's `ik` names).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct IkReport {
-    /// "none", "one", "two", "reduction".
-    pub kind: &'static str,
+    pub kind: IkKind,
     /// The kind as the task's Ada type spells it (`REDUKTIONSLUESUNG` is the task's spelling of
     /// REDUKTIONSLÖSUNG, i.e. REDUKTIONSLOESUNG).
-    pub kind_task: &'static str,
+    pub kind_task: IkKindTask,
     pub solutions_deg: Vec<[f64; JOINT_COUNT]>,
     pub within_limits: Vec<bool>,
     /// Per solution: out of range by a rounding amount and moved onto the bound.
     pub settled: Vec<bool>,
-    /// Per solution: "front" or "back" waist branch, "down" or "up" elbow.
-    pub branches: Vec<&'static str>,
-    pub elbows: Vec<&'static str>,
-    /// Per solution: the first limit it violates, as a message (English), or `None`.
+    /// Per solution: the waist branch and the elbow.
+    pub branches: Vec<WaistBranch>,
+    pub elbows: Vec<Elbow>,
+    /// Per solution: the first limit it violates, as a sentence in the report's language.
     pub violations: Vec<Option<String>>,
+    /// Why there is no in-range solution, a sentence in the report's language.
     pub reason: Option<String>,
     /// How far the solved frame is from the frame asked for.
     pub projection: ProjectionReport,
+    /// The index in `solutions_deg` of the solution the running or last move took (the page's
+    /// state only; the CLI has no move).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(optional))]
+    pub chosen: Option<usize>,
 }
 
 /// [`FrameProjection`](crate::kinematics::FrameProjection) at the edge (degrees).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct ProjectionReport {
     pub orthonormality_deviation: f64,
     pub degeneracy_residual_mm: f64,
@@ -1357,49 +1431,43 @@ impl From<&crate::kinematics::FrameProjection> for ProjectionReport {
     }
 }
 
-impl From<&IkResult> for IkReport {
-    fn from(ik: &IkResult) -> Self {
-        use crate::kinematics::{Elbow, IkKind, WaistBranch};
+impl IkReport {
+    /// The report with its sentences in `lang` (the CLI prints English: [`From`]).
+    pub fn new(ik: &IkResult, lang: Lang) -> Self {
         Self {
-            kind: ik.kind.name(),
-            kind_task: match ik.kind {
-                IkKind::None => "KEINE_LOESUNG",
-                IkKind::One => "EINE_LOESUNG",
-                IkKind::Two => "ZWEI_LOESUNGEN",
-                IkKind::Reduction => "REDUKTIONSLUESUNG",
-            },
+            kind: ik.kind,
+            kind_task: ik.kind.task(),
             solutions_deg: ik.solutions.iter().map(|s| s.joints.deg()).collect(),
             within_limits: ik.solutions.iter().map(|s| s.within_limits()).collect(),
             settled: ik.solutions.iter().map(|s| s.settled).collect(),
-            branches: ik
-                .solutions
-                .iter()
-                .map(|s| match s.branch {
-                    WaistBranch::Front => "front",
-                    WaistBranch::Back => "back",
-                })
-                .collect(),
-            elbows: ik
-                .solutions
-                .iter()
-                .map(|s| match s.elbow {
-                    Elbow::Down => "down",
-                    Elbow::Up => "up",
-                })
-                .collect(),
+            branches: ik.solutions.iter().map(|s| s.branch).collect(),
+            elbows: ik.solutions.iter().map(|s| s.elbow).collect(),
             violations: ik
                 .solutions
                 .iter()
-                .map(|s| s.violation.map(|v| v.to_string()))
+                .map(|s| {
+                    s.violation
+                        .map(|v| crate::refusal::limit_sentence(&v, lang))
+                })
                 .collect(),
-            reason: ik.reason.map(|r| r.to_string()),
+            reason: ik
+                .reason
+                .map(|r| crate::refusal::no_solution_sentence(&r, lang)),
             projection: ProjectionReport::from(&ik.projection),
+            chosen: None,
         }
+    }
+}
+
+impl From<&IkResult> for IkReport {
+    fn from(ik: &IkResult) -> Self {
+        Self::new(ik, Lang::En)
     }
 }
 
 /// The running or last move at the edge.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct PlanReport {
     pub origin: MoveOrigin,
     pub start_deg: [f64; JOINT_COUNT],
@@ -1453,34 +1521,47 @@ impl From<&MoveState> for PlanReport {
 
 /// A stored position at the edge.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct PositionReport {
     pub name: String,
     pub joints_deg: [f64; JOINT_COUNT],
 }
 
-/// The whole pendant state in degrees with public names (serialised for `window.teachbox.state()`).
+/// The whole pendant state in degrees with public names (serialised for `window.teachbox.state()`,
+/// with what only the adapter knows added: [`crate::page::PageState`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct UiState {
-    pub mode: &'static str,
+    pub mode: Mode,
     pub joints_deg: [f64; JOINT_COUNT],
     pub tcp_mm: [f64; 3],
+    /// The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
     pub frame: [[f64; 4]; 3],
     pub degeneracy_residual_mm: f64,
     pub moving: bool,
     /// A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
     pub holding: bool,
+    /// A command waits behind the running move or the braking hold.
     pub waiting: bool,
+    /// Where the motion state machine is.
+    pub motion_phase: MotionPhase,
     pub step: f64,
-    pub step_unit: &'static str,
+    pub step_unit: StepUnit,
     pub override_percent: f64,
-    pub lang: &'static str,
+    pub lang: Lang,
     pub tool_mm: f64,
     /// Joint ranges, [min, max] in degrees per joint.
     pub limits_deg: [[f64; 2]; JOINT_COUNT],
+    /// The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
     pub correction: Option<crate::correction::CorrectionReport>,
+    /// `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
+    /// drawn; otherwise it is the last XYZ jog's, shown as such.
+    pub correction_current: bool,
     pub ik: Option<IkReport>,
     pub plan: Option<PlanReport>,
+    /// The status message when it is a refusal.
     pub error: Option<String>,
+    /// The status message (a refusal, a note, or the end of a move).
     pub message: Option<String>,
     pub positions: Vec<PositionReport>,
 }

@@ -33,6 +33,18 @@ pub enum ViewPreset {
     Side,
 }
 
+impl From<rm501_teachbox::page::View> for ViewPreset {
+    fn from(view: rm501_teachbox::page::View) -> Self {
+        use rm501_teachbox::page::View;
+        match view {
+            View::Perspective => Self::Perspective,
+            View::Top => Self::Top,
+            View::Front => Self::Front,
+            View::Side => Self::Side,
+        }
+    }
+}
+
 /// An orbit camera: `eye = target + distance · (cos p cos y, cos p sin y, sin p)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrbitCamera {

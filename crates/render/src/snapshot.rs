@@ -2,23 +2,15 @@
 //! (the web adapter calls it once per frame; the golden images are drawn from real snapshots).
 
 use crate::{CorrectionOverlay, SceneInput};
-use rm501_teachbox::teachbox::{JogKey, MoveOrigin, Snapshot};
+use rm501_teachbox::teachbox::Snapshot;
 
-/// The Δ overlay of a snapshot: shown while the last move was an XYZ jog (single step or hold).
+/// The Δ overlay of a snapshot: shown while the last move was an XYZ jog (single step or hold),
+/// the core's rule ([`Snapshot::correction_is_current`]).
 pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
-    let last_move_was_xyz = snapshot.motion.as_ref().is_some_and(|m| {
-        matches!(
-            m.planned.origin,
-            MoveOrigin::Jog {
-                key: JogKey::Axis(_),
-                ..
-            } | MoveOrigin::Hold {
-                key: JogKey::Axis(_),
-                ..
-            }
-        )
-    });
-    let correction = snapshot.correction.as_ref().filter(|_| last_move_was_xyz)?;
+    let correction = snapshot
+        .correction
+        .as_ref()
+        .filter(|_| snapshot.correction_is_current())?;
     Some(CorrectionOverlay {
         p0_new_mm: correction.p0_new_mm,
         a0_uncorrected: correction.a0_uncorrected,

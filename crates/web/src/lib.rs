@@ -23,12 +23,13 @@ mod view;
 
 pub use camera::{CameraInput, ORBIT_RAD_PER_CANVAS_HEIGHT};
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
-pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsReport, FrameStatsSet, FrameTimes};
+pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use view::{GpuView, RECOVERY_RETRY_MS, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
-use rm501_teachbox::kinematics::{IkResult, JOINT_COUNT, NoSolution};
-use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
+use rm501_teachbox::kinematics::JOINT_COUNT;
+use rm501_teachbox::page::{Backend, Overlay, PageConfig, PageState, View as ViewName};
+use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -148,12 +149,10 @@ impl Inner {
         }
     }
 
-    /// An input the adapter itself refuses: kept for `state().error`, returned as the message.
-    fn refuse(&mut self, english: String, german: String) -> JsValue {
-        let message = match self.lang() {
-            Lang::En => english,
-            Lang::De => german,
-        };
+    /// An input the adapter itself refuses (before the core saw it): kept for `state().error`,
+    /// returned as the message, worded by the core's catalogue.
+    fn refuse(&mut self, refusal: Refusal) -> JsValue {
+        let message = refusal.message(self.lang());
         self.adapter_error = Some(message.clone());
         JsValue::from_str(&message)
     }
@@ -178,78 +177,40 @@ impl Inner {
         outcome.start_recovery
     }
 
+    /// `state()`: the snapshot's [`UiState`](rm501_teachbox::teachbox::UiState) with the
+    /// adapter's error, the backend and the overlay positions — one typed [`PageState`],
+    /// serialised once.
     fn state(&mut self) -> Result<JsValue, String> {
         let size_px = self.gpu.size_px();
-        let backend = self.gpu.backend().name();
+        let backend = match self.gpu.backend() {
+            WebBackend::WebGpu => Backend::Webgpu,
+            WebBackend::WebGl2 => Backend::Webgl2,
+        };
         let adapter_error = self.adapter_error.clone();
-        let snapshot = self.snapshot().clone();
+        let snapshot = self.snapshot();
         let mut ui = snapshot.ui_state();
+        let delta_label_mm = correction_overlay(snapshot).map(|o| o.delta_label_mm());
+        let tcp_mm = snapshot.base_from_tool.translation;
         if let Some(error) = adapter_error {
             ui.error = Some(error.clone());
             ui.message = Some(error);
         }
-        let delta_label_px = correction_overlay(&snapshot)
-            .and_then(|overlay| self.camera.project_px(overlay.delta_label_mm(), size_px));
-        let tcp_px = self
-            .camera
-            .project_px(snapshot.base_from_tool.translation, size_px);
-        let mut value = serde_json::to_value(&ui).map_err(|e| e.to_string())?;
-        if let serde_json::Value::Object(map) = &mut value {
-            if let (Some(ik), Some(serde_json::Value::Object(ik_json))) =
-                (&snapshot.ik, map.get_mut("ik"))
-            {
-                localize_ik_texts(ik, ik_json, snapshot.lang);
-            }
-            map.insert("backend".into(), backend.into());
-            map.insert(
-                "overlay".into(),
-                serde_json::json!({ "delta_label_px": delta_label_px, "tcp_px": tcp_px }),
-            );
-        }
-        let text = serde_json::to_string(&value).map_err(|e| e.to_string())?;
-        js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
+        let overlay = Overlay {
+            delta_label_px: delta_label_mm.and_then(|mm| self.camera.project_px(mm, size_px)),
+            tcp_px: self.camera.project_px(tcp_mm, size_px),
+        };
+        to_js(&PageState {
+            ui,
+            backend,
+            overlay,
+        })
     }
 }
 
-/// The IK readout's texts in the page's language: the core's `IkReport` carries `reason` and
-/// `violations` in English (as the CLI prints them); in German they are rebuilt from the typed
-/// values with the German refusal wording, so a German page shows no English sentence.
-fn localize_ik_texts(
-    ik: &IkResult,
-    json: &mut serde_json::Map<String, serde_json::Value>,
-    lang: Lang,
-) {
-    if lang == Lang::En {
-        return;
-    }
-    // The refusal's sentence without its "Abgelehnt: " lead (this is a readout, not a refusal).
-    let sentence = |refusal: Refusal| {
-        let text = refusal.message(lang);
-        text.strip_prefix("Abgelehnt: ")
-            .map_or_else(|| text.clone(), str::to_owned)
-    };
-    if let Some(reason) = ik.reason {
-        let text = match reason {
-            NoSolution::Unreachable { .. } => sentence(Refusal::from(reason)),
-            NoSolution::JointOutOfLimit(limit) => {
-                format!(
-                    "außerhalb des Bereichs: {}",
-                    sentence(Refusal::JointOutOfLimit { limit })
-                )
-            }
-        };
-        json.insert("reason".into(), text.into());
-    }
-    let violations: Vec<serde_json::Value> = ik
-        .solutions
-        .iter()
-        .map(|s| {
-            s.violation.map_or(serde_json::Value::Null, |limit| {
-                sentence(Refusal::JointOutOfLimit { limit }).into()
-            })
-        })
-        .collect();
-    json.insert("violations".into(), violations.into());
+/// A value of the page edge as a plain JS object (serde_json once, then `JSON.parse`).
+fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, String> {
+    let text = serde_json::to_string(value).map_err(|e| e.to_string())?;
+    js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
 }
 
 /// The page's handle on the teachbox and its 3D view (JS name `Teachbox`).
@@ -331,14 +292,17 @@ impl TeachboxHandle {
     #[wasm_bindgen(js_name = setMode)]
     pub fn set_mode(&self, mode: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
-            match string_arg(&mode).as_deref().map(str::trim) {
-            Some("joint") => inner.command(Command::SetMode(Mode::Joint)),
-            Some("xyz") => inner.command(Command::SetMode(Mode::Xyz)),
-            _ => inner.refuse(
-                format!("Refused: unknown mode {}: expected \"joint\" or \"xyz\"", describe(&mode)),
-                format!("Abgelehnt: unbekannter Modus {}: erwartet \"joint\" (Gelenke) oder \"xyz\"", describe(&mode)),
-            ),
-        }
+            match string_arg(&mode)
+                .as_deref()
+                .map(str::trim)
+                .and_then(Mode::from_name)
+            {
+                Some(mode) => inner.command(Command::SetMode(mode)),
+                None => inner.refuse(Refusal::UnknownChoice {
+                    what: Choice::Mode,
+                    given: describe(&mode),
+                }),
+            }
         })
     }
 
@@ -367,19 +331,13 @@ impl TeachboxHandle {
             match string_arg(&lang)
                 .map(|s| s.trim().to_ascii_lowercase())
                 .as_deref()
+                .and_then(Lang::from_name)
             {
-                Some("en") => inner.command(Command::SetLanguage(Lang::En)),
-                Some("de") => inner.command(Command::SetLanguage(Lang::De)),
-                _ => inner.refuse(
-                    format!(
-                        "Refused: unknown language {}: expected \"de\" or \"en\"",
-                        describe(&lang)
-                    ),
-                    format!(
-                        "Abgelehnt: unbekannte Sprache {}: erwartet \"de\" oder \"en\"",
-                        describe(&lang)
-                    ),
-                ),
+                Some(lang) => inner.command(Command::SetLanguage(lang)),
+                None => inner.refuse(Refusal::UnknownChoice {
+                    what: Choice::Language,
+                    given: describe(&lang),
+                }),
             }
         })
     }
@@ -429,20 +387,12 @@ impl TeachboxHandle {
     /// Synchronous move to five joint angles in degrees (a JS array).
     #[wasm_bindgen(js_name = moveToJoints)]
     pub fn move_to_joints(&self, joints_deg: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| {
-            match parse_joints(&joints_deg) {
+        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
             Some(deg) => inner.command(Command::MoveToDeg(deg)),
-            None => inner.refuse(
-                format!(
-                    "Refused: the target needs an array of {JOINT_COUNT} numbers (joint angles in degrees), got {}",
-                    describe(&joints_deg)
-                ),
-                format!(
-                    "Abgelehnt: die Zielstellung braucht ein Feld aus {JOINT_COUNT} Zahlen (Gelenkwinkel in Grad), erhalten: {}",
-                    describe(&joints_deg)
-                ),
-            ),
-        }
+            None => inner.refuse(Refusal::NotJointAngles {
+                what: JointAnglesFor::Target,
+                given: describe(&joints_deg),
+            }),
         })
     }
 
@@ -459,19 +409,15 @@ impl TeachboxHandle {
     pub fn define_position(&self, name: JsValue, joints_deg: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
             match (string_arg(&name), parse_joints(&joints_deg)) {
-            (Some(name), Some(joints_deg)) => inner.command(Command::DefinePosition { name, joints_deg }),
-            (None, _) => not_a_name(inner, &name),
-            (Some(_), None) => inner.refuse(
-                format!(
-                    "Refused: a position needs an array of {JOINT_COUNT} numbers (joint angles in degrees), got {}",
-                    describe(&joints_deg)
-                ),
-                format!(
-                    "Abgelehnt: eine Position braucht ein Feld aus {JOINT_COUNT} Zahlen (Gelenkwinkel in Grad), erhalten: {}",
-                    describe(&joints_deg)
-                ),
-            ),
-        }
+                (Some(name), Some(joints_deg)) => {
+                    inner.command(Command::DefinePosition { name, joints_deg })
+                }
+                (None, _) => not_a_name(inner, &name),
+                (Some(_), None) => inner.refuse(Refusal::NotJointAngles {
+                    what: JointAnglesFor::Position,
+                    given: describe(&joints_deg),
+                }),
+            }
         })
     }
 
@@ -505,22 +451,14 @@ impl TeachboxHandle {
             let preset = match string_arg(&view)
                 .map(|s| s.trim().to_ascii_lowercase())
                 .as_deref()
+                .and_then(ViewName::from_name)
             {
-                Some("perspective") => ViewPreset::Perspective,
-                Some("top") => ViewPreset::Top,
-                Some("front") => ViewPreset::Front,
-                Some("side") => ViewPreset::Side,
-                _ => {
-                    return inner.refuse(
-                        format!(
-                            "Refused: unknown view {}: expected \"perspective\", \"top\", \"front\" or \"side\"",
-                            describe(&view)
-                        ),
-                        format!(
-                            "Abgelehnt: unbekannte Ansicht {}: erwartet \"perspective\" (Perspektive), \"top\" (Draufsicht), \"front\" (vorne) oder \"side\" (Seite)",
-                            describe(&view)
-                        ),
-                    );
+                Some(view) => ViewPreset::from(view),
+                None => {
+                    return inner.refuse(Refusal::UnknownChoice {
+                        what: Choice::View,
+                        given: describe(&view),
+                    });
                 }
             };
             inner.camera.preset(preset);
@@ -555,8 +493,18 @@ impl TeachboxHandle {
         })
     }
 
-    /// The whole pendant state as a plain object (see the contract), plus `backend` and
-    /// `overlay` (Δ label and TCP positions in canvas pixels).
+    /// The page's fixed facts: joint ranges, step choices and bounds, override and tool-length
+    /// ranges, the longest name, home, jog keys, modes, languages, views (`PageConfig` in
+    /// `web/types/teachbox.d.ts`). The page builds its controls and input bounds from it.
+    pub fn config(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            to_js(&PageConfig::new(inner.teachbox.config()))
+                .unwrap_or_else(|e| JsValue::from_str(&format!("cannot build the config: {e}")))
+        })
+    }
+
+    /// The whole pendant state as a plain object (`PageState` in `web/types/teachbox.d.ts`):
+    /// the core's state plus `backend` and `overlay` (Δ label and TCP positions in canvas pixels).
     pub fn state(&self) -> JsValue {
         with_inner(&self.inner, |inner| match inner.state() {
             Ok(state) => state,
@@ -572,10 +520,7 @@ impl TeachboxHandle {
     pub fn frame_stats(&self) -> JsValue {
         with_inner(&self.inner, |inner| {
             let report = inner.stats.report(inner.gpu.recoveries());
-            serde_json::to_string(&report)
-                .ok()
-                .and_then(|text| js_sys::JSON::parse(&text).ok())
-                .unwrap_or_else(|| JsValue::from_str("cannot build frame stats"))
+            to_js(&report).unwrap_or_else(|_| JsValue::from_str("cannot build frame stats"))
         })
     }
 
@@ -725,34 +670,22 @@ fn parse_joints(value: &JsValue) -> Option<[f64; JOINT_COUNT]> {
 }
 
 fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
-    let name = describe(name);
-    inner.refuse(
-        format!("Refused: unknown jog key {name}: expected x+, x-, y+, y-, z+, z- or j1+ … j5-"),
-        format!(
-            "Abgelehnt: unbekannte Tipptaste {name}: erwartet x+, x-, y+, y-, z+, z- oder j1+ … j5-"
-        ),
-    )
+    inner.refuse(Refusal::UnknownChoice {
+        what: Choice::JogKey,
+        given: describe(name),
+    })
 }
 
-/// A setting given something other than a number; the quantity is named in the message's language.
+/// A setting given something other than a number.
 fn not_a_number(inner: &mut Inner, what: Quantity, value: &JsValue) -> JsValue {
-    let value = describe(value);
-    inner.refuse(
-        format!(
-            "Refused: {} must be a number, got {value}",
-            what.name(Lang::En)
-        ),
-        format!(
-            "Abgelehnt: {} muss eine Zahl sein, erhalten: {value}",
-            what.name(Lang::De)
-        ),
-    )
+    inner.refuse(Refusal::NotANumber {
+        what,
+        given: describe(value),
+    })
 }
 
 fn not_a_name(inner: &mut Inner, value: &JsValue) -> JsValue {
-    let value = describe(value);
-    inner.refuse(
-        format!("Refused: a position name must be a text (string), got {value}"),
-        format!("Abgelehnt: ein Positionsname muss ein Text sein, erhalten: {value}"),
-    )
+    inner.refuse(Refusal::NameNotText {
+        given: describe(value),
+    })
 }

@@ -1,6 +1,7 @@
 //! CPU time per `frame()` call: a fixed ring of the last [`FRAME_HISTORY`] frames (no
 //! allocation per frame) and its median / p99 / max.
 
+use rm501_teachbox::page::FrameStatsReport;
 use serde::Serialize;
 
 /// How many frames the statistics cover.
@@ -80,21 +81,6 @@ pub struct FrameStatsSet {
     pub draw: FrameTimes,
     /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
     pub skipped_frames: u64,
-}
-
-/// What `frameStats()` returns to the page (field names are part of the page API).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct FrameStatsReport {
-    pub frames: u64,
-    pub median_ms: f64,
-    pub p99_ms: f64,
-    pub max_ms: f64,
-    pub update_median_ms: f64,
-    pub update_p99_ms: f64,
-    pub draw_median_ms: f64,
-    pub draw_p99_ms: f64,
-    pub skipped_frames: u64,
-    pub recoveries: u32,
 }
 
 impl FrameStatsSet {

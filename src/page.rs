@@ -1,0 +1,238 @@
+//! The page edge: every value `window.teachbox` hands to the page is one of these Rust types,
+//! serialised once per call (`state()`, `config()`, `frameStats()`); the TypeScript declarations
+//! in `web/types/teachbox.d.ts` are generated from them (ts-rs, in this crate's unit tests; a test
+//! fails when the committed file is stale) and the page's JavaScript is type-checked against them.
+//!
+//! Everything the page must know to offer valid input comes from here as data — joint ranges,
+//! step choices and bounds, override and tool-length ranges, the longest position name, the
+//! jog keys, modes, languages and views — so no limit is written twice.
+
+use crate::kinematics::{JOINT_COUNT, JointLimits};
+use crate::motion::{MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT};
+use crate::refusal::Lang;
+use crate::teachbox::{
+    HOME_NAME, MAX_NAME_CHARS, MAX_POSITIONS, MAX_STEP, MAX_TOOL_MM, Mode, STEP_CHOICES,
+    TeachboxConfig, UiState,
+};
+use serde::Serialize;
+
+crate::named_enum! {
+    /// The 3D view's camera presets (the renderer's `ViewPreset`).
+    pub enum View {
+        /// Oblique view from front-right and above: the default.
+        Perspective = "perspective",
+        /// Looking down −z: where p⁰ and a⁰ read best.
+        Top = "top",
+        /// Looking along +y: the x–z plane.
+        Front = "front",
+        /// Looking along −x: the y–z plane.
+        Side = "side",
+    }
+}
+
+crate::named_enum! {
+    /// The GPU path the page runs on.
+    pub enum Backend {
+        Webgpu = "webgpu",
+        Webgl2 = "webgl2",
+    }
+}
+
+/// Screen positions of the HTML overlay, canvas pixels; `None` when behind the camera (or, for
+/// the Δ label, when no Δ overlay is shown).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct Overlay {
+    pub delta_label_px: Option<[f32; 2]>,
+    pub tcp_px: Option<[f32; 2]>,
+}
+
+/// `state()`: the pendant state plus what only the adapter knows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct PageState {
+    #[serde(flatten)]
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(flatten))]
+    pub ui: UiState,
+    pub backend: Backend,
+    pub overlay: Overlay,
+}
+
+/// An inclusive range `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+}
+
+/// `config()`: the fixed facts the page builds its controls from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct PageConfig {
+    /// Number of joints (θ1…θ5).
+    pub joint_count: usize,
+    /// Per joint, the range in degrees as configured.
+    pub limits_deg: Vec<Range>,
+    /// The built-in home position, degrees, and its reserved name.
+    pub home_deg: [f64; JOINT_COUNT],
+    pub home_name: String,
+    /// The step buttons (mm in XYZ mode, degrees in joint mode).
+    pub step_choices: Vec<f64>,
+    /// A step is greater than 0 and at most this (mm or degrees).
+    pub step_max: f64,
+    /// The speed override, percent.
+    pub override_percent: Range,
+    /// The tool length d5 is greater than 0 and at most this, mm.
+    pub tool_max_mm: f64,
+    /// The tool length the pendant starts with, mm.
+    pub tool_default_mm: f64,
+    /// The longest position name, characters.
+    pub name_max_chars: usize,
+    /// The most stored positions (with home).
+    pub max_positions: usize,
+    /// Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-` then `j1+ j1- … j5+ j5-`.
+    pub jog_keys: Vec<String>,
+    pub modes: Vec<Mode>,
+    pub languages: Vec<Lang>,
+    pub views: Vec<View>,
+}
+
+impl PageConfig {
+    /// The page's facts of a teachbox configured with `config`.
+    pub fn new(config: &TeachboxConfig) -> Self {
+        let limits: &JointLimits = &config.robot.limits;
+        let axes = crate::correction::Axis::ALL
+            .iter()
+            .map(|a| a.name().to_string());
+        let joints = (1..=JOINT_COUNT).map(|j| format!("j{j}"));
+        let jog_keys = axes
+            .chain(joints)
+            .flat_map(|key| [format!("{key}+"), format!("{key}-")])
+            .collect();
+        Self {
+            joint_count: JOINT_COUNT,
+            limits_deg: (0..JOINT_COUNT)
+                .map(|i| {
+                    let [min, max] = limits.range_deg(i);
+                    Range { min, max }
+                })
+                .collect(),
+            home_deg: config.home.deg(),
+            home_name: HOME_NAME.to_string(),
+            step_choices: STEP_CHOICES.to_vec(),
+            step_max: MAX_STEP,
+            override_percent: Range {
+                min: MIN_OVERRIDE_PERCENT,
+                max: MAX_OVERRIDE_PERCENT,
+            },
+            tool_max_mm: MAX_TOOL_MM,
+            tool_default_mm: config.robot.geometry.tool_mm,
+            name_max_chars: MAX_NAME_CHARS,
+            max_positions: MAX_POSITIONS,
+            jog_keys,
+            modes: Mode::ALL.to_vec(),
+            languages: Lang::ALL.to_vec(),
+            views: View::ALL.to_vec(),
+        }
+    }
+}
+
+/// `frameStats()`: CPU time per `frame()` over the last 600 frames, milliseconds: the whole
+/// call, its core share (`update_*`: step, snapshot, scene input) and its GPU share (`draw_*`:
+/// instances, encode, submit, present).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct FrameStatsReport {
+    /// Frames measured since the handle was created (or the last reset).
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(type = "number"))]
+    pub frames: u64,
+    pub median_ms: f64,
+    pub p99_ms: f64,
+    pub max_ms: f64,
+    pub update_median_ms: f64,
+    pub update_p99_ms: f64,
+    pub draw_median_ms: f64,
+    pub draw_p99_ms: f64,
+    /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(type = "number"))]
+    pub skipped_frames: u64,
+    /// GPU re-creations after a device or context loss.
+    pub recoveries: u32,
+}
+
+/// The TypeScript declarations of the page edge, generated from the types above.
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod typescript {
+    use super::*;
+    use crate::correction::{Axis, CorrectionCase, CorrectionReport};
+    use crate::kinematics::{Elbow, IkKind, IkKindTask, WaistBranch};
+    use crate::teachbox::{
+        IkReport, JogKey, MotionPhase, MoveOrigin, PlanReport, PositionReport, ProjectionReport,
+        StepUnit,
+    };
+    use ts_rs::{Config, TS};
+
+    /// Where the declarations live, relative to this crate.
+    const PATH: &str = "web/types/teachbox.d.ts";
+
+    fn declarations() -> String {
+        let cfg = Config::new();
+        let decls = [
+            PageState::decl(&cfg),
+            UiState::decl(&cfg),
+            Overlay::decl(&cfg),
+            Backend::decl(&cfg),
+            PageConfig::decl(&cfg),
+            Range::decl(&cfg),
+            FrameStatsReport::decl(&cfg),
+            View::decl(&cfg),
+            Mode::decl(&cfg),
+            StepUnit::decl(&cfg),
+            Lang::decl(&cfg),
+            MotionPhase::decl(&cfg),
+            CorrectionReport::decl(&cfg),
+            CorrectionCase::decl(&cfg),
+            IkReport::decl(&cfg),
+            IkKind::decl(&cfg),
+            IkKindTask::decl(&cfg),
+            WaistBranch::decl(&cfg),
+            Elbow::decl(&cfg),
+            ProjectionReport::decl(&cfg),
+            PlanReport::decl(&cfg),
+            MoveOrigin::decl(&cfg),
+            JogKey::decl(&cfg),
+            Axis::decl(&cfg),
+            PositionReport::decl(&cfg),
+        ];
+        let mut out = String::from(
+            "// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by\n\
+             // `cargo test -p rm501-teachbox --lib typescript` with RM501_BLESS_TYPES=1. Do not edit.\n\n",
+        );
+        for decl in decls {
+            out.push_str("export ");
+            out.push_str(&decl);
+            out.push_str("\n\n");
+        }
+        out.truncate(out.trim_end().len());
+        out.push('\n');
+        out
+    }
+
+    /// The committed declarations are what the types say (`RM501_BLESS_TYPES=1` rewrites them).
+    #[test]
+    fn typescript_declarations_are_current() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(PATH);
+        let generated = declarations();
+        if std::env::var_os("RM501_BLESS_TYPES").is_some() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &generated).unwrap();
+            return;
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == generated,
+            "{PATH} is stale: run RM501_BLESS_TYPES=1 cargo test -p rm501-teachbox --lib typescript"
+        );
+    }
+}

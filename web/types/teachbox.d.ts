@@ -1,0 +1,228 @@
+// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by
+// `cargo test -p rm501-teachbox --lib typescript` with RM501_BLESS_TYPES=1. Do not edit.
+
+export type PageState = { backend: Backend, overlay: Overlay, mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
+/**
+ * The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
+ */
+frame: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], degeneracy_residual_mm: number, moving: boolean, 
+/**
+ * A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
+ */
+holding: boolean, 
+/**
+ * A command waits behind the running move or the braking hold.
+ */
+waiting: boolean, 
+/**
+ * Where the motion state machine is.
+ */
+motion_phase: MotionPhase, step: number, step_unit: StepUnit, override_percent: number, lang: Lang, tool_mm: number, 
+/**
+ * Joint ranges, [min, max] in degrees per joint.
+ */
+limits_deg: [[number, number], [number, number], [number, number], [number, number], [number, number]], 
+/**
+ * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
+ */
+correction: CorrectionReport | null, 
+/**
+ * `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
+ * drawn; otherwise it is the last XYZ jog's, shown as such.
+ */
+correction_current: boolean, ik: IkReport | null, plan: PlanReport | null, 
+/**
+ * The status message when it is a refusal.
+ */
+error: string | null, 
+/**
+ * The status message (a refusal, a note, or the end of a move).
+ */
+message: string | null, positions: Array<PositionReport>, };
+
+export type UiState = { mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
+/**
+ * The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
+ */
+frame: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], degeneracy_residual_mm: number, moving: boolean, 
+/**
+ * A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
+ */
+holding: boolean, 
+/**
+ * A command waits behind the running move or the braking hold.
+ */
+waiting: boolean, 
+/**
+ * Where the motion state machine is.
+ */
+motion_phase: MotionPhase, step: number, step_unit: StepUnit, override_percent: number, lang: Lang, tool_mm: number, 
+/**
+ * Joint ranges, [min, max] in degrees per joint.
+ */
+limits_deg: [[number, number], [number, number], [number, number], [number, number], [number, number]], 
+/**
+ * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
+ */
+correction: CorrectionReport | null, 
+/**
+ * `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
+ * drawn; otherwise it is the last XYZ jog's, shown as such.
+ */
+correction_current: boolean, ik: IkReport | null, plan: PlanReport | null, 
+/**
+ * The status message when it is a refusal.
+ */
+error: string | null, 
+/**
+ * The status message (a refusal, a note, or the end of a move).
+ */
+message: string | null, positions: Array<PositionReport>, };
+
+export type Overlay = { delta_label_px: [number, number] | null, tcp_px: [number, number] | null, };
+
+export type Backend = "webgpu" | "webgl2";
+
+export type PageConfig = { 
+/**
+ * Number of joints (θ1…θ5).
+ */
+joint_count: number, 
+/**
+ * Per joint, the range in degrees as configured.
+ */
+limits_deg: Array<Range>, 
+/**
+ * The built-in home position, degrees, and its reserved name.
+ */
+home_deg: [number, number, number, number, number], home_name: string, 
+/**
+ * The step buttons (mm in XYZ mode, degrees in joint mode).
+ */
+step_choices: Array<number>, 
+/**
+ * A step is greater than 0 and at most this (mm or degrees).
+ */
+step_max: number, 
+/**
+ * The speed override, percent.
+ */
+override_percent: Range, 
+/**
+ * The tool length d5 is greater than 0 and at most this, mm.
+ */
+tool_max_mm: number, 
+/**
+ * The tool length the pendant starts with, mm.
+ */
+tool_default_mm: number, 
+/**
+ * The longest position name, characters.
+ */
+name_max_chars: number, 
+/**
+ * The most stored positions (with home).
+ */
+max_positions: number, 
+/**
+ * Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-` then `j1+ j1- … j5+ j5-`.
+ */
+jog_keys: Array<string>, modes: Array<Mode>, languages: Array<Lang>, views: Array<View>, };
+
+export type Range = { min: number, max: number, };
+
+export type FrameStatsReport = { 
+/**
+ * Frames measured since the handle was created (or the last reset).
+ */
+frames: number, median_ms: number, p99_ms: number, max_ms: number, update_median_ms: number, update_p99_ms: number, draw_median_ms: number, draw_p99_ms: number, 
+/**
+ * Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
+ */
+skipped_frames: number, 
+/**
+ * GPU re-creations after a device or context loss.
+ */
+recoveries: number, };
+
+export type View = "perspective" | "top" | "front" | "side";
+
+export type Mode = "joint" | "xyz";
+
+export type StepUnit = "deg" | "mm";
+
+export type Lang = "de" | "en";
+
+export type MotionPhase = "idle" | "moving" | "holding" | "braking";
+
+export type CorrectionReport = { alpha_deg: number | null, alpha_prime_deg: number | null, delta_literal_deg: number | null, delta_deg: number, case: CorrectionCase, p0_new_mm: [number, number], a0_uncorrected: [number, number], a0_corrected: [number, number], frame_from: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_uncorrected: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_target: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], 
+/**
+ * (row, column), 0-based, of the six elements that Rz(Δ) changes.
+ */
+changed_elements: [[number, number], [number, number], [number, number], [number, number], [number, number], [number, number]], residual_uncorrected_mm: number, residual_target_mm: number, };
+
+export type CorrectionCase = "normal" | "antiparallel" | "tool_vertical" | "on_axis";
+
+export type IkReport = { kind: IkKind, 
+/**
+ * The kind as the task's Ada type spells it (`REDUKTIONSLUESUNG` is the task's spelling of
+ * REDUKTIONSLÖSUNG, i.e. REDUKTIONSLOESUNG).
+ */
+kind_task: IkKindTask, solutions_deg: Array<[number, number, number, number, number]>, within_limits: Array<boolean>, 
+/**
+ * Per solution: out of range by a rounding amount and moved onto the bound.
+ */
+settled: Array<boolean>, 
+/**
+ * Per solution: the waist branch and the elbow.
+ */
+branches: Array<WaistBranch>, elbows: Array<Elbow>, 
+/**
+ * Per solution: the first limit it violates, as a sentence in the report's language.
+ */
+violations: Array<string | null>, 
+/**
+ * Why there is no in-range solution, a sentence in the report's language.
+ */
+reason: string | null, 
+/**
+ * How far the solved frame is from the frame asked for.
+ */
+projection: ProjectionReport, 
+/**
+ * The index in `solutions_deg` of the solution the running or last move took (the page's
+ * state only; the CLI has no move).
+ */
+chosen?: number, };
+
+export type IkKind = "none" | "one" | "two" | "reduction";
+
+export type IkKindTask = "KEINE_LOESUNG" | "EINE_LOESUNG" | "ZWEI_LOESUNGEN" | "REDUKTIONSLUESUNG";
+
+export type WaistBranch = "front" | "back";
+
+export type Elbow = "down" | "up";
+
+export type ProjectionReport = { orthonormality_deviation: number, degeneracy_residual_mm: number, degeneracy_angle_deg: number, position_change_mm: number, rotation_change: number, reach_gap_mm: number, reduced: boolean, position_precision_mm: number, rotation_precision: number, };
+
+export type PlanReport = { origin: MoveOrigin, start_deg: [number, number, number, number, number], target_deg: [number, number, number, number, number], duration_secs: number, elapsed_secs: number, 
+/**
+ * s(t) ∈ [0, 1].
+ */
+progress: number, leading_joint: number | null, finished: boolean, 
+/**
+ * Halted by the emergency stop (then `samples` end at `elapsed_secs`).
+ */
+stopped: boolean, 
+/**
+ * Joint angles over time for the plot: [t_secs, θ1…θ5 in degrees] rows.
+ */
+samples: Array<[number, number, number, number, number, number]>, };
+
+export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", name: string, };
+
+export type JogKey = { "joint": number } | { "axis": Axis };
+
+export type Axis = "x" | "y" | "z";
+
+export type PositionReport = { name: string, joints_deg: [number, number, number, number, number], };
