@@ -39,12 +39,13 @@ crate::named_enum! {
 }
 
 /// Screen positions of the HTML overlay, canvas pixels; `None` when behind the camera (or, for
-/// the Δ label, when no Δ overlay is shown).
+/// the Δ label, when no Δ overlay is shown). The renderer projects in f32; the values are the
+/// f32 results widened to f64 (so JSON carries them as the page always saw them).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct Overlay {
-    pub delta_label_px: Option<[f32; 2]>,
-    pub tcp_px: Option<[f32; 2]>,
+    pub delta_label_px: Option<[f64; 2]>,
+    pub tcp_px: Option<[f64; 2]>,
 }
 
 /// `state()`: the pendant state plus what only the adapter knows.

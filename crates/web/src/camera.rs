@@ -44,10 +44,10 @@ impl CameraInput {
 
     /// Where a point of the scene (BKS, mm) is on the canvas, physical pixels; `None` behind
     /// the camera.
-    pub fn project_px(&self, point_mm: DVec3, size_px: (u32, u32)) -> Option<[f32; 2]> {
+    pub fn project_px(&self, point_mm: DVec3, size_px: (u32, u32)) -> Option<[f64; 2]> {
         self.camera
             .project_to_px(point_mm, size_px)
             .filter(|p| p.is_finite())
-            .map(|p| [p.x, p.y])
+            .map(|p| [f64::from(p.x), f64::from(p.y)])
     }
 }
