@@ -7,6 +7,7 @@
 use crate::kinematics::{
     FrameInvalid, JointOutOfLimit, NoSolution, deg_text, reach_gap_mm, small_mm_text,
 };
+use crate::teachbox::MAX_NAME_CHARS;
 use serde::Serialize;
 use std::fmt;
 
@@ -420,9 +421,9 @@ impl Refusal {
             }
             Self::InvalidName { name } => {
                 if de {
-                    format!("Abgelehnt: „{name}“ ist kein gültiger Name (1–32 Zeichen, nicht nur Leerzeichen)")
+                    format!("Abgelehnt: „{name}“ ist kein gültiger Name (1–{MAX_NAME_CHARS} Zeichen, nicht nur Leerzeichen)")
                 } else {
-                    format!("Refused: “{name}” is not a valid name (1–32 characters, not only spaces)")
+                    format!("Refused: “{name}” is not a valid name (1–{MAX_NAME_CHARS} characters, not only spaces)")
                 }
             }
             Self::Busy { what } => match (what, lang) {

@@ -435,14 +435,9 @@ fn parse_delta_mm(text: &str) -> Result<f64, ValueError> {
 
 /// `--axis`: x, y or z, either case, spaces ignored.
 fn parse_axis(text: &str) -> Result<Axis, ValueError> {
-    match text.trim().to_ascii_lowercase().as_str() {
-        "x" => Ok(Axis::X),
-        "y" => Ok(Axis::Y),
-        "z" => Ok(Axis::Z),
-        _ => Err(ValueError::BadAxis {
-            text: text.to_owned(),
-        }),
-    }
+    Axis::from_name(&text.trim().to_ascii_lowercase()).ok_or_else(|| ValueError::BadAxis {
+        text: text.to_owned(),
+    })
 }
 
 /// The 3×4 frame rows of `--frame`. Accepted forms:
