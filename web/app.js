@@ -1,3 +1,4 @@
+// @ts-check
 // RM-501 Teachbox page: loads the wasm handle (WebGPU bundle, else the WebGL2 one), wires the
 // pendant, the 3D view's pointer/keyboard input and the readouts, and runs the frame loop.
 //
@@ -6,8 +7,23 @@
 // After load: `window.teachbox` is the handle (see README "Scripting the page"),
 // `window.rm501FirstFrameMs` the time from navigation to the first rendered frame.
 
-import { applyLanguage, LANGS, t } from './i18n.js';
-import { JointPlot } from './plot.js';
+// The handle's data is typed by web/types/teachbox.d.ts (generated from the Rust types) and the
+// handle itself by web/types/handle.d.ts; `cargo xtask test --lint` type-checks this file.
+/** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
+/** @typedef {import('./types/handle').TeachboxModule} TeachboxModule */
+/** @typedef {import('./types/teachbox').PageState} PageState */
+/** @typedef {import('./types/teachbox').PageConfig} PageConfig */
+/** @typedef {import('./types/teachbox').Backend} Backend */
+/** @typedef {import('./types/teachbox').Lang} Lang */
+/** @typedef {import('./types/teachbox').JogKey} JogKey */
+/** @typedef {import('./types/teachbox').MoveOrigin} MoveOrigin */
+/** @typedef {import('./types/teachbox').MotionPhase} MotionPhase */
+/** @typedef {import('./types/teachbox').PositionReport} PositionReport */
+/** @typedef {import('./types/teachbox').ProjectionReport} ProjectionReport */
+/** @typedef {import('./i18n.js').TextKey} TextKey */
+
+import { applyLanguage, isLang, LANGS, t } from './i18n.js';
+import { isPlotMode, JointPlot } from './plot.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
@@ -16,19 +32,65 @@ const WHEEL_ZOOM_PER_PX = 0.0015;
 
 const params = new URLSearchParams(location.search);
 const forcedBackend = params.get('backend');
-const $ = (selector) => document.querySelector(selector);
-const $$ = (selector) => [...document.querySelectorAll(selector)];
+
+/**
+ * The one element `selector` names, of type `type` (a missing or different element is a bug of
+ * index.html: it throws with the selector).
+ * @template {Element} T
+ * @param {string} selector
+ * @param {new (...args: never[]) => T} type
+ * @returns {T}
+ */
+function $as(selector, type) {
+  const element = document.querySelector(selector);
+  if (!(element instanceof type)) throw new Error(`index.html: no ${type.name} ${selector}`);
+  return element;
+}
+
+/**
+ * @param {string} selector
+ * @returns {HTMLElement}
+ */
+const $ = (selector) => $as(selector, HTMLElement);
+
+/**
+ * @param {string} selector
+ * @returns {HTMLElement[]}
+ */
+const $$ = (selector) => [...document.querySelectorAll(selector)].filter((e) => e instanceof HTMLElement);
+
+/**
+ * Whether `value` is one of `list` (the names the core's `config()` lists).
+ * @template {string} T
+ * @param {readonly T[]} list
+ * @param {unknown} value
+ * @returns {value is T}
+ */
+function oneOf(list, value) {
+  return list.some((item) => item === value);
+}
+
+/**
+ * A caught value as text (wasm-bindgen rejects with strings, the browser with Errors).
+ * @param {unknown} error
+ * @returns {string}
+ */
+function errorText(error) {
+  if (typeof error === 'object' && error !== null && 'message' in error) return String(error.message);
+  return String(error);
+}
 
 let lang = initialLanguage();
 applyLanguage(document, lang);
 applyJointNames();
 
+/** @returns {Lang} */
 function initialLanguage() {
   const fromUrl = params.get('lang');
-  if (LANGS.includes(fromUrl)) return fromUrl;
+  if (isLang(fromUrl)) return fromUrl;
   try {
     const stored = localStorage.getItem('rm501.lang');
-    if (LANGS.includes(stored)) return stored;
+    if (isLang(stored)) return stored;
   } catch {
     // storage blocked: fine
   }
@@ -53,21 +115,27 @@ async function webgpuAdapterAvailable() {
   }
 }
 
-// A canvas that had a context of one kind cannot get another: swap in a fresh one.
+/**
+ * A canvas that had a context of one kind cannot get another: swap in a fresh one.
+ * @param {HTMLCanvasElement} old
+ * @returns {HTMLCanvasElement}
+ */
 function freshCanvas(old) {
-  const canvas = old.cloneNode(false);
+  const canvas = /** @type {HTMLCanvasElement} */ (old.cloneNode(false));
   old.replaceWith(canvas);
   return canvas;
 }
 
+/** @param {HTMLCanvasElement} canvas */
 function sizeCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
   canvas.width = Math.max(1, Math.round(canvas.clientWidth * dpr));
   canvas.height = Math.max(1, Math.round(canvas.clientHeight * dpr));
 }
 
+/** @returns {Promise<{ handle: TeachboxHandle, canvas: HTMLCanvasElement }>} */
 async function createHandle() {
-  let canvas = $('#scene');
+  let canvas = $as('#scene', HTMLCanvasElement);
   sizeCanvas(canvas);
   const bundles = [];
   if (forcedBackend === 'webgl2') {
@@ -80,12 +148,13 @@ async function createHandle() {
   const errors = [];
   for (const bundle of bundles) {
     try {
+      /** @type {TeachboxModule} */
       const module = await import(`./pkg/${bundle}/rm501_teachbox.js`);
       await module.default();
       const handle = await module.Teachbox.create(canvas);
       return { handle, canvas };
     } catch (error) {
-      errors.push(`pkg/${bundle}: ${error?.message ?? error}`);
+      errors.push(`pkg/${bundle}: ${errorText(error)}`);
       canvas = freshCanvas(canvas);
       sizeCanvas(canvas);
     }
@@ -97,15 +166,25 @@ async function createHandle() {
 // ---------------------------------------------------------------------------------------------
 // Formatting
 
+/**
+ * @param {number | null | undefined} value
+ * @param {number} digits
+ * @returns {string}
+ */
 function fmt(value, digits) {
   if (value === null || value === undefined || Number.isNaN(value)) return '—';
   const rounded = Math.abs(value) < 0.5 * 10 ** -digits ? 0 : value;
   return rounded.toFixed(digits).replace('-', '−');
 }
 
+/** @type {Record<string, string | undefined>} */
 const SUPERSCRIPT = { '-': '⁻', 0: '⁰', 1: '¹', 2: '²', 3: '³', 4: '⁴', 5: '⁵', 6: '⁶', 7: '⁷', 8: '⁸', 9: '⁹' };
 
-// A small figure: 0 below 1e-12 (f64 rounding), 4 decimals from 0.01, else m·10ⁿ.
+/**
+ * A small figure: 0 below 1e-12 (f64 rounding), 4 decimals from 0.01, else m·10ⁿ.
+ * @param {number | null | undefined} value
+ * @returns {string}
+ */
 function fmtExp(value) {
   if (value === null || value === undefined) return '—';
   if (Math.abs(value) < 1e-12) return '0';
@@ -115,21 +194,40 @@ function fmtExp(value) {
   return `${mantissa.replace('-', '−')}·10${power}`;
 }
 
+/**
+ * `class` and `text` set className and textContent; the others are attributes.
+ * @typedef {{ class?: string, text?: string, title?: string, type?: string, [data: `data-${string}`]: string }} ElProps
+ */
+
+/**
+ * @template {keyof HTMLElementTagNameMap} K
+ * @param {K} tag
+ * @param {ElProps} [props]
+ * @param {...(Node | string | null | undefined)} children
+ * @returns {HTMLElementTagNameMap[K]}
+ */
 function el(tag, props = {}, ...children) {
   const element = document.createElement(tag);
   for (const [key, value] of Object.entries(props)) {
+    if (value === undefined) continue;
     if (key === 'class') element.className = value;
     else if (key === 'text') element.textContent = value;
-    else if (key.startsWith('data-') || key === 'title' || key === 'type') element.setAttribute(key, value);
-    else element[key] = value;
+    else element.setAttribute(key, value);
   }
   for (const child of children) if (child !== null && child !== undefined) element.append(child);
   return element;
 }
 
-// A 3×4 frame as a 4×4 matrix S with column heads n o a p.
+/**
+ * A 3×4 frame as a 4×4 matrix S with column heads n o a p.
+ * @param {HTMLElement} container
+ * @param {readonly (readonly number[])[]} rows
+ * @param {{ changed?: readonly (readonly [number, number])[], mark?: string }} [options]
+ *   `changed`: (row, column), 0-based, marked with the class `mark`.
+ */
 function renderMatrix(container, rows, { changed = [], mark = 'changed' } = {}) {
   const isChanged = new Set(changed.map(([r, c]) => `${r},${c}`));
+  /** @type {HTMLElement[]} */
   const cells = [];
   for (const head of ['n', 'o', 'a', 'p']) cells.push(el('span', { class: 'h', text: head }));
   rows.forEach((row, r) => {
@@ -144,18 +242,24 @@ function renderMatrix(container, rows, { changed = [], mark = 'changed' } = {}) 
   container.replaceChildren(...cells);
 }
 
+/**
+ * "X" or "J2". A move's key (`plan.origin.key`) is `{axis}` or `{joint}` with `joint` 0-based
+ * (J1 is `{joint: 0}`), unlike `plan.leading_joint`, which is 1-based.
+ * @param {JogKey} key
+ * @returns {string}
+ */
 function jogKeyLabel(key) {
-  if (!key) return '';
-  if (key.axis) return key.axis.toUpperCase();
-  if (key.joint !== undefined) return `J${key.joint + 1}`;
-  return '';
+  return 'axis' in key ? key.axis.toUpperCase() : `J${key.joint + 1}`;
 }
 
+/**
+ * @param {MoveOrigin} origin `plan.origin`
+ * @returns {string}
+ */
 function originText(origin) {
-  if (!origin) return '';
   switch (origin.kind) {
     case 'jog': {
-      const unit = origin.key?.axis ? ' mm' : '°';
+      const unit = 'axis' in origin.key ? ' mm' : '°';
       return `${t(lang, 'origin_jog')} ${jogKeyLabel(origin.key)}${origin.sign < 0 ? '−' : '+'} ${fmt(origin.step, origin.step < 1 ? 1 : 0)}${unit}`;
     }
     case 'hold':
@@ -167,12 +271,17 @@ function originText(origin) {
     case 'go_to':
       return `${t(lang, 'origin_go_to')} „${origin.name}“`;
     default:
-      return origin.kind ?? '';
+      // A kind newer than this page (the switch covers every kind the types know).
+      return String(/** @type {{ kind?: unknown }} */ (origin).kind ?? '');
   }
 }
 
-// How far the frame solved is from the frame given (`state().ik.projection`), on one line.
+/**
+ * How far the frame solved is from the frame given (`state().ik.projection`), on one line.
+ * @param {ProjectionReport} projection
+ */
 function projectionLine(projection) {
+  /** @type {(key: 'ik_orthonormality' | 'ik_angle' | 'ik_tcp_moved' | 'ik_reach_gap', value: string) => HTMLElement} */
   const part = (key, value) => el('span', { class: 'part' }, `${t(lang, key)} `, el('b', { text: value }));
   const off = projection.position_change_mm > 1e-6 || projection.reach_gap_mm > 0 || projection.rotation_change > 1e-9;
   return el('p', { class: `projection${off ? ' off' : ''}`, title: t(lang, 'ik_frame_title') },
@@ -183,25 +292,35 @@ function projectionLine(projection) {
     part('ik_reach_gap', `${fmtExp(projection.reach_gap_mm)} mm`));
 }
 
-// Whether the plan was an XYZ move (then `state().correction` belongs to it).
-function planIsXyz(plan) {
-  return Boolean(plan && (plan.origin?.kind === 'jog' || plan.origin?.kind === 'hold') && plan.origin.key?.axis);
-}
+/**
+ * The status flag's text per motion phase (`state().motion_phase`, the core's state machine).
+ * @type {Record<MotionPhase, 'at_rest' | 'moving' | 'holding' | 'braking'>}
+ */
+const MOTION_TEXT = { idle: 'at_rest', moving: 'moving', holding: 'holding', braking: 'braking' };
 
 // ---------------------------------------------------------------------------------------------
 // Readouts: each section redraws only when its signature changed.
 
 class Readouts {
-  constructor(handle, canvas) {
-    this.handle = handle;
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {PageConfig} config
+   */
+  constructor(canvas, config) {
     this.canvas = canvas;
+    this.config = config;
+    /** @type {Map<string, string>} */
     this.signatures = new Map();
-    this.plot = new JointPlot($('#plot'));
-    this.plotMode = $('#plot-mode');
+    this.plot = new JointPlot($as('#plot', HTMLCanvasElement));
+    this.plotMode = $as('#plot-mode', HTMLSelectElement);
     this.deltaLabel = $('#delta-label');
   }
 
-  // Runs `render` when `signature` differs from the last one for `name`.
+  /**
+   * Whether `signature` differs from the last one for `name` (then the section redraws).
+   * @param {string} name
+   * @param {string} signature
+   */
   changed(name, signature) {
     if (this.signatures.get(name) === signature) return false;
     this.signatures.set(name, signature);
@@ -212,6 +331,7 @@ class Readouts {
     this.signatures.clear();
   }
 
+  /** @param {PageState} state */
   update(state) {
     this.status(state);
     this.modeAndStep(state);
@@ -226,6 +346,7 @@ class Readouts {
     this.settings(state);
   }
 
+  /** @param {PageState} state */
   status(state) {
     const text = state.error ?? state.message ?? null;
     if (this.changed('status', `${lang}|${state.error}|${state.message}`)) {
@@ -237,9 +358,9 @@ class Readouts {
         : text ?? t(lang, 'ready');
       $('#status-clear').hidden = !text;
     }
-    // A released hold brakes within the joints' acceleration limits before it is at rest.
-    const braking = !state.holding && state.moving && state.plan?.origin?.kind === 'hold' && !state.plan.finished;
-    const motionKey = state.holding ? 'holding' : braking ? 'braking' : state.moving ? 'moving' : 'at_rest';
+    // The core's motion phase (a released hold brakes within the joints' acceleration limits
+    // before it is at rest: "braking").
+    const motionKey = MOTION_TEXT[state.motion_phase] ?? 'moving';
     if (this.changed('motion-flag', `${lang}|${motionKey}|${state.waiting}`)) {
       const flag = $('#status-motion');
       flag.textContent = `● ${t(lang, motionKey)}${state.waiting ? ` · ${t(lang, 'waiting')}` : ''}`;
@@ -247,6 +368,7 @@ class Readouts {
     }
   }
 
+  /** @param {PageState} state */
   modeAndStep(state) {
     if (this.changed('mode', `${state.mode}|${state.step}|${state.step_unit}`)) {
       for (const button of $$('[data-mode]')) button.setAttribute('aria-pressed', String(button.dataset.mode === state.mode));
@@ -259,6 +381,7 @@ class Readouts {
     }
   }
 
+  /** @param {PageState} state */
   joints(state) {
     const j = state.joints_deg;
     if (this.changed('joints', j.join(','))) {
@@ -279,6 +402,7 @@ class Readouts {
     }
   }
 
+  /** @param {PageState} state */
   pose(state) {
     if (this.changed('pose', JSON.stringify(state.frame))) {
       renderMatrix($('#matrix-now'), state.frame);
@@ -286,9 +410,11 @@ class Readouts {
     }
   }
 
+  /** @param {PageState} state */
   correction(state) {
     const c = state.correction;
-    const stale = Boolean(c) && !planIsXyz(state.plan);
+    // The core says whether the correction belongs to the running or last move.
+    const stale = Boolean(c) && !state.correction_current;
     if (!this.changed('correction', `${lang}|${stale}|${JSON.stringify(c)}`)) return;
     $('#correction-none').hidden = Boolean(c);
     $('#correction-body').hidden = !c;
@@ -300,7 +426,9 @@ class Readouts {
     caseBox.classList.toggle('warn', c.case !== 'normal');
     caseBox.replaceChildren(el('b', { text: `${t(lang, 'case')}: ${title}` }), explanation);
     const undefinedText = lang === 'de' ? 'undefiniert (ATAN2_ERROR)' : 'undefined (ATAN2_ERROR)';
+    /** @param {number | null} v */
     const angle = (v) => (v === null || v === undefined ? undefinedText : `${fmt(v, 4)}°`);
+    /** @type {[TextKey & ('alpha' | 'alpha_prime' | 'delta_literal' | 'delta_applied' | 'residual_before' | 'residual_after'), string, string?][]} */
     const rows = [
       ['alpha', angle(c.alpha_deg)],
       ['alpha_prime', angle(c.alpha_prime_deg)],
@@ -317,10 +445,11 @@ class Readouts {
     renderMatrix($('#matrix-uncorrected'), c.frame_uncorrected, { changed: [[0, 3], [1, 3], [2, 3]], mark: 'was-changed' });
   }
 
+  /** @param {PageState} state */
   deltaOverlay(state) {
     const c = state.correction;
     const at = state.overlay?.delta_label_px;
-    const show = Boolean(c && at && planIsXyz(state.plan));
+    const show = c !== null && at != null && state.correction_current;
     const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
     const x = show ? Math.round(at[0] * scale) : 0;
     const y = show ? Math.round(at[1] * scale) : 0;
@@ -333,11 +462,12 @@ class Readouts {
     }
   }
 
+  /** @param {PageState} state */
   ik(state) {
     const ik = state.ik;
-    const target = state.plan?.target_deg;
-    // The core solves the IK of every move's target, so this readout always belongs to the plan.
-    if (!this.changed('ik', `${lang}|${JSON.stringify(ik)}|${target}`)) return;
+    // The core solves the IK of every move's target, so this readout always belongs to the plan;
+    // `ik.chosen` (in the signature) is the solution the move took.
+    if (!this.changed('ik', `${lang}|${JSON.stringify(ik)}`)) return;
     const box = $('#ik-readout');
     if (!ik) {
       box.replaceChildren(el('p', { class: 'muted', text: t(lang, 'ik_none') }));
@@ -346,10 +476,12 @@ class Readouts {
     const items = ik.solutions_deg.map((solution, i) => {
       const inLimits = ik.within_limits[i];
       const settled = Boolean(ik.settled?.[i]);
-      const chosen = target && solution.every((v, k) => Math.abs(v - target[k]) < 1e-6);
+      const chosen = ik.chosen === i;
       const violation = ik.violations?.[i] ?? null;
       const joint = violation ? /^J\d/.exec(violation)?.[0] : null;
-      const where = [t(lang, 'ik_branch')[ik.branches?.[i]], t(lang, 'ik_elbow')[ik.elbows?.[i]]].filter(Boolean).join(', ');
+      const branch = ik.branches[i];
+      const elbow = ik.elbows[i];
+      const where = [branch && t(lang, 'ik_branch')[branch], elbow && t(lang, 'ik_elbow')[elbow]].filter(Boolean).join(', ');
       // Out of range by less than the two decimals shown (e.g. an elbow up by 10⁻⁶° at a straight
       // arm): the row would look in range, so the core's sentence says by how much.
       const excess = Math.max(0, ...solution.map((v, k) => {
@@ -375,9 +507,10 @@ class Readouts {
       ik.reason ? el('div', { class: 'reason', text: ik.reason }) : null,
       items.length ? el('ol', {}, ...items) : null,
       ik.projection ? projectionLine(ik.projection) : null,
-    ].filter(Boolean));
+    ].filter((node) => node !== null));
   }
 
+  /** @param {PageState} state */
   motion(state) {
     const plan = state.plan;
     if (!this.changed('plan', plan ? `${lang}|${plan.elapsed_secs}|${plan.duration_secs}|${plan.finished}|${plan.leading_joint}` : `${lang}|none`)) return;
@@ -386,9 +519,11 @@ class Readouts {
       box.replaceChildren(el('span', { class: 'muted', text: t(lang, 'no_move') }));
       return;
     }
+    /** @type {(key: 'leading' | 'duration' | 'elapsed' | 'progress', value: string) => HTMLElement} */
     const line = (key, value) => el('div', {}, `${t(lang, key)}: `, el('b', { text: value }));
     box.replaceChildren(
       el('div', { text: originText(plan.origin) }),
+      // `plan.leading_joint` is 1-based (J1 is 1), unlike `plan.origin.key.joint`.
       line('leading', plan.leading_joint ? `J${plan.leading_joint}` : '—'),
       line('duration', `${fmt(plan.duration_secs, 3)} s`),
       line('elapsed', `${fmt(Math.min(plan.elapsed_secs, plan.duration_secs || plan.elapsed_secs), 3)} s`),
@@ -396,9 +531,10 @@ class Readouts {
     );
   }
 
+  /** @param {PageState} state */
   plotView(state) {
     const plan = state.plan;
-    const mode = this.plotMode.value;
+    const mode = isPlotMode(this.plotMode.value) ? this.plotMode.value : 'change';
     const rect = this.plot.canvas.getBoundingClientRect();
     const signature = plan
       ? `${lang}|${mode}|${rect.width}x${rect.height}|${plan.samples.length}|${plan.start_deg}|${plan.target_deg}|${plan.elapsed_secs}`
@@ -406,25 +542,29 @@ class Readouts {
     if (!this.changed('plot', signature)) return;
     this.plot.draw(plan, {
       mode,
+      // 1-based, as the plot's columns θ1…θ5 of `plan.samples` rows [t_secs, θ1…θ5].
       leadingJoint: plan?.leading_joint ?? null,
       texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved') },
     });
   }
 
+  /** @param {PageState} state */
   positions(state) {
     const signature = JSON.stringify(state.positions);
-    if (this.changed('positions-saved', signature)) savePositions(state.positions);
+    const homeName = this.config.home_name;
+    if (this.changed('positions-saved', signature)) savePositions(state.positions, homeName);
     // Storing needs the arm at rest (during a move it would be an intermediate pose).
     if (this.changed('store-enabled', `${lang}|${state.moving}`)) {
-      const store = $('[data-action="store"]');
+      const store = $as('[data-action="store"]', HTMLButtonElement);
       store.disabled = state.moving;
       store.title = state.moving ? t(lang, 'store_at_rest') : '';
     }
     if (!this.changed('positions', `${lang}|${signature}`)) return;
     $('#position-list').replaceChildren(
       ...state.positions.map((position) => {
-        // "home" is the configured home position: it can be gone to, not stored over or deleted.
-        const builtIn = position.name === HOME_NAME;
+        // The home position (`config.home_name`) is built in: it can be gone to, not stored over
+        // or deleted.
+        const builtIn = position.name === homeName;
         return el('li', { class: builtIn ? 'builtin' : '' },
           el('span', { text: position.name }),
           el('button', { type: 'button', 'data-goto': position.name, text: t(lang, 'goto') }),
@@ -436,28 +576,104 @@ class Readouts {
     );
   }
 
+  /** @param {PageState} state */
   settings(state) {
-    const slider = $('#override');
+    const slider = $as('#override', HTMLInputElement);
     if (this.changed('override', String(state.override_percent))) {
       if (document.activeElement !== slider) slider.value = String(state.override_percent);
       $('#override-value').textContent = `${fmt(state.override_percent, 0)} %`;
     }
-    const tool = $('#tool-mm');
+    const tool = $as('#tool-mm', HTMLInputElement);
     if (this.changed('tool', String(state.tool_mm)) && document.activeElement !== tool) tool.value = String(state.tool_mm);
   }
 }
 
 // ---------------------------------------------------------------------------------------------
+// The core's fixed facts (`handle.config()`, read once): input bounds and the step buttons.
+
+/**
+ * The "move to" inputs θ1…θ5 (`#target-j1` …), one per joint of `config.joint_count`.
+ * @param {PageConfig} config
+ * @returns {HTMLInputElement[]}
+ */
+function targetJointInputs(config) {
+  return Array.from({ length: config.joint_count }, (_, i) => $as(`#target-j${i + 1}`, HTMLInputElement));
+}
+
+/**
+ * Sets the controls' bounds from the core's config and builds the step buttons; checks that the
+ * pendant's keys, modes, views and languages are the ones the core knows (a mismatch is a bug of
+ * the page: logged as an error, which the e2e tests fail on).
+ * @param {PageConfig} config
+ */
+function applyConfig(config) {
+  targetJointInputs(config).forEach((input, i) => {
+    const range = config.limits_deg[i];
+    if (!range) return;
+    input.min = String(range.min);
+    input.max = String(range.max);
+  });
+
+  // Any length > 0 up to the maximum: `min` 0 and `step` "any" let every positive value through
+  // and the core refuses 0 with its own message.
+  const tool = $as('#tool-mm', HTMLInputElement);
+  tool.min = '0';
+  tool.step = 'any';
+  tool.max = String(config.tool_max_mm);
+  tool.placeholder = String(config.tool_default_mm);
+
+  const slider = $as('#override', HTMLInputElement);
+  slider.min = String(config.override_percent.min);
+  slider.max = String(config.override_percent.max);
+
+  $as('#position-name', HTMLInputElement).maxLength = config.name_max_chars;
+
+  // The step buttons (mm in XYZ mode, degrees in joint mode); `data-step` is the number as JS
+  // writes it ("0.1", "10"), which the tests select by.
+  $('#step-choices').replaceChildren(
+    ...config.step_choices.map((step) => el('button', { type: 'button', 'data-step': String(step), text: String(step) })),
+  );
+
+  /** @type {(what: string, page: readonly (string | undefined)[], core: readonly string[]) => void} */
+  const same = (what, page, core) => {
+    const missing = core.filter((name) => !page.includes(name));
+    const unknown = page.filter((name) => name === undefined || !core.includes(name));
+    if (missing.length || unknown.length) {
+      console.error(`rm501: the page's ${what} differ from the core's config(): missing ${JSON.stringify(missing)}, unknown ${JSON.stringify(unknown)}`);
+    }
+  };
+  same('jog keys', $$('[data-jog]').map((b) => b.dataset.jog), config.jog_keys);
+  same('modes', $$('[data-mode]').map((b) => b.dataset.mode), config.modes);
+  same('views', $$('[data-view]').map((b) => b.dataset.view), config.views);
+  same('languages', $$('[data-lang-set]').map((b) => b.dataset.langSet), config.languages);
+  same('texts', LANGS, config.languages);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Input: jog keys (click = one step, hold = continuous), pendant buttons, keyboard, camera.
 
+/**
+ * A jog key pressed: a short press jogs one step, a long one holds.
+ * @typedef {{ name: string, source: string, button: HTMLElement | null, holding: boolean,
+ *   timer: ReturnType<typeof setTimeout> | null }} Press
+ */
+
 class JogPress {
+  /** @param {TeachboxHandle} handle */
   constructor(handle) {
     this.handle = handle;
+    /** @type {Press | null} */
     this.active = null;
   }
 
+  /**
+   * @param {string} name a jog key, one of `config().jog_keys`
+   * @param {string} source what pressed it (a button or a keyboard key), to release it again
+   * @param {HTMLElement | null} [button]
+   */
   press(name, source, button = null) {
     this.release(false);
+    /** @type {Press} */
     const press = { name, source, button, holding: false, timer: null };
     press.timer = setTimeout(() => {
       press.timer = null;
@@ -468,7 +684,7 @@ class JogPress {
     this.active = press;
   }
 
-  // commit: a short press jogs one step; false (pointer left, blur) cancels it.
+  /** @param {boolean} [commit] a short press jogs one step; false (pointer left, blur) cancels it */
   release(commit = true) {
     const press = this.active;
     if (!press) return;
@@ -482,14 +698,24 @@ class JogPress {
     }
   }
 
+  /**
+   * @param {string} source
+   * @param {boolean} [commit]
+   */
   releaseSource(source, commit = true) {
     if (this.active?.source === source) this.release(commit);
   }
 }
 
-function wirePendant(handle, readouts, jogPress) {
+/**
+ * @param {TeachboxHandle} handle
+ * @param {PageConfig} config
+ * @param {Readouts} readouts
+ * @param {JogPress} jogPress
+ */
+function wirePendant(handle, config, readouts, jogPress) {
   for (const button of $$('[data-jog]')) {
-    const name = button.dataset.jog;
+    const name = button.dataset.jog ?? '';
     const source = `button:${name}`;
     button.addEventListener('pointerdown', (event) => {
       if (event.button !== 0) return;
@@ -518,14 +744,21 @@ function wirePendant(handle, readouts, jogPress) {
     if (event.detail === 0) handle.stop();
   });
 
-  for (const button of $$('[data-mode]')) button.addEventListener('click', () => handle.setMode(button.dataset.mode));
+  for (const button of $$('[data-mode]')) {
+    const mode = button.dataset.mode;
+    if (oneOf(config.modes, mode)) button.addEventListener('click', () => handle.setMode(mode));
+  }
   for (const button of $$('[data-step]')) button.addEventListener('click', () => handle.setStep(Number(button.dataset.step)));
-  for (const button of $$('[data-view]')) button.addEventListener('click', () => handle.setView(button.dataset.view));
-  $('#override').addEventListener('input', (event) => handle.setOverride(Number(event.target.value)));
+  for (const button of $$('[data-view]')) {
+    const view = button.dataset.view;
+    if (oneOf(config.views, view)) button.addEventListener('click', () => handle.setView(view));
+  }
+  const slider = $as('#override', HTMLInputElement);
+  slider.addEventListener('input', () => handle.setOverride(Number(slider.value)));
   $('[data-action="home"]').addEventListener('click', () => handle.home());
   $('#status-clear').addEventListener('click', () => handle.clearMessage());
 
-  const targetInputs = [1, 2, 3, 4, 5].map((i) => $(`#target-j${i}`));
+  const targetInputs = targetJointInputs(config);
   const takeCurrent = () => {
     const joints = handle.state().joints_deg;
     targetInputs.forEach((input, i) => {
@@ -545,24 +778,28 @@ function wirePendant(handle, readouts, jogPress) {
 
   $('#store-form').addEventListener('submit', (event) => {
     event.preventDefault();
-    const name = $('#position-name');
+    const name = $as('#position-name', HTMLInputElement);
     if (handle.store(name.value) === null) name.value = '';
   });
   $('#position-list').addEventListener('click', (event) => {
-    const goto = event.target.closest('[data-goto]');
-    const remove = event.target.closest('[data-delete]');
-    if (goto) handle.goTo(goto.dataset.goto);
-    if (remove) handle.delete(remove.dataset.delete);
+    if (!(event.target instanceof Element)) return;
+    const goto = event.target.closest('[data-goto]')?.getAttribute('data-goto');
+    const remove = event.target.closest('[data-delete]')?.getAttribute('data-delete');
+    if (goto != null) handle.goTo(goto);
+    if (remove != null) handle.delete(remove);
   });
   $('#tool-form').addEventListener('submit', (event) => {
     event.preventDefault();
-    handle.setTool($('#tool-mm').valueAsNumber);
-    $('#tool-mm').blur();
+    const tool = $as('#tool-mm', HTMLInputElement);
+    handle.setTool(tool.valueAsNumber);
+    tool.blur();
   });
 
   for (const button of $$('[data-lang-set]')) {
+    const chosen = button.dataset.langSet;
+    if (!isLang(chosen)) continue;
     button.addEventListener('click', () => {
-      lang = button.dataset.langSet;
+      lang = chosen;
       try {
         localStorage.setItem('rm501.lang', lang);
       } catch {
@@ -577,12 +814,18 @@ function wirePendant(handle, readouts, jogPress) {
   $('#plot-mode').addEventListener('change', () => readouts.invalidate());
 }
 
+/** @type {Record<string, string | undefined>} */
 const LETTER_JOGS = { q: 'x+', a: 'x-', w: 'y+', s: 'y-', e: 'z+', d: 'z-' };
 
+/** @param {EventTarget | null} target */
 function isTyping(target) {
   return target instanceof HTMLElement && (target.isContentEditable || ['INPUT', 'TEXTAREA', 'SELECT'].includes(target.tagName));
 }
 
+/**
+ * @param {TeachboxHandle} handle
+ * @param {JogPress} jogPress
+ */
 function wireKeyboard(handle, jogPress) {
   document.addEventListener('keydown', (event) => {
     if (event.ctrlKey || event.metaKey || event.altKey) return;
@@ -616,7 +859,12 @@ function wireKeyboard(handle, jogPress) {
   });
 }
 
+/**
+ * @param {TeachboxHandle} handle
+ * @param {HTMLCanvasElement} canvas
+ */
 function wireCamera(handle, canvas) {
+  /** @type {Map<number, { x: number, y: number }>} */
   const pointers = new Map();
   let panning = false;
   const dpr = () => window.devicePixelRatio || 1;
@@ -653,6 +901,7 @@ function wireCamera(handle, canvas) {
     if (after.x !== before.x || after.y !== before.y) handle.pan((after.x - before.x) * dpr(), (after.y - before.y) * dpr());
     if (before.spread > 0 && after.spread > 0 && after.spread !== before.spread) handle.zoom(after.spread / before.spread);
   });
+  /** @param {PointerEvent} event */
   const end = (event) => {
     pointers.delete(event.pointerId);
     if (pointers.size === 0) canvas.classList.remove('dragging');
@@ -667,7 +916,12 @@ function wireCamera(handle, canvas) {
   }, { passive: false });
 }
 
+/**
+ * @param {TeachboxHandle} handle
+ * @param {HTMLCanvasElement} canvas
+ */
 function wireResize(handle, canvas) {
+  /** @type {(width: number, height: number) => void} */
   const apply = (width, height) => {
     const w = Math.max(1, Math.round(width));
     const h = Math.max(1, Math.round(height));
@@ -697,9 +951,10 @@ function wireResize(handle, canvas) {
 
 // ---------------------------------------------------------------------------------------------
 
+/** @param {unknown} error */
 function showFatal(error) {
   $('#gpu-error').hidden = false;
-  $('#gpu-error-detail').textContent = String(error?.message ?? error);
+  $('#gpu-error-detail').textContent = errorText(error);
   $('#backend-badge').textContent = '—';
   const status = $('#status');
   status.classList.add('error');
@@ -708,31 +963,37 @@ function showFatal(error) {
 
 // ---------------------------------------------------------------------------------------------
 // Stored positions survive a reload: they are kept in localStorage and restored through
-// `definePosition` (checked by the core like any target; "home" is built in).
+// `definePosition` (checked by the core like any target; `config.home_name` is built in).
 
 const POSITIONS_KEY = 'rm501.positions.v1';
 /** Saved positions the core refused to restore (out of range, bad name, …), kept, never dropped. */
 const UNRESTORED_KEY = `${POSITIONS_KEY}.unrestored`;
-/** The built-in home position's name (the core's `HOME_NAME`; reserved). */
-const HOME_NAME = 'home';
-
-function savePositions(positions) {
+/**
+ * @param {readonly PositionReport[]} positions
+ * @param {string} homeName the built-in home position (`config.home_name`), not saved
+ */
+function savePositions(positions, homeName) {
   try {
-    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== HOME_NAME)));
+    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== homeName)));
   } catch {
     // Storage full or disabled (private mode): the positions stay in memory for this visit.
   }
 }
 
-// A free name for a saved "home" that differs from the built-in one: "home (saved)", "home (saved 2)", …
-function migratedHomeName(handle) {
+/**
+ * A free name for a saved "home" that differs from the built-in one: "home (saved)", "home (saved 2)", …
+ * @param {TeachboxHandle} handle
+ * @param {string} homeName
+ */
+function migratedHomeName(handle, homeName) {
   const taken = new Set(handle.state().positions.map((p) => p.name));
   for (let n = 1; ; n += 1) {
-    const name = n === 1 ? 'home (saved)' : `home (saved ${n})`;
+    const name = n === 1 ? `${homeName} (saved)` : `${homeName} (saved ${n})`;
     if (!taken.has(name)) return name;
   }
 }
 
+/** @param {readonly unknown[]} entries */
 function keepUnrestored(entries) {
   if (entries.length === 0) return;
   try {
@@ -743,8 +1004,12 @@ function keepUnrestored(entries) {
   }
 }
 
-/** Restores saved positions; unreadable data is kept aside under a second key, never dropped. */
-function restorePositions(handle) {
+/**
+ * Restores saved positions; unreadable data is kept aside under a second key, never dropped.
+ * @param {TeachboxHandle} handle
+ * @param {string} homeName the built-in home position (`config.home_name`)
+ */
+function restorePositions(handle, homeName) {
   let raw = null;
   try {
     raw = localStorage.getItem(POSITIONS_KEY);
@@ -752,6 +1017,7 @@ function restorePositions(handle) {
     return;
   }
   if (raw === null) return;
+  /** @type {unknown} */
   let saved = null;
   try {
     saved = JSON.parse(raw);
@@ -763,15 +1029,20 @@ function restorePositions(handle) {
     console.warn(`rm501: stored positions in localStorage["${POSITIONS_KEY}"] are not a JSON array; kept as "${POSITIONS_KEY}.unreadable"`);
     return;
   }
+  /** @type {unknown[]} */
   const unrestored = [];
-  for (const p of saved) {
-    let refused = p && typeof p.name === 'string' ? handle.definePosition(p.name, p.joints_deg) : 'not a position';
+  for (const p of /** @type {unknown[]} */ (saved)) {
+    // Whatever was saved goes to the core as it is: the core checks the angles (five numbers).
+    const entry = typeof p === 'object' && p !== null ? /** @type {{ name?: unknown, joints_deg?: unknown }} */ (p) : null;
+    const name = typeof entry?.name === 'string' ? entry.name : null;
+    const joints = /** @type {readonly number[]} */ (entry?.joints_deg);
+    let refused = name !== null ? handle.definePosition(name, joints) : 'not a position';
     // Before "home" was reserved it could be stored over. The built-in one restores as a no-op; a
     // different saved "home" is kept under another name rather than lost.
-    if (refused !== null && p?.name?.trim() === HOME_NAME) {
-      const name = migratedHomeName(handle);
-      refused = handle.definePosition(name, p.joints_deg);
-      if (refused === null) console.info(`rm501: the saved position "home" differs from the built-in home; restored as "${name}"`);
+    if (refused !== null && name?.trim() === homeName) {
+      const renamed = migratedHomeName(handle, homeName);
+      refused = handle.definePosition(renamed, joints);
+      if (refused === null) console.info(`rm501: the saved position "${homeName}" differs from the built-in one; restored as "${renamed}"`);
     }
     if (refused !== null) {
       unrestored.push(p);
@@ -782,6 +1053,9 @@ function restorePositions(handle) {
   handle.clearMessage();
 }
 
+/** @type {Record<Backend, string>} */
+const BACKEND_NAMES = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
+
 async function main() {
   let created;
   try {
@@ -791,26 +1065,29 @@ async function main() {
     return;
   }
   const { handle, canvas } = created;
+  const config = handle.config();
+  applyConfig(config);
   window.teachbox = handle;
   handle.setLanguage(lang);
   const backend = handle.backend;
-  $('#backend-badge').textContent = backend === 'webgl2' ? 'WebGL2' : backend === 'webgpu' ? 'WebGPU' : String(backend);
+  $('#backend-badge').textContent = BACKEND_NAMES[backend] ?? String(backend);
   document.body.dataset.backend = backend;
 
-  restorePositions(handle);
+  restorePositions(handle, config.home_name);
   // The readouts save on every change; a reload can come before the next frame, so save then too.
   window.addEventListener('pagehide', () => {
-    if (!handle.hasPanicked()) savePositions(handle.state().positions);
+    if (!handle.hasPanicked()) savePositions(handle.state().positions, config.home_name);
   });
-  const readouts = new Readouts(handle, canvas);
+  const readouts = new Readouts(canvas, config);
   const jogPress = new JogPress(handle);
   wireResize(handle, canvas);
   wireCamera(handle, canvas);
-  wirePendant(handle, readouts, jogPress);
+  wirePendant(handle, config, readouts, jogPress);
   wireKeyboard(handle, jogPress);
 
   let firstFrame = true;
   let panicShown = false;
+  /** @param {DOMHighResTimeStamp} time */
   const loop = (time) => {
     handle.frame(time);
     if (firstFrame) {

@@ -1,9 +1,25 @@
+// @ts-check
 // Texts of the page in German and English. Static elements carry `data-i18n="key"` (text) or
 // `data-i18n-attr="attr:key;attr:key"` (attributes); long blocks are written twice in index.html
 // as `<div lang="de">` / `<div lang="en">` and switched by CSS on `body[data-lang]`.
 // Messages from the core (refusals) come translated from the wasm handle (`setLanguage`).
 
+/** @typedef {import('./types/teachbox').Lang} Lang */
+
+/**
+ * The languages the page has texts for (the core's `config().languages` are checked against
+ * these once the handle is loaded).
+ * @type {readonly Lang[]}
+ */
 export const LANGS = ['de', 'en'];
+
+/**
+ * @param {unknown} value
+ * @returns {value is Lang}
+ */
+export function isLang(value) {
+  return LANGS.some((lang) => lang === value);
+}
 
 const TEXT = {
   de: {
@@ -264,23 +280,57 @@ const TEXT = {
   },
 };
 
-// The text for `key` in `lang` (falls back to English, then to the key itself).
+/** @typedef {typeof TEXT.en} Texts */
+/** @typedef {keyof Texts} TextKey */
+
+/**
+ * Both languages have every text with the same shape (a key missing in one fails the type check).
+ * @type {Record<Lang, Texts>}
+ */
+const TEXTS = TEXT;
+
+/**
+ * The text for `key` in `lang`: a string, or the key's table (joint names, IK kinds, cases …).
+ * @template {TextKey} K
+ * @param {Lang} lang
+ * @param {K} key
+ * @returns {Texts[K]}
+ */
 export function t(lang, key) {
-  return TEXT[lang]?.[key] ?? TEXT.en[key] ?? key;
+  return (TEXTS[lang] ?? TEXTS.en)[key];
 }
 
-// Applies `lang` to every `data-i18n` / `data-i18n-attr` element under `root`.
+/**
+ * The text for a key named in the HTML (`data-i18n`): the string in `lang`, else in English,
+ * else the key itself.
+ * @param {Lang} lang
+ * @param {string} key
+ * @returns {string}
+ */
+function textOf(lang, key) {
+  for (const texts of [TEXTS[lang], TEXTS.en]) {
+    const value = texts && Object.hasOwn(texts, key) ? texts[/** @type {TextKey} */ (key)] : undefined;
+    if (typeof value === 'string') return value;
+  }
+  return key;
+}
+
+/**
+ * Applies `lang` to every `data-i18n` / `data-i18n-attr` element under `root`.
+ * @param {Document} root
+ * @param {Lang} lang
+ */
 export function applyLanguage(root, lang) {
   root.documentElement?.setAttribute('lang', lang);
-  const body = root.body ?? root;
-  body.dataset.lang = lang;
+  root.body.dataset.lang = lang;
   for (const element of root.querySelectorAll('[data-i18n]')) {
-    element.textContent = t(lang, element.dataset.i18n);
+    if (element instanceof HTMLElement) element.textContent = textOf(lang, element.dataset.i18n ?? '');
   }
   for (const element of root.querySelectorAll('[data-i18n-attr]')) {
-    for (const pair of element.dataset.i18nAttr.split(';')) {
+    if (!(element instanceof HTMLElement)) continue;
+    for (const pair of (element.dataset.i18nAttr ?? '').split(';')) {
       const [attr, key] = pair.split(':');
-      if (attr && key) element.setAttribute(attr.trim(), t(lang, key.trim()));
+      if (attr && key) element.setAttribute(attr.trim(), textOf(lang, key.trim()));
     }
   }
 }

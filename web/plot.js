@@ -1,20 +1,42 @@
+// @ts-check
 // The joint-angle plot: θ1…θ5 over time for the current or last move (`state().plan.samples`,
 // rows [t_secs, θ1…θ5 in degrees]) with a cursor at `plan.elapsed_secs`. "Normalised" draws
 // (θᵢ − θᵢ,start)/Δθᵢ, which for a synchronous move is the one shared path s(t): every curve
 // lies on top of the others, starting and stopping at the same instant. "Change" draws
 // θᵢ − θᵢ,start: every curve starts at 0 and reaches its own Δθᵢ at the same time T.
 
+/** @typedef {import('./types/teachbox').PlanReport} PlanReport */
+/**
+ * What the curves show: θᵢ, θᵢ − θᵢ,start, or (θᵢ − θᵢ,start)/Δθᵢ.
+ * @typedef {'angle' | 'change' | 'normalised'} PlotMode
+ */
+/** @type {readonly PlotMode[]} */
+export const PLOT_MODES = ['change', 'normalised', 'angle'];
+
+/**
+ * @param {unknown} value
+ * @returns {value is PlotMode}
+ */
+export function isPlotMode(value) {
+  return PLOT_MODES.some((mode) => mode === value);
+}
+
+/** Per joint θ1…θ5. */
 export const JOINT_COLORS = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e'];
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 24 };
 
 // Draws into a 2D canvas, resizing its backing store to CSS size × devicePixelRatio.
 export class JointPlot {
+  /** @param {HTMLCanvasElement} canvas */
   constructor(canvas) {
+    const context = canvas.getContext('2d');
+    if (!context) throw new Error('the plot canvas has no 2D context');
     this.canvas = canvas;
-    this.context = canvas.getContext('2d');
+    this.context = context;
     this.cssWidth = 0;
     this.cssHeight = 0;
+    this.dpr = 0;
   }
 
   // Matches the backing store to the element size; returns whether it changed.
@@ -32,7 +54,13 @@ export class JointPlot {
     return true;
   }
 
-  // plan: state().plan or null; mode: 'angle' | 'change' | 'normalised'; texts: { empty, unmoved }.
+  /**
+   * Draws `plan.samples`: rows `[t_secs, θ1, θ2, θ3, θ4, θ5]` (degrees), so column `i` (1…5) is
+   * joint `i` — the same 1-based numbering as `leadingJoint` (`plan.leading_joint`).
+   * @param {PlanReport | null} plan `state().plan`
+   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string }, leadingJoint: number | null }} options
+   *   `leadingJoint`: 1-based joint number (`plan.leading_joint`), drawn thicker and starred.
+   */
   draw(plan, { mode, texts, leadingJoint }) {
     const normalised = mode === 'normalised';
     const change = mode === 'change';
@@ -42,23 +70,24 @@ export class JointPlot {
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
     g.clearRect(0, 0, w, h);
     g.font = '11px system-ui, sans-serif';
-    const samples = plan?.samples ?? [];
-    if (samples.length < 2) {
+    if (!plan || plan.samples.length < 2) {
       g.fillStyle = '#5d6670';
       g.fillText(texts.empty, PAD.left, h / 2);
       return;
     }
+    const samples = plan.samples;
     const start = samples[0];
     const end = samples[samples.length - 1];
     const spans = [1, 2, 3, 4, 5].map((i) => end[i] - start[i]);
     const moved = spans.map((d) => Math.abs(d) > 1e-9);
+    /** @type {(row: readonly number[], i: number) => number} */
     const value = (row, i) => {
       if (normalised) return (row[i] - start[i]) / spans[i - 1];
       return change ? row[i] - start[i] : row[i];
     };
 
     const t0 = samples[0][0];
-    const t1 = Math.max(samples[samples.length - 1][0], plan.duration_secs ?? 0, t0 + 1e-6);
+    const t1 = Math.max(samples[samples.length - 1][0], plan.duration_secs, t0 + 1e-6);
     let lo = Infinity;
     let hi = -Infinity;
     if (normalised) {
@@ -75,7 +104,9 @@ export class JointPlot {
       lo -= margin;
       hi += margin;
     }
+    /** @param {number} t */
     const x = (t) => PAD.left + ((t - t0) / (t1 - t0)) * (w - PAD.left - PAD.right);
+    /** @param {number} v */
     const y = (v) => h - PAD.bottom - ((v - lo) / (hi - lo)) * (h - PAD.top - PAD.bottom);
 
     // Axes and grid.
@@ -116,7 +147,7 @@ export class JointPlot {
     g.setLineDash([]);
 
     // Cursor at the elapsed time.
-    const elapsed = Math.min(Math.max(plan.elapsed_secs ?? 0, t0), t1);
+    const elapsed = Math.min(Math.max(plan.elapsed_secs, t0), t1);
     g.strokeStyle = '#20262e';
     g.lineWidth = 1;
     g.beginPath();
@@ -138,6 +169,12 @@ export class JointPlot {
   }
 }
 
+/**
+ * @param {number} lo
+ * @param {number} hi
+ * @param {number} count
+ * @returns {number[]}
+ */
 function niceTicks(lo, hi, count) {
   const span = hi - lo;
   if (!(span > 0)) return [lo];
@@ -149,6 +186,7 @@ function niceTicks(lo, hi, count) {
   return ticks;
 }
 
+/** @param {number} v */
 function formatTick(v) {
   if (Math.abs(v) >= 10 || Number.isInteger(v)) return String(Math.round(v * 100) / 100);
   return String(Number(v.toPrecision(3)));

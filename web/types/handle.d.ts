@@ -1,0 +1,101 @@
+// The page's handle on the wasm module (`window.teachbox`, class `Teachbox` of
+// `pkg/{webgpu,webgl}/rm501_teachbox.js`), written by hand from crates/web/src/lib.rs
+// (`#[wasm_bindgen(js_name = …)]`). The data it returns is typed in ./teachbox.d.ts, which is
+// generated from the Rust types: a field renamed there fails the type check of web/*.js.
+//
+// Every intent method returns `null` when the command was taken and otherwise the refusal, a
+// sentence in the language set by `setLanguage` (the same text as `state().error`); it never
+// throws. After a Rust panic (`hasPanicked()`) every method is a no-op that returns the panic
+// sentence, `state()` and `config()` included: check `hasPanicked()` before reading them.
+
+import type { Backend, FrameStatsReport, Lang, Mode, PageConfig, PageState, View } from './teachbox';
+
+/** `null`: done; a string: refused (the robot stays where it was), or why nothing was done. */
+export type Refusal = string | null;
+
+export interface TeachboxHandle {
+  /** Advances the teachbox by the time since the last call (clamped to 0.1 s) and draws. */
+  frame(timeMs: DOMHighResTimeStamp): Refusal;
+  /** The drawing buffer's size in physical pixels (CSS size × devicePixelRatio). */
+  resize(widthPx: number, heightPx: number): Refusal;
+
+  setMode(mode: Mode): Refusal;
+  /** mm in XYZ mode, degrees in joint mode; 0 < step ≤ `config().step_max`. */
+  setStep(step: number): Refusal;
+  /** Percent, within `config().override_percent`. */
+  setOverride(percent: number): Refusal;
+  setLanguage(lang: Lang): Refusal;
+  /** Tool length d5 in mm, 0 < mm ≤ `config().tool_max_mm`; at rest only. */
+  setTool(toolMm: number): Refusal;
+
+  /** One step of a jog key, one of `config().jog_keys`: `x+ x- y+ y- z+ z- j1+ … j5-`. */
+  jog(key: string): Refusal;
+  /** Press and hold a jog key: moves until `holdStop()`. */
+  holdStart(key: string): Refusal;
+  /** Release the held key (the arm brakes, `motion_phase` "braking"). */
+  holdStop(): Refusal;
+  /** Emergency stop: halts at once and drops the waiting command. */
+  stop(): Refusal;
+  /** Synchronous move to `config().home_deg`. */
+  home(): Refusal;
+  /** Synchronous move to five joint angles, degrees (the core refuses anything else). */
+  moveToJoints(jointsDeg: readonly number[]): Refusal;
+
+  /** Stores the present position under `name` (at rest; at most `config().name_max_chars`). */
+  store(name: string): Refusal;
+  /** Defines a stored position from five joint angles (degrees) without moving. */
+  definePosition(name: string, jointsDeg: readonly number[]): Refusal;
+  goTo(name: string): Refusal;
+  delete(name: string): Refusal;
+  /** Clears the status message (and the error). */
+  clearMessage(): Refusal;
+
+  setView(view: View): Refusal;
+  /** Orbit by a drag of (dx, dy) physical pixels. */
+  orbit(dxPx: number, dyPx: number): Refusal;
+  /** factor > 1 brings the camera closer. */
+  zoom(factor: number): Refusal;
+  /** Pan by a drag of (dx, dy) physical pixels. */
+  pan(dxPx: number, dyPx: number): Refusal;
+
+  /** The fixed facts the page builds its controls and input bounds from. */
+  config(): PageConfig;
+  /** The whole pendant state, a fresh plain object on every call. */
+  state(): PageState;
+  /** CPU time per `frame()` over the last 600 frames. */
+  frameStats(): FrameStatsReport;
+  /** Forgets the recorded frame times. */
+  resetFrameStats(): Refusal;
+  /** Loses the GPU as a browser would, to exercise the recovery (tests). */
+  loseDeviceForTest(): Refusal;
+
+  /** Whether a Rust panic happened (every method is then a no-op). */
+  hasPanicked(): boolean;
+  readonly backend: Backend;
+  /** Frees the wasm object (wasm-bindgen). */
+  free(): void;
+}
+
+/** What `import('./pkg/<bundle>/rm501_teachbox.js')` gives (built with `--no-typescript`). */
+export interface TeachboxModule {
+  /** Fetches and instantiates the .wasm next to the module. */
+  default(): Promise<unknown>;
+  Teachbox: {
+    /** Sets up the GPU on `canvas`; rejects with a sentence when no backend can be used. */
+    create(canvas: HTMLCanvasElement): Promise<TeachboxHandle>;
+  };
+}
+
+declare global {
+  interface Window {
+    /** The page's one handle, set once it is created (README "Scripting the page"). */
+    teachbox?: TeachboxHandle;
+    /** Milliseconds from navigation to the first rendered frame. */
+    rm501FirstFrameMs?: number;
+  }
+
+  interface Navigator {
+    /** WebGPU, where the browser offers it (TypeScript's DOM library does not declare it). */
+    readonly gpu?: { requestAdapter(): Promise<object | null> };
+  }
+}
