@@ -86,7 +86,7 @@ pub struct PageConfig {
     pub override_percent: Range,
     /// The tool length d5 is greater than 0 and at most this, mm.
     pub tool_max_mm: f64,
-    /// The tool length the pendant starts with, mm.
+    /// The RM-501's own tool length (the pendant starts with it), mm.
     pub tool_default_mm: f64,
     /// The longest position name, characters.
     pub name_max_chars: usize,
@@ -128,7 +128,7 @@ impl PageConfig {
                 max: MAX_OVERRIDE_PERCENT,
             },
             tool_max_mm: MAX_TOOL_MM,
-            tool_default_mm: config.robot.geometry.tool_mm,
+            tool_default_mm: crate::kinematics::Geometry::default().tool_mm,
             name_max_chars: MAX_NAME_CHARS,
             max_positions: MAX_POSITIONS,
             jog_keys,

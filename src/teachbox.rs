@@ -128,8 +128,9 @@ pub const PATH_SAMPLES: usize = 48;
 /// Points per planned move in the UI's joint-angle plot.
 pub const PLOT_SAMPLES: usize = 64;
 /// An IK solution is the one a move took when it is this close to the move's target in every
-/// joint, radians (the jog's θ5 choice moves a solution's roll by whole turns only).
-pub const CHOSEN_TOL_RAD: f64 = 1e-9;
+/// joint, radians: 10⁻⁶° (the jog's θ5 choice moves a solution's roll by whole turns only; a
+/// settled solution may differ from a re-solved one by rounding near a straight elbow).
+pub const CHOSEN_TOL_RAD: f64 = 1e-6 * std::f64::consts::PI / 180.0;
 /// Most points kept of a hold-to-jog's trace (TCP path and joints): at the cap every other point
 /// is dropped, so a hold of any length keeps its whole history at a coarser spacing.
 pub const MAX_HOLD_PATH_POINTS: usize = 2000;
@@ -270,6 +271,17 @@ impl MoveState {
     /// Whether this is a hold-to-jog (the one test for it: its origin).
     pub fn is_hold(&self) -> bool {
         matches!(self.planned.origin, MoveOrigin::Hold { .. })
+    }
+
+    /// Where the move goes: the plan's target, or for a hold-to-jog (which has no plan) the
+    /// joints it has reached.
+    pub fn target(&self) -> Joints {
+        let plan = &self.planned.plan;
+        if self.is_hold() {
+            self.hold_last.unwrap_or(*plan.start())
+        } else {
+            *plan.target()
+        }
     }
 
     /// Joint angles over time for a plot: `samples + 1` points of the plan, or a hold's trace.
@@ -663,6 +675,11 @@ impl Teachbox {
     /// The configuration.
     pub fn config(&self) -> &TeachboxConfig {
         &self.config
+    }
+
+    /// The language of messages.
+    pub fn lang(&self) -> Lang {
+        self.lang
     }
 
     /// The present joint angles.
@@ -1296,10 +1313,11 @@ impl Snapshot {
             })
     }
 
-    /// Which of the IK solutions the running or last move took (its target), if any: the
-    /// solution within [`CHOSEN_TOL_RAD`] of the target in every joint (θ5 modulo a turn).
+    /// Which of the IK solutions the running or last move took (its target; a hold's: where it
+    /// is), if any: the solution within [`CHOSEN_TOL_RAD`] of the target in every joint (θ5
+    /// modulo a turn).
     pub fn chosen_solution(&self) -> Option<usize> {
-        let target = *self.motion.as_ref()?.planned.plan.target();
+        let target = self.motion.as_ref()?.target();
         let ik = self.ik.as_ref()?;
         let gap = |joints: &Joints| {
             joints
@@ -1393,10 +1411,8 @@ pub struct IkReport {
     pub reason: Option<String>,
     /// How far the solved frame is from the frame asked for.
     pub projection: ProjectionReport,
-    /// The index in `solutions_deg` of the solution the running or last move took (the page's
-    /// state only; the CLI has no move).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(optional))]
+    /// The index in `solutions_deg` of the solution the running or last move took, `null` when
+    /// none is (the CLI prints no move, and no `chosen`).
     pub chosen: Option<usize>,
 }
 
@@ -1488,10 +1504,11 @@ impl From<&MoveState> for PlanReport {
     fn from(m: &MoveState) -> Self {
         let plan = &m.planned.plan;
         // A hold-to-jog has no plan: report what it did so far.
-        let (target, duration_secs) = if m.is_hold() {
-            (m.hold_last.unwrap_or(*plan.start()), m.elapsed_secs)
+        let target = m.target();
+        let duration_secs = if m.is_hold() {
+            m.elapsed_secs
         } else {
-            (*plan.target(), plan.duration_secs())
+            plan.duration_secs()
         };
         Self {
             origin: m.planned.origin.clone(),

@@ -609,3 +609,60 @@ fn the_motion_phase_names_the_state_and_the_flags_follow_it() {
         "\"braking\""
     );
 }
+
+/// The core says which IK solution a move took (`ik.chosen`), for planned jogs and holds alike,
+/// and whether the correction belongs to it (`correction_current`): the page re-derives neither.
+#[test]
+fn the_chosen_solution_and_the_current_correction_come_from_the_core() {
+    let mut tb = Teachbox::default();
+    tb.handle(Command::SetStep(10.0)).unwrap();
+    tb.handle(Command::Jog {
+        key: JogKey::Axis(Axis::Y),
+        sign: 1.0,
+    })
+    .unwrap();
+    run_until_still(&mut tb);
+    let ui = tb.snapshot().ui_state();
+    let ik = ui.ik.expect("the jog's IK");
+    let chosen = ik.chosen.expect("the jog took a solution");
+    let target = ui.plan.expect("a plan").target_deg;
+    let gap = ik.solutions_deg[chosen]
+        .iter()
+        .zip(target)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-6, "the chosen solution is the target ({gap}°)");
+    assert!(ui.correction_current, "the last move was this XYZ jog");
+    // A hold: the solution of where it is.
+    tb.handle(Command::HoldStart {
+        key: JogKey::Axis(Axis::X),
+        sign: -1.0,
+    })
+    .unwrap();
+    for _ in 0..30 {
+        tb.step(1.0 / 60.0);
+    }
+    let ui = tb.snapshot().ui_state();
+    assert!(ui.holding && ui.correction_current);
+    assert!(
+        ui.ik.and_then(|ik| ik.chosen).is_some(),
+        "a hold's IK marks its solution"
+    );
+    tb.handle(Command::HoldStop).unwrap();
+    run_until_still(&mut tb);
+    assert!(
+        tb.snapshot()
+            .ui_state()
+            .ik
+            .and_then(|ik| ik.chosen)
+            .is_some()
+    );
+    // A joint jog afterwards: the correction is the last XYZ jog's, not this move's.
+    tb.handle(Command::Jog {
+        key: JogKey::Joint(0),
+        sign: 1.0,
+    })
+    .unwrap();
+    let ui = tb.snapshot().ui_state();
+    assert!(ui.correction.is_some() && !ui.correction_current);
+}

@@ -113,7 +113,7 @@ override_percent: Range,
  */
 tool_max_mm: number, 
 /**
- * The tool length the pendant starts with, mm.
+ * The RM-501's own tool length (the pendant starts with it), mm.
  */
 tool_default_mm: number, 
 /**
@@ -190,10 +190,10 @@ reason: string | null,
  */
 projection: ProjectionReport, 
 /**
- * The index in `solutions_deg` of the solution the running or last move took (the page's
- * state only; the CLI has no move).
+ * The index in `solutions_deg` of the solution the running or last move took, `null` when
+ * none is (the CLI prints no move, and no `chosen`).
  */
-chosen?: number, };
+chosen: number | null, };
 
 export type IkKind = "none" | "one" | "two" | "reduction";
 

@@ -131,8 +131,8 @@ impl Inner {
     }
 
     /// The language of messages: the teachbox's.
-    fn lang(&mut self) -> Lang {
-        self.snapshot().lang
+    fn lang(&self) -> Lang {
+        self.teachbox.lang()
     }
 
     /// Sends a command to the core: `null` or the refusal in the current language.
