@@ -156,23 +156,12 @@ impl JointOutOfLimit {
 }
 
 impl fmt::Display for JointOutOfLimit {
+    /// The English sentence of the catalogue (`crate::refusal::limit_sentence`).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let side = if self.above() {
-            "above its maximum"
-        } else {
-            "below its minimum"
-        };
-        write!(
-            f,
-            "J{} would be at {}°, {}° {} of {}° (range {}° … {}°)",
-            self.joint,
-            self.value_text(),
-            self.excess_text(),
-            side,
-            deg_text(self.bound_deg()),
-            deg_text(self.min_deg),
-            deg_text(self.max_deg)
-        )
+        f.write_str(&crate::refusal::limit_sentence(
+            self,
+            crate::refusal::Lang::En,
+        ))
     }
 }
 
@@ -370,31 +359,12 @@ pub enum FrameInvalid {
 }
 
 impl fmt::Display for FrameInvalid {
+    /// The English sentence of the catalogue (`crate::refusal::frame_sentence`).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::NotFinite => write!(f, "invalid frame: an element is NaN or infinite"),
-            Self::NotOrthonormal { deviation } => write!(
-                f,
-                "invalid frame: n, o, a are not an orthonormal right-handed basis (deviation {deviation:.3e}, allowed {ORTHONORMAL_TOL:.0e})"
-            ),
-            Self::Degenerate {
-                residual_mm,
-                angle_rad,
-                position_change_mm,
-                rotation_change_rad,
-                position_precision_mm,
-                rotation_precision,
-            } => write!(
-                f,
-                "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {}°, more than the frame's precision ({} mm, {:.0e})",
-                angle_rad.to_degrees(),
-                sci_text(*residual_mm),
-                sci_text(*position_change_mm),
-                sci_text(rotation_change_rad.to_degrees()),
-                sci_text(*position_precision_mm),
-                rotation_precision
-            ),
-        }
+        f.write_str(&crate::refusal::frame_sentence(
+            self,
+            crate::refusal::Lang::En,
+        ))
     }
 }
 
@@ -817,23 +787,12 @@ pub enum NoSolution {
 }
 
 impl fmt::Display for NoSolution {
+    /// The English sentence of the catalogue (`crate::refusal::no_solution_sentence`).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Unreachable {
-                wrist_distance_mm,
-                min_reach_mm,
-                max_reach_mm,
-            } => {
-                let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
-                write!(
-                    f,
-                    "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
-                    small_mm_text(gap_mm),
-                    if side > 0 { "beyond" } else { "inside" }
-                )
-            }
-            Self::JointOutOfLimit(v) => write!(f, "out of range: {v}"),
-        }
+        f.write_str(&crate::refusal::no_solution_sentence(
+            self,
+            crate::refusal::Lang::En,
+        ))
     }
 }
 

@@ -5,9 +5,10 @@
 //! ([`Quantity`]) so that each language names them in its own words.
 
 use crate::kinematics::{
-    FrameInvalid, JointOutOfLimit, NoSolution, deg_text, reach_gap_mm, small_mm_text,
+    FrameInvalid, JointOutOfLimit, NoSolution, deg_text, reach_gap_mm, sci_text, small_mm_text,
 };
 use crate::teachbox::MAX_NAME_CHARS;
+use crate::teachbox::Status;
 use serde::Serialize;
 use std::fmt;
 
@@ -178,7 +179,20 @@ impl From<FrameInvalid> for Refusal {
 
 fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
     match lang {
-        Lang::En => limit.to_string(),
+        Lang::En => format!(
+            "J{} would be at {}°, {}° {} of {}° (range {}° … {}°)",
+            limit.joint,
+            limit.value_text(),
+            limit.excess_text(),
+            if limit.above() {
+                "above its maximum"
+            } else {
+                "below its minimum"
+            },
+            deg_text(limit.bound_deg()),
+            deg_text(limit.min_deg),
+            deg_text(limit.max_deg)
+        ),
         Lang::De => format!(
             "J{} käme auf {}°, {}° {} {}° (Bereich {}° … {}°)",
             limit.joint,
@@ -196,9 +210,39 @@ fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
     }
 }
 
+/// Why a frame is invalid, as a sentence (no "Refused:" lead).
+pub fn frame_sentence(reason: &FrameInvalid, lang: Lang) -> String {
+    frame_text(reason, lang)
+}
+
 fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
     match (lang, reason) {
-        (Lang::En, r) => r.to_string(),
+        (Lang::En, FrameInvalid::NotFinite) => {
+            "invalid frame: an element is NaN or infinite".into()
+        }
+        (Lang::En, FrameInvalid::NotOrthonormal { deviation }) => format!(
+            "invalid frame: n, o, a are not an orthonormal right-handed basis (deviation {deviation:.3e}, allowed {:.0e})",
+            crate::kinematics::ORTHONORMAL_TOL
+        ),
+        (
+            Lang::En,
+            FrameInvalid::Degenerate {
+                residual_mm,
+                angle_rad,
+                position_change_mm,
+                rotation_change_rad,
+                position_precision_mm,
+                rotation_precision,
+            },
+        ) => format!(
+            "invalid frame for a 5-axis arm: a⁰ and p⁰ are not parallel ({:.6}° apart, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); the nearest 5-axis frame moves the TCP by {} mm and tilts the tool by {}°, more than the frame's precision ({} mm, {:.0e})",
+            angle_rad.to_degrees(),
+            sci_text(*residual_mm),
+            sci_text(*position_change_mm),
+            sci_text(rotation_change_rad.to_degrees()),
+            sci_text(*position_precision_mm),
+            rotation_precision
+        ),
         (Lang::De, FrameInvalid::NotFinite) => {
             "ungültige Stellung: ein Element ist NaN oder unendlich".into()
         }
@@ -217,10 +261,13 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
                 rotation_precision,
             },
         ) => format!(
-            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel ({:.6}° auseinander, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {residual_mm:.3e} mm); die nächste 5-Achs-Stellung verschiebt den TCP um {:.3e} mm und kippt das Werkzeug um {}°, mehr als die Genauigkeit der Stellung ({position_precision_mm:.1e} mm, {rotation_precision:.0e})",
+            "für 5 Achsen ungültige Stellung: a⁰ und p⁰ sind nicht parallel ({:.6}° auseinander, S(2,3)·S(1,4) − S(1,3)·S(2,4) = {} mm); die nächste 5-Achs-Stellung verschiebt den TCP um {} mm und kippt das Werkzeug um {}°, mehr als die Genauigkeit der Stellung ({} mm, {:.0e})",
             angle_rad.to_degrees(),
-            position_change_mm,
-            crate::kinematics::sci_text(rotation_change_rad.to_degrees())
+            sci_text(*residual_mm),
+            sci_text(*position_change_mm),
+            sci_text(rotation_change_rad.to_degrees()),
+            sci_text(*position_precision_mm),
+            rotation_precision
         ),
     }
 }
@@ -233,7 +280,24 @@ pub fn limit_sentence(limit: &JointOutOfLimit, lang: Lang) -> String {
 /// Why a pose has no in-range solution, as a readout sentence (no "Refused:" lead).
 pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
     match (lang, reason) {
-        (Lang::En, r) => r.to_string(),
+        (
+            Lang::En,
+            NoSolution::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm,
+                max_reach_mm,
+            },
+        ) => {
+            let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
+            format!(
+                "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
+                small_mm_text(gap_mm),
+                if side > 0 { "beyond" } else { "inside" }
+            )
+        }
+        (Lang::En, NoSolution::JointOutOfLimit(limit)) => {
+            format!("out of range: {}", limit_text(limit, lang))
+        }
         (Lang::De, NoSolution::Unreachable { .. }) => {
             let text = Refusal::from(*reason).message(lang);
             text.strip_prefix(DE_LEAD)
@@ -482,6 +546,79 @@ impl Refusal {
                     format!("{EN_LEAD}a position name must be a text (string), got {given}")
                 }
             }
+        }
+    }
+}
+
+impl Status {
+    /// The status text in a language.
+    pub fn message(&self, lang: Lang) -> String {
+        match (self, lang) {
+            (Self::Refused { refusal }, _) => refusal.message(lang),
+            (Self::HoldEnded { refusal }, Lang::En) => {
+                format!(
+                    "Hold-to-jog braked and stopped before a refused pose. {}",
+                    refusal.message(lang)
+                )
+            }
+            (Self::HoldEnded { refusal }, Lang::De) => {
+                format!(
+                    "Dauerfahrt vor einer abgelehnten Stellung abgebremst. {}",
+                    refusal.message(lang)
+                )
+            }
+            (Self::HoldAtLimit { limit }, Lang::En) => format!(
+                "Hold-to-jog stopped: J{} is at its {} of {}° (range {}° … {}°)",
+                limit.joint,
+                if limit.value_deg >= limit.max_deg {
+                    "maximum"
+                } else {
+                    "minimum"
+                },
+                deg_text(limit.value_deg),
+                deg_text(limit.min_deg),
+                deg_text(limit.max_deg)
+            ),
+            (Self::HoldAtLimit { limit }, Lang::De) => format!(
+                "Dauerfahrt angehalten: J{} steht auf {} {}° (Bereich {}° … {}°)",
+                limit.joint,
+                if limit.value_deg >= limit.max_deg {
+                    "dem Maximum"
+                } else {
+                    "dem Minimum"
+                },
+                deg_text(limit.value_deg),
+                deg_text(limit.min_deg),
+                deg_text(limit.max_deg)
+            ),
+            (Self::Stopped { joints_deg: j }, Lang::En) => format!(
+                "Emergency stop: halted at θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (Self::Stopped { joints_deg: j }, Lang::De) => format!(
+                "Not-Halt: angehalten bei θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (
+                Self::Overwritten {
+                    name,
+                    previous_deg: j,
+                },
+                Lang::En,
+            ) => format!(
+                "Position “{name}” overwritten (it was θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
+            (
+                Self::Overwritten {
+                    name,
+                    previous_deg: j,
+                },
+                Lang::De,
+            ) => format!(
+                "Position „{name}“ überschrieben (vorher θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
+                j[0], j[1], j[2], j[3], j[4]
+            ),
         }
     }
 }

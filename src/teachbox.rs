@@ -552,78 +552,8 @@ pub enum Status {
     },
 }
 
+/// (The status texts are in the catalogue: `Status::message` in `src/refusal.rs`.)
 impl Status {
-    /// The status text in a language.
-    pub fn message(&self, lang: Lang) -> String {
-        match (self, lang) {
-            (Self::Refused { refusal }, _) => refusal.message(lang),
-            (Self::HoldEnded { refusal }, Lang::En) => {
-                format!(
-                    "Hold-to-jog braked and stopped before a refused pose. {}",
-                    refusal.message(lang)
-                )
-            }
-            (Self::HoldEnded { refusal }, Lang::De) => {
-                format!(
-                    "Dauerfahrt vor einer abgelehnten Stellung abgebremst. {}",
-                    refusal.message(lang)
-                )
-            }
-            (Self::HoldAtLimit { limit }, Lang::En) => format!(
-                "Hold-to-jog stopped: J{} is at its {} of {}° (range {}° … {}°)",
-                limit.joint,
-                if limit.value_deg >= limit.max_deg {
-                    "maximum"
-                } else {
-                    "minimum"
-                },
-                crate::kinematics::deg_text(limit.value_deg),
-                crate::kinematics::deg_text(limit.min_deg),
-                crate::kinematics::deg_text(limit.max_deg)
-            ),
-            (Self::HoldAtLimit { limit }, Lang::De) => format!(
-                "Dauerfahrt angehalten: J{} steht auf {} {}° (Bereich {}° … {}°)",
-                limit.joint,
-                if limit.value_deg >= limit.max_deg {
-                    "dem Maximum"
-                } else {
-                    "dem Minimum"
-                },
-                crate::kinematics::deg_text(limit.value_deg),
-                crate::kinematics::deg_text(limit.min_deg),
-                crate::kinematics::deg_text(limit.max_deg)
-            ),
-            (Self::Stopped { joints_deg: j }, Lang::En) => format!(
-                "Emergency stop: halted at θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
-                j[0], j[1], j[2], j[3], j[4]
-            ),
-            (Self::Stopped { joints_deg: j }, Lang::De) => format!(
-                "Not-Halt: angehalten bei θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
-                j[0], j[1], j[2], j[3], j[4]
-            ),
-            (
-                Self::Overwritten {
-                    name,
-                    previous_deg: j,
-                },
-                Lang::En,
-            ) => format!(
-                "Position “{name}” overwritten (it was θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
-                j[0], j[1], j[2], j[3], j[4]
-            ),
-            (
-                Self::Overwritten {
-                    name,
-                    previous_deg: j,
-                },
-                Lang::De,
-            ) => format!(
-                "Position „{name}“ überschrieben (vorher θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
-                j[0], j[1], j[2], j[3], j[4]
-            ),
-        }
-    }
-
     /// Whether this is an error (a refused command: the robot stayed where it was) rather than a
     /// note (an emergency stop, a hold that braked to rest before a refused pose or on a bound).
     pub fn is_error(&self) -> bool {
