@@ -21,12 +21,17 @@ pub enum WebBackend {
 }
 
 impl WebBackend {
-    /// The name the page sees: "webgpu" or "webgl2".
-    pub fn name(self) -> &'static str {
+    /// The page edge's name of this backend.
+    pub fn page(self) -> rm501_teachbox::page::Backend {
         match self {
-            Self::WebGpu => "webgpu",
-            Self::WebGl2 => "webgl2",
+            Self::WebGpu => rm501_teachbox::page::Backend::Webgpu,
+            Self::WebGl2 => rm501_teachbox::page::Backend::Webgl2,
         }
+    }
+
+    /// The name the page sees: "webgpu" or "webgl2" (spelled once, by the page edge).
+    pub fn name(self) -> &'static str {
+        self.page().name()
     }
 }
 

@@ -28,7 +28,7 @@ pub use view::{GpuView, RECOVERY_RETRY_MS, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
 use rm501_teachbox::kinematics::JOINT_COUNT;
-use rm501_teachbox::page::{Backend, Overlay, PageConfig, PageState, View as ViewName};
+use rm501_teachbox::page::{Overlay, PageConfig, PageState, View as ViewName};
 use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
 use std::cell::RefCell;
@@ -182,10 +182,7 @@ impl Inner {
     /// serialised once.
     fn state(&mut self) -> Result<JsValue, String> {
         let size_px = self.gpu.size_px();
-        let backend = match self.gpu.backend() {
-            WebBackend::WebGpu => Backend::Webgpu,
-            WebBackend::WebGl2 => Backend::Webgl2,
-        };
+        let backend = self.gpu.backend().page();
         let adapter_error = self.adapter_error.clone();
         let snapshot = self.snapshot();
         let mut ui = snapshot.ui_state();
