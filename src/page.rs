@@ -74,7 +74,7 @@ pub struct PageConfig {
     /// Number of joints (θ1…θ5).
     pub joint_count: usize,
     /// Per joint, the range in degrees as configured.
-    pub limits_deg: Vec<Range>,
+    pub joint_ranges_deg: Vec<Range>,
     /// The built-in home position, degrees, and its reserved name.
     pub home_deg: [f64; JOINT_COUNT],
     pub home_name: String,
@@ -113,7 +113,7 @@ impl PageConfig {
             .collect();
         Self {
             joint_count: JOINT_COUNT,
-            limits_deg: (0..JOINT_COUNT)
+            joint_ranges_deg: (0..JOINT_COUNT)
                 .map(|i| {
                     let [min, max] = limits.range_deg(i);
                     Range { min, max }

@@ -608,7 +608,7 @@ function targetJointInputs(config) {
  */
 function applyConfig(config) {
   targetJointInputs(config).forEach((input, i) => {
-    const range = config.limits_deg[i];
+    const range = config.joint_ranges_deg[i];
     if (!range) return;
     input.min = String(range.min);
     input.max = String(range.max);

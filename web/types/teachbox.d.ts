@@ -91,7 +91,7 @@ joint_count: number,
 /**
  * Per joint, the range in degrees as configured.
  */
-limits_deg: Array<Range>, 
+joint_ranges_deg: Array<Range>, 
 /**
  * The built-in home position, degrees, and its reserved name.
  */
