@@ -27,7 +27,7 @@ pub const TIE_TOL_RAD: f64 = 1e-9;
 /// n_x, o_x, a_x, n_y, o_y, a_y.
 pub const CHANGED_ELEMENTS: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)];
 
-crate::named_enum! {
+named_enum! {
     /// A base-frame (BKS) axis to jog along.
     pub enum Axis {
         X = "x",
@@ -47,7 +47,7 @@ impl Axis {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// Which rule decided Δ (precedence: tool vertical, on axis, antiparallel, normal).
     pub enum CorrectionCase {
         /// Δ = α − α' wrapped into (−90°, 90°]: the literal formula.

@@ -676,7 +676,7 @@ impl Robot {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// Which of the two waist angles a solution uses.
     pub enum WaistBranch {
         /// θ1 = atan2(p_y, p_x) (or from a⁰ / the current θ1 when p⁰ ≈ 0): the arm faces the TCP.
@@ -686,7 +686,7 @@ crate::named_enum! {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// The sign of the elbow angle.
     pub enum Elbow {
         /// θ3 ≤ 0: the only elbow the RM-501 can reach.
@@ -734,7 +734,7 @@ impl IkSolution {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// The solution kinds of the task's `T_RW_LOESUNGSTYP`, counting in-limit solutions.
     pub enum IkKind {
         /// `KEINE_LOESUNG`.
@@ -748,7 +748,7 @@ crate::named_enum! {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// [`IkKind`] as the task's Ada type spells it (`REDUKTIONSLUESUNG` is the task's spelling of
     /// REDUKTIONSLÖSUNG, i.e. REDUKTIONSLOESUNG).
     pub enum IkKindTask {

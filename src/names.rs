@@ -2,23 +2,10 @@
 //! once, in [`named_enum!`], and serde, `name()`, `from_name()`, `ALL` and the generated
 //! TypeScript declarations (ts-rs, in tests) all take it from there.
 
-/// Declares a fieldless enum whose variants have public names:
-///
-/// ```
-/// rm501_teachbox::named_enum! {
-///     /// A colour.
-///     pub enum Colour {
-///         /// Light red.
-///         Red = "red",
-///         DarkBlue = "dark_blue",
-///     }
-/// }
-/// assert_eq!(Colour::DarkBlue.name(), "dark_blue");
-/// assert_eq!(Colour::from_name("red"), Some(Colour::Red));
-/// assert_eq!(serde_json::to_string(&Colour::DarkBlue).unwrap(), "\"dark_blue\"");
-/// assert_eq!(Colour::ALL.len(), 2);
-/// ```
-#[macro_export]
+/// Declares a fieldless enum whose variants have public names (`Variant = "name"`), with
+/// `serde::Serialize` by name, `name()`, `from_name()`, `names()`, `ALL`, `Display`, and in this
+/// crate's native unit tests `ts_rs::TS` (a string union). For this crate's own enums: it names
+/// `serde` and `ts_rs` as this crate sees them.
 macro_rules! named_enum {
     (
         $(#[$meta:meta])*
@@ -64,4 +51,26 @@ macro_rules! named_enum {
             }
         }
     };
+}
+
+#[cfg(test)]
+mod tests {
+    named_enum! {
+        /// A colour.
+        pub enum Colour {
+            /// Light red.
+            Red = "red",
+            DarkBlue = "dark_blue",
+        }
+    }
+
+    #[test]
+    fn one_spelling_serves_every_use() {
+        assert_eq!(Colour::DarkBlue.name(), "dark_blue");
+        assert_eq!(Colour::from_name("red"), Some(Colour::Red));
+        assert_eq!(Colour::from_name("Red"), None);
+        assert_eq!(Colour::names().collect::<Vec<_>>(), ["red", "dark_blue"]);
+        assert_eq!(Colour::DarkBlue.to_string(), "dark_blue");
+        assert_eq!(Colour::ALL, &[Colour::Red, Colour::DarkBlue]);
+    }
 }

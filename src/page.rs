@@ -16,7 +16,7 @@ use crate::teachbox::{
 };
 use serde::Serialize;
 
-crate::named_enum! {
+named_enum! {
     /// The 3D view's camera presets (the renderer's `ViewPreset`).
     pub enum View {
         /// Oblique view from front-right and above: the default.
@@ -30,7 +30,7 @@ crate::named_enum! {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// The GPU path the page runs on.
     pub enum Backend {
         Webgpu = "webgpu",

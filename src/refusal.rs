@@ -12,7 +12,7 @@ use crate::teachbox::Status;
 use serde::Serialize;
 use std::fmt;
 
-crate::named_enum! {
+named_enum! {
     /// The UI language (*Sprache*).
     #[derive(Default)]
     pub enum Lang {

@@ -45,7 +45,7 @@ use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
 
-crate::named_enum! {
+named_enum! {
     /// Jog mode of the pendant.
     pub enum Mode {
         /// Jog single joints (the earlier teachbox).
@@ -55,7 +55,7 @@ crate::named_enum! {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// The unit of the step: degrees in joint mode, millimetres in XYZ mode.
     pub enum StepUnit {
         Deg = "deg",
@@ -305,7 +305,7 @@ impl MoveState {
     }
 }
 
-crate::named_enum! {
+named_enum! {
     /// Where the motion state machine is (see [`Teachbox`]'s state, [`Snapshot::motion_phase`]).
     pub enum MotionPhase {
         /// At rest; nothing waits.
