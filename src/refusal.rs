@@ -177,7 +177,9 @@ impl From<FrameInvalid> for Refusal {
     }
 }
 
-fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
+/// A joint-limit violation as a sentence (no "Refused:" lead; also the IK panel's per-solution
+/// note).
+pub fn limit_sentence(limit: &JointOutOfLimit, lang: Lang) -> String {
     match lang {
         Lang::En => format!(
             "J{} would be at {}°, {}° {} of {}° (range {}° … {}°)",
@@ -212,10 +214,6 @@ fn limit_text(limit: &JointOutOfLimit, lang: Lang) -> String {
 
 /// Why a frame is invalid, as a sentence (no "Refused:" lead).
 pub fn frame_sentence(reason: &FrameInvalid, lang: Lang) -> String {
-    frame_text(reason, lang)
-}
-
-fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
     match (lang, reason) {
         (Lang::En, FrameInvalid::NotFinite) => {
             "invalid frame: an element is NaN or infinite".into()
@@ -272,11 +270,6 @@ fn frame_text(reason: &FrameInvalid, lang: Lang) -> String {
     }
 }
 
-/// A joint-limit violation as a readout sentence (the IK panel's per-solution note).
-pub fn limit_sentence(limit: &JointOutOfLimit, lang: Lang) -> String {
-    limit_text(limit, lang)
-}
-
 /// Why a pose has no in-range solution, as a readout sentence (no "Refused:" lead).
 pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
     match (lang, reason) {
@@ -296,7 +289,7 @@ pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
             )
         }
         (Lang::En, NoSolution::JointOutOfLimit(limit)) => {
-            format!("out of range: {}", limit_text(limit, lang))
+            format!("out of range: {}", limit_sentence(limit, lang))
         }
         (Lang::De, NoSolution::Unreachable { .. }) => {
             let text = Refusal::from(*reason).message(lang);
@@ -304,7 +297,7 @@ pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
                 .map_or(text.clone(), str::to_owned)
         }
         (Lang::De, NoSolution::JointOutOfLimit(limit)) => {
-            format!("außerhalb des Bereichs: {}", limit_text(limit, lang))
+            format!("außerhalb des Bereichs: {}", limit_sentence(limit, lang))
         }
     }
 }
@@ -389,16 +382,16 @@ impl Refusal {
         match self {
             Self::JointOutOfLimit { limit } => {
                 if de {
-                    format!("Abgelehnt: {}", limit_text(limit, lang))
+                    format!("Abgelehnt: {}", limit_sentence(limit, lang))
                 } else {
-                    format!("Refused: {}", limit_text(limit, lang))
+                    format!("Refused: {}", limit_sentence(limit, lang))
                 }
             }
             Self::StartOutOfLimit { limit } => {
                 if de {
-                    format!("Abgelehnt: die Startstellung liegt außerhalb des Bereichs: {}", limit_text(limit, lang))
+                    format!("Abgelehnt: die Startstellung liegt außerhalb des Bereichs: {}", limit_sentence(limit, lang))
                 } else {
-                    format!("Refused: the start lies outside the joint ranges: {}", limit_text(limit, lang))
+                    format!("Refused: the start lies outside the joint ranges: {}", limit_sentence(limit, lang))
                 }
             }
             Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
@@ -418,21 +411,21 @@ impl Refusal {
             }
             Self::InvalidFrame { reason } => {
                 if de {
-                    format!("Abgelehnt: {}", frame_text(reason, lang))
+                    format!("Abgelehnt: {}", frame_sentence(reason, lang))
                 } else {
-                    format!("Refused: {}", frame_text(reason, lang))
+                    format!("Refused: {}", frame_sentence(reason, lang))
                 }
             }
             Self::OtherWaistBranchOnly { limit, other_waist_deg } => {
                 if de {
                     format!(
                         "Abgelehnt: auf dem aktuellen Ast gilt: {}; die einzige Lösung im Bereich läge auf dem anderen Ast (θ1 = {other_waist_deg:.1}°, 180° herum)",
-                        limit_text(limit, lang)
+                        limit_sentence(limit, lang)
                     )
                 } else {
                     format!(
                         "Refused: on the current waist branch {}; the only in-range solution is on the other branch (θ1 = {other_waist_deg:.1}°, 180° round)",
-                        limit_text(limit, lang)
+                        limit_sentence(limit, lang)
                     )
                 }
             }

@@ -12,10 +12,10 @@
 #[path = "support/pixels.rs"]
 mod pixels;
 use glam::DVec3;
-use pixels::window;
+use pixels::{fraction, is_background, is_body, window};
 use rm501_render::{
-    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, palette,
-    render_offscreen_rgba, scene_input,
+    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, render_offscreen_rgba,
+    scene_input,
 };
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
@@ -254,33 +254,9 @@ fn check_golden(name: &str, rgba: &[u8]) {
     let _ = std::fs::remove_file(&actual_path);
 }
 
-fn background_rgb() -> [u8; 3] {
-    palette::BACKGROUND.map(|c| (c * 255.0).round() as u8)
-}
-
-fn is_background(p: [u8; 3]) -> bool {
-    p.iter()
-        .zip(background_rgb())
-        .all(|(a, b)| a.abs_diff(b) <= 3)
-}
-
-/// The cream body colour, lit from any side: warm (r ≥ g ≥ b, b clearly lower), bright.
-fn is_body(p: [u8; 3]) -> bool {
-    let [r, g, b] = p.map(i32::from);
-    r >= 120 && r >= g - 4 && g >= b + 6 && r - b >= 12 && r - b <= 70 && r - g <= 24
-}
-
 fn is_axis_red(p: [u8; 3]) -> bool {
     let [r, g, b] = p.map(i32::from);
     r >= 120 && g <= 80 && b <= 80
-}
-
-fn fraction(rgba: &[u8], predicate: impl Fn([u8; 3]) -> bool) -> f64 {
-    let count = rgba
-        .chunks_exact(4)
-        .filter(|p| predicate([p[0], p[1], p[2]]))
-        .count();
-    count as f64 / (rgba.len() / 4) as f64
 }
 
 #[track_caller]

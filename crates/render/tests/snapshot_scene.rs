@@ -17,6 +17,11 @@ fn run(teachbox: &mut Teachbox, command: Command) {
         .unwrap_or_else(|r| panic!("{command:?} refused: {}", r.message(Default::default())));
 }
 
+/// One step of `key` in + direction.
+fn jog(teachbox: &mut Teachbox, key: JogKey) {
+    run(teachbox, Command::Jog { key, sign: 1.0 });
+}
+
 /// Steps in 10 ms frames until nothing moves (at most a minute).
 fn settle(teachbox: &mut Teachbox) {
     for _ in 0..6000 {
@@ -67,13 +72,7 @@ fn at_rest_the_scene_is_the_pose_alone() {
 #[test]
 fn mid_xyz_jog_shows_ghost_overlay_path_and_straight_line() {
     let mut teachbox = worked_example();
-    run(
-        &mut teachbox,
-        Command::Jog {
-            key: JogKey::Axis(Axis::Y),
-            sign: 1.0,
-        },
-    );
+    jog(&mut teachbox, JogKey::Axis(Axis::Y));
     teachbox.step(0.05);
     let snapshot = teachbox.snapshot();
     assert!(snapshot.moving);
@@ -107,13 +106,7 @@ fn mid_xyz_jog_shows_ghost_overlay_path_and_straight_line() {
 #[test]
 fn after_an_xyz_jog_the_overlay_stays_and_the_ghost_goes() {
     let mut teachbox = worked_example();
-    run(
-        &mut teachbox,
-        Command::Jog {
-            key: JogKey::Axis(Axis::Y),
-            sign: 1.0,
-        },
-    );
+    jog(&mut teachbox, JogKey::Axis(Axis::Y));
     settle(&mut teachbox);
     let snapshot = teachbox.snapshot();
     let scene = scene_input(&snapshot);
@@ -129,21 +122,9 @@ fn after_an_xyz_jog_the_overlay_stays_and_the_ghost_goes() {
 #[test]
 fn a_joint_jog_after_an_xyz_jog_hides_the_stale_overlay() {
     let mut teachbox = worked_example();
-    run(
-        &mut teachbox,
-        Command::Jog {
-            key: JogKey::Axis(Axis::Y),
-            sign: 1.0,
-        },
-    );
+    jog(&mut teachbox, JogKey::Axis(Axis::Y));
     settle(&mut teachbox);
-    run(
-        &mut teachbox,
-        Command::Jog {
-            key: JogKey::Joint(0),
-            sign: 1.0,
-        },
-    );
+    jog(&mut teachbox, JogKey::Joint(0));
     teachbox.step(0.05);
     let snapshot = teachbox.snapshot();
     assert!(

@@ -13,8 +13,8 @@
 #[path = "../../render/tests/support/pixels.rs"]
 mod pixels;
 use glam::DVec3;
-use pixels::window;
-use rm501_render::{OrbitCamera, SceneInput, palette, render_offscreen_rgba};
+use pixels::{fraction, is_background, is_body, window};
+use rm501_render::{OrbitCamera, SceneInput, render_offscreen_rgba};
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 use rm501_web::{GpuContext, TeachboxHandle, WebBackend};
 use std::sync::atomic::Ordering;
@@ -787,25 +787,6 @@ async fn render(gpu: &GpuContext, deg: [f64; 5], camera: &OrbitCamera) -> Vec<u8
         gpu.backend
     );
     rgba
-}
-
-fn is_background(p: [u8; 3]) -> bool {
-    let background = palette::BACKGROUND.map(|c| (c * 255.0).round() as u8);
-    p.iter().zip(background).all(|(a, b)| a.abs_diff(b) <= 3)
-}
-
-/// The cream body colour, lit from any side: warm (r ≥ g ≥ b, b clearly lower), bright.
-fn is_body(p: [u8; 3]) -> bool {
-    let [r, g, b] = p.map(i32::from);
-    r >= 120 && r >= g - 4 && g >= b + 6 && r - b >= 12 && r - b <= 70 && r - g <= 24
-}
-
-fn fraction(rgba: &[u8], predicate: impl Fn([u8; 3]) -> bool) -> f64 {
-    let count = rgba
-        .chunks_exact(4)
-        .filter(|p| predicate([p[0], p[1], p[2]]))
-        .count();
-    count as f64 / (rgba.len() / 4) as f64
 }
 
 #[track_caller]

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use glam::Vec2;
+use rm501_render::palette;
 
 /// The size of every test render (width a multiple of 64).
 pub const RENDER_PX: (u32, u32) = (256, 192);
@@ -23,4 +24,31 @@ pub fn window(rgba: &[u8], centre: Vec2, radius_px: i64) -> Vec<[u8; 3]> {
         .flat_map(|y| (cx - radius_px..=cx + radius_px).map(move |x| (x, y)))
         .filter_map(|(x, y)| pixel(rgba, x, y))
         .collect()
+}
+
+/// The clear colour as RGB8.
+pub fn background_rgb() -> [u8; 3] {
+    palette::BACKGROUND.map(|c| (c * 255.0).round() as u8)
+}
+
+/// Within 3 of the clear colour in every channel.
+pub fn is_background(p: [u8; 3]) -> bool {
+    p.iter()
+        .zip(background_rgb())
+        .all(|(a, b)| a.abs_diff(b) <= 3)
+}
+
+/// The cream body colour, lit from any side: warm (r ≥ g ≥ b, b clearly lower), bright.
+pub fn is_body(p: [u8; 3]) -> bool {
+    let [r, g, b] = p.map(i32::from);
+    r >= 120 && r >= g - 4 && g >= b + 6 && r - b >= 12 && r - b <= 70 && r - g <= 24
+}
+
+/// The share of the frame's pixels that `predicate` accepts.
+pub fn fraction(rgba: &[u8], predicate: impl Fn([u8; 3]) -> bool) -> f64 {
+    let count = rgba
+        .chunks_exact(4)
+        .filter(|p| predicate([p[0], p[1], p[2]]))
+        .count();
+    count as f64 / (rgba.len() / 4) as f64
 }
