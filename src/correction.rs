@@ -236,6 +236,31 @@ pub fn plan_xyz_jog(
     let frame_from = forward(&robot.geometry, from);
     let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
     let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
+    let chosen = choose_on_branch(robot, &ik, from, from.get(0) + correction.delta_rad)?;
+    // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
+    let target = if step_mm == 0.0 { *from } else { chosen };
+    Ok(XyzJog {
+        correction,
+        ik,
+        target,
+    })
+}
+
+/// The joint target a move takes from an IK result: the solution on the waist branch whose θ1 is
+/// nearest `expected_waist_rad`, with θ5 nearest the current roll (no full wrist turn across
+/// ±180°), the in-range one first, then the reachable elbow (θ3 ≤ 0), then the nearest to `from`.
+/// Shared by every pose jog (XYZ, TOOL, P, R) and the programs' `MP`/`MO` of a pose.
+///
+/// # Errors
+/// [`Refusal::Unreachable`] (no geometric solution), [`Refusal::JointOutOfLimit`] (the branch's
+/// solution violates a range: the limit the reachable elbow violates), or
+/// [`Refusal::OtherWaistBranchOnly`] (only the other branch, 180° round, is in range).
+pub fn choose_on_branch(
+    robot: &Robot,
+    ik: &IkResult,
+    from: &Joints,
+    expected_waist_rad: f64,
+) -> Result<Joints, Refusal> {
     // For the move, θ5 is taken nearest the current roll (no full wrist turn across ±180°): that
     // representative can be out of range where the Rückwärtsrechnung's is not.
     let candidates: Vec<IkSolution> = ik
@@ -252,10 +277,9 @@ pub fn plan_xyz_jog(
             }
         })
         .collect();
-    let expected_waist = from.get(0) + correction.delta_rad;
-    let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist).abs();
-    // The branch first (θ1 nearest θ1 + Δ), then within it the in-range solution, then the
-    // reachable elbow (θ3 ≤ 0: the up elbow is never in range), then the nearest.
+    let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist_rad).abs();
+    // The branch first (θ1 nearest the expected waist), then within it the in-range solution,
+    // then the reachable elbow (θ3 ≤ 0: the up elbow is never in range), then the nearest.
     let branch = candidates
         .iter()
         .min_by(|x, y| waist_gap(&x.joints).total_cmp(&waist_gap(&y.joints)))
@@ -268,6 +292,7 @@ pub fn plan_xyz_jog(
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
         let reason = ik
             .reason
+            .clone()
             .unwrap_or(crate::kinematics::NoSolution::Unreachable {
                 wrist_distance_mm: f64::NAN,
                 min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
@@ -287,13 +312,7 @@ pub fn plan_xyz_jog(
             None => Refusal::JointOutOfLimit { limit },
         });
     }
-    // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
-    let target = if step_mm == 0.0 { *from } else { chosen.joints };
-    Ok(XyzJog {
-        correction,
-        ik,
-        target,
-    })
+    Ok(chosen.joints)
 }
 
 #[cfg(test)]

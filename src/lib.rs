@@ -37,6 +37,7 @@ pub mod hold;
 pub mod kinematics;
 pub mod math;
 pub mod motion;
+pub mod movemaster;
 pub mod page;
 pub mod refusal;
 pub mod teachbox;

@@ -40,6 +40,12 @@ pub enum Quantity {
     JointNumber,
     /// The number of stored positions.
     StoredPositions,
+    /// One of the Movemaster coordinates x, y, z, p, r (0-based: 0 = x … 4 = r).
+    PoseCoordinate(usize),
+    /// A position number (1…629).
+    PositionNumber,
+    /// The speed level of `SP` (0…9).
+    SpeedLevel,
 }
 
 impl Quantity {
@@ -59,6 +65,17 @@ impl Quantity {
             (Self::JointNumber, Lang::De) => "die Achsnummer".into(),
             (Self::StoredPositions, Lang::En) => "the number of stored positions".into(),
             (Self::StoredPositions, Lang::De) => "die Anzahl gespeicherter Positionen".into(),
+            (Self::PoseCoordinate(i), _) => match i {
+                0 => "x (mm)".into(),
+                1 => "y (mm)".into(),
+                2 => "z (mm)".into(),
+                3 => "p (°)".into(),
+                _ => "r (°)".into(),
+            },
+            (Self::PositionNumber, Lang::En) => "the position number".into(),
+            (Self::PositionNumber, Lang::De) => "die Positionsnummer".into(),
+            (Self::SpeedLevel, Lang::En) => "the speed level (SP)".into(),
+            (Self::SpeedLevel, Lang::De) => "die Geschwindigkeitsstufe (SP)".into(),
         }
     }
 }

@@ -41,6 +41,7 @@ use crate::kinematics::{
     forward, frame_rows,
 };
 use crate::motion::{JointMove, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT, MotionLimits};
+use crate::movemaster::Gripper;
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
@@ -139,6 +140,8 @@ pub const HOLD_TRACE_EVERY: usize = 2;
 /// Most simulated time one [`Teachbox::step`] catches up on for a hold (a stalled tab must not
 /// leap): beyond it the hold falls behind the clock.
 pub const MAX_HOLD_CATCHUP_SECS: f64 = 1.0;
+/// Time for the gripper's full stroke (open ↔ closed), s.
+pub const GRIPPER_SECS: f64 = 0.3;
 /// Longest tool length accepted, mm.
 pub const MAX_TOOL_MM: f64 = 1000.0;
 /// The name of the configured home position among the stored positions (reserved).
@@ -576,6 +579,9 @@ pub struct Teachbox {
     last_ik: Option<IkResult>,
     status: Option<Status>,
     positions: Vec<(String, Joints)>,
+    /// The gripper: what it was told, and how far open it is (1 open … 0 closed, animated).
+    gripper: Gripper,
+    gripper_opening: f64,
 }
 
 impl Default for Teachbox {
@@ -599,6 +605,8 @@ impl Teachbox {
             last_ik: None,
             status: None,
             positions: vec![(HOME_NAME.to_string(), config.home)],
+            gripper: Gripper::Open,
+            gripper_opening: 1.0,
         }
     }
 
@@ -1105,6 +1113,8 @@ impl Teachbox {
             ik: self.last_ik.clone(),
             status: self.status.clone(),
             positions: self.positions.clone(),
+            gripper: self.gripper,
+            gripper_opening: self.gripper_opening,
         }
     }
 }
@@ -1213,6 +1223,11 @@ pub struct Snapshot {
     pub ik: Option<IkResult>,
     pub status: Option<Status>,
     pub positions: Vec<(String, Joints)>,
+    /// What the gripper was told (`GO`/`GC`, the pendant's buttons).
+    pub gripper: Gripper,
+    /// How far the fingers are open: 1 = open, 0 = closed; between the two while they move
+    /// ([`GRIPPER_SECS`] for the full stroke).
+    pub gripper_opening: f64,
 }
 
 impl Snapshot {
