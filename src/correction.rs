@@ -229,16 +229,39 @@ pub fn plan_xyz_jog(
             what: Quantity::Step,
         });
     }
+    plan_tcp_move(robot, from, axis.unit() * step_mm)
+}
+
+/// Plans a relative BKS move of the TCP by `displacement_mm` with the orientation kept as far as
+/// a 5-axis arm can (the Δ correction): the XYZ jog for any direction, and the programs' `DW`.
+/// A jog of `step` along an axis is exactly this with `axis.unit() · step`.
+///
+/// # Errors
+/// As [`plan_xyz_jog`].
+pub fn plan_tcp_move(
+    robot: &Robot,
+    from: &Joints,
+    displacement_mm: DVec3,
+) -> Result<XyzJog, Refusal> {
+    if !displacement_mm.is_finite() {
+        return Err(Refusal::NotFinite {
+            what: Quantity::Step,
+        });
+    }
     robot
         .limits
         .check(from)
         .map_err(|limit| Refusal::StartOutOfLimit { limit })?;
     let frame_from = forward(&robot.geometry, from);
-    let correction = correct(&frame_from, frame_from.translation + axis.unit() * step_mm);
+    let correction = correct(&frame_from, frame_from.translation + displacement_mm);
     let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
     let chosen = choose_on_branch(robot, &ik, from, from.get(0) + correction.delta_rad)?;
     // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
-    let target = if step_mm == 0.0 { *from } else { chosen };
+    let target = if displacement_mm == DVec3::ZERO {
+        *from
+    } else {
+        chosen
+    };
     Ok(XyzJog {
         correction,
         ik,

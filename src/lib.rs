@@ -33,13 +33,16 @@
 mod names;
 
 pub mod correction;
+pub mod document;
 pub mod hold;
 pub mod kinematics;
 pub mod math;
 pub mod motion;
 pub mod movemaster;
 pub mod page;
+pub mod program;
 pub mod refusal;
+pub mod runner;
 pub mod teachbox;
 
 // The unit tests also run as wasm in headless Chromium (`cargo xtask test`).

@@ -90,7 +90,7 @@ pub struct PageConfig {
     pub tool_default_mm: f64,
     /// The longest position name, characters.
     pub name_max_chars: usize,
-    /// The most stored positions (with home).
+    /// The most stored positions: their numbers are 1 … max_positions (home is built in, no number).
     pub max_positions: usize,
     /// Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-` then `j1+ j1- … j5+ j5-`.
     pub jog_keys: Vec<String>,
@@ -168,9 +168,11 @@ mod typescript {
     use super::*;
     use crate::correction::{Axis, CorrectionCase, CorrectionReport};
     use crate::kinematics::{Elbow, IkKind, IkKindTask, WaistBranch};
+    use crate::movemaster::{Gripper, MovemasterPose};
+    use crate::runner::{ProgramStatus, WhereReport};
     use crate::teachbox::{
-        IkReport, JogKey, MotionPhase, MoveOrigin, PlanReport, PositionReport, ProjectionReport,
-        StepUnit,
+        IkReport, JogKey, LoopReport, MotionPhase, MoveOrigin, PlanReport, PositionReport,
+        ProgramLineReport, ProgramReport, ProjectionReport, StepUnit,
     };
     use ts_rs::{Config, TS};
 
@@ -205,6 +207,13 @@ mod typescript {
             JogKey::decl(&cfg),
             Axis::decl(&cfg),
             PositionReport::decl(&cfg),
+            MovemasterPose::decl(&cfg),
+            ProgramReport::decl(&cfg),
+            ProgramLineReport::decl(&cfg),
+            LoopReport::decl(&cfg),
+            ProgramStatus::decl(&cfg),
+            WhereReport::decl(&cfg),
+            Gripper::decl(&cfg),
         ];
         let mut out = String::from(
             "// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by\n\

@@ -4,9 +4,11 @@
 //! limit and by how much, or why; the UI shows it once in its status line. Quantities are typed
 //! ([`Quantity`]) so that each language names them in its own words.
 
+use crate::document::DocumentErrors;
 use crate::kinematics::{
     FrameInvalid, JointOutOfLimit, NoSolution, deg_text, reach_gap_mm, sci_text, small_mm_text,
 };
+use crate::program::LineError;
 use crate::teachbox::MAX_NAME_CHARS;
 use crate::teachbox::Status;
 use serde::Serialize;
@@ -88,6 +90,10 @@ pub enum AtRestOnly {
     SetToolLength,
     /// Storing the current position (during a move it is an intermediate pose).
     Store,
+    /// Loading a document (tool, positions and program change at once).
+    LoadDocument,
+    /// Starting a program (it starts where the arm rests).
+    RunProgram,
 }
 
 /// A named choice of the page's API (the names come from the core's enums).
@@ -102,6 +108,18 @@ pub enum Choice {
     View,
     /// `jog`, `holdStart`: `x+` … `z-`, `j1+` … `j5-`.
     JogKey,
+    /// `gripper`: [`crate::movemaster::Gripper`].
+    Gripper,
+}
+
+/// What a text was given for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TextFor {
+    /// `setProgram`, `checkLine`: program lines.
+    Program,
+    /// `loadDocument`: a document (JSON or listing).
+    Document,
 }
 
 /// What an array of joint angles was given for.
@@ -119,9 +137,13 @@ pub enum JointAnglesFor {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Refusal {
     /// The target violates a joint range.
-    JointOutOfLimit { limit: JointOutOfLimit },
+    JointOutOfLimit {
+        limit: JointOutOfLimit,
+    },
     /// The start of a jog is already outside a joint range.
-    StartOutOfLimit { limit: JointOutOfLimit },
+    StartOutOfLimit {
+        limit: JointOutOfLimit,
+    },
     /// The wrist point is out of the arm's reach.
     Unreachable {
         wrist_distance_mm: f64,
@@ -129,7 +151,9 @@ pub enum Refusal {
         max_reach_mm: f64,
     },
     /// The target frame is not a pose of a 5-axis arm (*FRAMEINVALID*).
-    InvalidFrame { reason: FrameInvalid },
+    InvalidFrame {
+        reason: FrameInvalid,
+    },
     /// The same-branch solution of an XYZ jog violates `limit`; the only in-limit solution turns the
     /// waist to `other_waist_deg`, 180° round: refused rather than swinging the arm.
     OtherWaistBranchOnly {
@@ -137,7 +161,9 @@ pub enum Refusal {
         other_waist_deg: f64,
     },
     /// A number given was NaN or infinite.
-    NotFinite { what: Quantity },
+    NotFinite {
+        what: Quantity,
+    },
     /// A setting outside its allowed range `min … max`.
     OutOfRange {
         what: Quantity,
@@ -154,21 +180,89 @@ pub enum Refusal {
     /// A jog direction of 0: a jog goes + or −.
     ZeroDirection,
     /// No stored position has that name.
-    UnknownPosition { name: String },
+    UnknownPosition {
+        name: String,
+    },
     /// A position name that cannot be stored.
-    InvalidName { name: String },
+    InvalidName {
+        name: String,
+    },
     /// "home" is the configured home position: it can be gone to, not redefined or deleted.
-    ReservedName { name: String },
+    ReservedName {
+        name: String,
+    },
     /// The command needs the robot at rest.
-    Busy { what: AtRestOnly },
+    Busy {
+        what: AtRestOnly,
+    },
     /// The page named a choice that does not exist; `given` as the caller wrote it.
-    UnknownChoice { what: Choice, given: String },
+    UnknownChoice {
+        what: Choice,
+        given: String,
+    },
     /// Something other than a number where a number belongs; `given` as the caller wrote it.
-    NotANumber { what: Quantity, given: String },
+    NotANumber {
+        what: Quantity,
+        given: String,
+    },
     /// Not an array of the five joint angles (degrees); `given` as the caller wrote it.
-    NotJointAngles { what: JointAnglesFor, given: String },
+    NotJointAngles {
+        what: JointAnglesFor,
+        given: String,
+    },
     /// A position name that is not a text; `given` as the caller wrote it.
-    NameNotText { given: String },
+    NameNotText {
+        given: String,
+    },
+    /// Not a text (or an array of texts) where one belongs; `given` as the caller wrote it.
+    NotText {
+        what: TextFor,
+        given: String,
+    },
+    /// A name of digits only: it would read as a position number.
+    NameIsNumber {
+        name: String,
+    },
+    /// Another position (`number`) has that name already.
+    NameTaken {
+        name: String,
+        number: u16,
+    },
+    /// No position with that number is stored (`MO n`, `goTo("12")`).
+    UndefinedPosition {
+        number: u16,
+    },
+    /// A program line that does not parse (the first errors, each with its place).
+    InvalidProgram {
+        errors: Vec<LineError>,
+    },
+    /// A document that cannot be loaded: nothing was changed.
+    InvalidDocument {
+        errors: DocumentErrors,
+    },
+    /// There is no program to run.
+    NoProgram,
+    /// A program is running: pause or stop it first.
+    ProgramRunning,
+    /// Pause / stop: no program is running.
+    ProgramNotRunning,
+    /// Resume: the program is not paused.
+    ProgramNotPaused,
+    /// A program ran this many lines without ending (a `GT` loop): stopped.
+    RunawayProgram {
+        executed: u32,
+    },
+    /// An `NX` reached without its `RC` (a `GT` jumped into a loop).
+    NextWithoutRepeat {
+        line: u32,
+    },
+    /// A program line could not be carried out: why, and which line (the program stopped there).
+    AtLine {
+        line: u32,
+        refusal: Box<Refusal>,
+    },
+    NothingToUndo,
+    NothingToRedo,
 }
 
 impl From<NoSolution> for Refusal {
@@ -349,6 +443,16 @@ fn choice_list(choice: Choice, lang: Lang) -> String {
                 (format!("\"{}\"", v.name()), Some(gloss))
             })
             .collect(),
+        Choice::Gripper => crate::movemaster::Gripper::ALL
+            .iter()
+            .map(|g| {
+                let gloss = match g {
+                    crate::movemaster::Gripper::Open => "offen",
+                    crate::movemaster::Gripper::Closed => "geschlossen",
+                };
+                (format!("\"{}\"", g.name()), Some(gloss))
+            })
+            .collect(),
         Choice::JogKey => {
             let mut keys: Vec<(String, Option<&str>)> = crate::correction::Axis::names()
                 .flat_map(|a| [format!("{a}+"), format!("{a}-")])
@@ -513,6 +617,18 @@ impl Refusal {
                 (AtRestOnly::Store, Lang::De) => {
                     "Abgelehnt: eine Position lässt sich nur im Stillstand speichern (während einer Bewegung wäre es eine Zwischenstellung)".into()
                 }
+                (AtRestOnly::LoadDocument, Lang::En) => {
+                    "Refused: a file can only be loaded while the robot is at rest and no program runs".into()
+                }
+                (AtRestOnly::LoadDocument, Lang::De) => {
+                    "Abgelehnt: eine Datei lässt sich nur im Stillstand laden, wenn kein Programm läuft".into()
+                }
+                (AtRestOnly::RunProgram, Lang::En) => {
+                    "Refused: a program starts only while the robot is at rest".into()
+                }
+                (AtRestOnly::RunProgram, Lang::De) => {
+                    "Abgelehnt: ein Programm startet nur im Stillstand".into()
+                }
             },
             Self::UnknownChoice { what, given } => {
                 let list = choice_list(*what, lang);
@@ -525,6 +641,8 @@ impl Refusal {
                     (Choice::View, Lang::De) => "unbekannte Ansicht",
                     (Choice::JogKey, Lang::En) => "unknown jog key",
                     (Choice::JogKey, Lang::De) => "unbekannte Tipptaste",
+                    (Choice::Gripper, Lang::En) => "unknown gripper state",
+                    (Choice::Gripper, Lang::De) => "unbekannter Greiferzustand",
                 };
                 if de {
                     format!("{DE_LEAD}{noun} {given}: erwartet {list}")
@@ -554,6 +672,120 @@ impl Refusal {
                     format!("{DE_LEAD}ein Positionsname muss ein Text sein, erhalten: {given}")
                 } else {
                     format!("{EN_LEAD}a position name must be a text (string), got {given}")
+                }
+            }
+            Self::NotText { what, given } => match (what, lang) {
+                (TextFor::Program, Lang::En) => format!("{EN_LEAD}program lines must be a text or an array of texts, got {given}"),
+                (TextFor::Program, Lang::De) => format!("{DE_LEAD}Programmzeilen müssen ein Text oder ein Feld aus Texten sein, erhalten: {given}"),
+                (TextFor::Document, Lang::En) => format!("{EN_LEAD}a document must be a text (JSON or a Movemaster listing), got {given}"),
+                (TextFor::Document, Lang::De) => format!("{DE_LEAD}eine Datei muss ein Text sein (JSON oder Movemaster-Listing), erhalten: {given}"),
+            },
+            Self::NameIsNumber { name } => {
+                if de {
+                    format!("{DE_LEAD}„{name}“ besteht nur aus Ziffern und wäre eine Positionsnummer; ein Name braucht mindestens einen Buchstaben oder ein Zeichen")
+                } else {
+                    format!("{EN_LEAD}“{name}” is all digits and would read as a position number; a name needs at least one letter or sign")
+                }
+            }
+            Self::NameTaken { name, number } => {
+                if de {
+                    format!("{DE_LEAD}der Name „{name}“ gehört schon Position {number}")
+                } else {
+                    format!("{EN_LEAD}the name “{name}” already belongs to position {number}")
+                }
+            }
+            Self::UndefinedPosition { number } => {
+                if de {
+                    format!("{DE_LEAD}Position {number} ist nicht definiert (mit HE oder PD festlegen)")
+                } else {
+                    format!("{EN_LEAD}position {number} is not defined (define it with HE or PD)")
+                }
+            }
+            Self::InvalidProgram { errors } => {
+                let list: Vec<String> = errors.iter().take(3).map(|e| e.message(lang)).collect();
+                let more = errors.len().saturating_sub(3);
+                let tail = match (more, lang) {
+                    (0, _) => String::new(),
+                    (n, Lang::En) => format!(" (and {n} more)"),
+                    (n, Lang::De) => format!(" (und {n} weitere)"),
+                };
+                if de {
+                    format!("{DE_LEAD}Programm fehlerhaft: {}{tail}", list.join("; "))
+                } else {
+                    format!("{EN_LEAD}the program has errors: {}{tail}", list.join("; "))
+                }
+            }
+            Self::InvalidDocument { errors } => {
+                if de {
+                    format!("{DE_LEAD}Datei nicht geladen, nichts geändert: {}", errors.message(lang))
+                } else {
+                    format!("{EN_LEAD}file not loaded, nothing changed: {}", errors.message(lang))
+                }
+            }
+            Self::NoProgram => {
+                if de {
+                    format!("{DE_LEAD}es gibt kein Programm (erst Zeilen schreiben oder eine Datei öffnen)")
+                } else {
+                    format!("{EN_LEAD}there is no program (write lines or open a file first)")
+                }
+            }
+            Self::ProgramRunning => {
+                if de {
+                    format!("{DE_LEAD}ein Programm läuft; erst anhalten (Pause) oder beenden")
+                } else {
+                    format!("{EN_LEAD}a program is running; pause or stop it first")
+                }
+            }
+            Self::ProgramNotRunning => {
+                if de {
+                    format!("{DE_LEAD}es läuft kein Programm")
+                } else {
+                    format!("{EN_LEAD}no program is running")
+                }
+            }
+            Self::ProgramNotPaused => {
+                if de {
+                    format!("{DE_LEAD}das Programm ist nicht angehalten")
+                } else {
+                    format!("{EN_LEAD}the program is not paused")
+                }
+            }
+            Self::RunawayProgram { executed } => {
+                if de {
+                    format!("{DE_LEAD}das Programm hat {executed} Zeilen ausgeführt, ohne zu enden (eine GT-Schleife?); beendet")
+                } else {
+                    format!("{EN_LEAD}the program executed {executed} lines without ending (a GT loop?); stopped")
+                }
+            }
+            Self::NextWithoutRepeat { line } => {
+                if de {
+                    format!("{DE_LEAD}NX in Zeile {line} ohne sein RC erreicht (ein GT in die Schleife hinein?)")
+                } else {
+                    format!("{EN_LEAD}NX in line {line} reached without its RC (a GT into the loop?)")
+                }
+            }
+            Self::AtLine { line, refusal } => {
+                let inner = refusal.message(lang);
+                if de {
+                    let why = inner.strip_prefix(DE_LEAD).unwrap_or(&inner);
+                    format!("{DE_LEAD}Programm in Zeile {line} gestoppt: {why}")
+                } else {
+                    let why = inner.strip_prefix(EN_LEAD).unwrap_or(&inner);
+                    format!("{EN_LEAD}program stopped at line {line}: {why}")
+                }
+            }
+            Self::NothingToUndo => {
+                if de {
+                    format!("{DE_LEAD}nichts rückgängig zu machen")
+                } else {
+                    format!("{EN_LEAD}nothing to undo")
+                }
+            }
+            Self::NothingToRedo => {
+                if de {
+                    format!("{DE_LEAD}nichts wiederherzustellen")
+                } else {
+                    format!("{EN_LEAD}nothing to redo")
                 }
             }
         }
@@ -611,23 +843,35 @@ impl Status {
             ),
             (
                 Self::Overwritten {
+                    number,
                     name,
                     previous_deg: j,
                 },
                 Lang::En,
             ) => format!(
-                "Position “{name}” overwritten (it was θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
-                j[0], j[1], j[2], j[3], j[4]
+                "Position {number}{} overwritten (it was θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
+                name.as_ref().map(|n| format!(" “{n}”")).unwrap_or_default(),
+                j[0],
+                j[1],
+                j[2],
+                j[3],
+                j[4]
             ),
             (
                 Self::Overwritten {
+                    number,
                     name,
                     previous_deg: j,
                 },
                 Lang::De,
             ) => format!(
-                "Position „{name}“ überschrieben (vorher θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
-                j[0], j[1], j[2], j[3], j[4]
+                "Position {number}{} überschrieben (vorher θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°)",
+                name.as_ref().map(|n| format!(" „{n}“")).unwrap_or_default(),
+                j[0],
+                j[1],
+                j[2],
+                j[3],
+                j[4]
             ),
         }
     }

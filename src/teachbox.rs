@@ -35,16 +35,26 @@
 //! last move or hold, built from it.
 
 use crate::correction::{Axis, Correction, plan_xyz_jog};
+use crate::document::Document;
 use crate::hold::{HOLD_PERIOD_SECS, HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep};
 use crate::kinematics::{
     Elbow, IkKind, IkKindTask, IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot, WaistBranch,
     forward, frame_rows,
 };
 use crate::motion::{JointMove, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT, MotionLimits};
-use crate::movemaster::Gripper;
+use crate::movemaster::{Gripper, MovemasterPose, StoredPosition, pose_of};
+use crate::program::Program;
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
+use crate::runner::{LoopFrame, ProgramStatus, Runner, Wait, WhereReport};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
+use std::sync::Arc;
+
+mod exec;
+mod positions;
+
+pub use exec::speed_percent;
+use positions::{PositionRef, overwritten};
 
 named_enum! {
     /// Jog mode of the pendant.
@@ -123,7 +133,9 @@ pub const MAX_STEP: f64 = 100.0;
 /// Longest stored position name, in characters.
 pub const MAX_NAME_CHARS: usize = 32;
 /// Most stored positions.
-pub const MAX_POSITIONS: usize = 100;
+pub const MAX_POSITIONS: usize = crate::movemaster::MAX_POSITION as usize;
+/// Program edits and position changes that can be undone.
+pub const MAX_HISTORY: usize = 100;
 /// Points sampled along a planned move's TCP path (for drawing).
 pub const PATH_SAMPLES: usize = 48;
 /// Points per planned move in the UI's joint-angle plot.
@@ -213,19 +225,91 @@ pub enum Command {
     Home,
     /// Synchronous move to typed joint angles (degrees).
     MoveToDeg([f64; JOINT_COUNT]),
-    /// Store the current position under a name (replaces one of the same name).
+    /// Store the current position under a name (replaces one of the same name; a new name takes
+    /// the lowest free number) or a number ("12": keeps that position's name).
     Store(String),
+    /// Store the current position as `number` (the pendant's P.S, the program's `HE n`), with a
+    /// name if given (else the old name stays).
+    StoreAt {
+        number: u16,
+        name: Option<String>,
+    },
+    /// Define position `number` from typed angles (degrees) without moving; the page restores
+    /// the positions it saved with it.
+    DefineAt {
+        number: u16,
+        name: Option<String>,
+        joints_deg: [f64; JOINT_COUNT],
+    },
+    /// Give position `number` a name (`None` removes the name).
+    Rename {
+        number: u16,
+        name: Option<String>,
+    },
     /// Define a stored position from typed angles (degrees) without moving (RV-M1's `PD`); the
     /// page uses it to restore the positions it saved in the browser.
     DefinePosition {
         name: String,
         joints_deg: [f64; JOINT_COUNT],
     },
-    /// Synchronous move to a stored position.
+    /// Synchronous move to a stored position (a number "12" or a name; "home").
     GoTo(String),
+    /// Delete a stored position (a number or a name).
     Delete(String),
+    /// Open or close the gripper (animated, [`GRIPPER_SECS`]).
+    SetGripper(Gripper),
+    /// Replace the program by these lines (each `<number> <command>`); nothing changes when a
+    /// line does not parse. Stops a paused run.
+    SetProgram(Vec<String>),
+    /// Replace tool length, positions and program by a document's (at rest, no program running).
+    LoadDocument(Box<Document>),
+    /// Run the program from its first line (or go on when paused).
+    RunProgram,
+    /// Execute one line, then pause (from the first line when no run is under way).
+    StepLine,
+    /// Pause after the present line (a running move finishes).
+    PauseProgram,
+    /// Go on after a pause.
+    ResumeProgram,
+    /// End the run (a running move finishes; the emergency stop halts at once).
+    StopProgram,
+    /// Undo the last program edit or position change.
+    Undo,
+    /// Redo what was undone.
+    Redo,
     /// Clear the status message.
     ClearMessage,
+}
+
+impl Command {
+    /// Whether the command may be given while a program runs (settings, the stops and the
+    /// program's own controls); everything that moves the arm or changes the document waits for
+    /// a pause.
+    pub fn allowed_while_running(&self) -> bool {
+        matches!(
+            self,
+            Self::SetMode(_)
+                | Self::SetStep(_)
+                | Self::SetOverride(_)
+                | Self::SetLanguage(_)
+                | Self::HoldStop
+                | Self::EmergencyStop
+                | Self::ClearMessage
+                | Self::PauseProgram
+                | Self::ResumeProgram
+                | Self::StopProgram
+                | Self::RunProgram
+                | Self::StepLine
+        )
+    }
+}
+
+/// The document part of the pendant (what a file holds), kept for undo.
+#[derive(Debug, Clone, PartialEq)]
+struct DocState {
+    positions: Vec<StoredPosition>,
+    program: Arc<Program>,
+    tool_mm: f64,
 }
 
 /// What started a move (shown in the UI and the plot).
@@ -233,11 +317,25 @@ pub enum Command {
 #[serde(tag = "kind", rename_all = "snake_case")]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub enum MoveOrigin {
-    Jog { key: JogKey, sign: f64, step: f64 },
-    Hold { key: JogKey, sign: f64 },
+    Jog {
+        key: JogKey,
+        sign: f64,
+        step: f64,
+    },
+    Hold {
+        key: JogKey,
+        sign: f64,
+    },
     Home,
     MoveTo,
-    GoTo { name: String },
+    GoTo {
+        number: u16,
+        name: Option<String>,
+    },
+    /// A line of the running program (its own line number).
+    Program {
+        line: u32,
+    },
 }
 
 /// A planned move with everything drawn about it.
@@ -550,7 +648,8 @@ pub enum Status {
     },
     /// `Store` replaced a stored position of that name; its old angles, so nothing is lost unseen.
     Overwritten {
-        name: String,
+        number: u16,
+        name: Option<String>,
         previous_deg: [f64; JOINT_COUNT],
     },
 }
@@ -578,7 +677,13 @@ pub struct Teachbox {
     last_correction: Option<Correction>,
     last_ik: Option<IkResult>,
     status: Option<Status>,
-    positions: Vec<(String, Joints)>,
+    /// Sorted by number, numbers unique.
+    positions: Vec<StoredPosition>,
+    /// The program and where its run is.
+    runner: Runner,
+    /// Document states before the last changes, and the undone ones.
+    undo: Vec<DocState>,
+    redo: Vec<DocState>,
     /// The gripper: what it was told, and how far open it is (1 open … 0 closed, animated).
     gripper: Gripper,
     gripper_opening: f64,
@@ -604,7 +709,10 @@ impl Teachbox {
             last_correction: None,
             last_ik: None,
             status: None,
-            positions: vec![(HOME_NAME.to_string(), config.home)],
+            positions: Vec::new(),
+            runner: Runner::default(),
+            undo: Vec::new(),
+            redo: Vec::new(),
             gripper: Gripper::Open,
             gripper_opening: 1.0,
         }
@@ -678,6 +786,9 @@ impl Teachbox {
     }
 
     fn apply(&mut self, command: Command) -> Result<(), Refusal> {
+        if self.runner.status == ProgramStatus::Running && !command.allowed_while_running() {
+            return Err(Refusal::ProgramRunning);
+        }
         match command {
             Command::SetMode(mode) => self.mode = mode,
             Command::SetStep(step) => {
@@ -694,14 +805,11 @@ impl Teachbox {
             Command::SetLanguage(lang) => self.lang = lang,
             Command::SetToolLength(mm) => {
                 let mm = checked_positive(Quantity::ToolLength, mm, MAX_TOOL_MM)?;
-                if self.is_moving() {
-                    return Err(Refusal::Busy {
-                        what: AtRestOnly::SetToolLength,
-                    });
+                self.at_rest(AtRestOnly::SetToolLength)?;
+                if mm != self.config.robot.geometry.tool_mm {
+                    self.remember();
+                    self.set_tool(mm);
                 }
-                self.config.robot.geometry.tool_mm = mm;
-                self.last_correction = None;
-                self.last_ik = None;
             }
             Command::Jog { key, sign } => {
                 let sign = checked_sign(sign)?;
@@ -765,6 +873,10 @@ impl Teachbox {
                     }
                 };
                 self.motion = Motion::Idle { last };
+                if self.runner.is_active() {
+                    self.runner.status = ProgramStatus::Stopped;
+                    self.runner.wait = None;
+                }
                 self.status = Some(Status::Stopped {
                     joints_deg: self.joints.deg(),
                 });
@@ -782,85 +894,202 @@ impl Teachbox {
                 self.enqueue(planned);
             }
             Command::Store(name) => {
-                if self.is_moving() {
-                    return Err(Refusal::Busy {
-                        what: AtRestOnly::Store,
-                    });
+                self.at_rest(AtRestOnly::Store)?;
+                let reference = PositionRef::parse(&name)?;
+                let previous = self.put_by_ref(&reference, self.joints)?;
+                // Overwriting is what a pendant's store key does; say so, with the old angles.
+                if let Some(status) = overwritten(previous) {
+                    self.status = Some(status);
                 }
-                if let Some(previous) = self.put_position(&name, self.joints)? {
-                    // Overwriting is what a pendant's store key does; say so, with the old angles.
-                    self.status = Some(Status::Overwritten {
-                        name: name.trim().to_string(),
-                        previous_deg: previous.deg(),
-                    });
+            }
+            Command::StoreAt { number, name } => {
+                self.at_rest(AtRestOnly::Store)?;
+                let set_name = name.is_some();
+                let previous = self.put_position(number, name, set_name, self.joints)?;
+                if let Some(status) = overwritten(previous) {
+                    self.status = Some(status);
                 }
             }
             Command::DefinePosition { name, joints_deg } => {
-                let joints = Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite {
-                    what: Quantity::Joint(e.joint),
-                })?;
-                self.config
-                    .robot
-                    .limits
-                    .check(&joints)
-                    .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
-                // Restoring "home" as it is configured is a no-op (the page saves every position).
+                let joints = self.checked_position(joints_deg)?;
+                // Restoring "home" as it is configured is a no-op (older pages saved it too).
                 let same_as_home = joints.distance_sq(&self.config.home) <= 1e-18;
-                if !(checked_name(&name)? == HOME_NAME && same_as_home) {
-                    self.put_position(&name, joints)?;
+                if !(name.trim() == HOME_NAME && same_as_home) {
+                    self.put_by_ref(&PositionRef::parse(&name)?, joints)?;
                 }
             }
+            Command::DefineAt {
+                number,
+                name,
+                joints_deg,
+            } => {
+                let joints = self.checked_position(joints_deg)?;
+                let set_name = name.is_some();
+                self.put_position(number, name, set_name, joints)?;
+            }
+            Command::Rename { number, name } => self.rename_position(number, name)?,
             Command::GoTo(name) => {
-                let target = self
-                    .position(&name)
-                    .ok_or_else(|| Refusal::UnknownPosition { name: name.clone() })?;
-                let planned = self.plan_joint_move(target, MoveOrigin::GoTo { name })?;
+                let (target, number, name) = if name.trim() == HOME_NAME {
+                    (self.config.home, 0, Some(HOME_NAME.to_string()))
+                } else {
+                    let reference = PositionRef::parse(&name)?;
+                    let p = self
+                        .resolve(&reference)
+                        .and_then(|n| self.position_at(n))
+                        .ok_or_else(|| match &reference {
+                            PositionRef::Number(number) => {
+                                Refusal::UndefinedPosition { number: *number }
+                            }
+                            PositionRef::Name(name) => {
+                                Refusal::UnknownPosition { name: name.clone() }
+                            }
+                        })?;
+                    (p.joints, p.number, p.name.clone())
+                };
+                let planned = self.plan_joint_move(target, MoveOrigin::GoTo { number, name })?;
                 self.enqueue(planned);
             }
             Command::Delete(name) => {
-                if name.trim() == HOME_NAME {
-                    return Err(Refusal::ReservedName {
-                        name: HOME_NAME.into(),
-                    });
-                }
-                let before = self.positions.len();
-                self.positions.retain(|(n, _)| n != name.trim());
-                if self.positions.len() == before {
-                    return Err(Refusal::UnknownPosition { name });
+                self.delete_position(&name)?;
+            }
+            Command::SetGripper(gripper) => self.gripper = gripper,
+            Command::SetProgram(lines) => {
+                let program = Program::from_lines(&lines)
+                    .map_err(|errors| Refusal::InvalidProgram { errors })?;
+                if *self.runner.program != program {
+                    self.remember();
+                    self.set_program_unchecked(Arc::new(program));
                 }
             }
+            Command::LoadDocument(document) => {
+                self.at_rest(AtRestOnly::LoadDocument)?;
+                self.remember();
+                let Document {
+                    tool_mm,
+                    positions,
+                    program,
+                } = *document;
+                self.set_tool(tool_mm);
+                self.positions = positions;
+                self.set_program_unchecked(Arc::new(program));
+            }
+            Command::RunProgram | Command::StepLine
+                if self.runner.status == ProgramStatus::Running =>
+            {
+                return Err(Refusal::ProgramRunning);
+            }
+            Command::RunProgram => {
+                if self.runner.status == ProgramStatus::Paused {
+                    self.runner.single_step = false;
+                    self.runner.status = ProgramStatus::Running;
+                } else {
+                    self.start_run(false)?;
+                }
+            }
+            Command::StepLine => {
+                if self.runner.status == ProgramStatus::Paused {
+                    self.runner.single_step = true;
+                    self.runner.status = ProgramStatus::Running;
+                } else {
+                    self.start_run(true)?;
+                }
+            }
+            Command::PauseProgram => {
+                if self.runner.status != ProgramStatus::Running {
+                    return Err(Refusal::ProgramNotRunning);
+                }
+                self.runner.status = ProgramStatus::Paused;
+            }
+            Command::ResumeProgram => {
+                if self.runner.status != ProgramStatus::Paused {
+                    return Err(Refusal::ProgramNotPaused);
+                }
+                self.runner.single_step = false;
+                self.runner.status = ProgramStatus::Running;
+            }
+            Command::StopProgram => {
+                if !self.runner.is_active() {
+                    return Err(Refusal::ProgramNotRunning);
+                }
+                self.runner.status = ProgramStatus::Stopped;
+                self.runner.wait = None;
+            }
+            Command::Undo => self.undo()?,
+            Command::Redo => self.redo()?,
             Command::ClearMessage => self.status = None,
         }
         Ok(())
     }
-    /// Stores `joints` under `name`, replacing a position of the same name (returned).
-    fn put_position(&mut self, name: &str, joints: Joints) -> Result<Option<Joints>, Refusal> {
-        let name = checked_name(name)?;
-        if name == HOME_NAME {
-            return Err(Refusal::ReservedName { name });
+    /// Refused while the arm moves (what needs rest) or a program runs.
+    fn at_rest(&self, what: AtRestOnly) -> Result<(), Refusal> {
+        if self.is_moving() || self.runner.status == ProgramStatus::Running {
+            return Err(Refusal::Busy { what });
         }
-        if let Some(slot) = self.positions.iter_mut().find(|(n, _)| *n == name) {
-            return Ok(Some(std::mem::replace(&mut slot.1, joints)));
-        } else if self.positions.len() >= MAX_POSITIONS {
-            return Err(Refusal::OutOfRange {
-                what: Quantity::StoredPositions,
-                value: (self.positions.len() + 1) as f64,
-                min: 0.0,
-                max: MAX_POSITIONS as f64,
-            });
-        } else {
-            self.positions.push((name, joints));
-        }
-        Ok(None)
+        Ok(())
     }
 
-    /// A stored position by name.
-    pub fn position(&self, name: &str) -> Option<Joints> {
-        let name = name.trim();
-        self.positions
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, j)| *j)
+    /// Typed angles of a position: finite and in range.
+    fn checked_position(&self, joints_deg: [f64; JOINT_COUNT]) -> Result<Joints, Refusal> {
+        let joints = Joints::from_deg(joints_deg).map_err(|e| Refusal::NotFinite {
+            what: Quantity::Joint(e.joint),
+        })?;
+        self.config
+            .robot
+            .limits
+            .check(&joints)
+            .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+        Ok(joints)
+    }
+
+    /// Sets the tool length (checked by the caller); the last correction and IK no longer apply.
+    fn set_tool(&mut self, tool_mm: f64) {
+        if self.config.robot.geometry.tool_mm != tool_mm {
+            self.config.robot.geometry.tool_mm = tool_mm;
+            self.last_correction = None;
+            self.last_ik = None;
+        }
+    }
+
+    /// Replaces the program; a run under way ends (its lines are gone).
+    fn set_program_unchecked(&mut self, program: Arc<Program>) {
+        self.runner = Runner {
+            program,
+            ..Runner::default()
+        };
+    }
+
+    /// Starts a run of the program from its first line.
+    fn start_run(&mut self, single_step: bool) -> Result<(), Refusal> {
+        if self.runner.program.lines.is_empty() {
+            return Err(Refusal::NoProgram);
+        }
+        if self.is_moving() {
+            return Err(Refusal::Busy {
+                what: AtRestOnly::RunProgram,
+            });
+        }
+        self.status = None;
+        self.runner.start(single_step);
+        Ok(())
+    }
+
+    /// The program, its run, and what its lines did.
+    pub fn program(&self) -> &Runner {
+        &self.runner
+    }
+
+    /// The stored positions, by number.
+    pub fn positions(&self) -> &[StoredPosition] {
+        &self.positions
+    }
+
+    /// The document now: tool length, positions, program (what a file holds).
+    pub fn document(&self) -> Document {
+        Document {
+            tool_mm: self.config.robot.geometry.tool_mm,
+            positions: self.positions.clone(),
+            program: (*self.runner.program).clone(),
+        }
     }
 
     fn limits(&self) -> MotionLimits {
@@ -1009,6 +1238,28 @@ impl Teachbox {
         if !(dt_secs.is_finite() && dt_secs > 0.0) {
             return;
         }
+        self.step_motion(dt_secs);
+        self.step_gripper(dt_secs);
+        self.step_program(dt_secs);
+    }
+
+    /// The fingers move towards what they were told, the full stroke in [`GRIPPER_SECS`].
+    fn step_gripper(&mut self, dt_secs: f64) {
+        let target = if self.gripper == Gripper::Open {
+            1.0
+        } else {
+            0.0
+        };
+        let reach = dt_secs / GRIPPER_SECS;
+        let gap = target - self.gripper_opening;
+        self.gripper_opening = if gap.abs() <= reach {
+            target
+        } else {
+            self.gripper_opening + reach.copysign(gap)
+        };
+    }
+
+    fn step_motion(&mut self, dt_secs: f64) {
         match &mut self.motion {
             Motion::Idle { .. } => {}
             Motion::Holding { .. } | Motion::Braking { .. } => {
@@ -1113,8 +1364,11 @@ impl Teachbox {
             ik: self.last_ik.clone(),
             status: self.status.clone(),
             positions: self.positions.clone(),
+            program: ProgramView::of(&self.runner),
             gripper: self.gripper,
             gripper_opening: self.gripper_opening,
+            undo_depth: self.undo.len(),
+            redo_depth: self.redo.len(),
         }
     }
 }
@@ -1183,19 +1437,6 @@ fn checked_key(key: JogKey) -> Result<(), Refusal> {
     }
 }
 
-fn checked_name(name: &str) -> Result<String, Refusal> {
-    let trimmed = name.trim();
-    if trimmed.is_empty()
-        || trimmed.chars().count() > MAX_NAME_CHARS
-        || trimmed.chars().any(char::is_control)
-    {
-        return Err(Refusal::InvalidName {
-            name: name.to_string(),
-        });
-    }
-    Ok(trimmed.to_string())
-}
-
 /// One frame's view of the pendant: the web layer renders this and never reaches inside.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
@@ -1222,12 +1463,54 @@ pub struct Snapshot {
     /// The IK result of the running or last move's target (every move has one).
     pub ik: Option<IkResult>,
     pub status: Option<Status>,
-    pub positions: Vec<(String, Joints)>,
+    /// The stored positions, by number.
+    pub positions: Vec<StoredPosition>,
+    /// The program and its run.
+    pub program: ProgramView,
     /// What the gripper was told (`GO`/`GC`, the pendant's buttons).
     pub gripper: Gripper,
     /// How far the fingers are open: 1 = open, 0 = closed; between the two while they move
     /// ([`GRIPPER_SECS`] for the full stroke).
     pub gripper_opening: f64,
+    /// Changes that can be undone and redone.
+    pub undo_depth: usize,
+    pub redo_depth: usize,
+}
+
+/// The program and where its run is, as the snapshot shows it (no log: see
+/// [`Teachbox::program`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProgramView {
+    pub program: Arc<Program>,
+    pub status: ProgramStatus,
+    /// The program's own number of the line executing now (or executed last).
+    pub current_line: Option<u32>,
+    /// The loops open now.
+    pub loops: Vec<LoopFrame>,
+    /// Seconds left of a `TI` wait.
+    pub timer_left_secs: Option<f64>,
+    pub executed: u32,
+    pub output: Vec<WhereReport>,
+    /// The line that stopped the program, and why.
+    pub error: Option<(u32, Refusal)>,
+}
+
+impl ProgramView {
+    fn of(runner: &Runner) -> Self {
+        Self {
+            program: runner.program.clone(),
+            status: runner.status,
+            current_line: runner.current_line(),
+            loops: runner.loops.clone(),
+            timer_left_secs: match runner.wait {
+                Some(Wait::Timer { left_secs }) => Some(left_secs),
+                _ => None,
+            },
+            executed: runner.executed,
+            output: runner.output.clone(),
+            error: runner.error.clone(),
+        }
+    }
 }
 
 impl Snapshot {
@@ -1289,6 +1572,43 @@ impl Snapshot {
             .map(|(i, _)| i)
     }
 
+    /// The program at the UI edge, its texts in the snapshot's language.
+    pub fn program_report(&self) -> ProgramReport {
+        let view = &self.program;
+        ProgramReport {
+            lines: view
+                .program
+                .lines
+                .iter()
+                .map(|l| ProgramLineReport {
+                    line: l.number,
+                    text: l.text.clone(),
+                })
+                .collect(),
+            current_line: view.current_line,
+            status: view.status,
+            error: view.error.as_ref().map(|(line, refusal)| {
+                Refusal::AtLine {
+                    line: *line,
+                    refusal: Box::new(refusal.clone()),
+                }
+                .message(self.lang)
+            }),
+            error_line: view.error.as_ref().map(|(line, _)| *line),
+            output: view.output.clone(),
+            loops: view
+                .loops
+                .iter()
+                .map(|f| LoopReport {
+                    line: view.program.lines[f.repeat_index].number,
+                    remaining: f.remaining,
+                })
+                .collect(),
+            timer_secs: view.timer_left_secs,
+            executed: view.executed,
+        }
+    }
+
     /// The state at the UI edge: degrees, public names (the page's `state()` object), every
     /// text in the snapshot's language.
     pub fn ui_state(&self) -> UiState {
@@ -1326,11 +1646,13 @@ impl Snapshot {
             positions: self
                 .positions
                 .iter()
-                .map(|(name, j)| PositionReport {
-                    name: name.clone(),
-                    joints_deg: j.deg(),
-                })
+                .map(|p| PositionReport::new(p, &self.robot))
                 .collect(),
+            program: self.program_report(),
+            gripper: self.gripper,
+            gripper_opening: self.gripper_opening,
+            undo_depth: self.undo_depth,
+            redo_depth: self.redo_depth,
         }
     }
 }
@@ -1481,12 +1803,72 @@ impl From<&MoveState> for PlanReport {
     }
 }
 
-/// A stored position at the edge.
+/// A stored position at the edge: its number, name, the joints taught, and its Movemaster
+/// coordinates x, y, z (mm), p = θ2 + θ3 + θ4, r = θ5 (degrees).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct PositionReport {
-    pub name: String,
+    pub number: u16,
+    pub name: Option<String>,
     pub joints_deg: [f64; JOINT_COUNT],
+    pub pose: MovemasterPose,
+    /// On the back waist branch (reach-over: the TCP lies behind the waist axis as θ1 faces):
+    /// `PD n,x,y,z,p,r` cannot express it (x, y, z, p, r take θ1 = atan2(y, x)).
+    pub reach_over: bool,
+}
+
+impl PositionReport {
+    fn new(p: &StoredPosition, robot: &Robot) -> Self {
+        let pose = pose_of(&robot.geometry, &p.joints);
+        let (s1, c1) = p.joints.get(0).sin_cos();
+        Self {
+            number: p.number,
+            name: p.name.clone(),
+            joints_deg: p.joints.deg(),
+            pose,
+            reach_over: c1 * pose.x_mm + s1 * pose.y_mm < -crate::movemaster::ON_AXIS_MM,
+        }
+    }
+}
+
+/// A program line at the edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct ProgramLineReport {
+    /// The program's own line number.
+    pub line: u32,
+    /// The line as written.
+    pub text: String,
+}
+
+/// An open `RC` loop at the edge.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct LoopReport {
+    /// The `RC` line's number.
+    pub line: u32,
+    /// Passes still to run after the present one.
+    pub remaining: u32,
+}
+
+/// The program and its run at the edge (`state().program`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct ProgramReport {
+    pub lines: Vec<ProgramLineReport>,
+    /// The line executing now or executed last.
+    pub current_line: Option<u32>,
+    pub status: ProgramStatus,
+    /// Why the program stopped at `error_line`, in the state's language.
+    pub error: Option<String>,
+    pub error_line: Option<u32>,
+    /// What `WH` reported.
+    pub output: Vec<WhereReport>,
+    pub loops: Vec<LoopReport>,
+    /// Seconds left of a `TI` wait.
+    pub timer_secs: Option<f64>,
+    /// Lines executed in this run.
+    pub executed: u32,
 }
 
 /// The whole pendant state in degrees with public names (serialised for `window.teachbox.state()`,
@@ -1526,6 +1908,13 @@ pub struct UiState {
     /// The status message (a refusal, a note, or the end of a move).
     pub message: Option<String>,
     pub positions: Vec<PositionReport>,
+    pub program: ProgramReport,
+    pub gripper: Gripper,
+    /// 1 = open … 0 = closed (animated).
+    pub gripper_opening: f64,
+    /// Program edits and position changes that can be undone, and redone.
+    pub undo_depth: usize,
+    pub redo_depth: usize,
 }
 
 #[cfg(test)]

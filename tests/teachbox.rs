@@ -273,13 +273,15 @@ fn stored_positions_store_go_to_delete() {
     tb.handle(Command::GoTo("P1".into())).unwrap();
     run_until_still(&mut tb);
     assert_eq!(tb.joints(), deg([30.0, 20.0, -40.0, 10.0, 45.0]));
-    let names: Vec<_> = tb
+    // Home is built in (not a numbered position); "P1" took the lowest free number, 1.
+    let stored: Vec<_> = tb
         .snapshot()
         .positions
         .iter()
-        .map(|(n, _)| n.clone())
+        .map(|p| (p.number, p.name.clone()))
         .collect();
-    assert_eq!(names, ["home", "P1"]);
+    assert_eq!(stored, [(1, Some("P1".to_string()))]);
+    assert_eq!(tb.position("1"), tb.position("P1"));
     tb.handle(Command::Delete("P1".into())).unwrap();
     assert!(matches!(
         tb.handle(Command::GoTo("P1".into())),

@@ -23,7 +23,9 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use rm501_teachbox::correction::Axis;
+use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::{JOINT_COUNT, Robot};
+use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::refusal::Lang;
 use rm501_teachbox::teachbox::{
     Command, HOME, JogKey, MAX_POSITIONS, MAX_STEP, MAX_TOOL_MM, Mode, MotionPhase, STEP_CHOICES,
@@ -106,7 +108,7 @@ impl Rng {
 
 /// The command variants, for the coverage tally (the match is exhaustive: a new variant has to be
 /// added here, and to [`command`]).
-const VARIANTS: [&str; 16] = [
+const VARIANTS: [&str; 29] = [
     "SetMode",
     "SetStep",
     "SetOverride",
@@ -123,6 +125,19 @@ const VARIANTS: [&str; 16] = [
     "GoTo",
     "Delete",
     "ClearMessage",
+    "StoreAt",
+    "DefineAt",
+    "Rename",
+    "SetGripper",
+    "SetProgram",
+    "LoadDocument",
+    "RunProgram",
+    "StepLine",
+    "PauseProgram",
+    "ResumeProgram",
+    "StopProgram",
+    "Undo",
+    "Redo",
 ];
 
 fn variant(c: &Command) -> usize {
@@ -143,11 +158,24 @@ fn variant(c: &Command) -> usize {
         Command::GoTo(_) => 13,
         Command::Delete(_) => 14,
         Command::ClearMessage => 15,
+        Command::StoreAt { .. } => 16,
+        Command::DefineAt { .. } => 17,
+        Command::Rename { .. } => 18,
+        Command::SetGripper(_) => 19,
+        Command::SetProgram(_) => 20,
+        Command::LoadDocument(_) => 21,
+        Command::RunProgram => 22,
+        Command::StepLine => 23,
+        Command::PauseProgram => 24,
+        Command::ResumeProgram => 25,
+        Command::StopProgram => 26,
+        Command::Undo => 27,
+        Command::Redo => 28,
     }
 }
 
 /// Variants that are never refused (the others must be seen both accepted and refused).
-const NEVER_REFUSED: [usize; 6] = [0, 3, 7, 8, 9, 15];
+const NEVER_REFUSED: [usize; 5] = [0, 3, 7, 8, 15];
 
 /// A jog key: mostly a valid one of either mode, rarely a joint number out of range.
 fn key(r: &mut Rng) -> JogKey {
@@ -232,7 +260,7 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
         m.last_hold = Some((key, sign));
         return Command::HoldStart { key, sign };
     }
-    match r.below(60) {
+    match r.below(78) {
         0..=9 => Command::Jog {
             key: key(r),
             sign: sign(r),
@@ -296,12 +324,90 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
             key: key(r),
             sign: sign(r),
         },
+        // Numbered positions, the gripper, programs and undo.
+        60 => Command::StoreAt {
+            number: position_number(r),
+            name: optional_name(r),
+        },
+        61 => Command::DefineAt {
+            number: position_number(r),
+            name: optional_name(r),
+            joints_deg: joints_deg(r),
+        },
+        62 => Command::Rename {
+            number: position_number(r),
+            name: optional_name(r),
+        },
+        63 => Command::SetGripper(r.pick(&[Gripper::Open, Gripper::Closed])),
+        64 | 65 => Command::SetProgram(program(r)),
+        66 => Command::LoadDocument(Box::new(Document {
+            tool_mm: r.pick(&[215.0, 180.0]),
+            positions: Vec::new(),
+            program: rm501_teachbox::program::Program::from_lines(&program(r)).unwrap_or_default(),
+        })),
+        67 | 68 => Command::RunProgram,
+        69 => Command::StepLine,
+        70 => Command::PauseProgram,
+        71 => Command::ResumeProgram,
+        72 => Command::StopProgram,
+        73 => Command::Undo,
+        74 => Command::Redo,
         _ => {
             let (key, sign) = (key(r), sign(r));
             m.last_hold = Some((key, sign));
             Command::HoldStart { key, sign }
         }
     }
+}
+
+fn optional_name(r: &mut Rng) -> Option<String> {
+    if r.below(2) == 0 { None } else { Some(name(r)) }
+}
+
+/// A position number: mostly 1…5, sometimes a bound or out of range.
+fn position_number(r: &mut Rng) -> u16 {
+    match r.below(10) {
+        0 => 629,
+        1 => 0,
+        2 => 630,
+        _ => 1 + r.below(5) as u16,
+    }
+}
+
+/// Program lines: small programs that move, wait, loop, refer to positions, fail at a line, or
+/// do not parse.
+fn program(r: &mut Rng) -> Vec<String> {
+    let programs: [&[&str]; 8] = [
+        &["10 MO 1", "20 MJ 10,0,0,0,0", "30 ED"],
+        &[
+            "10 RC 2",
+            "20 DW 0,10,0",
+            "30 DW 0,-10,0",
+            "40 NX",
+            "50 WH",
+            "60 ED",
+        ],
+        &[
+            "10 SP 9",
+            "20 MJ 0,0,0,0,30",
+            "30 TI 3",
+            "40 GC",
+            "50 GO",
+            "60 NT",
+        ],
+        &[
+            "10 HE 3",
+            "20 MJ 20,0,0,0,0",
+            "30 MO 3",
+            "40 PC 3",
+            "50 MO 3",
+        ],
+        &["10 MP 377.5,0,254.3,-60,0", "20 DW 0,0,2000"],
+        &["10 MJ 200,0,0,0,0"],
+        &["10 GT 10"],
+        &["10 MO 0", "20 XX", "15 NT"],
+    ];
+    r.pick(&programs).iter().map(|l| l.to_string()).collect()
 }
 
 /// A step's dt: 0, 1/60, 0.1 or 0.5 s.

@@ -6,12 +6,14 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use rm501_teachbox::kinematics::{FrameInvalid, JointOutOfLimit, NoSolution};
+use rm501_teachbox::document::Document;
+use rm501_teachbox::kinematics::{FrameInvalid, JointOutOfLimit, NoSolution, Robot};
+use rm501_teachbox::program::Program;
 use rm501_teachbox::refusal::{
-    AtRestOnly, Choice, JointAnglesFor, Lang, Quantity, Refusal, limit_sentence,
+    AtRestOnly, Choice, JointAnglesFor, Lang, Quantity, Refusal, TextFor, limit_sentence,
     no_solution_sentence,
 };
-use rm501_teachbox::teachbox::Status;
+use rm501_teachbox::teachbox::{HOME, Status};
 
 /// Every quantity a refusal can name.
 fn quantities() -> Vec<Quantity> {
@@ -23,6 +25,10 @@ fn quantities() -> Vec<Quantity> {
         Quantity::Joint(3),
         Quantity::JointNumber,
         Quantity::StoredPositions,
+        Quantity::PoseCoordinate(0),
+        Quantity::PoseCoordinate(3),
+        Quantity::PositionNumber,
+        Quantity::SpeedLevel,
     ];
     // A new quantity must be added above: this match has no wildcard.
     for q in all {
@@ -33,7 +39,10 @@ fn quantities() -> Vec<Quantity> {
             | Quantity::JogDirection
             | Quantity::Joint(_)
             | Quantity::JointNumber
-            | Quantity::StoredPositions => {}
+            | Quantity::StoredPositions
+            | Quantity::PoseCoordinate(_)
+            | Quantity::PositionNumber
+            | Quantity::SpeedLevel => {}
         }
     }
     all.to_vec()
@@ -118,10 +127,21 @@ fn refusals() -> Vec<Refusal> {
     all.push(Refusal::ReservedName {
         name: "home".into(),
     });
-    for what in [AtRestOnly::SetToolLength, AtRestOnly::Store] {
+    for what in [
+        AtRestOnly::SetToolLength,
+        AtRestOnly::Store,
+        AtRestOnly::LoadDocument,
+        AtRestOnly::RunProgram,
+    ] {
         all.push(Refusal::Busy { what });
     }
-    for what in [Choice::Mode, Choice::Language, Choice::View, Choice::JogKey] {
+    for what in [
+        Choice::Mode,
+        Choice::Language,
+        Choice::View,
+        Choice::JogKey,
+        Choice::Gripper,
+    ] {
         all.push(Refusal::UnknownChoice {
             what,
             given: "\"w\"".into(),
@@ -134,6 +154,41 @@ fn refusals() -> Vec<Refusal> {
         });
     }
     all.push(Refusal::NameNotText { given: "12".into() });
+    for what in [TextFor::Program, TextFor::Document] {
+        all.push(Refusal::NotText {
+            what,
+            given: "42".into(),
+        });
+    }
+    all.push(Refusal::NameIsNumber { name: "12".into() });
+    all.push(Refusal::NameTaken {
+        name: "Ablage".into(),
+        number: 4,
+    });
+    all.push(Refusal::UndefinedPosition { number: 17 });
+    let errors = Program::from_lines(&["10 MO 0", "20 XX", "15 NT", "30 RC 2"]).unwrap_err();
+    all.push(Refusal::InvalidProgram { errors });
+    let robot = Robot::default();
+    for text in [
+        "{\"format\": 3",
+        "{\"format\": \"rm501-teachbox-document\", \"version\": 9}",
+        "PD 1,9999,0,0,0,0",
+    ] {
+        let errors = Document::parse(text, &robot, &HOME).unwrap_err();
+        all.push(Refusal::InvalidDocument { errors });
+    }
+    all.push(Refusal::NoProgram);
+    all.push(Refusal::ProgramRunning);
+    all.push(Refusal::ProgramNotRunning);
+    all.push(Refusal::ProgramNotPaused);
+    all.push(Refusal::RunawayProgram { executed: 10_000 });
+    all.push(Refusal::NextWithoutRepeat { line: 40 });
+    all.push(Refusal::AtLine {
+        line: 30,
+        refusal: Box::new(Refusal::UndefinedPosition { number: 5 }),
+    });
+    all.push(Refusal::NothingToUndo);
+    all.push(Refusal::NothingToRedo);
     // Every kind is above: this match has no wildcard, so a new kind fails to compile here.
     for refusal in &all {
         match refusal {
@@ -153,7 +208,22 @@ fn refusals() -> Vec<Refusal> {
             | Refusal::UnknownChoice { .. }
             | Refusal::NotANumber { .. }
             | Refusal::NotJointAngles { .. }
-            | Refusal::NameNotText { .. } => {}
+            | Refusal::NameNotText { .. }
+            | Refusal::NotText { .. }
+            | Refusal::NameIsNumber { .. }
+            | Refusal::NameTaken { .. }
+            | Refusal::UndefinedPosition { .. }
+            | Refusal::InvalidProgram { .. }
+            | Refusal::InvalidDocument { .. }
+            | Refusal::NoProgram
+            | Refusal::ProgramRunning
+            | Refusal::ProgramNotRunning
+            | Refusal::ProgramNotPaused
+            | Refusal::RunawayProgram { .. }
+            | Refusal::NextWithoutRepeat { .. }
+            | Refusal::AtLine { .. }
+            | Refusal::NothingToUndo
+            | Refusal::NothingToRedo => {}
         }
     }
     all
@@ -184,7 +254,13 @@ fn statuses() -> Vec<Status> {
         joints_deg: [0.0, 60.0, -60.0, -60.0, 0.0],
     });
     all.push(Status::Overwritten {
-        name: "Ablage".into(),
+        number: 3,
+        name: None,
+        previous_deg: [1.0, 2.0, -3.0, 4.0, 5.0],
+    });
+    all.push(Status::Overwritten {
+        number: 4,
+        name: Some("Ablage".into()),
         previous_deg: [1.0, 2.0, -3.0, 4.0, 5.0],
     });
     for status in &all {

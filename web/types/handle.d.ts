@@ -8,7 +8,7 @@
 // throws. After a Rust panic (`hasPanicked()`) every method is a no-op that returns the panic
 // sentence, `state()` and `config()` included: check `hasPanicked()` before reading them.
 
-import type { Backend, FrameStatsReport, Lang, Mode, PageConfig, PageState, View } from './teachbox';
+import type { Backend, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, View } from './teachbox';
 
 /** `null`: done; a string: refused (the robot stays where it was), or why nothing was done. */
 export type Refusal = string | null;
@@ -41,12 +41,48 @@ export interface TeachboxHandle {
   /** Synchronous move to five joint angles, degrees (the core refuses anything else). */
   moveToJoints(jointsDeg: readonly number[]): Refusal;
 
-  /** Stores the present position under `name` (at rest; at most `config().name_max_chars`). */
+  /**
+   * Stores the present position under `name` (a new name takes the lowest free number 1…629) or
+   * as a number (`"12"`, keeping its name); at rest; at most `config().name_max_chars`.
+   */
   store(name: string): Refusal;
   /** Defines a stored position from five joint angles (degrees) without moving. */
   definePosition(name: string, jointsDeg: readonly number[]): Refusal;
-  goTo(name: string): Refusal;
-  delete(name: string): Refusal;
+  /** Stores the present position as number 1…629 (`HE n`), naming it when `name` is a text. */
+  storeAt(number: number, name?: string | null): Refusal;
+  /** Defines position `number` from five joint angles (degrees), without moving. */
+  definePositionAt(number: number, jointsDeg: readonly number[], name?: string | null): Refusal;
+  /** Names position `number`; `null` or `""` removes the name. */
+  renamePosition(number: number, name: string | null): Refusal;
+  /** Synchronous move to a stored position: its number or its name (`"home"` is built in). */
+  goTo(name: string | number): Refusal;
+  /** Deletes a stored position (its number or its name). */
+  delete(name: string | number): Refusal;
+
+  /** Opens or closes the gripper (animated at the tool's tip). */
+  gripper(state: Gripper): Refusal;
+  /** Replaces the program (lines like `"20 MO 1"`); nothing changes when a line has an error. */
+  setProgram(lines: readonly string[] | string): Refusal;
+  /** Checks one program line as it is typed (line, column, what was expected); changes nothing. */
+  checkLine(text: string): Refusal;
+  /** Loads a document (JSON or Movemaster listing, told apart by content); nothing changes on error. */
+  loadDocument(text: string): Refusal;
+  /** The document (tool length, positions, program) as JSON. */
+  documentJson(): string;
+  /** The Movemaster listing, or `{error}` naming the positions `PD` cannot express. */
+  listing(): string | { error: string };
+  /** Runs the program from its first line (or goes on when paused). */
+  run(): Refusal;
+  /** Executes one line, then pauses. */
+  stepLine(): Refusal;
+  /** Pauses after the present line (a running move finishes). */
+  pause(): Refusal;
+  resume(): Refusal;
+  /** Ends the run (the running move finishes; `stop()` halts at once). */
+  stopProgram(): Refusal;
+  /** Undoes the last program edit or position change. */
+  undo(): Refusal;
+  redo(): Refusal;
   /** Clears the status message (and the error). */
   clearMessage(): Refusal;
 

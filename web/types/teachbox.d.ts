@@ -38,7 +38,15 @@ error: string | null,
 /**
  * The status message (a refusal, a note, or the end of a move).
  */
-message: string | null, positions: Array<PositionReport>, };
+message: string | null, positions: Array<PositionReport>, program: ProgramReport, gripper: Gripper, 
+/**
+ * 1 = open … 0 = closed (animated).
+ */
+gripper_opening: number, 
+/**
+ * Program edits and position changes that can be undone, and redone.
+ */
+undo_depth: number, redo_depth: number, };
 
 export type UiState = { mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
 /**
@@ -77,7 +85,15 @@ error: string | null,
 /**
  * The status message (a refusal, a note, or the end of a move).
  */
-message: string | null, positions: Array<PositionReport>, };
+message: string | null, positions: Array<PositionReport>, program: ProgramReport, gripper: Gripper, 
+/**
+ * 1 = open … 0 = closed (animated).
+ */
+gripper_opening: number, 
+/**
+ * Program edits and position changes that can be undone, and redone.
+ */
+undo_depth: number, redo_depth: number, };
 
 export type Overlay = { delta_label_px: [number, number] | null, tcp_px: [number, number] | null, };
 
@@ -121,7 +137,7 @@ tool_default_mm: number,
  */
 name_max_chars: number, 
 /**
- * The most stored positions (with home).
+ * The most stored positions: their numbers are 1 … max_positions (home is built in, no number).
  */
 max_positions: number, 
 /**
@@ -219,10 +235,65 @@ stopped: boolean,
  */
 samples: Array<[number, number, number, number, number, number]>, };
 
-export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", name: string, };
+export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", number: number, name: string | null, } | { "kind": "program", line: number, };
 
 export type JogKey = { "joint": number } | { "axis": Axis };
 
 export type Axis = "x" | "y" | "z";
 
-export type PositionReport = { name: string, joints_deg: [number, number, number, number, number], };
+export type PositionReport = { number: number, name: string | null, joints_deg: [number, number, number, number, number], pose: MovemasterPose, 
+/**
+ * On the back waist branch (reach-over: the TCP lies behind the waist axis as θ1 faces):
+ * `PD n,x,y,z,p,r` cannot express it (x, y, z, p, r take θ1 = atan2(y, x)).
+ */
+reach_over: boolean, };
+
+export type MovemasterPose = { x_mm: number, y_mm: number, z_mm: number, p_deg: number, r_deg: number, };
+
+export type ProgramReport = { lines: Array<ProgramLineReport>, 
+/**
+ * The line executing now or executed last.
+ */
+current_line: number | null, status: ProgramStatus, 
+/**
+ * Why the program stopped at `error_line`, in the state's language.
+ */
+error: string | null, error_line: number | null, 
+/**
+ * What `WH` reported.
+ */
+output: Array<WhereReport>, loops: Array<LoopReport>, 
+/**
+ * Seconds left of a `TI` wait.
+ */
+timer_secs: number | null, 
+/**
+ * Lines executed in this run.
+ */
+executed: number, };
+
+export type ProgramLineReport = { 
+/**
+ * The program's own line number.
+ */
+line: number, 
+/**
+ * The line as written.
+ */
+text: string, };
+
+export type LoopReport = { 
+/**
+ * The `RC` line's number.
+ */
+line: number, 
+/**
+ * Passes still to run after the present one.
+ */
+remaining: number, };
+
+export type ProgramStatus = "idle" | "running" | "paused" | "stopped" | "finished" | "failed";
+
+export type WhereReport = { line: number, pose: MovemasterPose, };
+
+export type Gripper = "open" | "closed";

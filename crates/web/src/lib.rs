@@ -27,9 +27,12 @@ pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use view::{GpuView, RECOVERY_RETRY_MS, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
+use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::JOINT_COUNT;
+use rm501_teachbox::movemaster::{Gripper, MAX_POSITION, MIN_POSITION};
 use rm501_teachbox::page::{Overlay, PageConfig, PageState, View as ViewName};
-use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal};
+use rm501_teachbox::program::parse_line;
+use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal, TextFor};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -418,21 +421,214 @@ impl TeachboxHandle {
         })
     }
 
-    /// Synchronous move to a stored position.
+    /// Synchronous move to a stored position: its number (`12` or `"12"`) or its name.
     #[wasm_bindgen(js_name = goTo)]
     pub fn go_to(&self, name: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match string_arg(&name) {
+        with_inner(&self.inner, |inner| match position_arg(&name) {
             Some(name) => inner.command(Command::GoTo(name)),
             None => not_a_name(inner, &name),
         })
     }
 
-    /// Delete a stored position.
+    /// Delete a stored position (its number or its name).
     pub fn delete(&self, name: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match string_arg(&name) {
+        with_inner(&self.inner, |inner| match position_arg(&name) {
             Some(name) => inner.command(Command::Delete(name)),
             None => not_a_name(inner, &name),
         })
+    }
+
+    /// Store the present position as number 1…629 (`HE n`), with a name if one is given
+    /// (`undefined`/`null`/`""`: the old name stays).
+    #[wasm_bindgen(js_name = storeAt)]
+    pub fn store_at(&self, number: JsValue, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let number = match position_number(inner, &number) {
+                Ok(n) => n,
+                Err(e) => return e,
+            };
+            match optional_name(&name) {
+                Ok(name) => inner.command(Command::StoreAt { number, name }),
+                Err(()) => not_a_name(inner, &name),
+            }
+        })
+    }
+
+    /// Name position `number` (`null` or `""` removes its name).
+    #[wasm_bindgen(js_name = renamePosition)]
+    pub fn rename_position(&self, number: JsValue, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let number = match position_number(inner, &number) {
+                Ok(n) => n,
+                Err(e) => return e,
+            };
+            match optional_name(&name) {
+                Ok(name) => inner.command(Command::Rename { number, name }),
+                Err(()) => not_a_name(inner, &name),
+            }
+        })
+    }
+
+    /// Define position `number` from five joint angles (degrees) without moving, with an
+    /// optional name.
+    #[wasm_bindgen(js_name = definePositionAt)]
+    pub fn define_position_at(
+        &self,
+        number: JsValue,
+        joints_deg: JsValue,
+        name: JsValue,
+    ) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let number = match position_number(inner, &number) {
+                Ok(n) => n,
+                Err(e) => return e,
+            };
+            let Some(joints_deg) = parse_joints(&joints_deg) else {
+                return inner.refuse(Refusal::NotJointAngles {
+                    what: JointAnglesFor::Position,
+                    given: describe(&joints_deg),
+                });
+            };
+            match optional_name(&name) {
+                Ok(name) => inner.command(Command::DefineAt {
+                    number,
+                    name,
+                    joints_deg,
+                }),
+                Err(()) => not_a_name(inner, &name),
+            }
+        })
+    }
+
+    /// Open (`"open"`) or close (`"closed"`) the gripper.
+    pub fn gripper(&self, state: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            match string_arg(&state)
+                .map(|s| s.trim().to_ascii_lowercase())
+                .as_deref()
+                .and_then(Gripper::from_name)
+            {
+                Some(g) => inner.command(Command::SetGripper(g)),
+                None => inner.refuse(Refusal::UnknownChoice {
+                    what: Choice::Gripper,
+                    given: describe(&state),
+                }),
+            }
+        })
+    }
+
+    /// Replace the program by these lines (an array of texts like `"20 MO 1"`, or one text with
+    /// a line per row): `null`, or every line's error (nothing changed).
+    #[wasm_bindgen(js_name = setProgram)]
+    pub fn set_program(&self, lines: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match text_lines(&lines) {
+            Some(lines) => inner.command(Command::SetProgram(lines)),
+            None => inner.refuse(Refusal::NotText {
+                what: TextFor::Program,
+                given: describe(&lines),
+            }),
+        })
+    }
+
+    /// Check one program line as it is typed: `null`, or its error (line, column, what was
+    /// expected) in the page's language. Changes nothing.
+    #[wasm_bindgen(js_name = checkLine)]
+    pub fn check_line(&self, text: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&text) {
+            Some(text) => match parse_line(&text) {
+                Ok(_) => JsValue::NULL,
+                Err(error) => JsValue::from_str(&error.message(inner.lang())),
+            },
+            None => JsValue::from_str(
+                &Refusal::NotText {
+                    what: TextFor::Program,
+                    given: describe(&text),
+                }
+                .message(inner.lang()),
+            ),
+        })
+    }
+
+    /// Load a document (JSON or a Movemaster listing, told apart by content): `null`, or why it
+    /// was not loaded (nothing changed then).
+    #[wasm_bindgen(js_name = loadDocument)]
+    pub fn load_document(&self, text: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let Some(text) = string_arg(&text) else {
+                return inner.refuse(Refusal::NotText {
+                    what: TextFor::Document,
+                    given: describe(&text),
+                });
+            };
+            let robot = inner.teachbox.config().robot;
+            let home = inner.teachbox.config().home;
+            match Document::parse(&text, &robot, &home) {
+                Ok(document) => inner.command(Command::LoadDocument(Box::new(document))),
+                Err(errors) => inner.refuse(Refusal::InvalidDocument { errors }),
+            }
+        })
+    }
+
+    /// The current document (tool length, positions, program) as JSON text.
+    #[wasm_bindgen(js_name = documentJson)]
+    pub fn document_json(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            JsValue::from_str(&inner.teachbox.document().to_json())
+        })
+    }
+
+    /// The current document as a Movemaster listing (`PD` lines, then the program), or
+    /// `{error}` naming the positions `PD` cannot express (reach-over).
+    pub fn listing(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            let robot = inner.teachbox.config().robot;
+            match inner.teachbox.document().to_listing(&robot) {
+                Ok(text) => JsValue::from_str(&text),
+                Err(error) => {
+                    let object = js_sys::Object::new();
+                    let message = JsValue::from_str(&error.message(inner.lang()));
+                    let _ = js_sys::Reflect::set(&object, &JsValue::from_str("error"), &message);
+                    object.into()
+                }
+            }
+        })
+    }
+
+    /// Run the program from its first line (or go on when paused).
+    pub fn run(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::RunProgram))
+    }
+
+    /// Execute one program line, then pause.
+    #[wasm_bindgen(js_name = stepLine)]
+    pub fn step_line(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::StepLine))
+    }
+
+    /// Pause the program after the present line.
+    pub fn pause(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::PauseProgram))
+    }
+
+    /// Go on after a pause.
+    pub fn resume(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::ResumeProgram))
+    }
+
+    /// End the program run (the running move finishes; `stop()` halts at once).
+    #[wasm_bindgen(js_name = stopProgram)]
+    pub fn stop_program(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::StopProgram))
+    }
+
+    /// Undo the last program edit or position change.
+    pub fn undo(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::Undo))
+    }
+
+    /// Redo what was undone.
+    pub fn redo(&self) -> JsValue {
+        with_inner(&self.inner, |inner| inner.command(Command::Redo))
     }
 
     /// Clear the status message (and error).
@@ -679,6 +875,69 @@ fn not_a_number(inner: &mut Inner, what: Quantity, value: &JsValue) -> JsValue {
         what,
         given: describe(value),
     })
+}
+
+/// A position reference: a text (number or name) or a JS number (written as digits).
+fn position_arg(value: &JsValue) -> Option<String> {
+    value.as_string().or_else(|| {
+        value.as_f64().map(|n| {
+            if n.fract() == 0.0 && n.abs() < 1e9 {
+                format!("{n:.0}")
+            } else {
+                format!("{n}")
+            }
+        })
+    })
+}
+
+/// A position number 1…629 (a JS number or a text of digits).
+fn position_number(inner: &mut Inner, value: &JsValue) -> Result<u16, JsValue> {
+    let number = value
+        .as_f64()
+        .or_else(|| value.as_string().and_then(|s| s.trim().parse::<f64>().ok()));
+    match number {
+        Some(n)
+            if n.fract() == 0.0
+                && (f64::from(MIN_POSITION)..=f64::from(MAX_POSITION)).contains(&n) =>
+        {
+            Ok(n as u16)
+        }
+        Some(n) => Err(inner.refuse(Refusal::OutOfRange {
+            what: Quantity::PositionNumber,
+            value: n,
+            min: f64::from(MIN_POSITION),
+            max: f64::from(MAX_POSITION),
+        })),
+        None => Err(inner.refuse(Refusal::NotANumber {
+            what: Quantity::PositionNumber,
+            given: describe(value),
+        })),
+    }
+}
+
+/// An optional name: `undefined`, `null` and `""` are none; a text is a name; anything else is
+/// refused.
+fn optional_name(value: &JsValue) -> Result<Option<String>, ()> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(None);
+    }
+    match value.as_string() {
+        Some(s) if s.trim().is_empty() => Ok(None),
+        Some(s) => Ok(Some(s)),
+        None => Err(()),
+    }
+}
+
+/// Lines of a program: an array of texts, or one text split at line breaks.
+fn text_lines(value: &JsValue) -> Option<Vec<String>> {
+    if let Some(text) = value.as_string() {
+        return Some(text.lines().map(str::to_owned).collect());
+    }
+    if !js_sys::Array::is_array(value) {
+        return None;
+    }
+    let array: &js_sys::Array = value.unchecked_ref();
+    array.iter().map(|v| v.as_string()).collect()
 }
 
 fn not_a_name(inner: &mut Inner, value: &JsValue) -> JsValue {
