@@ -426,6 +426,7 @@ fn choice_list(choice: Choice, lang: Lang) -> String {
                 let gloss = match m {
                     crate::teachbox::Mode::Joint => Some("Gelenke"),
                     crate::teachbox::Mode::Xyz => None,
+                    crate::teachbox::Mode::Tool => Some("Werkzeug"),
                 };
                 (format!("\"{}\"", m.name()), gloss)
             })
@@ -459,6 +460,11 @@ fn choice_list(choice: Choice, lang: Lang) -> String {
                 .map(|k| (k, None))
                 .collect();
             keys.push((format!("j1+ … j{}-", crate::kinematics::JOINT_COUNT), None));
+            keys.extend(
+                crate::pose_jog::PoseKey::names()
+                    .flat_map(|k| [format!("{k}+"), format!("{k}-")])
+                    .map(|k| (k, None)),
+            );
             keys
         }
     };

@@ -43,6 +43,7 @@ use crate::kinematics::{
 };
 use crate::motion::{JointMove, MAX_OVERRIDE_PERCENT, MIN_OVERRIDE_PERCENT, MotionLimits};
 use crate::movemaster::{Gripper, MovemasterPose, StoredPosition, pose_of};
+use crate::pose_jog::{PoseKey, plan_pose_jog};
 use crate::program::Program;
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use crate::runner::{LoopFrame, ProgramStatus, Runner, Wait, WhereReport};
@@ -61,8 +62,11 @@ named_enum! {
     pub enum Mode {
         /// Jog single joints (the earlier teachbox).
         Joint = "joint",
-        /// Jog the TCP along the base-frame (BKS) axes with the orientation kept (*xyz-Modus*).
+        /// Jog the TCP along the base-frame (BKS) axes with the orientation kept (*xyz-Modus*);
+        /// also the tool's pitch and roll (P, R) with the TCP held.
         Xyz = "xyz",
+        /// Jog the TCP along the tool's approach vector a (the Movemaster's TOOL mode).
+        Tool = "tool",
     }
 }
 
@@ -79,22 +83,26 @@ impl Mode {
     pub fn step_unit(self) -> StepUnit {
         match self {
             Self::Joint => StepUnit::Deg,
-            Self::Xyz => StepUnit::Mm,
+            Self::Xyz | Self::Tool => StepUnit::Mm,
         }
     }
 }
 
-/// A jog key: a joint (0-based index: `{"joint": 0}` is J1) or a base axis (`{"axis": "x"}`).
+/// A jog key: a joint (0-based index: `{"joint": 0}` is J1), a base axis (`{"axis": "x"}`), or
+/// a pose key of the Movemaster teaching box (`{"pose": "p"}`: pitch, `"r"`: roll — degrees —,
+/// `"t"`: along the approach vector a, mm).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub enum JogKey {
     Joint(usize),
     Axis(Axis),
+    Pose(PoseKey),
 }
 
 impl JogKey {
-    /// Parses "x+", "y-", "j1+", … "j5-" (the page's `data-jog` names) into a key and a sign.
+    /// Parses "x+", "y-", "j1+", … "j5-", "p+", "r-", "t+" (the page's `data-jog` names) into a
+    /// key and a sign.
     pub fn parse(name: &str) -> Option<(Self, f64)> {
         let name = name.trim().to_ascii_lowercase();
         let (body, sign) = if let Some(b) = name.strip_suffix('+') {
@@ -104,9 +112,10 @@ impl JogKey {
         } else {
             return None;
         };
-        let key = match Axis::from_name(body) {
-            Some(axis) => Self::Axis(axis),
-            None => {
+        let key = match (Axis::from_name(body), PoseKey::from_name(body)) {
+            (Some(axis), _) => Self::Axis(axis),
+            (None, Some(pose)) => Self::Pose(pose),
+            (None, None) => {
                 let n: usize = body.strip_prefix('j')?.parse().ok()?;
                 if !(1..=JOINT_COUNT).contains(&n) {
                     return None;
@@ -121,7 +130,8 @@ impl JogKey {
     pub fn mode(self) -> Mode {
         match self {
             Self::Joint(_) => Mode::Joint,
-            Self::Axis(_) => Mode::Xyz,
+            Self::Axis(_) | Self::Pose(PoseKey::Pitch | PoseKey::Roll) => Mode::Xyz,
+            Self::Pose(PoseKey::Tool) => Mode::Tool,
         }
     }
 }
@@ -1115,6 +1125,10 @@ impl Teachbox {
                     .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
                 (target, None, ik_near(robot, &target, from))
             }
+            JogKey::Pose(pose) => {
+                let jog = plan_pose_jog(robot, from, pose, amount)?;
+                (jog.target, None, Some(jog.ik))
+            }
         };
         let origin = MoveOrigin::Jog {
             key,
@@ -1422,6 +1436,7 @@ fn hold_path(key: JogKey) -> HoldPath {
     match key {
         JogKey::Joint(i) => HoldPath::Joint(i),
         JogKey::Axis(axis) => HoldPath::Axis(axis),
+        JogKey::Pose(pose) => HoldPath::Pose(pose),
     }
 }
 

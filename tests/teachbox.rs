@@ -668,3 +668,33 @@ fn the_chosen_solution_and_the_current_correction_come_from_the_core() {
     let ui = tb.snapshot().ui_state();
     assert!(ui.correction.is_some() && !ui.correction_current);
 }
+
+#[test]
+fn pose_keys_pitch_roll_and_tool_jog_through_the_pendant() {
+    let mut tb = Teachbox::default();
+    let (key, sign) = JogKey::parse("p+").unwrap();
+    tb.handle(Command::Jog { key, sign }).unwrap();
+    assert_eq!(tb.snapshot().mode, Mode::Xyz);
+    run_until_still(&mut tb);
+    // The TCP stays, the tool's elevation p = θ2 + θ3 + θ4 rose by the step (10°).
+    assert!((tcp(&tb) - forward(&tb.config().robot.geometry, &HOME).translation).length() < 1e-6);
+    let d = tb.joints().deg();
+    assert!((d[1] + d[2] + d[3] - (-50.0)).abs() < 1e-6, "{d:?}");
+    let (key, sign) = JogKey::parse("t-").unwrap();
+    tb.handle(Command::Jog { key, sign }).unwrap();
+    assert_eq!(tb.snapshot().mode, Mode::Tool);
+    run_until_still(&mut tb);
+    let (key, sign) = JogKey::parse("r-").unwrap();
+    tb.handle(Command::Jog { key, sign }).unwrap();
+    run_until_still(&mut tb);
+    assert!((tb.joints().deg()[4] + 10.0).abs() < 1e-9);
+    // Held like any key; released, it brakes to rest.
+    let (key, sign) = JogKey::parse("p-").unwrap();
+    tb.handle(Command::HoldStart { key, sign }).unwrap();
+    for _ in 0..30 {
+        tb.step(DT_SECS);
+    }
+    tb.handle(Command::HoldStop).unwrap();
+    run_until_still(&mut tb);
+    assert!(!tb.is_moving());
+}

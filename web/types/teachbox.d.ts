@@ -163,7 +163,7 @@ recoveries: number, };
 
 export type View = "perspective" | "top" | "front" | "side";
 
-export type Mode = "joint" | "xyz";
+export type Mode = "joint" | "xyz" | "tool";
 
 export type StepUnit = "deg" | "mm";
 
@@ -237,7 +237,7 @@ samples: Array<[number, number, number, number, number, number]>, };
 
 export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", number: number, name: string | null, } | { "kind": "program", line: number, };
 
-export type JogKey = { "joint": number } | { "axis": Axis };
+export type JogKey = { "joint": number } | { "axis": Axis } | { "pose": PoseKey };
 
 export type Axis = "x" | "y" | "z";
 
