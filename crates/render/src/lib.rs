@@ -6,8 +6,12 @@
 //!   **x red, y green, z blue**;
 //! - the robot with its real link lengths, posed by [`rm501_teachbox::kinematics::link_frames`]: dark
 //!   base plate, cream base column and shoulder block, dark joint axles, cream upper arm and
-//!   forearm with orange stripes, blue wrist roll housing, two metal gripper fingers that end
-//!   at the TCP;
+//!   forearm with orange stripes, blue wrist roll housing, and under it a two-finger parallel
+//!   gripper: a dark palm along n and two metal jaws symmetric about a, closing along n (in the
+//!   arm's plane at θ5 = 0) and turning with θ5 roll, that end at the TCP and stand
+//!   [`gripper_gap_mm`] apart at the tips — from
+//!   [`GRIPPER_CLOSED_GAP_MM`] closed to [`GRIPPER_OPEN_GAP_MM`] open, linear in
+//!   [`SceneInput::gripper_opening`] ([`finger_tips_mm`] says where the tips are);
 //! - the tool frame at the TCP as three arrows: **n red, o green, a blue**, and a yellow TCP dot;
 //! - on the floor: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue arrow
 //!   from that floor point, 200 mm per unit of |a⁰|), a dashed drop line TCP → floor; the BKS
@@ -15,7 +19,8 @@
 //!   the arm always stands right above p⁰;
 //! - with a [`CorrectionOverlay`]: the uncorrected a⁰ (grey, dashed), the corrected a⁰ (bright
 //!   cyan), both from p⁰_new, and the Δ arc between them (yellow);
-//! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque;
+//! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque, its
+//!   gripper as open as the robot's;
 //! - the TCP path of the last move (orange tubes) and the straight start → target line (teal).
 //!
 //! Architecture: four unit meshes (box, cylinder, cone, sphere) + one instance vertex buffer
@@ -54,8 +59,11 @@ pub use camera::{OrbitCamera, ViewPreset};
 pub use renderer::{
     DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba,
 };
-pub use scene::{A0_ARROW_MM_PER_UNIT, palette};
-pub use snapshot::{correction_overlay, scene_input};
+pub use scene::{
+    A0_ARROW_MM_PER_UNIT, GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, finger_tips_mm,
+    gripper_gap_mm, palette,
+};
+pub use snapshot::{correction_overlay, gripper_opening, scene_input};
 
 #[doc(no_inline)]
 pub use rm501_teachbox::teachbox::Snapshot;
@@ -79,10 +87,14 @@ pub struct SceneInput {
     pub tcp_path_mm: Vec<DVec3>,
     /// Start → target TCP straight line, BKS mm, for comparison with the path.
     pub straight_line_mm: Option<(DVec3, DVec3)>,
+    /// How far the gripper is open: 0 closed … 1 fully open (the core's animated
+    /// `Snapshot::gripper_opening`); the finger gap is linear in it ([`gripper_gap_mm`]).
+    /// Values outside 0…1 are drawn clamped, NaN as open. The ghost shows the same opening.
+    pub gripper_opening: f32,
 }
 
 impl SceneInput {
-    /// Just the robot at `joints`: no ghost, overlay or path.
+    /// Just the robot at `joints` with its gripper open: no ghost, overlay or path.
     pub fn new(geometry: Geometry, joints: Joints) -> Self {
         Self {
             geometry,
@@ -91,6 +103,7 @@ impl SceneInput {
             correction: None,
             tcp_path_mm: Vec::new(),
             straight_line_mm: None,
+            gripper_opening: 1.0,
         }
     }
 }

@@ -22,6 +22,57 @@ pub const GRID_CELL_MM: f32 = 50.0;
 /// At most this many TCP-path segments are drawn (longer paths are subsampled).
 pub const MAX_PATH_SEGMENTS: usize = 1024;
 
+/// Gap between the finger tips of the closed gripper (opening 0), mm: the fingers nearly touch.
+pub const GRIPPER_CLOSED_GAP_MM: f32 = 4.0;
+/// Gap between the finger tips of the open gripper (opening 1), mm.
+pub const GRIPPER_OPEN_GAP_MM: f32 = 60.0;
+/// The palm under the roll housing: its depth along a, half length along n (the jaws' travel,
+/// room for the open jaws) and width along o, mm.
+const PALM_DEPTH_MM: f32 = 28.0;
+const PALM_HALF_LENGTH_MM: f32 = 48.0;
+const PALM_WIDTH_MM: f32 = 34.0;
+/// A jaw's carriage under the palm: along n, along o, along a, mm.
+const CARRIAGE_MM: Vec3 = Vec3::new(14.0, 26.0, 16.0);
+/// A finger plate's thickness along n and width along o, mm.
+const FINGER_THICKNESS_MM: f32 = 9.0;
+const FINGER_WIDTH_MM: f32 = 20.0;
+/// Shortest finger plate (a tool shorter than the palm still gets fingers at its TCP), mm.
+const MIN_FINGER_MM: f32 = 10.0;
+
+/// The drawn gap between the finger tips for `opening` (0 closed … 1 open, linear between
+/// [`GRIPPER_CLOSED_GAP_MM`] and [`GRIPPER_OPEN_GAP_MM`]), mm. Outside 0…1 it is clamped; NaN
+/// counts as open.
+pub fn gripper_gap_mm(opening: f32) -> f32 {
+    let opening = if opening.is_nan() {
+        1.0
+    } else {
+        opening.clamp(0.0, 1.0)
+    };
+    GRIPPER_CLOSED_GAP_MM + (GRIPPER_OPEN_GAP_MM - GRIPPER_CLOSED_GAP_MM) * opening
+}
+
+/// The finger tips of the robot in `scene` (BKS mm, f32 as drawn): the centre of each finger's
+/// inner face at its tip, the −n finger first. They lie on n of the tool frame (the jaws close
+/// in the n–a plane, the arm's plane at θ5 = 0, and turn with θ5), [`gripper_gap_mm`] apart,
+/// and their midpoint is the TCP.
+pub fn finger_tips_mm(scene: &SceneInput) -> [Vec3; 2] {
+    let flange = Mat4::from(
+        link_frames(&scene.geometry, &scene.joints)
+            .flange
+            .as_affine3a(),
+    );
+    let (half_gap, along_a) = (
+        0.5 * gripper_gap_mm(scene.gripper_opening),
+        finger_end_mm(&scene.geometry),
+    );
+    [-1.0, 1.0].map(|side| flange.transform_point3(Vec3::new(side * half_gap, 0.0, along_a)))
+}
+
+/// Where the fingers end along a, measured from the flange: the TCP, mm.
+fn finger_end_mm(geometry: &Geometry) -> f32 {
+    (geometry.tool_mm - geometry.wrist_to_flange_mm) as f32
+}
+
 /// sRGB colours of the scene (alpha 1 unless stated).
 pub mod palette {
     /// Background (clear colour).
@@ -40,8 +91,8 @@ pub mod palette {
     pub const ACCENT: [f32; 3] = [0.95, 0.45, 0.08];
     /// Blue accent (wrist roll housing).
     pub const ACCENT_BLUE: [f32; 3] = [0.12, 0.32, 0.78];
-    /// Gripper fingers (metal).
-    pub const FINGER: [f32; 3] = [0.66, 0.68, 0.71];
+    /// Gripper jaws (bright metal: they stand out against the grey table).
+    pub const FINGER: [f32; 3] = [0.84, 0.86, 0.90];
     /// BKS / tool-frame x = n: red.
     pub const AXIS_X: [f32; 3] = [0.90, 0.10, 0.08];
     /// BKS / tool-frame y = o: green.
@@ -134,9 +185,11 @@ impl SceneInstances {
         self.clear();
         self.table_and_axes();
         let geometry = &scene.geometry;
-        self.robot(geometry, &scene.joints, Layer::Opaque);
+        let opening = scene.gripper_opening;
+        self.robot(geometry, &scene.joints, opening, Layer::Opaque);
         if let Some(ghost) = &scene.ghost_joints {
-            self.robot(geometry, ghost, Layer::Ghost);
+            // The ghost's gripper shows the present opening (a move's target has none).
+            self.robot(geometry, ghost, opening, Layer::Ghost);
         }
         self.tool_frame_and_floor(geometry, &scene.joints);
         if let Some(correction) = &scene.correction {
@@ -303,7 +356,7 @@ impl SceneInstances {
     }
 
     /// The RM-501 (opaque) or its ghost (translucent, without the fixed base).
-    fn robot(&mut self, geometry: &Geometry, joints: &Joints, layer: Layer) {
+    fn robot(&mut self, geometry: &Geometry, joints: &Joints, opening: f32, layer: Layer) {
         let frames = link_frames(geometry, joints);
         let mat = |frame: glam::DAffine3| Mat4::from(frame.as_affine3a());
         let (waist, shoulder, elbow) = (mat(frames.waist), mat(frames.shoulder), mat(frames.elbow));
@@ -312,7 +365,7 @@ impl SceneInstances {
         let a2 = geometry.upper_arm_mm as f32;
         let a3 = geometry.forearm_mm as f32;
         // Fingers end at the TCP: tool length beyond the flange.
-        let finger_end = (geometry.tool_mm - geometry.wrist_to_flange_mm) as f32;
+        let finger_end = finger_end_mm(geometry);
 
         let color = |c: [f32; 3]| match layer {
             Layer::Opaque => opaque(c),
@@ -467,22 +520,65 @@ impl SceneInstances {
             27.0,
             blue,
         );
+        self.gripper(layer, &flange, finger_end, opening, [dark, finger]);
+    }
+
+    /// The two-finger parallel gripper under the roll housing, in the flange frame (x = n,
+    /// y = o, z = a; it turns with θ5): a dark palm along n with a guide rail under it, and on
+    /// the rail two metal jaws — a carriage and a finger plate each — symmetric about a, their
+    /// inner faces [`gripper_gap_mm`] apart along n and ending at `finger_end` (the TCP) along a.
+    /// The jaws close in the n–a plane, which at θ5 = 0 is the arm's plane: from above they stay
+    /// within the arm's own outline and hide none of the floor arrows beside it.
+    fn gripper(
+        &mut self,
+        layer: Layer,
+        flange: &Mat4,
+        finger_end: f32,
+        opening: f32,
+        [dark, metal]: [[f32; 4]; 2],
+    ) {
         self.frame_box(
             layer,
-            &flange,
-            Vec3::new(0.0, 0.0, 14.0),
-            Vec3::new(34.0, 84.0, 28.0),
+            flange,
+            Vec3::new(0.0, 0.0, PALM_DEPTH_MM * 0.5),
+            Vec3::new(2.0 * PALM_HALF_LENGTH_MM, PALM_WIDTH_MM, PALM_DEPTH_MM),
             dark,
         );
-        let finger_len = (finger_end - 28.0).max(10.0);
+        let rail_at = PALM_DEPTH_MM + 2.0; // hugging the palm's underside
+        self.frame_cylinder(
+            layer,
+            flange,
+            Vec3::new(-PALM_HALF_LENGTH_MM, 0.0, rail_at),
+            Vec3::new(PALM_HALF_LENGTH_MM, 0.0, rail_at),
+            3.5,
+            dark,
+        );
+        let half_gap = 0.5 * gripper_gap_mm(opening);
+        // The plates reach from the palm (or MIN_FINGER_MM above the tip for a short tool)
+        // to the TCP.
+        let top = PALM_DEPTH_MM.min(finger_end - MIN_FINGER_MM);
         for side in [-1.0, 1.0] {
-            let centre = Vec3::new(0.0, side * 17.0, 28.0 + finger_len * 0.5);
             self.frame_box(
                 layer,
-                &flange,
-                centre,
-                Vec3::new(22.0, 9.0, finger_len),
-                finger,
+                flange,
+                Vec3::new(
+                    side * (half_gap + 0.5 * CARRIAGE_MM.x),
+                    0.0,
+                    PALM_DEPTH_MM + 0.5 * CARRIAGE_MM.z,
+                ),
+                CARRIAGE_MM,
+                metal,
+            );
+            self.frame_box(
+                layer,
+                flange,
+                Vec3::new(
+                    side * (half_gap + 0.5 * FINGER_THICKNESS_MM),
+                    0.0,
+                    0.5 * (top + finger_end),
+                ),
+                Vec3::new(FINGER_THICKNESS_MM, FINGER_WIDTH_MM, finger_end - top),
+                metal,
             );
         }
     }
@@ -662,31 +758,80 @@ mod tests {
     #[test]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
     fn gripper_fingers_reach_the_tcp() {
-        let input = scene([0.0, 60.0, -60.0, -60.0, 0.0]);
+        let mut input = scene([0.0, 60.0, -60.0, -60.0, 0.0]);
         let mut instances = SceneInstances::default();
-        instances.build(&input);
         let tcp = rm501_teachbox::kinematics::forward(&input.geometry, &input.joints)
             .translation
             .as_vec3();
-        // Some box corner (a fingertip) lies within a few mm of the TCP.
-        let nearest = instances.opaque[MeshKind::Box.index()]
+        for opening in [0.0, 0.5, 1.0] {
+            input.gripper_opening = opening;
+            instances.build(&input);
+            // Some box corner (a fingertip's inner edge) lies beside the TCP: half the gap
+            // along n, half a finger's width along o.
+            let nearest = instances.opaque[MeshKind::Box.index()]
+                .iter()
+                .flat_map(|inst| {
+                    let m = Mat4::from_cols_array_2d(&inst.model);
+                    [-0.5f32, 0.5].into_iter().flat_map(move |x| {
+                        [-0.5f32, 0.5].into_iter().flat_map(move |y| {
+                            [-0.5f32, 0.5]
+                                .into_iter()
+                                .map(move |z| m.transform_point3(Vec3::new(x, y, z)))
+                        })
+                    })
+                })
+                .map(|p| (p - tcp).length())
+                .fold(f32::INFINITY, f32::min);
+            let corner = (0.5 * gripper_gap_mm(opening)).hypot(0.5 * FINGER_WIDTH_MM);
+            assert!(
+                (nearest - corner).abs() < 1e-3,
+                "opening {opening}: nearest box corner {nearest} mm from the TCP, not {corner}"
+            );
+        }
+    }
+
+    /// The distance from `point` to the nearest inner-face tip centre, local (±½, 0, ½), of any
+    /// box in `boxes`.
+    fn nearest_inner_tip(boxes: &[Instance], point: Vec3) -> f32 {
+        boxes
             .iter()
             .flat_map(|inst| {
                 let m = Mat4::from_cols_array_2d(&inst.model);
-                [-0.5f32, 0.5].into_iter().flat_map(move |x| {
-                    [-0.5f32, 0.5].into_iter().flat_map(move |y| {
-                        [-0.5f32, 0.5]
-                            .into_iter()
-                            .map(move |z| m.transform_point3(Vec3::new(x, y, z)))
-                    })
-                })
+                [-0.5f32, 0.5].map(|x| m.transform_point3(Vec3::new(x, 0.0, 0.5)))
             })
-            .map(|p| (p - tcp).length())
-            .fold(f32::INFINITY, f32::min);
-        assert!(
-            nearest < 25.0,
-            "nearest box corner {nearest} mm from the TCP"
-        );
+            .map(|p| (p - point).length())
+            .fold(f32::INFINITY, f32::min)
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_drawn_fingers_end_at_finger_tips_mm_for_every_opening() {
+        let mut input = scene([20.0, 50.0, -70.0, -40.0, 35.0]);
+        input.ghost_joints =
+            Some(Joints::from_deg([-30.0, 40.0, -50.0, -20.0, -60.0]).expect("finite"));
+        let mut instances = SceneInstances::default();
+        for opening in [0.0, 0.3, 1.0, f32::NAN, -2.0, 7.0] {
+            input.gripper_opening = opening;
+            instances.build(&input);
+            let mut ghost = input.clone();
+            ghost.joints = input.ghost_joints.expect("set");
+            for (layer, scene) in [(&instances.opaque, &input), (&instances.ghost, &ghost)] {
+                let tips = finger_tips_mm(scene);
+                for tip in tips {
+                    let miss = nearest_inner_tip(&layer[MeshKind::Box.index()], tip);
+                    assert!(
+                        miss < 1e-3,
+                        "opening {opening}: no finger ends at {tip} ({miss} mm)"
+                    );
+                }
+                let gap = tips[0].distance(tips[1]);
+                assert!((gap - gripper_gap_mm(opening)).abs() < 1e-3, "gap {gap}");
+            }
+        }
+        // NaN and values beyond the ends draw like the ends.
+        assert_eq!(gripper_gap_mm(f32::NAN), GRIPPER_OPEN_GAP_MM);
+        assert_eq!(gripper_gap_mm(7.0), GRIPPER_OPEN_GAP_MM);
+        assert_eq!(gripper_gap_mm(-2.0), GRIPPER_CLOSED_GAP_MM);
     }
 
     #[test]

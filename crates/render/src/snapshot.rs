@@ -20,7 +20,8 @@ pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
 }
 
 /// Everything the renderer draws for one snapshot: the pose, the ghost at the running move's
-/// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line.
+/// target, the Δ overlay of an XYZ jog, the planned TCP path and its straight start → end line,
+/// and the gripper's opening ([`gripper_opening`]).
 pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
     let tcp_path_mm = snapshot
         .motion
@@ -38,5 +39,18 @@ pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
         correction: correction_overlay(snapshot),
         tcp_path_mm,
         straight_line_mm,
+        gripper_opening: gripper_opening(snapshot),
+    }
+}
+
+/// The snapshot's animated `gripper_opening` (1 open … 0 closed) as the scene draws it: clamped
+/// to 0…1, NaN as open (what the gripper is told, `Snapshot::gripper`, is the core's; the
+/// picture follows the animation).
+pub fn gripper_opening(snapshot: &Snapshot) -> f32 {
+    let opening = snapshot.gripper_opening;
+    if opening.is_nan() {
+        1.0
+    } else {
+        opening.clamp(0.0, 1.0) as f32
     }
 }

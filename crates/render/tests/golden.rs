@@ -1,7 +1,8 @@
 //! Golden-image tests of the 3D renderer (native, wgpu Vulkan backend: lavapipe on CPU).
 //!
-//! Real teachbox snapshots (home, a Δ-corrected jog in mid-move, mapped by
-//! `rm501_render::scene_input` as the page maps them) and fixed poses are rendered offscreen at 256×192 and compared with `tests/golden/*.png`
+//! Real teachbox snapshots (home, a Δ-corrected jog in mid-move, a close-up of the closed
+//! gripper, mapped by `rm501_render::scene_input` as the page maps them) and fixed poses are
+//! rendered offscreen at 256×192 and compared with `tests/golden/*.png`
 //! (mean absolute difference per channel < [`MAX_MEAN_ABS_DIFF`], fewer than
 //! [`MAX_OUTLIER_FRACTION`] of the pixels off by more than [`OUTLIER_THRESHOLD`]). Regenerate
 //! with `RM501_UPDATE_GOLDEN=1 cargo test -p rm501-render --test golden`; on a mismatch the
@@ -14,11 +15,12 @@ mod pixels;
 use glam::DVec3;
 use pixels::{fraction, is_background, is_body, window};
 use rm501_render::{
-    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, render_offscreen_rgba,
-    scene_input,
+    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, finger_tips_mm,
+    render_offscreen_rgba, scene_input,
 };
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
+use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -148,6 +150,39 @@ fn jog_scene() -> SceneInput {
     let snapshot = teachbox.snapshot();
     assert!(snapshot.moving, "still on its way");
     scene_input(&snapshot)
+}
+
+/// The pendant at home with its gripper at `opening` (1 open … 0 closed): a real snapshot whose
+/// gripper fields are set as the core's 0.3 s animation leaves them (the gripper commands are
+/// still being written), mapped as the page maps it.
+fn gripper_scene(opening: f64) -> SceneInput {
+    let mut snapshot = Teachbox::default().snapshot();
+    snapshot.gripper = if opening < 1.0 {
+        Gripper::Closed
+    } else {
+        Gripper::Open
+    };
+    snapshot.gripper_opening = opening;
+    scene_input(&snapshot)
+}
+
+/// A close-up of the gripper: aimed at the middle of the fingers from the side o points to
+/// (the fingers close along n, so the gap faces the camera), turned a little and from above,
+/// so the table is behind the gap.
+fn gripper_camera(scene: &SceneInput) -> OrbitCamera {
+    let frames = link_frames(&scene.geometry, &scene.joints);
+    let middle = frames
+        .flange
+        .translation
+        .lerp(frames.tool.translation, 0.55);
+    let o = frames.tool.matrix3.y_axis;
+    OrbitCamera {
+        target_mm: middle.as_vec3(),
+        yaw_rad: o.y.atan2(o.x) as f32 + 25f32.to_radians(),
+        pitch_rad: 35f32.to_radians(),
+        distance_mm: 480.0,
+        ..perspective()
+    }
 }
 
 fn perspective() -> OrbitCamera {
@@ -392,6 +427,57 @@ fn front_view_shows_the_joint_convention() {
         window(&rgba, mid, 2).into_iter().any(|p| !is_background(p)),
         "gripper missing at {mid}"
     );
+}
+
+/// The closed gripper in close-up (golden `gripper_closed`); against the open one from the same
+/// camera the jaws are drawn where `finger_tips_mm` puts them: on the centre line of each closed
+/// and each open finger the two frames differ (finger in one, the table through the gap or
+/// beside the closed jaws in the other).
+#[test]
+fn closed_gripper_close_up() {
+    let (closed, open) = (gripper_scene(0.0), gripper_scene(1.0));
+    assert_eq!(closed.gripper_opening, 0.0);
+    let camera = gripper_camera(&closed);
+    let (closed_rgba, open_rgba) = (render(&closed, &camera), render(&open, &camera));
+    let background = fraction(&closed_rgba, is_background);
+    assert!(background < 0.85, "{:.1} % background", background * 100.0);
+    // A finger's centre line 25 mm above its tip: the tip shifted half a finger outwards.
+    let finger_points = |scene: &SceneInput| {
+        let frames = link_frames(&scene.geometry, &scene.joints);
+        let (tcp, a) = (frames.tool.translation, frames.tool.matrix3.z_axis);
+        finger_tips_mm(scene).map(|tip| {
+            let tip = tip.as_dvec3();
+            let outwards = (tip - tcp).normalize();
+            tip + outwards * 4.5 - a * 25.0
+        })
+    };
+    let px = |p: DVec3| {
+        camera
+            .project_to_px(p, SIZE_PX)
+            .expect("in front of the camera")
+    };
+    let changed_near = |at| {
+        let (a, b) = (window(&closed_rgba, at, 1), window(&open_rgba, at, 1));
+        a.iter()
+            .zip(&b)
+            .filter(|(p, q)| p.iter().zip(q.iter()).any(|(x, y)| x.abs_diff(*y) > 24))
+            .count()
+    };
+    for (what, scene) in [("closed", &closed), ("open", &open)] {
+        for point in finger_points(scene) {
+            let at = px(point);
+            assert!(
+                (0.0..SIZE_PX.0 as f32).contains(&at.x) && (0.0..SIZE_PX.1 as f32).contains(&at.y),
+                "{what} finger at {at} off the frame"
+            );
+            let changed = changed_near(at);
+            assert!(
+                changed >= 5,
+                "{what} finger at {at}: only {changed} of 9 pixels differ between open and closed"
+            );
+        }
+    }
+    check_golden("gripper_closed", &closed_rgba);
 }
 
 #[test]

@@ -1,11 +1,16 @@
 //! Snapshot → scene on real teachbox snapshots (natively, no GPU): what `rm501_render::scene_input`
 //! makes of the pendant at rest, in the middle of a Δ-corrected XYZ jog, after it, during a joint
-//! jog and during a hold-to-jog. The web adapter draws exactly this every frame.
+//! jog and during a hold-to-jog, and how far its gripper is open (the finger tips of the drawn
+//! gripper, `rm501_render::finger_tips_mm`). The web adapter draws exactly this every frame.
 #![cfg(not(target_arch = "wasm32"))]
 
-use rm501_render::{correction_overlay, scene_input};
+use rm501_render::{
+    GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, SceneInput, correction_overlay, finger_tips_mm,
+    scene_input,
+};
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::{Joints, forward};
+use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 
 /// Lengths that must agree to rounding, mm.
@@ -169,4 +174,131 @@ fn a_hold_draws_its_trace_and_no_ghost() {
         "the trace ends near the arm ({} mm)",
         last.distance(tcp_now)
     );
+}
+
+/// f32 lengths of the drawn scene that must agree, mm (a few ulps at ~1 m).
+const DRAWN_MM_TOL: f32 = 1e-3;
+
+/// The distance between the drawn finger tips, mm.
+fn finger_gap_mm(scene: &SceneInput) -> f32 {
+    let [a, b] = finger_tips_mm(scene);
+    a.distance(b)
+}
+
+#[test]
+fn scene_input_maps_the_gripper_opening() {
+    let mut snapshot = Teachbox::default().snapshot();
+    assert_eq!(snapshot.gripper, Gripper::Open);
+    assert_eq!(scene_input(&snapshot).gripper_opening, 1.0, "opens open");
+    // The gripper commands are still being written: set the fields the core animates.
+    snapshot.gripper = Gripper::Closed;
+    for (core, drawn) in [
+        (0.0, 0.0),
+        (0.25, 0.25),
+        (0.5, 0.5),
+        (1.0, 1.0),
+        (-0.5, 0.0),
+        (1.5, 1.0),
+        (f64::NEG_INFINITY, 0.0),
+        (f64::INFINITY, 1.0),
+        (f64::NAN, 1.0),
+    ] {
+        snapshot.gripper_opening = core;
+        let scene = scene_input(&snapshot);
+        assert_eq!(scene.gripper_opening, drawn, "snapshot opening {core}");
+        // The rest of the scene does not depend on the gripper.
+        assert_eq!(scene.joints, snapshot.joints);
+        assert!(scene.ghost_joints.is_none());
+    }
+    assert_eq!(
+        SceneInput::default().gripper_opening,
+        1.0,
+        "a plain scene is open"
+    );
+}
+
+#[test]
+fn the_finger_gap_goes_from_closed_to_open_with_the_opening() {
+    let mut scene = scene_input(&Teachbox::default().snapshot());
+    let tcp = forward(&scene.geometry, &scene.joints)
+        .translation
+        .as_vec3();
+    let mut previous = f32::NEG_INFINITY;
+    for step in 0..=100 {
+        let opening = step as f32 / 100.0;
+        scene.gripper_opening = opening;
+        let gap = finger_gap_mm(&scene);
+        let linear =
+            GRIPPER_CLOSED_GAP_MM + (GRIPPER_OPEN_GAP_MM - GRIPPER_CLOSED_GAP_MM) * opening;
+        assert!(
+            (gap - linear).abs() < DRAWN_MM_TOL,
+            "opening {opening}: gap {gap} mm"
+        );
+        assert!(
+            gap > previous,
+            "opening {opening}: gap {gap} ≤ {previous} mm"
+        );
+        previous = gap;
+        // Symmetric about a: the tips' midpoint is the TCP.
+        let [a, b] = finger_tips_mm(&scene);
+        assert!(
+            (a + b).distance(2.0 * tcp) < 2.0 * DRAWN_MM_TOL,
+            "midpoint off the TCP"
+        );
+    }
+    scene.gripper_opening = 0.0;
+    assert!((finger_gap_mm(&scene) - GRIPPER_CLOSED_GAP_MM).abs() < DRAWN_MM_TOL);
+    scene.gripper_opening = 1.0;
+    assert!((finger_gap_mm(&scene) - GRIPPER_OPEN_GAP_MM).abs() < DRAWN_MM_TOL);
+}
+
+#[test]
+fn a_nan_opening_draws_an_open_gripper() {
+    let mut scene = scene_input(&Teachbox::default().snapshot());
+    scene.gripper_opening = f32::NAN;
+    let nan_tips = finger_tips_mm(&scene);
+    assert!(nan_tips.iter().all(|tip| tip.is_finite()));
+    scene.gripper_opening = 1.0;
+    assert_eq!(nan_tips, finger_tips_mm(&scene));
+    assert!((finger_gap_mm(&scene) - GRIPPER_OPEN_GAP_MM).abs() < DRAWN_MM_TOL);
+}
+
+#[test]
+fn the_fingers_turn_with_the_roll() {
+    let geometry = scene_input(&Teachbox::default().snapshot()).geometry;
+    let at_roll = |roll_deg: f64| {
+        let joints = Joints::from_deg([10.0, 50.0, -60.0, -30.0, roll_deg]).expect("finite");
+        let mut scene = SceneInput::new(geometry, joints);
+        scene.gripper_opening = 0.5;
+        let tool = forward(&geometry, &joints);
+        let [a, b] = finger_tips_mm(&scene);
+        let approach = tool.matrix3.z_axis.as_vec3();
+        let across = (b - a).normalize();
+        // The fingers close along n of the tool frame, across the approach direction a.
+        assert!(
+            across.dot(approach).abs() < 1e-5,
+            "θ5 = {roll_deg}°: not across a"
+        );
+        assert!(
+            across.dot(tool.matrix3.x_axis.as_vec3()) > 1.0 - 1e-5,
+            "θ5 = {roll_deg}°: not along n"
+        );
+        (across, approach)
+    };
+    let (across_0, approach) = at_roll(0.0);
+    for roll_deg in [30.0_f64, 90.0, -135.0, 180.0] {
+        let (across, approach_rolled) = at_roll(roll_deg);
+        assert!(approach_rolled.distance(approach) < 1e-5, "roll keeps a");
+        // Turned by θ5 about a.
+        let turned = glam::Quat::from_axis_angle(approach, roll_deg.to_radians() as f32) * across_0;
+        let angle = across_0.angle_between(across).to_degrees();
+        assert!(
+            turned.distance(across) < 1e-4,
+            "θ5 = {roll_deg}°: the fingers turned by {angle}°"
+        );
+        assert!(
+            (angle - roll_deg.abs() as f32).abs() < 0.1,
+            "θ5 = {roll_deg}°: turned {angle}°"
+        );
+    }
 }
