@@ -2,8 +2,10 @@
 //!
 //! A hold runs at a fixed control period ([`HOLD_PERIOD_SECS`]); the teachbox calls
 //! [`HoldJog::advance`] once per period, however long its frames are. Each period moves the arm
-//! along one path — a single joint, or the TCP along a base axis with the Δ correction (each
-//! increment is an XYZ jog) — at a path speed `s` that obeys, sampled at the period:
+//! along one path — a single joint; or a path of jogs ([`HoldPath::Axis`]: the TCP along a base
+//! axis with the Δ correction, each increment an XYZ jog; [`HoldPath::Pose`]: the tool's pitch or
+//! roll about the TCP, or the TCP along the approach vector, each increment a pose jog) — at a path
+//! speed `s` that obeys, sampled at the period:
 //!
 //! - every joint's speed limit: |Δθ_i| ≤ v_i·h;
 //! - every joint's acceleration limit: |Δθ_i,k − Δθ_i,k−1| ≤ a_i·h², also when the key is released
@@ -11,14 +13,19 @@
 //!   the edge of the reach: a look-ahead finds how far the path is free, and the arm brakes early
 //!   enough to stop there.
 //!
-//! For an XYZ hold the joint rates per millimetre, g = dθ/du, come from a probe increment; the path
-//! limits are then ṡ ≤ v_i/|g_i| and s̈ ≤ a_i/|g_i| (times [`PATH_ACCEL_MARGIN`], because g changes
-//! along the path), and the look-ahead also checks the speed limit ahead, where g may be larger
-//! (near a stretched elbow it grows without bound).
+//! A path of jogs is one function of its length u (mm for XYZ and TOOL, radians for P and R): the
+//! jog by u from the present joints. Its joint rates per unit, g = dθ/du, come from a probe
+//! increment; the path limits are then ṡ ≤ v_i/|g_i| and s̈ ≤ a_i/|g_i| (times
+//! [`PATH_ACCEL_MARGIN`], because g changes along the path), and the look-ahead also checks the
+//! speed limit ahead, where g may be larger (near a stretched elbow it grows without bound). XYZ
+//! and TOOL holds run at the TCP speed of [`HoldSettings`]; P and R holds turn the tool at
+//! `joint_speed_fraction` of the slowest joint they move (J2…J4 for P, J5 for R), with that
+//! joint's acceleration.
 
 use crate::correction::{Axis, Correction, plan_xyz_jog};
 use crate::kinematics::{IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot};
 use crate::motion::MotionLimits;
+use crate::pose_jog::{self, PoseKey};
 use crate::refusal::Refusal;
 
 /// The control period of a hold, seconds (100 Hz).
@@ -26,15 +33,18 @@ pub const HOLD_PERIOD_SECS: f64 = 0.01;
 /// Share of each joint's acceleration a hold plans with; the rest absorbs the change of the joint
 /// rates along an XYZ path between two periods.
 pub const PATH_ACCEL_MARGIN: f64 = 0.5;
-/// TCP increment (mm) used to measure the joint rates per millimetre of an XYZ hold.
+/// TCP increment (mm) used to measure the joint rates per millimetre of an XYZ or TOOL hold.
 pub const PROBE_MM: f64 = 0.01;
+/// Pitch or roll increment (radians) used to measure the joint rates per radian of a P or R hold:
+/// it swings the wrist point of the standard 215 mm tool by about [`PROBE_MM`].
+pub const PROBE_RAD: f64 = 5e-5;
 /// A hold that must stop and has less than this much free path left (mm, or radians for a joint)
 /// ends where it is.
 pub const STOP_EPS: f64 = 1e-6;
 /// The look-ahead reckons the braking distance with this share of the path's deceleration cap, so
 /// braking starts before it must.
 pub const LOOKAHEAD_ACCEL_SHARE: f64 = 0.6;
-/// Bisection steps of the look-ahead for the free length of an XYZ path.
+/// Bisection steps of the look-ahead for the free length of a path of jogs.
 const LOOKAHEAD_STEPS: usize = 24;
 
 /// Speeds of a hold at the present override.
@@ -42,10 +52,11 @@ const LOOKAHEAD_STEPS: usize = 24;
 pub struct HoldSettings {
     /// Joint limits, already scaled by the override.
     pub limits: MotionLimits,
-    /// TCP speed and acceleration of an XYZ hold (mm/s, mm/s²), scaled by the override.
+    /// TCP speed and acceleration of an XYZ or TOOL hold (mm/s, mm/s²), scaled by the override.
     pub tcp_speed_mm_s: f64,
     pub tcp_accel_mm_s2: f64,
-    /// Fraction of the joint's speed limit a joint hold runs at.
+    /// Fraction of the joint's speed limit a joint hold runs at; a P or R hold turns the tool at
+    /// this fraction of the slowest speed limit of the joints it moves (J2…J4, or J5).
     pub joint_speed_fraction: f64,
 }
 
@@ -56,6 +67,70 @@ pub enum HoldPath {
     Joint(usize),
     /// The TCP along a base axis, Δ-corrected.
     Axis(Axis),
+    /// A pose key: the tool's pitch or roll about the TCP, or the TCP along the approach vector.
+    Pose(PoseKey),
+}
+
+/// A path of jogs: the jog by a length u (mm, or radians for P and R) from the present joints.
+/// XYZ and pose holds share their controller ([`HoldJog::advance_along`]) through it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Along {
+    Axis(Axis),
+    Pose(PoseKey),
+}
+
+/// One jog along a path: the target and, for the readouts, the Δ correction (XYZ) and the IK.
+struct PathJog {
+    target: Joints,
+    correction: Option<Correction>,
+    ik: IkResult,
+}
+
+impl Along {
+    /// The jog by `u` (signed; mm, or radians for P and R) from `from`.
+    fn jog(self, robot: &Robot, from: &Joints, u: f64) -> Result<PathJog, Refusal> {
+        match self {
+            Self::Axis(axis) => plan_xyz_jog(robot, from, axis, u).map(|jog| PathJog {
+                target: jog.target,
+                correction: Some(jog.correction),
+                ik: jog.ik,
+            }),
+            Self::Pose(key) => pose_jog::plan_internal(robot, from, key, u).map(|jog| PathJog {
+                target: jog.target,
+                correction: None,
+                ik: jog.ik,
+            }),
+        }
+    }
+
+    /// The probe increment that measures the joint rates per unit of path.
+    fn probe(self) -> f64 {
+        match self {
+            Self::Axis(_) | Self::Pose(PoseKey::Tool) => PROBE_MM,
+            Self::Pose(PoseKey::Pitch | PoseKey::Roll) => PROBE_RAD,
+        }
+    }
+
+    /// The path's own speed and acceleration (per unit of path), before the joints' caps.
+    fn nominal(self, settings: &HoldSettings) -> (f64, f64) {
+        match self {
+            Self::Axis(_) | Self::Pose(PoseKey::Tool) => {
+                (settings.tcp_speed_mm_s, settings.tcp_accel_mm_s2)
+            }
+            Self::Pose(key) => {
+                key.moving_joints()
+                    .iter()
+                    .fold((f64::INFINITY, f64::INFINITY), |(v, a), &i| {
+                        (
+                            v.min(
+                                settings.limits.max_speed_rad_s[i] * settings.joint_speed_fraction,
+                            ),
+                            a.min(settings.limits.max_accel_rad_s2[i]),
+                        )
+                    })
+            }
+        }
+    }
 }
 
 /// Why a hold ended.
@@ -65,8 +140,8 @@ pub enum HoldEnd {
     Released,
     /// A joint hold reached the joint's bound (the value is the bound).
     AtLimit(JointOutOfLimit),
-    /// The path ahead is refused (a joint limit of the XYZ target, the reach, …): the arm braked
-    /// and stopped before it.
+    /// The path ahead is refused (a joint limit of the XYZ or pose target, the reach, …): the arm
+    /// braked and stopped before it.
     Blocked(Refusal),
 }
 
@@ -76,7 +151,8 @@ pub enum HoldEnd {
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum HoldStep {
-    /// The arm moved to `joints` (for an XYZ hold: with the Δ correction and IK of the increment).
+    /// The arm moved to `joints` (for a hold along a path of jogs: with the IK of the increment,
+    /// and for an XYZ hold its Δ correction).
     Moved {
         joints: Joints,
         correction: Option<Correction>,
@@ -94,7 +170,7 @@ pub struct HoldJog {
     pub sign: f64,
     /// Released: braking to rest.
     pub releasing: bool,
-    /// Path speed: mm/s (XYZ) or rad/s (joint), ≥ 0.
+    /// Path speed: mm/s (XYZ, TOOL) or rad/s (joint, P, R), ≥ 0.
     speed: f64,
     /// The joint increments of the last period, radians.
     last_delta: [f64; JOINT_COUNT],
@@ -131,7 +207,8 @@ impl HoldJog {
         self.held_secs += h;
         let step = match self.path {
             HoldPath::Joint(i) => self.advance_joint(i, robot, joints, settings),
-            HoldPath::Axis(axis) => self.advance_axis(axis, robot, joints, settings),
+            HoldPath::Axis(axis) => self.advance_along(Along::Axis(axis), robot, joints, settings),
+            HoldPath::Pose(key) => self.advance_along(Along::Pose(key), robot, joints, settings),
         };
         match &step {
             HoldStep::Moved { joints: next, .. } => {
@@ -228,38 +305,38 @@ impl HoldJog {
         }
     }
 
-    fn advance_axis(
+    /// One period along a path of jogs (XYZ, P, R, TOOL).
+    fn advance_along(
         &mut self,
-        axis: Axis,
+        along: Along,
         robot: &Robot,
         joints: &Joints,
         settings: &HoldSettings,
     ) -> HoldStep {
         let h = HOLD_PERIOD_SECS;
         let s = self.speed;
+        let probe_len = along.probe();
+        let (nominal_speed, nominal_accel) = along.nominal(settings);
         let rates = |from: &Joints| -> Result<(Joints, [f64; JOINT_COUNT]), Refusal> {
-            let probe = plan_xyz_jog(robot, from, axis, self.sign * PROBE_MM)?;
+            let probe = along.jog(robot, from, self.sign * probe_len)?;
             let (a, b) = (from.rad(), probe.target.rad());
             Ok((
                 probe.target,
-                std::array::from_fn(|i| (b[i] - a[i]).abs() / PROBE_MM),
+                std::array::from_fn(|i| (b[i] - a[i]).abs() / probe_len),
             ))
         };
         // The path's speed and acceleration caps from every joint's limits and its rate g_i.
         let caps = |g: &[f64; JOINT_COUNT]| -> (f64, f64) {
-            (0..JOINT_COUNT).fold(
-                (settings.tcp_speed_mm_s, settings.tcp_accel_mm_s2),
-                |(v, a), i| {
-                    if g[i] <= 0.0 {
-                        (v, a)
-                    } else {
-                        (
-                            v.min(settings.limits.max_speed_rad_s[i] / g[i]),
-                            a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
-                        )
-                    }
-                },
-            )
+            (0..JOINT_COUNT).fold((nominal_speed, nominal_accel), |(v, a), i| {
+                if g[i] <= 0.0 {
+                    (v, a)
+                } else {
+                    (
+                        v.min(settings.limits.max_speed_rad_s[i] / g[i]),
+                        a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
+                    )
+                }
+            })
         };
         let g = match rates(joints) {
             Ok((_, g)) => g,
@@ -274,13 +351,13 @@ impl HoldJog {
         // Look-ahead: the path must be free for this period plus the braking distance, reckoned
         // with a lower deceleration than the one braked with, because the caps shrink where g grows
         // along the path.
-        let reach = s * h + s * s / (2.0 * LOOKAHEAD_ACCEL_SHARE * a_cap) + PROBE_MM;
+        let reach = s * h + s * s / (2.0 * LOOKAHEAD_ACCEL_SHARE * a_cap) + probe_len;
         let v_brake;
-        match plan_xyz_jog(robot, joints, axis, self.sign * reach) {
+        match along.jog(robot, joints, self.sign * reach) {
             Ok(ahead) => {
                 self.blocked = None; // the path ahead is free (again: the look-ahead shortened)
                 // The speed limit ahead (g may grow, e.g. towards a stretched elbow).
-                let room = (reach - PROBE_MM).max(0.0);
+                let room = (reach - probe_len).max(0.0);
                 v_brake = match rates(&ahead.target) {
                     Ok((_, g_ahead)) => {
                         let (v_ahead, _) = caps(&g_ahead);
@@ -290,21 +367,17 @@ impl HoldJog {
                 };
             }
             Err(refusal) => {
-                let free = free_length(robot, joints, axis, self.sign, reach);
-                v_brake = brake_speed(a_cap, (free - PROBE_MM).max(0.0));
+                let free = free_length(robot, joints, along, self.sign, reach);
+                v_brake = brake_speed(a_cap, (free - probe_len).max(0.0));
                 if self.blocked.is_none() {
                     self.blocked = Some(HoldEnd::Blocked(refusal));
                 }
-                if free <= PROBE_MM + STOP_EPS && self.can_stop_now(settings) {
+                if free <= probe_len + STOP_EPS && self.can_stop_now(settings) {
                     return self.end(HoldEnd::Released);
                 }
             }
         }
-        let wanted = if self.releasing {
-            0.0
-        } else {
-            settings.tcp_speed_mm_s
-        };
+        let wanted = if self.releasing { 0.0 } else { nominal_speed };
         let v = wanted
             .clamp(s - a_cap * h, s + a_cap * h)
             .min(v_cap)
@@ -322,7 +395,7 @@ impl HoldJog {
         // try speeds between this one and the present one and take the first that obeys every
         // limit, or the one that breaks them least.
         let mut v = v;
-        let mut jog = plan_xyz_jog(robot, joints, axis, self.sign * v * h);
+        let mut jog = along.jog(robot, joints, self.sign * v * h);
         for _ in 0..8 {
             let Ok(planned) = &jog else { break };
             let (from, to) = (joints.rad(), planned.target.rad());
@@ -341,9 +414,9 @@ impl HoldJog {
                 break;
             }
             v /= ratio * (1.0 + 1e-6);
-            jog = plan_xyz_jog(robot, joints, axis, self.sign * v * h);
+            jog = along.jog(robot, joints, self.sign * v * h);
         }
-        let breach = |jog: &Result<crate::correction::XyzJog, Refusal>| -> f64 {
+        let breach = |jog: &Result<PathJog, Refusal>| -> f64 {
             let Ok(planned) = jog else {
                 return f64::INFINITY;
             };
@@ -363,7 +436,7 @@ impl HoldJog {
             const TRIES: usize = 8;
             for k in 1..=TRIES {
                 let candidate = v + (s - v) * k as f64 / TRIES as f64;
-                let tried = plan_xyz_jog(robot, joints, axis, self.sign * candidate * h);
+                let tried = along.jog(robot, joints, self.sign * candidate * h);
                 let b = breach(&tried);
                 if b < worst {
                     (v, jog, worst) = (candidate, tried, b);
@@ -378,7 +451,7 @@ impl HoldJog {
                 self.speed = v;
                 HoldStep::Moved {
                     joints: jog.target,
-                    correction: Some(jog.correction),
+                    correction: jog.correction,
                     ik: Some(jog.ik),
                 }
             }
@@ -397,13 +470,13 @@ fn brake_speed(accel: f64, free: f64) -> f64 {
     (-ah + (ah * ah + 2.0 * accel * free).sqrt()).max(0.0)
 }
 
-/// How far (mm, up to `reach`) the XYZ path from `joints` is free: the longest jog that is not
-/// refused, by bisection.
-fn free_length(robot: &Robot, joints: &Joints, axis: Axis, sign: f64, reach: f64) -> f64 {
+/// How far (mm or radians, up to `reach`) the path of jogs from `joints` is free: the longest jog
+/// that is not refused, by bisection.
+fn free_length(robot: &Robot, joints: &Joints, along: Along, sign: f64, reach: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, reach);
     for _ in 0..LOOKAHEAD_STEPS {
         let mid = 0.5 * (lo + hi);
-        if plan_xyz_jog(robot, joints, axis, sign * mid).is_ok() {
+        if along.jog(robot, joints, sign * mid).is_ok() {
             lo = mid;
         } else {
             hi = mid;

@@ -39,6 +39,7 @@ pub mod math;
 pub mod motion;
 pub mod movemaster;
 pub mod page;
+pub mod pose_jog;
 pub mod refusal;
 pub mod teachbox;
 

@@ -8,9 +8,10 @@
 
 use clap::builder::TypedValueParser;
 use clap::error::ErrorKind;
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, Parser, Subcommand};
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::kinematics::JOINT_COUNT;
+use rm501_teachbox::pose_jog::PoseKey;
 use rm501_teachbox::teachbox::MAX_TOOL_MM;
 use std::ffi::{OsStr, OsString};
 use std::fmt;
@@ -22,8 +23,10 @@ pub const MAX_ABS_ANGLE_DEG: f64 = 1e6;
 pub const MAX_ABS_FRAME_ELEMENT: f64 = 1e6;
 /// Largest accepted |`--delta-mm`|: ten metres, far beyond the arm's reach of under a metre.
 pub const MAX_DELTA_MM: f64 = 10_000.0;
+/// Largest accepted |`--delta-deg`|: one full turn of the tool's pitch or roll.
+pub const MAX_DELTA_DEG: f64 = 360.0;
 
-const ABOUT: &str = "rm501 — RM-501 kinematics and the Δ-corrected XYZ jog, as JSON on stdout";
+const ABOUT: &str = "rm501 — RM-501 kinematics and the teaching box's jogs, as JSON on stdout";
 
 const MAIN_AFTER_HELP: &str = "\
 Angles in degrees: θ1 waist, θ2 elevation of the upper arm, θ3 elbow, θ4 pitch (θ2, θ3, θ4 all
@@ -35,6 +38,7 @@ Examples:
   rm501 fk --joints=0,0,0,0,0
   rm501 ik --frame \"$(rm501 fk --joints=10,60,-60,-60,15)\" --current=10,60,-60,-60,15
   rm501 jog --from=0,60,-60,-60,15 --axis=y --delta-mm=20
+  rm501 jog --from=0,60,-60,-60,0 --axis=p --delta-deg=-10
 
 Exit status:
   0  success (an ik pose with no solution too: kind \"none\")
@@ -66,12 +70,18 @@ Frames are taken to 7 significant digits (relative precision 1e-6, as Ada's FLOA
 the nearest valid 5-axis frame is solved and projection says how far the input was from it.
 A frame clearly off (a⁰ not parallel to p⁰, not orthonormal) is refused: exit 1.";
 
-const JOG_ABOUT: &str = "One XYZ jog with the Δ correction (Orientierungsanpassung)";
+const JOG_ABOUT: &str =
+    "One jog: XYZ with the Δ correction (Orientierungsanpassung), or a pose key P, R, TOOL";
 
 const JOG_AFTER_HELP: &str = "\
-Prints α, α', the literal Δ and the applied Δ (degrees; null where undefined), the case
-(normal | antiparallel | tool_vertical | on_axis), the frames S, [RS | p_new] and S', the joint
-target, and the synchronous move's duration_secs and leading_joint (null for a zero move).
+x|y|z (--delta-mm): the TCP along a base axis with the Δ correction. Prints α, α', the literal
+Δ and the applied Δ (degrees; null where undefined), the case (normal | antiparallel |
+tool_vertical | on_axis), the frames S, [RS | p_new] and S', the joint target, and the
+synchronous move's duration_secs and leading_joint (null for a zero move).
+p|r (--delta-deg): the tool's pitch p = θ2+θ3+θ4 or roll r = θ5 turned about the held TCP;
+tool (--delta-mm): the TCP along the approach vector a. Both keep the waist θ1 and print
+\"correction\": null, the frames S and the target, pose_from/pose_target (x, y, z, p, r), the
+joint target and the move.
 Refused (exit 1): unreachable, blocked by a joint limit, or a start outside the joint ranges.";
 
 const FRAME_HELP: &str = "\
@@ -160,8 +170,10 @@ pub struct IkArgs {
     pub common: Common,
 }
 
-/// Flags of `rm501 jog`.
+/// Flags of `rm501 jog`: the step is `--delta-mm` or `--delta-deg` (which one fits the axis is
+/// checked after parsing, [`JogArgs::request`]).
 #[derive(Debug, Clone, PartialEq, Args)]
+#[command(group(clap::ArgGroup::new("step").required(true).multiple(false)))]
 pub struct JogArgs {
     #[arg(
         long,
@@ -173,22 +185,86 @@ pub struct JogArgs {
     pub from: [f64; JOINT_COUNT],
     #[arg(
         long,
-        value_name = "x|y|z",
+        value_name = "AXIS",
         allow_hyphen_values = true,
         value_parser = Checked(parse_axis),
-        help = "Base-frame axis to move the TCP along (x, y or z; X, Y, Z too)"
+        help = "x, y, z: base-frame axis to move the TCP along; p, r: the tool's pitch or roll\n\
+                about the TCP; tool: the TCP along the approach vector a (either case)"
     )]
-    pub axis: Axis,
+    pub axis: JogAxis,
     #[arg(
         long = "delta-mm",
         value_name = "D",
         allow_hyphen_values = true,
         value_parser = Checked(parse_delta_mm),
-        help = format!("Signed step in millimetres, |D| ≤ {MAX_DELTA_MM}")
+        group = "step",
+        help = format!("Signed step in millimetres for x, y, z and tool, |D| ≤ {MAX_DELTA_MM}")
     )]
-    pub delta_mm: f64,
+    pub delta_mm: Option<f64>,
+    #[arg(
+        long = "delta-deg",
+        value_name = "D",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_delta_deg),
+        group = "step",
+        help = format!("Signed step in degrees for p and r, |D| ≤ {MAX_DELTA_DEG}")
+    )]
+    pub delta_deg: Option<f64>,
     #[command(flatten)]
     pub common: Common,
+}
+
+/// What `--axis` names: a base axis (the XYZ jog) or a pose key of the teaching box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JogAxis {
+    Base(Axis),
+    Pose(PoseKey),
+}
+
+impl JogAxis {
+    /// The spelling of `--axis` (and of the output's `axis`): x, y, z, p, r, tool.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Base(axis) => axis.name(),
+            Self::Pose(PoseKey::Pitch) => "p",
+            Self::Pose(PoseKey::Roll) => "r",
+            Self::Pose(PoseKey::Tool) => "tool",
+        }
+    }
+}
+
+/// A jog request with its step in the unit its axis takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JogRequest {
+    /// x, y, z with `--delta-mm`.
+    Xyz { axis: Axis, delta_mm: f64 },
+    /// p, r with `--delta-deg`, tool with `--delta-mm`: `amount` in that unit.
+    Pose { key: PoseKey, amount: f64 },
+}
+
+impl JogArgs {
+    /// The request, or why the step flag does not fit the axis (a usage error).
+    ///
+    /// # Errors
+    /// The message when `--delta-deg` is given for x, y, z or tool, or `--delta-mm` for p or r.
+    pub fn request(&self) -> Result<JogRequest, String> {
+        let axis = self.axis.name();
+        match (self.axis, self.delta_mm, self.delta_deg) {
+            (JogAxis::Base(axis), Some(delta_mm), None) => Ok(JogRequest::Xyz { axis, delta_mm }),
+            (JogAxis::Pose(key), Some(amount), None) if key.step_unit_is_mm() => {
+                Ok(JogRequest::Pose { key, amount })
+            }
+            (JogAxis::Pose(key), None, Some(amount)) if !key.step_unit_is_mm() => {
+                Ok(JogRequest::Pose { key, amount })
+            }
+            (JogAxis::Pose(key), _, _) if !key.step_unit_is_mm() => Err(format!(
+                "--axis={axis} turns the tool by degrees: give the step as --delta-deg, not --delta-mm"
+            )),
+            _ => Err(format!(
+                "--axis={axis} moves the TCP by millimetres: give the step as --delta-mm, not --delta-deg"
+            )),
+        }
+    }
 }
 
 /// The flags every subcommand takes.
@@ -224,7 +300,13 @@ pub enum Early {
 pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Command, Early> {
     let args: Vec<OsString> = args.into_iter().collect();
     let error = match Cli::try_parse_from(&args) {
-        Ok(cli) => return Ok(cli.command),
+        Ok(cli) => match &cli.command {
+            Command::Jog(jog) => match jog.request() {
+                Ok(_) => return Ok(cli.command),
+                Err(message) => jog_usage_error(&message),
+            },
+            _ => return Ok(cli.command),
+        },
         Err(error) => error,
     };
     let error = match error.kind() {
@@ -235,6 +317,17 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Command, Early>
     match error.kind() {
         ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Early::Print(text)),
         _ => Err(Early::Usage(text)),
+    }
+}
+
+/// A usage error of `rm501 jog` found after clap parsed it (a step flag that does not fit the
+/// axis), rendered as clap renders its own: the message, the usage line, the hint.
+fn jog_usage_error(message: &str) -> clap::Error {
+    let mut cli = Cli::command();
+    cli.build();
+    match cli.find_subcommand_mut("jog") {
+        Some(jog) => jog.error(ErrorKind::ArgumentConflict, message),
+        None => cli.error(ErrorKind::ArgumentConflict, message),
     }
 }
 
@@ -293,7 +386,7 @@ pub enum ValueError {
     NotFinite { index: Option<usize>, text: String },
     /// A number outside its allowed range.
     OutOfRange { value: f64, range: String },
-    /// `--axis` other than x, y or z.
+    /// `--axis` other than x, y, z, p, r or tool.
     BadAxis { text: String },
     /// `--frame` is not valid JSON.
     FrameJson { message: String },
@@ -341,7 +434,10 @@ impl fmt::Display for ValueError {
             Self::OutOfRange { value, range } => {
                 write!(f, "{value:?} is out of range (allowed: {range})")
             }
-            Self::BadAxis { text } => write!(f, "'{text}' is not an axis (expected x, y or z)"),
+            Self::BadAxis { text } => write!(
+                f,
+                "'{text}' is not an axis (expected x, y, z, or p, r, tool for the pose keys)"
+            ),
             Self::FrameJson { message } => write!(f, "not valid JSON: {message}"),
             Self::FrameShape { message } => write!(
                 f,
@@ -433,9 +529,29 @@ fn parse_delta_mm(text: &str) -> Result<f64, ValueError> {
     }
 }
 
-/// `--axis`: x, y or z, either case, spaces ignored.
-fn parse_axis(text: &str) -> Result<Axis, ValueError> {
-    Axis::from_name(&text.trim().to_ascii_lowercase()).ok_or_else(|| ValueError::BadAxis {
+/// `--delta-deg`: |D| ≤ [`MAX_DELTA_DEG`].
+fn parse_delta_deg(text: &str) -> Result<f64, ValueError> {
+    let [value] = parse_list::<1>(text)?;
+    if value.abs() <= MAX_DELTA_DEG {
+        Ok(value)
+    } else {
+        Err(ValueError::OutOfRange {
+            value,
+            range: format!("−{MAX_DELTA_DEG} … {MAX_DELTA_DEG}"),
+        })
+    }
+}
+
+/// `--axis`: x, y, z, p, r or tool, either case, spaces ignored.
+fn parse_axis(text: &str) -> Result<JogAxis, ValueError> {
+    let name = text.trim().to_ascii_lowercase();
+    let axis = match name.as_str() {
+        "p" => Some(JogAxis::Pose(PoseKey::Pitch)),
+        "r" => Some(JogAxis::Pose(PoseKey::Roll)),
+        "tool" => Some(JogAxis::Pose(PoseKey::Tool)),
+        other => Axis::from_name(other).map(JogAxis::Base),
+    };
+    axis.ok_or_else(|| ValueError::BadAxis {
         text: text.to_owned(),
     })
 }
@@ -563,7 +679,6 @@ fn json_kind(value: &serde_json::Value) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
 
     fn parse_words(words: &[&str]) -> Result<Command, Early> {
         parse(
@@ -625,8 +740,8 @@ mod tests {
                     ..
                 })) => {
                     assert_eq!(from, expected, "{words:?}");
-                    assert_eq!(axis, Axis::Y, "{words:?}");
-                    assert_eq!(delta_mm, -5.0, "{words:?}");
+                    assert_eq!(axis, JogAxis::Base(Axis::Y), "{words:?}");
+                    assert_eq!(delta_mm, Some(-5.0), "{words:?}");
                 }
                 other => panic!("{words:?}: {other:?}"),
             }
@@ -640,6 +755,42 @@ mod tests {
                     pretty: true
                 }
             }))
+        );
+    }
+
+    #[test]
+    fn the_step_flag_fits_the_axis() {
+        let request = |words: &[&str]| match parse_words(words) {
+            Ok(Command::Jog(jog)) => jog.request(),
+            other => panic!("{words:?}: {other:?}"),
+        };
+        assert_eq!(
+            request(&["jog", "--from=0,0,0,0,0", "--axis=p", "--delta-deg=-5"]),
+            Ok(JogRequest::Pose {
+                key: PoseKey::Pitch,
+                amount: -5.0
+            })
+        );
+        assert_eq!(
+            request(&["jog", "--from=0,0,0,0,0", "--axis=R", "--delta-deg", "-360"]),
+            Ok(JogRequest::Pose {
+                key: PoseKey::Roll,
+                amount: -360.0
+            })
+        );
+        assert_eq!(
+            request(&["jog", "--from=0,0,0,0,0", "--axis=tool", "--delta-mm=7"]),
+            Ok(JogRequest::Pose {
+                key: PoseKey::Tool,
+                amount: 7.0
+            })
+        );
+        assert_eq!(
+            request(&["jog", "--from=0,0,0,0,0", "--axis=x", "--delta-mm=7"]),
+            Ok(JogRequest::Xyz {
+                axis: Axis::X,
+                delta_mm: 7.0
+            })
         );
     }
 
@@ -711,7 +862,19 @@ mod tests {
             parse_delta_mm("10000.5"),
             Err(ValueError::OutOfRange { .. })
         ));
-        assert_eq!(parse_axis(" Z "), Ok(Axis::Z));
+        assert_eq!(parse_axis(" Z "), Ok(JogAxis::Base(Axis::Z)));
+        assert_eq!(parse_axis("P"), Ok(JogAxis::Pose(PoseKey::Pitch)));
+        assert_eq!(parse_axis("r"), Ok(JogAxis::Pose(PoseKey::Roll)));
+        assert_eq!(parse_axis(" Tool"), Ok(JogAxis::Pose(PoseKey::Tool)));
+        assert_eq!(
+            parse_axis("t"),
+            Err(ValueError::BadAxis { text: "t".into() })
+        );
+        assert_eq!(parse_delta_deg("-360"), Ok(-MAX_DELTA_DEG));
+        assert!(matches!(
+            parse_delta_deg("360.5"),
+            Err(ValueError::OutOfRange { .. })
+        ));
         assert_eq!(
             parse_axis("w"),
             Err(ValueError::BadAxis { text: "w".into() })
@@ -763,6 +926,44 @@ mod tests {
             (
                 &["jog", "--from=0,0,0,0,0", "--axis=x", "--delta-mm=2e4"],
                 &["'--delta-mm", "20000.0 is out of range"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=p", "--delta-deg=400"],
+                &["'--delta-deg", "400.0 is out of range"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=p", "--delta-mm=1"],
+                &[
+                    "--axis=p",
+                    "--delta-deg, not --delta-mm",
+                    "Usage: rm501 jog",
+                ],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=r", "--delta-mm=1"],
+                &["--axis=r", "--delta-deg, not --delta-mm"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=tool", "--delta-deg=1"],
+                &["--axis=tool", "--delta-mm, not --delta-deg"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=z", "--delta-deg=1"],
+                &["--axis=z", "--delta-mm, not --delta-deg"],
+            ),
+            (
+                &["jog", "--from=0,0,0,0,0", "--axis=p"],
+                &["required arguments", "--delta-mm", "--delta-deg"],
+            ),
+            (
+                &[
+                    "jog",
+                    "--from=0,0,0,0,0",
+                    "--axis=p",
+                    "--delta-deg=1",
+                    "--delta-mm=1",
+                ],
+                &["'--delta-deg <D>' cannot be used with '--delta-mm <D>'"],
             ),
         ];
         for (words, needles) in cases {

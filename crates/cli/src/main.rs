@@ -1,5 +1,6 @@
 //! `rm501`: the command-line twin of the teachbox — forward kinematics, inverse kinematics and one
-//! Δ-corrected XYZ jog, as JSON on stdout (the reference is docs/CLI.md).
+//! jog (a Δ-corrected XYZ jog, or a pose key P, R, TOOL), as JSON on stdout (the reference is
+//! docs/CLI.md).
 //!
 //! Exit status: 0 success, 1 a refused request (`{"error": …, "refusal": …}` on stdout, the
 //! message on stderr), 2 bad usage (clap's message on stderr, naming the flag), 3 an internal
@@ -8,13 +9,15 @@
 
 mod args;
 
-use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs};
+use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs, JogAxis, JogRequest};
 use rm501_teachbox::correction::{Axis, CorrectionReport, plan_xyz_jog};
 use rm501_teachbox::kinematics::{
     Elbow, IkKind, IkKindTask, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward,
     frame_rows, max_abs_difference,
 };
 use rm501_teachbox::motion::{JointMove, MotionLimits};
+use rm501_teachbox::movemaster::{MovemasterPose, pose_of};
+use rm501_teachbox::pose_jog::{PoseKey, plan_pose_jog};
 use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
 use rm501_teachbox::teachbox::{IkReport, ProjectionReport};
 use serde::Serialize;
@@ -45,12 +48,16 @@ fn run(command: &Command) -> ExitCode {
             current,
             common,
         }) => emit(ik(frame, current.as_ref(), common), common.pretty),
-        Command::Jog(JogArgs {
-            from,
-            axis,
-            delta_mm,
-            common,
-        }) => emit(jog(from, *axis, *delta_mm, common), common.pretty),
+        Command::Jog(args @ JogArgs { from, common, .. }) => match args.request() {
+            Ok(JogRequest::Xyz { axis, delta_mm }) => {
+                emit(jog(from, axis, delta_mm, common), common.pretty)
+            }
+            Ok(JogRequest::Pose { key, amount }) => {
+                emit(pose_jog(from, key, amount, common), common.pretty)
+            }
+            // `args::parse` refused this already (a usage error).
+            Err(message) => emit::<JogOutput>(Err(Failure::Internal(message)), common.pretty),
+        },
     }
 }
 
@@ -250,7 +257,7 @@ struct JogOutput {
 
 fn jog(
     from_deg: &[f64; JOINT_COUNT],
-    axis: rm501_teachbox::correction::Axis,
+    axis: Axis,
     delta_mm: f64,
     common: &Common,
 ) -> Result<JogOutput, Failure> {
@@ -260,13 +267,7 @@ fn jog(
     let reached = forward(&robot.geometry, &plan.target);
     let target_frame = plan.correction.frame_target;
     let orientation_error = max_abs_difference(&reached.matrix3, &target_frame.matrix3);
-    let motion = JointMove::plan(&from, &plan.target, &MotionLimits::default());
-    if !motion.duration_secs().is_finite() {
-        return Err(Failure::Internal(format!(
-            "non-finite move duration {}",
-            motion.duration_secs()
-        )));
-    }
+    let motion = joint_move(&from, &plan.target)?;
     Ok(JogOutput {
         from_deg: *from_deg,
         axis,
@@ -278,6 +279,89 @@ fn jog(
         frame_reached: frame_rows(&reached),
         reached_position_error_mm: (reached.translation - target_frame.translation).length(),
         reached_orientation_error: orientation_error,
+        duration_secs: motion.duration_secs(),
+        leading_joint: motion.leading_joint(),
+    })
+}
+
+/// The synchronous move from `from` to `target` with the default limits.
+fn joint_move(from: &Joints, target: &Joints) -> Result<JointMove, Failure> {
+    let motion = JointMove::plan(from, target, &MotionLimits::default());
+    if motion.duration_secs().is_finite() {
+        Ok(motion)
+    } else {
+        Err(Failure::Internal(format!(
+            "non-finite move duration {}",
+            motion.duration_secs()
+        )))
+    }
+}
+
+/// Output of `rm501 jog --axis=p|r|tool`: the XYZ jog's fields without the Δ correction
+/// (`correction` is null), plus the Movemaster coordinates before and after.
+#[derive(Serialize)]
+struct PoseJogOutput {
+    from_deg: [f64; JOINT_COUNT],
+    /// "p", "r" or "tool".
+    axis: &'static str,
+    /// The step of `tool`, mm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    delta_mm: Option<f64>,
+    /// The step of `p` or `r`, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    delta_deg: Option<f64>,
+    tool_mm: f64,
+    /// A pose jog needs no Δ correction: always null.
+    correction: Option<CorrectionReport>,
+    /// S, the start pose.
+    frame_from: [[f64; 4]; 3],
+    /// The pose asked for: S with the TCP moved along a, or turned about the TCP.
+    frame_target: [[f64; 4]; 3],
+    ik_kind: IkKind,
+    target_deg: [f64; JOINT_COUNT],
+    /// FK of the target joints: equals `frame_target` up to rounding.
+    frame_reached: [[f64; 4]; 3],
+    reached_position_error_mm: f64,
+    reached_orientation_error: f64,
+    /// x, y, z (mm), p = θ2+θ3+θ4 and r = θ5 (degrees) of the start and of the target.
+    pose_from: MovemasterPose,
+    pose_target: MovemasterPose,
+    duration_secs: f64,
+    leading_joint: Option<usize>,
+}
+
+fn pose_jog(
+    from_deg: &[f64; JOINT_COUNT],
+    key: PoseKey,
+    amount: f64,
+    common: &Common,
+) -> Result<PoseJogOutput, Failure> {
+    let robot = robot_for(common);
+    let from = joints_from_deg(from_deg)?;
+    let plan = plan_pose_jog(&robot, &from, key, amount).map_err(Failure::Refused)?;
+    let reached = forward(&robot.geometry, &plan.target);
+    let motion = joint_move(&from, &plan.target)?;
+    let (delta_mm, delta_deg) = if key.step_unit_is_mm() {
+        (Some(amount), None)
+    } else {
+        (None, Some(amount))
+    };
+    Ok(PoseJogOutput {
+        from_deg: *from_deg,
+        axis: JogAxis::Pose(key).name(),
+        delta_mm,
+        delta_deg,
+        tool_mm: robot.geometry.tool_mm,
+        correction: None,
+        frame_from: frame_rows(&forward(&robot.geometry, &from)),
+        frame_target: frame_rows(&plan.frame_target),
+        ik_kind: plan.ik.kind,
+        target_deg: plan.target.deg(),
+        frame_reached: frame_rows(&reached),
+        reached_position_error_mm: (reached.translation - plan.frame_target.translation).length(),
+        reached_orientation_error: max_abs_difference(&reached.matrix3, &plan.frame_target.matrix3),
+        pose_from: pose_of(&robot.geometry, &from),
+        pose_target: pose_of(&robot.geometry, &plan.target),
         duration_secs: motion.duration_secs(),
         leading_joint: motion.leading_joint(),
     })

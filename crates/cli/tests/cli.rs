@@ -591,6 +591,177 @@ fn zero_jog_has_no_leading_joint() {
     );
 }
 
+/// `rm501 jog --axis=p|r` (`--delta-deg`) or `--axis=tool` (`--delta-mm`); returns its JSON.
+#[track_caller]
+fn pose_jog(from_deg: &[f64], axis: &str, step: f64) -> Value {
+    let flag = if axis == "tool" {
+        "delta-mm"
+    } else {
+        "delta-deg"
+    };
+    ok_json(&[
+        "jog",
+        &format!("--from={}", list(from_deg)),
+        &format!("--axis={axis}"),
+        &format!("--{flag}={step:?}"),
+    ])
+}
+
+/// The fields every pose jog prints, and what P, R and TOOL keep: the waist, and the pose
+/// reached is the frame asked for.
+#[track_caller]
+fn check_pose_jog(out: &Value, from: &[f64], axis: &str, step: f64) -> [[[f64; 4]; 3]; 2] {
+    assert_eq!(out["axis"], axis, "{out}");
+    let (step_field, other) = if axis == "tool" {
+        ("delta_mm", "delta_deg")
+    } else {
+        ("delta_deg", "delta_mm")
+    };
+    assert_eq!(out[step_field].as_f64(), Some(step), "{out}");
+    assert!(out.get(other).is_none(), "{out}");
+    assert_eq!(out["correction"], Value::Null, "{out}");
+    for absent in ["alpha_deg", "case", "frame_uncorrected", "changed_elements"] {
+        assert!(out.get(absent).is_none(), "{absent} in {out}");
+    }
+    assert_close(
+        &vec_of(&out["from_deg"], "from_deg"),
+        from,
+        0.0,
+        "from echo",
+    );
+    let target = vec_of(&out["target_deg"], "target_deg");
+    assert_eq!(target[0], from[0], "the waist is kept: {out}");
+    let (asked, reached) = (
+        frame_of(&out["frame_target"], "frame_target"),
+        frame_of(&out["frame_reached"], "frame_reached"),
+    );
+    for r in 0..3 {
+        assert_close(&reached[r], &asked[r], LENGTH_TOL_MM, "frame reached");
+    }
+    assert!(num(&out["reached_position_error_mm"], "error") < LENGTH_TOL_MM);
+    assert!(num(&out["reached_orientation_error"], "error") < UNIT_TOL);
+    assert!(num(&out["duration_secs"], "duration") > 0.0 || step == 0.0);
+    let pose = |which: &str| {
+        let p = &out[which];
+        ["x_mm", "y_mm", "z_mm", "p_deg", "r_deg"].map(|k| num(&p[k], which))
+    };
+    let (before, after) = (pose("pose_from"), pose("pose_target"));
+    let expected_change = match axis {
+        "p" => [0.0, 0.0, 0.0, step, 0.0],
+        "r" => [0.0, 0.0, 0.0, 0.0, step],
+        _ => [0.0; 5],
+    };
+    let change: Vec<f64> = (0..5).map(|i| after[i] - before[i]).collect();
+    if axis == "tool" {
+        assert_close(&change[3..], &[0.0, 0.0], ANGLE_TOL_DEG, "tool keeps p, r");
+    } else {
+        assert_close(&change, &expected_change, 1e-9, &format!("{axis} {step}"));
+    }
+    [frame_of(&out["frame_from"], "frame_from"), reached]
+}
+
+#[test]
+fn pose_jogs_pitch_and_roll_about_the_tcp_and_tool_along_a() {
+    let home = [0.0, 60.0, -60.0, -60.0, 0.0];
+    // ±P from home: the TCP held, p = θ2 + θ3 + θ4 from −60° to −70°.
+    let out = pose_jog(&home, "p", -10.0);
+    let [from, reached] = check_pose_jog(&out, &home, "p", -10.0);
+    assert_close(
+        &column(&reached, 3),
+        &column(&from, 3),
+        LENGTH_TOL_MM,
+        "TCP",
+    );
+    assert_close(
+        &column(&reached, 2),
+        &[70f64.to_radians().cos(), 0.0, -(70f64.to_radians().sin())],
+        UNIT_TOL,
+        "a at p = −70°",
+    );
+    let t = vec_of(&out["target_deg"], "target_deg");
+    assert!((t[1] + t[2] + t[3] + 70.0).abs() < ANGLE_TOL_DEG, "{t:?}");
+    assert_eq!(out["leading_joint"], 3, "{out}");
+    // ±R: θ5 only.
+    let start = [10.0, 60.0, -60.0, -60.0, 15.0];
+    let out = pose_jog(&start, "r", 30.0);
+    check_pose_jog(&out, &start, "r", 30.0);
+    let t = vec_of(&out["target_deg"], "target_deg");
+    assert_close(&t, &[10.0, 60.0, -60.0, -60.0, 45.0], ANGLE_TOL_DEG, "roll");
+    assert_eq!(out["leading_joint"], 5, "{out}");
+    // TOOL: the TCP moves along a, the orientation stays.
+    let out = pose_jog(&start, "tool", 20.0);
+    let [from, reached] = check_pose_jog(&out, &start, "tool", 20.0);
+    let a = column(&from, 2);
+    let expected: Vec<f64> = (0..3).map(|i| from[i][3] + 20.0 * a[i]).collect();
+    assert_close(
+        &column(&reached, 3),
+        &expected,
+        LENGTH_TOL_MM,
+        "TCP along a",
+    );
+    for c in 0..3 {
+        assert_close(
+            &column(&reached, c),
+            &column(&from, c),
+            UNIT_TOL,
+            "rotation",
+        );
+    }
+    // Across the waist axis (the tool pointing up and back over it): θ1 stays.
+    let over = [150.0, 100.0, -60.0, 70.0, 20.0];
+    let out = pose_jog(&over, "tool", 50.0);
+    let [from, reached] = check_pose_jog(&out, &over, "tool", 50.0);
+    let facing = |f: &[[f64; 4]; 3]| {
+        f[0][3] * 150f64.to_radians().cos() + f[1][3] * 150f64.to_radians().sin()
+    };
+    assert!(facing(&from) > 0.0 && facing(&reached) < 0.0, "{out}");
+    // A zero step is no move, on a bound too.
+    let bound = [0.0, 100.0, 0.0, -45.0, 0.0];
+    for axis in ["p", "r", "tool"] {
+        let out = pose_jog(&bound, axis, 0.0);
+        check_pose_jog(&out, &bound, axis, 0.0);
+        assert_close(&vec_of(&out["target_deg"], "target"), &bound, 0.0, "zero");
+        assert_eq!(out["leading_joint"], Value::Null, "{out}");
+    }
+}
+
+#[test]
+fn refused_pose_jogs_name_the_joint_that_limits() {
+    let home = "--from=0,60,-60,-60,0";
+    let cases: &[(&[&str], &[&str])] = &[
+        // From home J4 reaches −90° at p ≈ −70.9°, J3 −90° at p ≈ −44.4°.
+        (&[home, "--axis=p", "--delta-deg=-11"], &["J4", "-90.0"]),
+        (&[home, "--axis=p", "--delta-deg=16"], &["J3", "-90.0"]),
+        // p = −150° is far out of reach with the TCP held.
+        (
+            &[home, "--axis=p", "--delta-deg=-90"],
+            &["unreachable", "574.68"],
+        ),
+        // A pitch that needs θ4 a full turn round.
+        (&[home, "--axis=p", "--delta-deg=-355"], &["J4"]),
+        (
+            &["--from=0,60,-60,-60,175", "--axis=r", "--delta-deg=10"],
+            &["J5", "185.000"],
+        ),
+        (&[home, "--axis=tool", "--delta-mm=250"], &["unreachable"]),
+        (
+            &["--from=0,60,10,-60,0", "--axis=r", "--delta-deg=1"],
+            &["start", "J3"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let mut words = vec!["jog"];
+        words.extend_from_slice(args);
+        let message = refused(&words);
+        for needle in *needles {
+            assert!(
+                message.contains(needle),
+                "jog {args:?}: {message:?} lacks {needle:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn refused_jogs_name_the_reason() {
     let cases: &[(&[f64], &str, f64, &[&str])] = &[
@@ -900,6 +1071,59 @@ fn usage_errors_exit_2_and_name_the_flag() {
             &["required arguments were not provided", "--delta-mm"],
         ),
         (
+            &["jog", "--from=0,60,-60,-60,15", "--axis=p"],
+            &["required arguments were not provided", "--delta-deg"],
+        ),
+        (
+            &["jog", "--from=0,60,-60,-60,15", "--axis=p", "--delta-mm=1"],
+            &[
+                "--axis=p",
+                "give the step as --delta-deg",
+                "Usage: rm501 jog",
+            ],
+        ),
+        (
+            &[
+                "jog",
+                "--from=0,60,-60,-60,15",
+                "--axis=tool",
+                "--delta-deg=1",
+            ],
+            &["--axis=tool", "give the step as --delta-mm"],
+        ),
+        (
+            &["jog", "--from=0,60,-60,-60,15", "--axis=y", "--delta-deg=1"],
+            &["--axis=y", "give the step as --delta-mm"],
+        ),
+        (
+            &[
+                "jog",
+                "--from=0,60,-60,-60,15",
+                "--axis=r",
+                "--delta-deg=1",
+                "--delta-mm=1",
+            ],
+            &["cannot be used with"],
+        ),
+        (
+            &[
+                "jog",
+                "--from=0,60,-60,-60,15",
+                "--axis=r",
+                "--delta-deg=361",
+            ],
+            &["--delta-deg", "out of range"],
+        ),
+        (
+            &[
+                "jog",
+                "--from=0,60,-60,-60,15",
+                "--axis=pitch",
+                "--delta-deg=1",
+            ],
+            &["--axis", "'pitch' is not an axis"],
+        ),
+        (
             &["jog", "--from=0,60,-60,-60,15", "--delta-mm=1"],
             &["required arguments were not provided", "--axis"],
         ),
@@ -1041,7 +1265,17 @@ fn help_texts_agree_and_explain() {
         ),
         (
             "jog",
-            &["--from", "--axis", "--delta-mm", "10000", "duration_secs"],
+            &[
+                "--from",
+                "--axis",
+                "--delta-mm",
+                "10000",
+                "duration_secs",
+                "--delta-deg",
+                "360",
+                "p = θ2+θ3+θ4",
+                "\"correction\": null",
+            ],
         ),
     ];
     for (subcommand, needles) in cases {

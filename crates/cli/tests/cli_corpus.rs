@@ -5,8 +5,14 @@
 //! be added. Usage errors (exit 2) keep their status and must still name the offending flag, but
 //! their wording is clap's.
 //!
-//! `RM501_RECORD=1 cargo test -p rm501-cli --test cli_corpus` rewrites the record (only when a
-//! change of behaviour is intended: say which in the commit).
+//! The recorded calls are replayed as recorded (their argument text is the record's), and the
+//! corpus generated here must agree with it — to the last bits of a frame's numbers only, since
+//! the `ik --frame` arguments are fk output read back through serde_json, whose last digit depends
+//! on its `float_roundtrip` feature (which the workspace may unify on). Calls added at the end of
+//! the corpus (the pose jogs P, R, TOOL were) are appended to the record with
+//! `RM501_RECORD=append cargo test -p rm501-cli --test cli_corpus`, the recorded ones untouched;
+//! `RM501_RECORD=1` rewrites the whole record (only when a change of behaviour is intended: say
+//! which in the commit).
 #![cfg(not(target_arch = "wasm32"))]
 
 use serde_json::{Map, Value, json};
@@ -279,7 +285,161 @@ fn corpus() -> Vec<Vec<String>> {
     ] {
         calls.push(s(bad));
     }
+    // Appended after the first record: the pose jogs P, R (--delta-deg) and TOOL (--delta-mm).
+    pose_jog_calls(&poses, &mut calls);
     calls
+}
+
+/// The pose jog keys: every pose × P, R, TOOL with steps in and beyond the range, the worked
+/// cases (where P is limited from home, a roll past ±180°, TOOL across the waist axis), and the
+/// usage errors of a step flag that does not fit the axis.
+fn pose_jog_calls(poses: &[[f64; 5]], calls: &mut Vec<Vec<String>>) {
+    let s = |v: &[&str]| v.iter().map(|a| a.to_string()).collect::<Vec<String>>();
+    let pitch_steps = [5.0, -5.0, 0.0, 30.0, -120.0, 360.0, 0.5];
+    let roll_steps = [20.0, -20.0, 0.0, 190.0, -360.0, 1.0];
+    let tool_steps = [20.0, -20.0, 0.0, 1.0, -150.0, 600.0, -3.0];
+    for (i, p) in poses.iter().enumerate() {
+        for (axis, flag, step) in [
+            ("p", "delta-deg", pitch_steps[i % pitch_steps.len()]),
+            ("r", "delta-deg", roll_steps[i % roll_steps.len()]),
+            ("tool", "delta-mm", tool_steps[i % tool_steps.len()]),
+        ] {
+            calls.push(vec![
+                "jog".into(),
+                format!("--from={}", list(p)),
+                format!("--axis={axis}"),
+                format!("--{flag}={step}"),
+            ]);
+        }
+        if i % 5 == 0 {
+            calls.push(vec![
+                "jog".into(),
+                format!("--from={}", list(p)),
+                "--axis=TOOL".into(),
+                "--delta-mm=10".into(),
+                "--tool-mm=150".into(),
+            ]);
+        }
+    }
+    for extra in [
+        ["0,60,-60,-60,0", "p", "delta-deg", "-10"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "-10.9"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "-11"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "15.6"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "16"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "-90"],
+        ["0,60,-60,-60,0", "p", "delta-deg", "-355"],
+        ["0,60,-60,-60,175", "r", "delta-deg", "10"],
+        ["0,60,-60,-60,15", "R", "delta-deg", "-195"],
+        ["0,90,-90,0,0", "p", "delta-deg", "1"],
+        ["0,100,-60,70,20", "tool", "delta-mm", "31.66533085444801"],
+        ["0,100,-60,70,20", "tool", "delta-mm", "50"],
+        ["150,100,-60,70,20", "tool", "delta-mm", "50"],
+        ["0,60,-60,-60,0", "tool", "delta-mm", "250"],
+        ["200,60,-60,-60,15", "p", "delta-deg", "1"],
+        ["0,100,0,-45,0", "p", "delta-deg", "0"],
+    ] {
+        calls.push(vec![
+            "jog".into(),
+            format!("--from={}", extra[0]),
+            format!("--axis={}", extra[1]),
+            format!("--{}={}", extra[2], extra[3]),
+        ]);
+    }
+    calls.push(s(&[
+        "jog",
+        "--from",
+        "-10,60,-60,-60,15",
+        "--axis",
+        "p",
+        "--delta-deg",
+        "-5",
+        "--pretty",
+    ]));
+    for bad in [
+        &["jog", "--from=0,60,-60,-60,15", "--axis=p", "--delta-mm=1"][..],
+        &["jog", "--from=0,60,-60,-60,15", "--axis=r", "--delta-mm=1"],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=tool",
+            "--delta-deg=1",
+        ],
+        &["jog", "--from=0,60,-60,-60,15", "--axis=x", "--delta-deg=1"],
+        &["jog", "--from=0,60,-60,-60,15", "--axis=p"],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=p",
+            "--delta-deg=1",
+            "--delta-mm=1",
+        ],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=p",
+            "--delta-deg=400",
+        ],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,15",
+            "--axis=p",
+            "--delta-deg=nan",
+        ],
+        &["jog", "--from=0,60,-60,-60,15", "--axis=t", "--delta-mm=1"],
+    ] {
+        calls.push(s(bad));
+    }
+}
+
+/// Whether a recorded call is the generated one: the same words, or `--frame=` values whose
+/// numbers differ in their last bits only (see the module's head).
+fn same_call(recorded: &Value, generated: &[String]) -> bool {
+    let Some(recorded) = recorded.as_array() else {
+        return false;
+    };
+    recorded.len() == generated.len()
+        && recorded.iter().zip(generated).all(|(r, g)| {
+            let Some(r) = r.as_str() else {
+                return false;
+            };
+            r == g
+                || match (r.strip_prefix("--frame="), g.strip_prefix("--frame=")) {
+                    (Some(r), Some(g)) => same_numbers(r, g),
+                    _ => false,
+                }
+        })
+}
+
+/// Two frames in the same form (JSON rows or plain numbers) whose numbers agree to 1e-14
+/// relative.
+fn same_numbers(a: &str, b: &str) -> bool {
+    let split = |text: &str| -> Vec<String> {
+        text.split(|c: char| c.is_whitespace() || matches!(c, ',' | '[' | ']'))
+            .map(str::to_owned)
+            .collect()
+    };
+    let (a, b) = (split(a), split(b));
+    a.len() == b.len()
+        && a.iter().zip(&b).all(|(x, y)| {
+            x == y
+                || match (x.parse::<f64>(), y.parse::<f64>()) {
+                    (Ok(x), Ok(y)) => (x - y).abs() <= 1e-14 * x.abs().max(y.abs()).max(1.0),
+                    _ => false,
+                }
+        })
+}
+
+/// The recorded call's words (the record's text is what is replayed).
+fn words(recorded: &Value) -> Vec<String> {
+    recorded
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|w| w.as_str().map(str::to_owned))
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// The flag a usage error must still name (the word after `--` in the arguments, or the
@@ -343,28 +503,45 @@ fn cli_behaviour_matches_the_record() {
         "the corpus has {} calls, expected a few hundred",
         calls.len()
     );
-    let observed: Vec<Value> = calls.iter().map(|args| observe(args)).collect();
-    if std::env::var_os("RM501_RECORD").is_some() {
-        let path = record_path();
+    let record = std::env::var("RM501_RECORD").ok();
+    let path = record_path();
+    let write = |entries: &[Value]| {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        let text = serde_json::to_string_pretty(&observed).unwrap();
+        let text = serde_json::to_string_pretty(entries).unwrap();
         std::fs::write(&path, text + "\n").unwrap();
+    };
+    if record.as_deref().is_some_and(|r| r != "append") {
+        let observed: Vec<Value> = calls.iter().map(|args| observe(args)).collect();
+        write(&observed);
         return;
     }
-    let text = std::fs::read_to_string(record_path())
+    let text = std::fs::read_to_string(&path)
         .expect("tests/recorded/cli-corpus.json (record with RM501_RECORD=1)");
-    let recorded: Vec<Value> = serde_json::from_str(&text).expect("record is JSON");
+    let mut recorded: Vec<Value> = serde_json::from_str(&text).expect("record is JSON");
+    if record.as_deref() == Some("append") {
+        assert!(
+            recorded.len() <= calls.len(),
+            "the record has more calls than the corpus"
+        );
+        let new: Vec<Value> = calls[recorded.len()..].iter().map(|a| observe(a)).collect();
+        recorded.extend(new);
+        write(&recorded);
+        return;
+    }
     assert_eq!(
         recorded.len(),
-        observed.len(),
-        "the corpus changed size: record it again"
+        calls.len(),
+        "the corpus changed size: record the new calls (RM501_RECORD=append) or all again"
     );
     let mut failures = Vec::new();
-    for (rec, (obs, args)) in recorded.iter().zip(observed.iter().zip(&calls)) {
-        assert_eq!(
-            rec["args"], obs["args"],
-            "the corpus changed: record it again"
+    for (rec, generated) in recorded.iter().zip(&calls) {
+        assert!(
+            same_call(&rec["args"], generated),
+            "the corpus changed: record it again ({} vs {generated:?})",
+            rec["args"]
         );
+        let args = &words(&rec["args"]);
+        let obs = &observe(args);
         let json_of = |entry: &Value| {
             let mut entry = entry.clone();
             if let Some(text) = entry["stdout"].as_str() {
@@ -388,7 +565,15 @@ fn cli_behaviour_matches_the_record() {
             for flag in args.iter().filter_map(|a| a.strip_prefix("--")) {
                 let name = flag.split('=').next().unwrap_or(flag);
                 let known = [
-                    "joints", "tool-mm", "pretty", "frame", "current", "from", "axis", "delta-mm",
+                    "joints",
+                    "tool-mm",
+                    "pretty",
+                    "frame",
+                    "current",
+                    "from",
+                    "axis",
+                    "delta-mm",
+                    "delta-deg",
                 ];
                 if !known.contains(&name) && !stderr.contains(name) {
                     failures.push(format!(
