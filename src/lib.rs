@@ -1,10 +1,10 @@
 //! RM-501 Teachbox core: a teach pendant for the Mitsubishi RM-501 "Movemaster II".
 //!
-//! Pure, sans-IO, f64 and radians; depends on glam and serde only. Layers (arrows point one way,
-//! see ARCHITECTURE.md): this crate ← `rm501-render` (wgpu, f32) ← `rm501-web` (wasm-bindgen);
-//! this crate ← `rm501-cli` (the `rm501` binary). Cargo's dependency graph enforces it: this crate
-//! cannot name the renderer or the web adapter, nor wgpu, wasm-bindgen or web-sys (each of these
-//! fails to compile here, checked by the doc tests below):
+//! Pure, sans-IO, f64 and radians; depends on glam, serde and serde_json only. Layers (arrows
+//! point one way, see ARCHITECTURE.md): this crate ← `rm501-render` (wgpu, f32) ← `rm501-web`
+//! (wasm-bindgen); this crate ← `rm501-cli` (the `rm501` binary). Cargo's dependency graph
+//! enforces it: this crate cannot name the renderer or the web adapter, nor wgpu, wasm-bindgen or
+//! web-sys (each of these fails to compile here, checked by the doc tests below):
 //!
 //! ```compile_fail
 //! use rm501_render::Renderer;
@@ -25,6 +25,7 @@
 //! - [`motion`]: the synchronous point-to-point planner;
 //! - [`hold`]: hold-to-jog under every joint's speed and acceleration limit;
 //! - [`teachbox`]: the pendant's state machine (commands in, snapshots out);
+//! - [`program`], [`document`]: the Movemaster program language and the document files;
 //! - [`refusal`]: why a command was refused, in German and English (the one text catalogue);
 //! - [`page`]: the page edge's types (`state()`, `config()`, `frameStats()`), from which the
 //!   TypeScript declarations of `web/types/` are generated.
@@ -33,6 +34,7 @@
 mod names;
 
 pub mod correction;
+pub mod document;
 pub mod hold;
 pub mod kinematics;
 pub mod math;
@@ -40,6 +42,7 @@ pub mod motion;
 pub mod movemaster;
 pub mod page;
 pub mod pose_jog;
+pub mod program;
 pub mod refusal;
 pub mod teachbox;
 
