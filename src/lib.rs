@@ -1,10 +1,10 @@
 //! RM-501 Teachbox core: a teach pendant for the Mitsubishi RM-501 "Movemaster II".
 //!
-//! Pure, sans-IO, f64 and radians; depends on glam and serde only. Layers (arrows point one way,
-//! see ARCHITECTURE.md): this crate ← `rm501-render` (wgpu, f32) ← `rm501-web` (wasm-bindgen);
-//! this crate ← `rm501-cli` (the `rm501` binary). Cargo's dependency graph enforces it: this crate
-//! cannot name the renderer or the web adapter, nor wgpu, wasm-bindgen or web-sys (each of these
-//! fails to compile here, checked by the doc tests below):
+//! Pure, sans-IO, f64 and radians; depends on glam, serde and serde_json only. Layers (arrows
+//! point one way, see ARCHITECTURE.md): this crate ← `rm501-render` (wgpu, f32) ← `rm501-web`
+//! (wasm-bindgen); this crate ← `rm501-cli` (the `rm501` binary). Cargo's dependency graph
+//! enforces it: this crate cannot name the renderer or the web adapter, nor wgpu, wasm-bindgen or
+//! web-sys (each of these fails to compile here, checked by the doc tests below):
 //!
 //! ```compile_fail
 //! use rm501_render::Renderer;
@@ -25,6 +25,10 @@
 //! - [`motion`]: the synchronous point-to-point planner;
 //! - [`hold`]: hold-to-jog under every joint's speed and acceleration limit;
 //! - [`teachbox`]: the pendant's state machine (commands in, snapshots out);
+//! - [`movemaster`]: Movemaster coordinates x, y, z, p, r and the numbered positions;
+//! - [`pose_jog`]: the teaching box's pose keys ±P, ±R (TCP held) and TOOL (along a);
+//! - [`program`], [`document`]: the Movemaster program language and the document files;
+//! - [`runner`]: where a program run is (the teachbox executes its lines);
 //! - [`refusal`]: why a command was refused, in German and English (the one text catalogue);
 //! - [`page`]: the page edge's types (`state()`, `config()`, `frameStats()`), from which the
 //!   TypeScript declarations of `web/types/` are generated.
@@ -40,6 +44,7 @@ pub mod math;
 pub mod motion;
 pub mod movemaster;
 pub mod page;
+pub mod pose_jog;
 pub mod program;
 pub mod refusal;
 pub mod runner;
