@@ -249,6 +249,8 @@ fn joints_deg(r: &mut Rng) -> [f64; JOINT_COUNT] {
 #[derive(Default)]
 struct Memory {
     last_hold: Option<(JogKey, f64)>,
+    /// A program was set and run last: pause, resume or stop it next, often.
+    ran: bool,
 }
 
 fn command(r: &mut Rng, m: &mut Memory) -> Command {
@@ -259,6 +261,15 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
         let sign = if r.below(4) == 0 { -s } else { s };
         m.last_hold = Some((key, sign));
         return Command::HoldStart { key, sign };
+    }
+    if m.ran && r.below(3) != 0 {
+        m.ran = r.below(2) == 0;
+        return r.pick(&[
+            Command::PauseProgram,
+            Command::ResumeProgram,
+            Command::StopProgram,
+            Command::StepLine,
+        ]);
     }
     match r.below(78) {
         0..=9 => Command::Jog {
@@ -345,7 +356,10 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
             positions: Vec::new(),
             program: rm501_teachbox::program::Program::from_lines(&program(r)).unwrap_or_default(),
         })),
-        67 | 68 => Command::RunProgram,
+        67 | 68 => {
+            m.ran = true;
+            Command::RunProgram
+        }
         69 => Command::StepLine,
         70 => Command::PauseProgram,
         71 => Command::ResumeProgram,

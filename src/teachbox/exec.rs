@@ -218,7 +218,7 @@ impl Teachbox {
                 None
             }
             Instruction::Timer { tenths } => {
-                let secs = f64::from(*tenths) * 0.1;
+                let secs = f64::from(*tenths) / 10.0;
                 record.duration_secs = secs;
                 Some(Wait::Timer { left_secs: secs })
             }

@@ -126,6 +126,70 @@ pub enum Command {
     Ik(IkArgs),
     #[command(about = JOG_ABOUT, after_help = JOG_AFTER_HELP, next_line_help = true)]
     Jog(JogArgs),
+    #[command(about = RUN_ABOUT, after_help = RUN_AFTER_HELP, next_line_help = true)]
+    Run(RunArgs),
+    #[command(about = CONVERT_ABOUT, after_help = CONVERT_AFTER_HELP, next_line_help = true)]
+    Convert(ConvertArgs),
+}
+
+const RUN_ABOUT: &str = "Run a document's program from home, as the pendant runs it";
+
+const RUN_AFTER_HELP: &str = "\
+The file is a document: JSON or a Movemaster listing (PD lines and numbered program lines), told
+apart by content (docs/PROGRAMS.md). The program runs in the pendant's state machine from home,
+each motion line a synchronous move. Prints
+  {\"steps\":[{\"line\":N, \"command\":\"MO 1\", \"target_deg\":[…], \"duration_secs\":S,
+             \"delta_deg\":Δ, \"case\":\"normal\"}…],   (target_deg for motion lines, delta/case for DW)
+   \"output\":[{\"line\":N, \"pose\":{x_mm,y_mm,z_mm,p_deg,r_deg}}…],   (what WH reported)
+   \"final_deg\":[θ1…θ5], \"total_secs\":S, \"gripper\":\"open\"|\"closed\"}
+A line that stops the program: exit 1 with {\"error\":\"…\", \"line\":N, \"refusal\":{…}, \"steps\":[…]}
+(a runaway GT loop ends after 10 000 executed lines). A file that does not load: exit 1 with
+{\"error\":\"…\", \"place\":\"…\"}.
+Example: rm501 run --file=tests/e2e/fixtures/pick-place.json";
+
+const CONVERT_ABOUT: &str = "Convert a document between JSON and the Movemaster listing";
+
+const CONVERT_AFTER_HELP: &str = "\
+Prints the document in the other form: --to=json (every field; names kept) or --to=listing
+(TL when the tool is not 215 mm, one PD n,x,y,z,p,r per position with one decimal, then the
+program lines; names are not part of a listing). A reach-over position that PD cannot express
+is refused (exit 1, the positions named), never changed.
+Example: rm501 convert --file=tests/e2e/fixtures/pick-place.json --to=listing";
+
+/// Flags of `rm501 run`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct RunArgs {
+    #[arg(
+        long,
+        value_name = "FILE",
+        help = "The document: JSON or a Movemaster listing"
+    )]
+    pub file: std::path::PathBuf,
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 0.02,
+        value_parser = Checked(parse_dt),
+        help = "Time step of the simulation, seconds (0 < S ≤ 1; the joints reached do not depend on it)"
+    )]
+    pub dt: f64,
+    #[arg(long, help = "Indented JSON")]
+    pub pretty: bool,
+}
+
+/// Flags of `rm501 convert`.
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct ConvertArgs {
+    #[arg(
+        long,
+        value_name = "FILE",
+        help = "The document: JSON or a Movemaster listing"
+    )]
+    pub file: std::path::PathBuf,
+    #[arg(long, value_name = "FORM", value_parser = ["json", "listing"], help = "json or listing")]
+    pub to: String,
+    #[arg(long, help = "Indented JSON (for errors)")]
+    pub pretty: bool,
 }
 
 /// Flags of `rm501 fk`.
@@ -504,6 +568,18 @@ fn parse_joints(text: &str) -> Result<[f64; JOINT_COUNT], ValueError> {
 }
 
 /// `--tool-mm`: 0 < D ≤ [`MAX_TOOL_MM`].
+fn parse_dt(text: &str) -> Result<f64, ValueError> {
+    let value = parse_number(None, text)?;
+    if value > 0.0 && value <= 1.0 {
+        Ok(value)
+    } else {
+        Err(ValueError::OutOfRange {
+            value,
+            range: "0 < S ≤ 1 (seconds)".into(),
+        })
+    }
+}
+
 fn parse_tool_mm(text: &str) -> Result<f64, ValueError> {
     let [value] = parse_list::<1>(text)?;
     if value > 0.0 && value <= MAX_TOOL_MM {

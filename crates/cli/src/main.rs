@@ -8,6 +8,7 @@
 //! The command line and its help are declared in `args` (clap).
 
 mod args;
+mod program;
 
 use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs, JogAxis, JogRequest};
 use rm501_teachbox::correction::{Axis, CorrectionReport, plan_xyz_jog};
@@ -58,7 +59,42 @@ fn run(command: &Command) -> ExitCode {
             // `args::parse` refused this already (a usage error).
             Err(message) => emit::<JogOutput>(Err(Failure::Internal(message)), common.pretty),
         },
+        Command::Run(args) => match read_file(&args.file) {
+            Ok(text) => finish(program::run(&text, args.dt, args.pretty)),
+            Err(code) => code,
+        },
+        Command::Convert(args) => match read_file(&args.file) {
+            Ok(text) => finish(program::convert(&text, args.to == "json", args.pretty)),
+            Err(code) => code,
+        },
     }
+}
+
+/// The file's text; a file that cannot be read is a usage error (exit 2) naming the path.
+fn read_file(path: &std::path::Path) -> Result<String, ExitCode> {
+    std::fs::read(path)
+        .map_err(|e| {
+            print_stderr(&format!("rm501: error: cannot read {}: {e}", path.display()));
+            ExitCode::from(2)
+        })
+        .and_then(|bytes| {
+            String::from_utf8(bytes).map_err(|_| {
+                print_stderr(&format!(
+                    "rm501: error: {} is not UTF-8 text (a document is JSON or a Movemaster listing)",
+                    path.display()
+                ));
+                ExitCode::from(2)
+            })
+        })
+}
+
+/// Prints what a run or a conversion produced.
+fn finish(outcome: program::Outcome) -> ExitCode {
+    print_stdout(&outcome.stdout);
+    if let Some(message) = &outcome.stderr {
+        print_stderr(message);
+    }
+    ExitCode::from(outcome.code)
 }
 
 /// Why a subcommand produced no output.

@@ -2356,3 +2356,85 @@ fn issue6_7_refusal_json_reports_the_configured_degrees() {
     assert_eq!(limit["max_deg"].as_f64(), Some(100.0), "{body}");
     assert!(!body.to_string().contains("29.99999"), "{body}");
 }
+
+/// A file in the temp dir with `text` (one per test name, so tests run in parallel).
+fn temp_file(name: &str, text: &str) -> String {
+    let path = std::env::temp_dir().join(format!("rm501-cli-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn run_executes_a_listing_from_home_and_dw_matches_jog() {
+    let file = temp_file(
+        "run.txt",
+        "10 MJ 0,0,0,0,15\n20 DW 0,20,0\n30 WH\n40 RC 3\n50 TI 2\n60 NX\n70 GC\n80 ED\n",
+    );
+    let out = ok_json(&["run", &format!("--file={file}")]);
+    let steps = out["steps"].as_array().unwrap();
+    let lines: Vec<u64> = steps.iter().map(|s| s["line"].as_u64().unwrap()).collect();
+    assert_eq!(lines, [10, 20, 30, 40, 50, 60, 50, 60, 50, 60, 70, 80]);
+    // The DW line is the worked example's +20 mm jog in y from (0, 60, −60, −60, 15)°.
+    let jog = ok_json(&["jog", "--from=0,60,-60,-60,15", "--axis=y", "--delta-mm=20"]);
+    assert_eq!(steps[1]["target_deg"], jog["target_deg"]);
+    assert_eq!(steps[1]["delta_deg"], jog["delta_deg"]);
+    assert_eq!(steps[1]["case"], jog["case"]);
+    assert_eq!(steps[1]["duration_secs"], jog["duration_secs"]);
+    assert_eq!(out["final_deg"], jog["target_deg"]);
+    assert_eq!(out["output"].as_array().unwrap().len(), 1);
+    assert_eq!(out["gripper"], "closed");
+    let total = out["total_secs"].as_f64().unwrap();
+    let sum: f64 = steps
+        .iter()
+        .map(|s| s["duration_secs"].as_f64().unwrap())
+        .sum();
+    assert!((total - sum).abs() < 1e-12 && total > 0.9, "{total}");
+}
+
+#[test]
+fn run_stops_at_a_line_parse_errors_name_the_place_and_a_runaway_loop_ends() {
+    let file = temp_file("stop.txt", "10 MJ 10,0,0,0,0\n20 MO 5\n30 NT\n");
+    let message = refused(&["run", &format!("--file={file}")]);
+    assert!(
+        message.contains("line 20") && message.contains("position 5"),
+        "{message}"
+    );
+    let r = run(&["run", &format!("--file={file}")]);
+    let body: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(body["line"], 20);
+    assert_eq!(body["steps"].as_array().unwrap().len(), 1);
+
+    let file = temp_file("parse.txt", "10 MO 1\n20 MOVE 2\n");
+    let message = refused(&["run", &format!("--file={file}")]);
+    assert!(message.contains("20"), "{message}");
+
+    let file = temp_file("loop.txt", "10 WH\n20 GT 10\n");
+    let start = std::time::Instant::now();
+    let message = refused(&["run", &format!("--file={file}")]);
+    assert!(message.contains("10000"), "{message}");
+    assert!(start.elapsed().as_secs_f64() < 5.0);
+
+    // Bad usage: exit 2.
+    assert_eq!(run(&["run"]).code, 2);
+    assert_eq!(run(&["run", "--file=/nonexistent/rm501.json"]).code, 2);
+    assert_eq!(run(&["run", &format!("--file={file}"), "--dt=0"]).code, 2);
+    assert_eq!(
+        run(&["convert", &format!("--file={file}"), "--to=xml"]).code,
+        2
+    );
+}
+
+#[test]
+fn convert_round_trips_between_json_and_the_listing() {
+    let listing =
+        "PD 1,367.7,133.8,271.8,-60.0,0.0\nPD 2,300.0,0.0,200.0,-90.0,45.0\n10 MO 1\n20 MO 2,C\n";
+    let file = temp_file("conv.txt", listing);
+    let r = run(&["convert", &format!("--file={file}"), "--to=json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let doc: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(doc["positions"].as_array().unwrap().len(), 2);
+    let json_file = temp_file("conv.json", &r.stdout);
+    let back = run(&["convert", &format!("--file={json_file}"), "--to=listing"]);
+    assert_eq!(back.code, 0, "{}", back.stderr);
+    assert_eq!(back.stdout.trim_end(), listing.trim_end());
+}
