@@ -10,7 +10,7 @@
 //!   angles survive the round trip bit for bit: each is written as the shortest decimal whose
 //!   degrees-to-radians conversion gives the stored radians back, and where no 64-bit decimal does
 //!   (about one angle in ten), with 21 significant digits that are converted in double-double
-//!   arithmetic ([`dd`]).
+//!   arithmetic (the private `dd` module).
 //! - **Listing** ([`Document::to_listing`], [`Document::from_listing`]): the Movemaster
 //!   controller's plain text — an optional `TL mm`, one `PD n,x,y,z,p,r` per position (one
 //!   decimal), then the numbered program lines. Unnumbered `TL`/`PD` lines stand before the first
