@@ -315,7 +315,6 @@ pub fn choose_on_branch(
         // No geometric solution at all: `inverse` always gives the reach as the reason then.
         let reason = ik
             .reason
-            .clone()
             .unwrap_or(crate::kinematics::NoSolution::Unreachable {
                 wrist_distance_mm: f64::NAN,
                 min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),

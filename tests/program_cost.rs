@@ -19,10 +19,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-#[cfg(target_arch = "wasm32")]
-use wasm_bindgen_test::Instant;
 #[cfg(not(target_arch = "wasm32"))]
 use std::time::Instant;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::Instant;
 
 macro_rules! report {
     ($($t:tt)*) => {{
@@ -142,7 +142,12 @@ fn frame_cost(lines: &[String], frames: usize) -> (f64, f64) {
 #[test]
 fn the_cost_of_a_frame_does_not_grow_with_the_program() {
     let long = long_program();
-    let short: Vec<String> = long.iter().take(10).cloned().chain(["9999 GT 5".to_string()]).collect();
+    let short: Vec<String> = long
+        .iter()
+        .take(10)
+        .cloned()
+        .chain(["9999 GT 5".to_string()])
+        .collect();
     let frames = 600;
     let (short_median, short_p99) = frame_cost(&short, frames);
     let (long_median, long_p99) = frame_cost(&long, frames);
