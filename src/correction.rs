@@ -269,6 +269,22 @@ pub fn plan_tcp_move(
     })
 }
 
+/// A joint target from radians: finite (else the step was not: [`Refusal::NotFinite`]) and
+/// within every joint's range ([`Refusal::JointOutOfLimit`]).
+///
+/// # Errors
+/// As said.
+pub fn checked_target(robot: &Robot, rad: [f64; 5]) -> Result<Joints, Refusal> {
+    let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite {
+        what: Quantity::Step,
+    })?;
+    robot
+        .limits
+        .check(&target)
+        .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+    Ok(target)
+}
+
 /// The joint target a move takes from an IK result: the solution on the waist branch whose θ1 is
 /// nearest `expected_waist_rad`, with θ5 nearest the current roll (no full wrist turn across
 /// ±180°), the in-range one first, then the reachable elbow (θ3 ≤ 0), then the nearest to `from`.

@@ -180,13 +180,7 @@ pub(crate) fn plan_internal(
         // θ4 from the pitch asked for: θ2 + θ3 + θ4 = p exactly, not modulo 360°.
         rad[3] = snap(rad[3], Some(p - rad[1] - rad[2]));
     }
-    let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite {
-        what: Quantity::Step,
-    })?;
-    robot
-        .limits
-        .check(&target)
-        .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+    let target = crate::correction::checked_target(robot, rad)?;
     Ok(PoseJog {
         ik,
         target,

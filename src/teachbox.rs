@@ -1116,13 +1116,7 @@ impl Teachbox {
             JogKey::Joint(i) => {
                 let mut rad = from.rad();
                 rad[i] += amount.to_radians();
-                let target = Joints::from_rad(rad).map_err(|_| Refusal::NotFinite {
-                    what: Quantity::Step,
-                })?;
-                robot
-                    .limits
-                    .check(&target)
-                    .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
+                let target = crate::correction::checked_target(robot, rad)?;
                 (target, None, ik_near(robot, &target, from))
             }
             JogKey::Pose(pose) => {
