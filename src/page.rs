@@ -214,6 +214,7 @@ mod typescript {
             ProgramStatus::decl(&cfg),
             WhereReport::decl(&cfg),
             Gripper::decl(&cfg),
+            crate::pose_jog::PoseKey::decl(&cfg),
         ];
         let mut out = String::from(
             "// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by\n\

@@ -403,7 +403,8 @@ function backendTests(browser, backend) {
       await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
       const s = await state(page);
       const byName = (name) => s.positions.find((p) => p.name === name);
-      assertClose(byName('home').joints_deg, HOME_DEG, 'the built-in home stays');
+      // Home is built in (no number, not listed); the old "home" comes back under another name.
+      check(!byName('home'), `home is not a stored position: ${JSON.stringify(s.positions)}`);
       check(byName('home (saved)'), `the old home is kept as "home (saved)": ${JSON.stringify(s.positions)}`);
       assertClose(byName('home (saved)').joints_deg, [10, 60, -60, -60, 0], 'home (saved)');
       check(byName('P9'), 'P9 restored');
@@ -412,15 +413,15 @@ function backendTests(browser, backend) {
       const aside = await page.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1.unrestored') ?? '[]'));
       check(aside.length === 1 && aside[0].name === 'bad', `kept aside: ${JSON.stringify(aside)}`);
       // The Home button still goes to the built-in home, goTo("home") agrees.
-      await page.click('[data-goto="home (saved)"]');
+      await page.evaluate(() => window.teachbox.goTo('home (saved)'));
       await waitIdle(page);
       await page.click('[data-action="home"]');
       assertClose((await waitIdle(page)).joints_deg, HOME_DEG, 'Home button');
-      // Saved again without "home", and survives the next reload unchanged.
-      await page.waitForFunction(() => JSON.parse(localStorage.getItem('rm501.positions.v1')).some((p) => p.name === 'home (saved)'),
+      // From now on the whole document is kept (rm501.document.v1), "home (saved)" in it.
+      await page.waitForFunction(() => (localStorage.getItem('rm501.document.v1') ?? '').includes('home (saved)'),
         null, { timeout: 5000 }).catch(() => {});
-      const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1')));
-      check(!stored.some((p) => p.name === 'home') && stored.some((p) => p.name === 'home (saved)'), `saved: ${JSON.stringify(stored)}`);
+      const stored = await page.evaluate(() => localStorage.getItem('rm501.document.v1') ?? '');
+      check(stored.includes('home (saved)'), `saved: ${stored.slice(0, 300)}`);
       await page.evaluate(() => {
         window.teachbox.delete('home (saved)');
         window.teachbox.delete('P9');

@@ -297,3 +297,5 @@ export type ProgramStatus = "idle" | "running" | "paused" | "stopped" | "finishe
 export type WhereReport = { line: number, pose: MovemasterPose, };
 
 export type Gripper = "open" | "closed";
+
+export type PoseKey = "p" | "r" | "t";
