@@ -381,55 +381,8 @@ function backendTests(browser, backend) {
       assertNoProblems(page);
     }],
 
-    [`${tag}_saved_positions_restore_and_keep_an_old_home`, async () => {
-      // Saved before "home" was reserved: a "home" stored over, the built-in one, a good one, and
-      // one out of range. Nothing is lost: the old home comes back under another name, the
-      // out-of-range one is kept aside.
-      const saved = [
-        { name: 'home', joints_deg: [10, 60, -60, -60, 0] },
-        { name: 'home', joints_deg: HOME_DEG },
-        { name: 'P9', joints_deg: [0, 30, -30, 0, 0] },
-        { name: 'bad', joints_deg: [0, 0, 10, 0, 0] },
-      ];
-      // Written before the page's scripts run on the reload (its pagehide saves its own positions
-      // first), once per tab.
-      await page.addInitScript((positions) => {
-        if (sessionStorage.getItem('e2e.old-home-written')) return;
-        sessionStorage.setItem('e2e.old-home-written', '1');
-        localStorage.setItem('rm501.positions.v1', JSON.stringify(positions));
-        localStorage.removeItem('rm501.positions.v1.unrestored');
-      }, saved);
-      await page.reload({ waitUntil: 'load' });
-      await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
-      const s = await state(page);
-      const byName = (name) => s.positions.find((p) => p.name === name);
-      // Home is built in (no number, not listed); the old "home" comes back under another name.
-      check(!byName('home'), `home is not a stored position: ${JSON.stringify(s.positions)}`);
-      check(byName('home (saved)'), `the old home is kept as "home (saved)": ${JSON.stringify(s.positions)}`);
-      assertClose(byName('home (saved)').joints_deg, [10, 60, -60, -60, 0], 'home (saved)');
-      check(byName('P9'), 'P9 restored');
-      check(!byName('bad'), 'the out-of-range position is not restored');
-      check(s.error === null && s.message === null, `restoring leaves no message: ${s.message}`);
-      const aside = await page.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1.unrestored') ?? '[]'));
-      check(aside.length === 1 && aside[0].name === 'bad', `kept aside: ${JSON.stringify(aside)}`);
-      // The Home button still goes to the built-in home, goTo("home") agrees.
-      await page.evaluate(() => window.teachbox.goTo('home (saved)'));
-      await waitIdle(page);
-      await page.click('[data-action="home"]');
-      assertClose((await waitIdle(page)).joints_deg, HOME_DEG, 'Home button');
-      // From now on the whole document is kept (rm501.document.v1), "home (saved)" in it.
-      await page.waitForFunction(() => (localStorage.getItem('rm501.document.v1') ?? '').includes('home (saved)'),
-        null, { timeout: 5000 }).catch(() => {});
-      const stored = await page.evaluate(() => localStorage.getItem('rm501.document.v1') ?? '');
-      check(stored.includes('home (saved)'), `saved: ${stored.slice(0, 300)}`);
-      await page.evaluate(() => {
-        window.teachbox.delete('home (saved)');
-        window.teachbox.delete('P9');
-        localStorage.removeItem('rm501.positions.v1.unrestored');
-        window.teachbox.clearMessage();
-      });
-      assertNoProblems(page);
-    }],
+    // (The restore of positions an older page saved, its old "home" included, is
+    // program.test.mjs's positions_of_the_older_page_come_back_numbered: home is built in now.)
 
     [`${tag}_tablet_layout`, async () => {
       const german = new URL(backend.url);
