@@ -20,9 +20,14 @@
 /** @typedef {import('./types/teachbox').MotionPhase} MotionPhase */
 /** @typedef {import('./types/teachbox').PositionReport} PositionReport */
 /** @typedef {import('./types/teachbox').ProjectionReport} ProjectionReport */
+/** @typedef {import('./types/teachbox').ProgramReport} ProgramReport */
+/** @typedef {import('./types/teachbox').ProgramLineReport} ProgramLineReport */
+/** @typedef {import('./types/teachbox').MovemasterPose} MovemasterPose */
+/** @typedef {import('./types/teachbox').Gripper} Gripper */
 /** @typedef {import('./i18n.js').TextKey} TextKey */
+/** @typedef {import('./i18n.js').Texts} Texts */
 
-import { applyLanguage, isLang, LANGS, t } from './i18n.js';
+import { applyLanguage, fill, isLang, LANGS, t } from './i18n.js';
 import { isPlotMode, JointPlot } from './plot.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
@@ -101,6 +106,8 @@ function applyJointNames() {
   const names = t(lang, 'joint_names');
   for (const element of $$('[data-joint-name]')) element.textContent = names[Number(element.dataset.jointName)];
   for (const button of $$('[data-lang-set]')) button.setAttribute('aria-pressed', String(button.dataset.langSet === lang));
+  // shown while a file is dragged over the page (style.css, body.dropping::after)
+  document.body.dataset.dropText = t(lang, 'drop_here');
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -196,7 +203,8 @@ function fmtExp(value) {
 
 /**
  * `class` and `text` set className and textContent; the others are attributes.
- * @typedef {{ class?: string, text?: string, title?: string, type?: string, [data: `data-${string}`]: string }} ElProps
+ * @typedef {{ class?: string, text?: string, title?: string, type?: string, role?: string, placeholder?: string,
+ *   spellcheck?: string, autocomplete?: string, [data: `data-${string}`]: string, [aria: `aria-${string}`]: string }} ElProps
  */
 
 /**
@@ -243,13 +251,46 @@ function renderMatrix(container, rows, { changed = [], mark = 'changed' } = {}) 
 }
 
 /**
- * "X" or "J2". A move's key (`plan.origin.key`) is `{axis}` or `{joint}` with `joint` 0-based
- * (J1 is `{joint: 0}`), unlike `plan.leading_joint`, which is 1-based.
+ * A text of `i18n.js` with `{name}` placeholders filled in.
+ * @param {{ [K in TextKey]: Texts[K] extends string ? K : never }[TextKey]} key
+ * @param {Record<string, string | number>} values
+ * @returns {string}
+ */
+function tf(key, values) {
+  return fill(t(lang, key), values);
+}
+
+/**
+ * "X", "J2", "P", "R" or "T". A move's key (`plan.origin.key`) is `{axis}`, `{joint}` with
+ * `joint` 0-based (J1 is `{joint: 0}`, unlike `plan.leading_joint`, which is 1-based), or a
+ * Movemaster pose key `{pose: "p" | "r" | "t"}`.
  * @param {JogKey} key
  * @returns {string}
  */
 function jogKeyLabel(key) {
-  return 'axis' in key ? key.axis.toUpperCase() : `J${key.joint + 1}`;
+  if ('axis' in key) return key.axis.toUpperCase();
+  if ('joint' in key) return `J${key.joint + 1}`;
+  return String(/** @type {{ pose?: unknown }} */ (key).pose ?? '?').toUpperCase();
+}
+
+/**
+ * The unit of a jog key's step: mm for the base axes and TOOL, degrees for joints, P and R.
+ * @param {JogKey} key
+ * @returns {string}
+ */
+function jogKeyUnit(key) {
+  if ('axis' in key) return ' mm';
+  if ('joint' in key) return '°';
+  return /** @type {{ pose?: unknown }} */ (key).pose === 't' ? ' mm' : '°';
+}
+
+/**
+ * A stored position for a sentence: "3 „pick“" or "3".
+ * @param {{ number: number, name: string | null }} position
+ */
+function positionLabel(position) {
+  const quoted = lang === 'de' ? `„${position.name}“` : `“${position.name}”`;
+  return position.name ? `${position.number} ${quoted}` : String(position.number);
 }
 
 /**
@@ -259,7 +300,7 @@ function jogKeyLabel(key) {
 function originText(origin) {
   switch (origin.kind) {
     case 'jog': {
-      const unit = 'axis' in origin.key ? ' mm' : '°';
+      const unit = jogKeyUnit(origin.key);
       return `${t(lang, 'origin_jog')} ${jogKeyLabel(origin.key)}${origin.sign < 0 ? '−' : '+'} ${fmt(origin.step, origin.step < 1 ? 1 : 0)}${unit}`;
     }
     case 'hold':
@@ -269,7 +310,10 @@ function originText(origin) {
     case 'move_to':
       return t(lang, 'origin_move_to');
     case 'go_to':
-      return `${t(lang, 'origin_go_to')} „${origin.name}“`;
+      // number 0 is the built-in home position (it has a name, no number)
+      return `${t(lang, 'origin_go_to')} ${origin.number > 0 ? `${t(lang, 'origin_position')} ` : ''}${origin.number > 0 ? positionLabel(origin) : `„${origin.name}“`}`;
+    case 'program':
+      return `${t(lang, 'origin_program')} ${origin.line}`;
     default:
       // A kind newer than this page (the switch covers every kind the types know).
       return String(/** @type {{ kind?: unknown }} */ (origin).kind ?? '');
@@ -305,10 +349,14 @@ class Readouts {
   /**
    * @param {HTMLCanvasElement} canvas
    * @param {PageConfig} config
+   * @param {ProgramEditor} editor
+   * @param {DocumentStore} store
    */
-  constructor(canvas, config) {
+  constructor(canvas, config, editor, store) {
     this.canvas = canvas;
     this.config = config;
+    this.editor = editor;
+    this.store = store;
     /** @type {Map<string, string>} */
     this.signatures = new Map();
     this.plot = new JointPlot($as('#plot', HTMLCanvasElement));
@@ -344,6 +392,11 @@ class Readouts {
     this.plotView(state);
     this.positions(state);
     this.settings(state);
+    this.gripper(state);
+    this.movemaster(state);
+    this.editor.update(state);
+    this.undoRedo(state);
+    this.store.save(state);
   }
 
   /** @param {PageState} state */
@@ -372,8 +425,10 @@ class Readouts {
   modeAndStep(state) {
     if (this.changed('mode', `${state.mode}|${state.step}|${state.step_unit}`)) {
       for (const button of $$('[data-mode]')) button.setAttribute('aria-pressed', String(button.dataset.mode === state.mode));
-      $('#jog-xyz').hidden = state.mode !== 'xyz';
+      // The pose pad (X, Y, Z, P, R and TOOL) serves the XYZ and the TOOL mode.
+      $('#jog-xyz').hidden = state.mode === 'joint';
       $('#jog-joint').hidden = state.mode !== 'joint';
+      for (const row of $$('.tool-row')) row.classList.toggle('active', String(state.mode) === 'tool');
       $('#step-unit').textContent = state.step_unit === 'mm' ? 'mm' : '°';
       for (const button of $$('[data-step]')) {
         button.setAttribute('aria-pressed', String(Math.abs(Number(button.dataset.step) - state.step) < 1e-12));
@@ -552,28 +607,91 @@ class Readouts {
   positions(state) {
     const signature = JSON.stringify(state.positions);
     const homeName = this.config.home_name;
-    if (this.changed('positions-saved', signature)) savePositions(state.positions, homeName);
     // Storing needs the arm at rest (during a move it would be an intermediate pose).
     if (this.changed('store-enabled', `${lang}|${state.moving}`)) {
       const store = $as('[data-action="store"]', HTMLButtonElement);
       store.disabled = state.moving;
       store.title = state.moving ? t(lang, 'store_at_rest') : '';
     }
+    const body = $('#position-list');
+    // A name being typed into the table is not thrown away by a redraw: it waits for the blur.
+    if (body.contains(document.activeElement) && document.activeElement instanceof HTMLInputElement) return;
     if (!this.changed('positions', `${lang}|${signature}`)) return;
-    $('#position-list').replaceChildren(
-      ...state.positions.map((position) => {
-        // The home position (`config.home_name`) is built in: it can be gone to, not stored over
-        // or deleted.
-        const builtIn = position.name === homeName;
-        return el('li', { class: builtIn ? 'builtin' : '' },
-          el('span', { text: position.name }),
-          el('button', { type: 'button', 'data-goto': position.name, text: t(lang, 'goto') }),
-          builtIn
-            ? el('small', { class: 'builtin-tag', text: t(lang, 'home_builtin') })
-            : el('button', { type: 'button', 'data-delete': position.name, text: t(lang, 'delete'), title: t(lang, 'delete') }),
-          el('small', { text: `(${position.joints_deg.map((v) => fmt(v, 1)).join(', ')})°` }));
-      }),
-    );
+    $('#positions-count').textContent = `(${tf('positions_count', { n: state.positions.length, max: this.config.max_positions })})`;
+    /** @type {(value: number) => HTMLElement} */
+    const cell = (value) => el('td', { class: 'n', text: fmt(value, 1) });
+    /** @type {(key: 'goto_position' | 'rename_position' | 'delete_position', label: string) => string} */
+    const named = (key, label) => tf(key, { p: label });
+    // The home position (`config.home_name`) is built in: it can be gone to, not stored over or
+    // deleted, and it has no number.
+    const home = el('tr', { class: 'builtin' },
+      el('td', { class: 'no', text: '—' }),
+      el('td', { class: 'name', text: homeName }),
+      el('td', { class: 'home-note', text: t(lang, 'home_row') }),
+      el('td', { class: 'actions' },
+        el('button', { type: 'button', 'data-goto': homeName, text: '→', title: named('goto_position', homeName), 'aria-label': named('goto_position', homeName) })));
+    /** @type {HTMLTableCellElement} */ (home.children[2]).colSpan = 5;
+    body.replaceChildren(home, ...state.positions.map((position) => {
+      const label = positionLabel(position);
+      // A named position keeps its name as the buttons' key (`data-goto="P1"`), else its number.
+      const key = position.name ?? String(position.number);
+      const p = position.pose;
+      return el('tr', { class: position.reach_over ? 'reach-over' : '', 'data-position': String(position.number) },
+        el('td', { class: 'no', text: String(position.number) }),
+        el('td', { class: 'name' },
+          position.name ?? '',
+          position.reach_over
+            ? el('span', { class: 'reach-over-mark', text: ' ⚠', title: t(lang, 'reach_over_title'), 'aria-label': t(lang, 'reach_over'), role: 'img' })
+            : null),
+        cell(p.x_mm), cell(p.y_mm), cell(p.z_mm), cell(p.p_deg), cell(p.r_deg),
+        el('td', { class: 'actions' },
+          el('button', { type: 'button', 'data-goto': key, text: '→', title: named('goto_position', label), 'aria-label': named('goto_position', label) }),
+          el('button', { type: 'button', 'data-rename': String(position.number), text: '✎', title: named('rename_position', label), 'aria-label': named('rename_position', label) }),
+          el('button', { type: 'button', 'data-delete': key, text: '✕', title: named('delete_position', label), 'aria-label': named('delete_position', label) })));
+    }));
+  }
+
+  /** @param {PageState} state */
+  gripper(state) {
+    const opening = state.gripper_opening;
+    const moving = state.gripper === 'open' ? opening < 1 : opening > 0;
+    if (!this.changed('gripper', `${lang}|${state.gripper}|${moving}`)) return;
+    const states = t(lang, 'gripper_states');
+    const word = moving ? (state.gripper === 'open' ? states.opening : states.closing) : states[state.gripper];
+    $('#gripper-state').textContent = word ?? state.gripper;
+    for (const button of $$('[data-gripper]')) button.setAttribute('aria-pressed', String(button.dataset.gripper === state.gripper));
+  }
+
+  /**
+   * The present pose in Movemaster coordinates (x, y, z = the TCP; p = θ2 + θ3 + θ4; r = θ5) and
+   * what an XYZ jog does to them in the case of the correction shown.
+   * @param {PageState} state
+   */
+  movemaster(state) {
+    const j = state.joints_deg;
+    const [x, y, z] = state.tcp_mm;
+    const pitch = j[1] + j[2] + j[3];
+    const roll = j[4];
+    const which = state.correction ? state.correction.case : 'none';
+    if (!this.changed('movemaster', `${lang}|${which}|${x},${y},${z},${pitch},${roll}`)) return;
+    /** @type {[string, number, string][]} */
+    const rows = [['x', x, ' mm'], ['y', y, ' mm'], ['z', z, ' mm'], ['p', pitch, '°'], ['r', roll, '°']];
+    /** @type {(part: [string, number, string][]) => HTMLElement} */
+    const line = (part) => el('tr', {}, ...part.flatMap(([name, value, unit]) => [
+      el('th', { text: name }), el('td', { text: `${fmt(value, 2)}${unit}` }),
+    ]));
+    $('#movemaster-table tbody').replaceChildren(line(rows.slice(0, 3)), line(rows.slice(3)));
+    const sentences = t(lang, 'movemaster_cases');
+    $('#movemaster-note').textContent = `${t(lang, 'movemaster_definition')} ${sentences[which] ?? sentences.none}`;
+  }
+
+  /** @param {PageState} state */
+  undoRedo(state) {
+    const running = state.program.status === 'running';
+    const dirty = this.editor.dirty();
+    if (!this.changed('undo-redo', `${state.undo_depth}|${state.redo_depth}|${running}|${dirty}`)) return;
+    $as('[data-action="undo"]', HTMLButtonElement).disabled = running || (state.undo_depth === 0 && !dirty);
+    $as('[data-action="redo"]', HTMLButtonElement).disabled = running || state.redo_depth === 0;
   }
 
   /** @param {PageState} state */
@@ -585,6 +703,540 @@ class Readouts {
     }
     const tool = $as('#tool-mm', HTMLInputElement);
     if (this.changed('tool', String(state.tool_mm)) && document.activeElement !== tool) tool.value = String(state.tool_mm);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The program panel: the core's program, an editor draft of it, and the run.
+//
+// The page edits a draft of the program (line numbers it assigns, a command per line). Every
+// line is checked as it is typed (`checkLine`); an edit is handed to the core (`setProgram`) as
+// soon as the draft has no line error, and the core refuses a program whose structure is wrong
+// (an RC without NX, a GT to a missing line …) without changing anything. Until the draft is
+// right it is shown with its errors and is "not taken": the core keeps (and runs) the last
+// correct program. A draft line left empty is pending and not sent. When the core's program
+// changes by itself (undo, redo, a file), the draft follows it.
+
+/** @typedef {{ number: number, command: string, text?: string }} DraftLine  `text`: as the core has it, while unedited */
+
+/** The step between line numbers of a new or renumbered line. */
+const LINE_STEP = 10;
+/** The highest program line number (the core's MAX_LINE). */
+const MAX_LINE_NUMBER = 9999;
+
+/**
+ * The command of a line as written (`"20 MO 1"` → `"MO 1"`).
+ * @param {string} text
+ */
+function commandOf(text) {
+  return text.trim().replace(/^\d+\s*/, '');
+}
+
+/**
+ * The line as the core reads it: its number, a space, its command.
+ * @param {DraftLine} row
+ */
+function lineText(row) {
+  return row.text ?? `${row.number} ${row.command.trim()}`;
+}
+
+/**
+ * Renumbers `rows` in tens (10, 20, …) in their present order; every `GT n` whose target is one of
+ * the rows' old numbers jumps to that row's new number, so a jump still goes to the same line.
+ * @param {readonly DraftLine[]} rows
+ * @returns {DraftLine[]}
+ */
+function renumber(rows) {
+  const step = rows.length * LINE_STEP <= MAX_LINE_NUMBER ? LINE_STEP : 1;
+  /** @type {Map<number, number>} */
+  const renamed = new Map(rows.map((row, i) => [row.number, (i + 1) * step]));
+  return rows.map((row, i) => {
+    const jump = /^(\s*GT\s+)(\d+)(\s*)$/i.exec(row.command);
+    const target = jump ? renamed.get(Number(jump[2])) : undefined;
+    const command = jump && target !== undefined ? `${jump[1]}${target}${jump[3]}` : row.command;
+    return { number: (i + 1) * step, command };
+  });
+}
+
+/**
+ * The column a line error names (`… column 7: …` / `… Spalte 7: …`), 1-based.
+ * @param {string} message
+ * @returns {number | null}
+ */
+function errorColumn(message) {
+  const found = /(?:column|Spalte) (\d+)/.exec(message);
+  return found ? Number(found[1]) : null;
+}
+
+/**
+ * The errors of a refused `setProgram` by line number: its text lists them as
+ * `line 30, column 4: …; line 40, column 1: …` (`Zeile …, Spalte …` in German).
+ * @param {string} refusal
+ * @returns {Map<number, string>}
+ */
+function programErrors(refusal) {
+  /** @type {Map<number, string>} */
+  const errors = new Map();
+  const place = /(?:line|Zeile) (\d+), (?:column|Spalte) \d+: /g;
+  const found = [...refusal.matchAll(place)];
+  found.forEach((match, i) => {
+    const start = match.index ?? 0;
+    const end = i + 1 < found.length ? (found[i + 1].index ?? refusal.length) : refusal.length;
+    const text = refusal.slice(start, end).replace(/[;\s]+$/, '');
+    const line = Number(match[1]);
+    if (!errors.has(line)) errors.set(line, text);
+  });
+  return errors;
+}
+
+/**
+ * The line with the character at `column` (1-based) marked, as the error shows it.
+ * @param {string} text
+ * @param {number | null} column
+ */
+function markedLine(text, column) {
+  const chars = [...text];
+  if (column === null || column < 1) return el('code', { text });
+  const at = Math.min(column - 1, chars.length);
+  return el('code', {},
+    chars.slice(0, at).join(''),
+    el('mark', { text: chars[at] ?? ' ' }),
+    chars.slice(at + 1).join(''));
+}
+
+class ProgramEditor {
+  /** @param {TeachboxHandle} handle */
+  constructor(handle) {
+    this.handle = handle;
+    /** @type {DraftLine[]} */
+    this.draft = [];
+    /** The core's line texts (JSON) the draft was last taken from or handed to. */
+    this.coreTexts = '';
+    /** @type {number | null} index of the selected draft line */
+    this.selected = null;
+    /** @type {Map<number, string>} structure errors of the last refused draft, by line number */
+    this.structureErrors = new Map();
+    /** @type {string | null} the core's refusal of the draft */
+    this.refusal = null;
+    this.list = $('#program-lines');
+    /** Rows to rebuild at the next frame (edits, the language, the core's program). */
+    this.stale = true;
+    /** @type {number | null} the draft line to focus after the next rebuild */
+    this.focusIndex = null;
+    this.decorSignature = '';
+    this.editable = true;
+    this.lang = lang;
+    this.wire();
+  }
+
+  /** Whether the draft differs from the core's program (edits not taken). */
+  dirty() {
+    return JSON.stringify(this.sendable().map(lineText)) !== this.coreTexts;
+  }
+
+  /** The draft lines with a command (an empty line is pending). */
+  sendable() {
+    return this.draft.filter((row) => row.command.trim() !== '');
+  }
+
+  /**
+   * The error of one draft line: as typed (`checkLine`), else from the core's refusal.
+   * @param {DraftLine} row
+   * @returns {string | null}
+   */
+  lineError(row) {
+    if (row.command.trim() === '') return null;
+    return this.handle.checkLine(lineText(row)) ?? this.structureErrors.get(row.number) ?? null;
+  }
+
+  /**
+   * Replaces the draft and hands it to the core when every line reads; `true` when it was taken.
+   * @param {DraftLine[]} draft
+   * @param {{ focus?: number | null }} [options] a draft line to focus afterwards
+   */
+  edit(draft, { focus = null } = {}) {
+    this.draft = draft;
+    this.structureErrors = new Map();
+    this.refusal = null;
+    this.focusIndex = focus;
+    this.stale = true;
+    const rows = this.sendable();
+    if (rows.some((row) => this.handle.checkLine(lineText(row)) !== null)) return false;
+    const texts = rows.map(lineText);
+    if (JSON.stringify(texts) === this.coreTexts) return true;
+    const refused = this.handle.setProgram(texts);
+    if (refused !== null) {
+      this.refusal = refused;
+      this.structureErrors = programErrors(refused);
+      return false;
+    }
+    // Taken: the draft is the core's program now (its lines as the core keeps them).
+    const lines = this.handle.state().program.lines;
+    this.coreTexts = JSON.stringify(lines.map((line) => line.text));
+    let k = 0;
+    for (const row of this.draft) {
+      if (row.command.trim() === '') continue;
+      const line = lines[k];
+      k += 1;
+      if (line && line.line === row.number) row.text = line.text;
+    }
+    return true;
+  }
+
+  /** Forgets the edits not taken: the draft is the core's program again. */
+  discard() {
+    this.coreTexts = '';
+    this.stale = true;
+  }
+
+  /** The index a new line goes after: the selected line, else the last. */
+  insertAfter() {
+    return this.selected !== null && this.selected < this.draft.length ? this.selected : this.draft.length - 1;
+  }
+
+  /**
+   * A copy of the draft with a new line after index `after` (−1: first): its number is the one
+   * before + 10, or halfway to the next line, or every line is renumbered to make room.
+   * @param {number} after
+   * @param {string} command
+   * @returns {{ draft: DraftLine[], index: number }}
+   */
+  withLine(after, command) {
+    let rows = this.draft.map((row) => ({ ...row }));
+    /** @type {(rows: DraftLine[]) => number | null} */
+    const numberFor = (list) => {
+      const before = after >= 0 ? list[after].number : 0;
+      const next = list[after + 1]?.number ?? MAX_LINE_NUMBER + 1;
+      if (before + LINE_STEP < next) return before + LINE_STEP;
+      if (next - before >= 2) return Math.floor((before + next) / 2);
+      return null;
+    };
+    let number = numberFor(rows);
+    if (number === null) {
+      rows = renumber(rows);
+      number = numberFor(rows) ?? (after >= 0 ? rows[after].number + 1 : 1);
+    }
+    rows.splice(after + 1, 0, { number, command });
+    return { draft: rows, index: after + 1 };
+  }
+
+  insert() {
+    const { draft, index } = this.withLine(this.insertAfter(), '');
+    this.selected = index;
+    this.edit(draft, { focus: index });
+  }
+
+  /** @param {-1 | 1} by */
+  move(by) {
+    const from = this.selected;
+    if (from === null || from + by < 0 || from + by >= this.draft.length) return;
+    const rows = this.draft.map((row) => ({ ...row }));
+    [rows[from], rows[from + by]] = [rows[from + by], rows[from]];
+    this.selected = from + by;
+    this.edit(renumber(rows), { focus: from + by });
+  }
+
+  remove() {
+    const at = this.selected;
+    if (at === null || at >= this.draft.length) return;
+    const rows = this.draft.filter((_, i) => i !== at);
+    this.selected = rows.length === 0 ? null : Math.min(at, rows.length - 1);
+    this.edit(rows);
+  }
+
+  /**
+   * Teach: stores the present pose as the lowest free position number n (`HE n`), then adds
+   * `MO n` after the selected line (else at the end).
+   */
+  teach() {
+    const taken = new Set(this.handle.state().positions.map((p) => p.number));
+    let number = 1;
+    while (taken.has(number)) number += 1;
+    if (this.handle.storeAt(number, null) !== null) return;
+    const { draft, index } = this.withLine(this.insertAfter(), `MO ${number}`);
+    this.selected = index;
+    this.edit(draft);
+  }
+
+  /**
+   * A line's command was typed and committed (change, Enter).
+   * @param {number} index
+   * @param {string} command
+   */
+  commit(index, command) {
+    const row = this.draft[index];
+    if (!row || row.command === command) return;
+    const rows = this.draft.map((r, i) => (i === index ? { number: r.number, command } : { ...r }));
+    this.edit(rows);
+  }
+
+  wire() {
+    this.list.addEventListener('focusin', (event) => {
+      const index = this.rowIndex(event.target);
+      if (index !== null) this.select(index);
+    });
+    this.list.addEventListener('click', (event) => {
+      const index = this.rowIndex(event.target);
+      if (index !== null) this.select(index);
+    });
+    this.list.addEventListener('input', (event) => {
+      const input = event.target;
+      const index = this.rowIndex(input);
+      if (!(input instanceof HTMLInputElement) || index === null) return;
+      const row = this.draft[index];
+      // Check as you type: the error at the line, with its column; nothing is taken yet.
+      this.showError(index, input.value.trim() === '' ? null : this.handle.checkLine(`${row.number} ${input.value.trim()}`),
+        `${row.number} ${input.value.trim()}`);
+    });
+    this.list.addEventListener('change', (event) => {
+      const input = event.target;
+      const index = this.rowIndex(input);
+      if (input instanceof HTMLInputElement && index !== null) this.commit(index, input.value.trim());
+    });
+    this.list.addEventListener('keydown', (event) => {
+      const input = event.target;
+      const index = this.rowIndex(input);
+      if (!(input instanceof HTMLInputElement) || index === null) return;
+      if (event.key === 'Enter') {
+        event.preventDefault();
+        this.commit(index, input.value.trim());
+      } else if ((event.key === 'ArrowUp' || event.key === 'ArrowDown') && !event.altKey) {
+        const next = index + (event.key === 'ArrowUp' ? -1 : 1);
+        const target = this.list.querySelector(`[data-index="${next}"] input`);
+        if (target instanceof HTMLInputElement) {
+          event.preventDefault();
+          target.focus();
+        }
+      }
+    });
+    for (const button of $$('[data-edit]')) {
+      button.addEventListener('click', () => {
+        switch (button.dataset.edit) {
+          case 'insert': this.insert(); break;
+          case 'up': this.move(-1); break;
+          case 'down': this.move(1); break;
+          case 'delete': this.remove(); break;
+          case 'teach': this.teach(); break;
+          case 'discard': this.discard(); break;
+          default: break;
+        }
+      });
+    }
+    /** @type {Record<string, () => unknown>} */
+    const run = {
+      run: () => this.handle.run(),
+      step: () => this.handle.stepLine(),
+      pause: () => this.handle.pause(),
+      resume: () => this.handle.resume(),
+      stop: () => this.handle.stopProgram(),
+    };
+    for (const button of $$('[data-program]')) {
+      button.addEventListener('click', () => run[button.dataset.program ?? '']?.());
+    }
+  }
+
+  /**
+   * The draft index of the row holding `target`.
+   * @param {EventTarget | null} target
+   * @returns {number | null}
+   */
+  rowIndex(target) {
+    if (!(target instanceof Element)) return null;
+    const row = target.closest('[data-index]');
+    return row ? Number(row.getAttribute('data-index')) : null;
+  }
+
+  /** @param {number} index */
+  select(index) {
+    if (this.selected === index) return;
+    this.selected = index;
+    for (const row of this.list.children) row.classList.toggle('selected', row.getAttribute('data-index') === String(index));
+    this.editButtons();
+  }
+
+  /**
+   * @param {number} index
+   * @param {string | null} error
+   * @param {string} text the line as checked
+   */
+  showError(index, error, text) {
+    const row = this.list.querySelector(`[data-index="${index}"]`);
+    const box = row?.querySelector('.pline-error');
+    if (!row || !(box instanceof HTMLElement)) return;
+    row.classList.toggle('has-error', error !== null);
+    const input = row.querySelector('input');
+    input?.setAttribute('aria-invalid', String(error !== null));
+    box.hidden = error === null;
+    box.replaceChildren(...(error === null ? [] : [markedLine(text, errorColumn(error)), ' ', el('span', { text: error })]));
+  }
+
+  /** Rebuilds the rows from the draft, keeping the focus and the caret of a line being typed. */
+  rebuild() {
+    const active = document.activeElement;
+    const focused = active instanceof HTMLInputElement && this.list.contains(active) ? this.rowIndex(active) : null;
+    const caret = active instanceof HTMLInputElement ? [active.selectionStart, active.selectionEnd] : [null, null];
+    const typed = focused !== null && active instanceof HTMLInputElement ? active.value : null;
+    this.list.replaceChildren(...this.draft.map((row, i) => {
+      const input = el('input', {
+        type: 'text', class: 'pline-cmd', spellcheck: 'false', autocomplete: 'off',
+        'aria-label': tf('line_label', { n: row.number }), placeholder: t(lang, 'line_placeholder'),
+      });
+      input.value = row.command;
+      input.readOnly = !this.editable;
+      return el('li', { class: `pline${this.selected === i ? ' selected' : ''}`, 'data-index': String(i), 'data-line': String(row.number) },
+        el('span', { class: 'pline-marker', 'aria-hidden': 'true' }),
+        el('span', { class: 'pline-no', text: String(row.number) }),
+        input,
+        el('span', { class: 'pline-badge' }),
+        el('div', { class: 'pline-error' }),
+        el('div', { class: 'pline-runtime' }));
+    }));
+    this.draft.forEach((row, i) => this.showError(i, this.lineError(row), lineText(row)));
+    const target = this.focusIndex ?? focused;
+    this.focusIndex = null;
+    if (target !== null) {
+      const input = this.list.querySelector(`[data-index="${target}"] input`);
+      if (input instanceof HTMLInputElement) {
+        input.focus();
+        if (typed !== null && target === focused && this.draft[target]?.command !== typed) {
+          // typed but not committed yet (a redraw while typing): keep what was typed
+          input.value = typed;
+        }
+        if (target === focused && caret[0] !== null) input.setSelectionRange(caret[0], caret[1]);
+      }
+    }
+    $('#program-empty').hidden = this.draft.length > 0;
+    const dirty = this.dirty();
+    $('#program-draft').hidden = !dirty;
+    $('#program-draft-text').textContent = this.refusal ? tf('draft_refused', { error: this.refusal }) : t(lang, 'draft_errors');
+    this.decorSignature = '';
+    this.editButtons();
+  }
+
+  editButtons() {
+    const none = this.selected === null || this.selected >= this.draft.length;
+    /** @type {(name: string, disabled: boolean) => void} */
+    const set = (name, disabled) => {
+      const button = document.querySelector(`[data-edit="${name}"]`);
+      if (button instanceof HTMLButtonElement) button.disabled = disabled;
+    };
+    set('insert', !this.editable);
+    set('teach', !this.editable);
+    set('up', !this.editable || none || this.selected === 0);
+    set('down', !this.editable || none || this.selected === this.draft.length - 1);
+    set('delete', !this.editable || none);
+  }
+
+  /** @param {PageState} state */
+  update(state) {
+    const program = state.program;
+    const texts = JSON.stringify(program.lines.map((line) => line.text));
+    if (texts !== this.coreTexts) {
+      // The core's program changed by itself (undo, redo, a file, the first frame): take it.
+      this.coreTexts = texts;
+      this.draft = program.lines.map((line) => ({ number: line.line, command: commandOf(line.text), text: line.text }));
+      this.structureErrors = new Map();
+      this.refusal = null;
+      if (this.selected !== null && this.selected >= this.draft.length) this.selected = this.draft.length ? this.draft.length - 1 : null;
+      this.stale = true;
+    }
+    const editable = program.status !== 'running';
+    if (editable !== this.editable || this.lang !== lang) {
+      this.editable = editable;
+      this.lang = lang;
+      this.stale = true;
+    }
+    if (this.stale) {
+      this.stale = false;
+      this.rebuild();
+    }
+    this.decorate(state);
+  }
+
+  /**
+   * The run on the rows: the current line, the error line, loop counters, the TI timer; the run
+   * buttons per status; the WH output.
+   * @param {PageState} state
+   */
+  decorate(state) {
+    const program = state.program;
+    const dirty = this.dirty();
+    const signature = JSON.stringify([lang, dirty, program.status, program.current_line, program.error_line, program.error,
+      program.loops, program.timer_secs === null ? null : Math.ceil(program.timer_secs * 10), program.executed, program.output.length,
+      program.lines.length, state.moving]);
+    if (signature === this.decorSignature) return;
+    this.decorSignature = signature;
+    const status = program.status;
+    const active = status === 'running' || status === 'paused';
+    const states = t(lang, 'program_states');
+    const chip = $('#program-status');
+    chip.textContent = states[status] ?? status;
+    chip.dataset.status = status;
+    /** @type {Map<number, number>} */
+    const loops = new Map(program.loops.map((loop) => [loop.line, loop.remaining]));
+    for (const row of this.list.children) {
+      const line = Number(row.getAttribute('data-line'));
+      const current = program.current_line === line;
+      row.classList.toggle('current', current && active);
+      row.classList.toggle('last', current && !active && status !== 'idle');
+      const failed = status === 'failed' && program.error_line === line;
+      row.classList.toggle('failed', failed);
+      const marker = row.querySelector('.pline-marker');
+      if (marker) marker.textContent = failed ? '✗' : current && active ? '▶' : '';
+      const badge = row.querySelector('.pline-badge');
+      if (badge instanceof HTMLElement) {
+        const parts = [];
+        const remaining = loops.get(line);
+        if (remaining !== undefined) parts.push(tf('loop_remaining', { n: remaining }));
+        if (current && active && program.timer_secs !== null) parts.push(tf('timer_left', { s: fmt(program.timer_secs, 1) }));
+        badge.textContent = parts.join(' · ');
+        badge.title = remaining !== undefined ? tf('loop_remaining_title', { n: remaining }) : '';
+      }
+      const runtime = row.querySelector('.pline-runtime');
+      if (runtime instanceof HTMLElement) {
+        runtime.hidden = !failed;
+        runtime.textContent = failed ? program.error ?? '' : '';
+      }
+    }
+    // The line running now, kept in view inside the list (not the whole page).
+    const current = this.list.querySelector('.pline.current');
+    if (current instanceof HTMLElement) {
+      const top = current.offsetTop;
+      if (top < this.list.scrollTop || top + current.offsetHeight > this.list.scrollTop + this.list.clientHeight) {
+        this.list.scrollTop = Math.max(0, top - this.list.clientHeight / 3);
+      }
+    }
+    const info = [];
+    if (program.current_line !== null && status !== 'idle') info.push(tf('current_line', { n: program.current_line }));
+    for (const loop of program.loops) info.push(`RC ${loop.line}: ${tf('loop_remaining', { n: loop.remaining })}`);
+    if (program.timer_secs !== null && active) info.push(tf('timer_left', { s: fmt(program.timer_secs, 1) }));
+    if (status !== 'idle') info.push(tf('executed', { n: program.executed }));
+    const infoBox = $('#program-info');
+    infoBox.replaceChildren(
+      ...(info.length ? [el('span', { text: info.join(' · ') })] : []),
+      ...(status === 'failed' && program.error
+        ? [el('div', { class: 'program-error', text: `${program.error_line !== null ? `${tf('error_at', { n: program.error_line })}: ` : ''}${program.error}` })]
+        : []));
+    /** @type {(name: string, enabled: boolean, title?: string) => void} */
+    const enable = (name, enabled, title) => {
+      const button = document.querySelector(`[data-program="${name}"]`);
+      if (!(button instanceof HTMLButtonElement)) return;
+      button.disabled = !enabled;
+      if (title !== undefined) button.title = title;
+    };
+    const hasLines = program.lines.length > 0;
+    const startable = hasLines && !dirty && status !== 'running';
+    const blocked = dirty ? t(lang, 'run_blocked_draft') : undefined;
+    enable('run', startable && status !== 'paused', blocked ?? t(lang, 'run_title'));
+    enable('step', startable, blocked ?? t(lang, 'step_title'));
+    enable('pause', status === 'running');
+    enable('resume', status === 'paused');
+    enable('stop', active);
+    const output = program.output;
+    $('#program-output-box').hidden = output.length === 0;
+    $('#program-output').replaceChildren(...output.map((where) => el('li', {},
+      el('span', { class: 'pline-no', text: String(where.line) }),
+      ` x ${fmt(where.pose.x_mm, 1)}  y ${fmt(where.pose.y_mm, 1)}  z ${fmt(where.pose.z_mm, 1)}  p ${fmt(where.pose.p_deg, 1)}  r ${fmt(where.pose.r_deg, 1)}`)));
   }
 }
 
@@ -627,6 +1279,9 @@ function applyConfig(config) {
   slider.max = String(config.override_percent.max);
 
   $as('#position-name', HTMLInputElement).maxLength = config.name_max_chars;
+  const number = $as('#position-number', HTMLInputElement);
+  number.min = '1';
+  number.max = String(config.max_positions);
 
   // The step buttons (mm in XYZ mode, degrees in joint mode); `data-step` is the number as JS
   // writes it ("0.1", "10"), which the tests select by.
@@ -642,8 +1297,13 @@ function applyConfig(config) {
       console.error(`rm501: the page's ${what} differ from the core's config(): missing ${JSON.stringify(missing)}, unknown ${JSON.stringify(unknown)}`);
     }
   };
-  same('jog keys', $$('[data-jog]').map((b) => b.dataset.jog), config.jog_keys);
-  same('modes', $$('[data-mode]').map((b) => b.dataset.mode), config.modes);
+  // The TOOL mode button is shown when the core has the mode. The Movemaster pose keys (P, R,
+  // TOOL: `jog("p+")` …) are always offered; a config() that does not list them yet is no mismatch.
+  for (const button of $$('[data-mode]')) button.hidden = !config.modes.some((mode) => mode === button.dataset.mode);
+  const poseKeys = $$('[data-pose-row] [data-jog]').map((b) => b.dataset.jog);
+  const listed = (/** @type {string | undefined} */ key) => !poseKeys.includes(key) || config.jog_keys.some((k) => k === key);
+  same('jog keys', $$('[data-jog]').map((b) => b.dataset.jog).filter(listed), config.jog_keys);
+  same('modes', $$('[data-mode]').filter((b) => !b.hidden).map((b) => b.dataset.mode), config.modes);
   same('views', $$('[data-view]').map((b) => b.dataset.view), config.views);
   same('languages', $$('[data-lang-set]').map((b) => b.dataset.langSet), config.languages);
   same('texts', LANGS, config.languages);
@@ -712,8 +1372,9 @@ class JogPress {
  * @param {PageConfig} config
  * @param {Readouts} readouts
  * @param {JogPress} jogPress
+ * @param {{ undo: () => unknown, redo: () => unknown }} undoRedo
  */
-function wirePendant(handle, config, readouts, jogPress) {
+function wirePendant(handle, config, readouts, jogPress, undoRedo) {
   for (const button of $$('[data-jog]')) {
     const name = button.dataset.jog ?? '';
     const source = `button:${name}`;
@@ -779,15 +1440,44 @@ function wirePendant(handle, config, readouts, jogPress) {
   $('#store-form').addEventListener('submit', (event) => {
     event.preventDefault();
     const name = $as('#position-name', HTMLInputElement);
-    if (handle.store(name.value) === null) name.value = '';
+    const number = $as('#position-number', HTMLInputElement);
+    const text = name.value.trim();
+    let refused;
+    if (number.value !== '') {
+      // "as number n": `storeAt` (the name, if any, goes with it; else an old name stays).
+      refused = handle.storeAt(number.valueAsNumber, text === '' ? null : text);
+    } else if (text === '') {
+      // Neither: the lowest free number, without a name.
+      const taken = new Set(handle.state().positions.map((p) => p.number));
+      let free = 1;
+      while (taken.has(free)) free += 1;
+      refused = handle.storeAt(free, null);
+    } else {
+      // A new name takes the lowest free number; digits only ("12") mean number 12.
+      refused = handle.store(text);
+    }
+    if (refused === null) {
+      name.value = '';
+      number.value = '';
+    }
   });
-  $('#position-list').addEventListener('click', (event) => {
+  const positionList = $('#position-list');
+  positionList.addEventListener('click', (event) => {
     if (!(event.target instanceof Element)) return;
     const goto = event.target.closest('[data-goto]')?.getAttribute('data-goto');
     const remove = event.target.closest('[data-delete]')?.getAttribute('data-delete');
+    const rename = event.target.closest('[data-rename]')?.getAttribute('data-rename');
     if (goto != null) handle.goTo(goto);
     if (remove != null) handle.delete(remove);
+    if (rename != null) startRename(handle, Number(rename), readouts);
   });
+
+  for (const button of $$('[data-gripper]')) {
+    const state = button.dataset.gripper;
+    if (state === 'open' || state === 'closed') button.addEventListener('click', () => handle.gripper(state));
+  }
+  $('[data-action="undo"]').addEventListener('click', () => undoRedo.undo());
+  $('[data-action="redo"]').addEventListener('click', () => undoRedo.redo());
   $('#tool-form').addEventListener('submit', (event) => {
     event.preventDefault();
     const tool = $as('#tool-mm', HTMLInputElement);
@@ -814,6 +1504,43 @@ function wirePendant(handle, config, readouts, jogPress) {
   $('#plot-mode').addEventListener('change', () => readouts.invalidate());
 }
 
+/**
+ * Turns the name cell of position `number` into an input: Enter or leaving it renames
+ * (`renamePosition`; empty removes the name; the same name again changes nothing). Escape stays
+ * the emergency stop everywhere on the page, so it does not cancel here.
+ * @param {TeachboxHandle} handle
+ * @param {number} number
+ * @param {Readouts} readouts
+ */
+function startRename(handle, number, readouts) {
+  const row = document.querySelector(`#position-list [data-position="${number}"]`);
+  const cell = row?.querySelector('.name');
+  if (!(cell instanceof HTMLElement)) return;
+  const position = handle.state().positions.find((p) => p.number === number);
+  const input = el('input', { type: 'text', class: 'rename-input', 'aria-label': tf('rename_input', { p: number }) });
+  input.value = position?.name ?? '';
+  input.maxLength = readouts.config.name_max_chars;
+  let done = false;
+  const finish = () => {
+    if (done) return;
+    done = true;
+    const name = input.value.trim();
+    if (name !== (position?.name ?? '')) handle.renamePosition(number, name === '' ? null : name);
+    input.blur();
+    readouts.invalidate();
+  };
+  input.addEventListener('keydown', (event) => {
+    if (event.key === 'Enter') {
+      event.preventDefault();
+      finish();
+    }
+  });
+  input.addEventListener('blur', finish);
+  cell.replaceChildren(input);
+  input.focus();
+  input.select();
+}
+
 /** @type {Record<string, string | undefined>} */
 const LETTER_JOGS = { q: 'x+', a: 'x-', w: 'y+', s: 'y-', e: 'z+', d: 'z-' };
 
@@ -825,9 +1552,20 @@ function isTyping(target) {
 /**
  * @param {TeachboxHandle} handle
  * @param {JogPress} jogPress
+ * @param {{ undo: () => unknown, redo: () => unknown }} undoRedo
  */
-function wireKeyboard(handle, jogPress) {
+function wireKeyboard(handle, jogPress, undoRedo) {
   document.addEventListener('keydown', (event) => {
+    // Ctrl+Z / Ctrl+Shift+Z (and Ctrl+Y): the document's undo and redo; in a text field the
+    // field's own undo.
+    const key = event.key.toLowerCase();
+    if ((event.ctrlKey || event.metaKey) && !event.altKey && (key === 'z' || key === 'y')) {
+      if (isTyping(event.target) || event.repeat) return;
+      event.preventDefault();
+      if (key === 'y' || event.shiftKey) undoRedo.redo();
+      else undoRedo.undo();
+      return;
+    }
     if (event.ctrlKey || event.metaKey || event.altKey) return;
     if (event.key === 'Escape') {
       handle.stop();
@@ -849,7 +1587,6 @@ function wireKeyboard(handle, jogPress) {
       return;
     }
     if (event.repeat) return;
-    const key = event.key.toLowerCase();
     if (key === 'h') handle.home();
     if (key === 'm') handle.setMode(handle.state().mode === 'xyz' ? 'joint' : 'xyz');
   });
@@ -962,23 +1699,19 @@ function showFatal(error) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Stored positions survive a reload: they are kept in localStorage and restored through
-// `definePosition` (checked by the core like any target; `config.home_name` is built in).
+// The document survives a reload: the whole document (tool length, positions, program) is kept in
+// localStorage as `documentJson()` under DOCUMENT_KEY and restored with `loadDocument`. Positions
+// saved by the older page (POSITIONS_KEY: `[{name, joints_deg}]`, no numbers) are taken over once,
+// through `definePosition` (numbers assigned by the core), when DOCUMENT_KEY does not exist yet;
+// that key is left in place and not read again. Nothing saved is ever dropped: what the core
+// refuses is kept aside under a second key.
 
+const DOCUMENT_KEY = 'rm501.document.v1';
+/** A saved document the core refused to load (a newer format, …), kept, never overwritten unseen. */
+const DOCUMENT_UNRESTORED_KEY = `${DOCUMENT_KEY}.unrestored`;
 const POSITIONS_KEY = 'rm501.positions.v1';
 /** Saved positions the core refused to restore (out of range, bad name, …), kept, never dropped. */
 const UNRESTORED_KEY = `${POSITIONS_KEY}.unrestored`;
-/**
- * @param {readonly PositionReport[]} positions
- * @param {string} homeName the built-in home position (`config.home_name`), not saved
- */
-function savePositions(positions, homeName) {
-  try {
-    localStorage.setItem(POSITIONS_KEY, JSON.stringify(positions.filter((p) => p.name !== homeName)));
-  } catch {
-    // Storage full or disabled (private mode): the positions stay in memory for this visit.
-  }
-}
 
 /**
  * A free name for a saved "home" that differs from the built-in one: "home (saved)", "home (saved 2)", …
@@ -1005,18 +1738,14 @@ function keepUnrestored(entries) {
 }
 
 /**
- * Restores saved positions; unreadable data is kept aside under a second key, never dropped.
+ * Restores the older page's saved positions (`[{name, joints_deg}]`); unreadable data is kept
+ * aside under a second key, never dropped.
  * @param {TeachboxHandle} handle
  * @param {string} homeName the built-in home position (`config.home_name`)
+ * @param {string} raw the saved text
+ * @returns {{ restored: number, refused: number }}
  */
-function restorePositions(handle, homeName) {
-  let raw = null;
-  try {
-    raw = localStorage.getItem(POSITIONS_KEY);
-  } catch {
-    return;
-  }
-  if (raw === null) return;
+function restorePositions(handle, homeName, raw) {
   /** @type {unknown} */
   let saved = null;
   try {
@@ -1027,10 +1756,11 @@ function restorePositions(handle, homeName) {
   if (!Array.isArray(saved)) {
     try { localStorage.setItem(`${POSITIONS_KEY}.unreadable`, raw); } catch { /* nothing more to do */ }
     console.warn(`rm501: stored positions in localStorage["${POSITIONS_KEY}"] are not a JSON array; kept as "${POSITIONS_KEY}.unreadable"`);
-    return;
+    return { restored: 0, refused: 1 };
   }
   /** @type {unknown[]} */
   const unrestored = [];
+  let restored = 0;
   for (const p of /** @type {unknown[]} */ (saved)) {
     // Whatever was saved goes to the core as it is: the core checks the angles (five numbers).
     const entry = typeof p === 'object' && p !== null ? /** @type {{ name?: unknown, joints_deg?: unknown }} */ (p) : null;
@@ -1047,10 +1777,194 @@ function restorePositions(handle, homeName) {
     if (refused !== null) {
       unrestored.push(p);
       console.warn(`rm501: saved position ${JSON.stringify(p)} not restored (kept in localStorage["${UNRESTORED_KEY}"]): ${refused}`);
+    } else if (name?.trim() !== homeName) {
+      restored += 1;
     }
   }
   keepUnrestored(unrestored);
-  handle.clearMessage();
+  return { restored, refused: unrestored.length };
+}
+
+/**
+ * A page-side note (files, storage) in the teach-in card: `kind` "ok" fades, "error" stays until
+ * the next note.
+ * @param {string} text
+ * @param {'ok' | 'error' | 'warn'} kind
+ */
+function pageNote(text, kind) {
+  const note = $('#file-note');
+  note.hidden = false;
+  note.textContent = text;
+  note.dataset.kind = kind;
+  clearTimeout(Number(note.dataset.timer ?? 0));
+  if (kind === 'ok') {
+    note.dataset.timer = String(setTimeout(() => {
+      if (note.textContent === text) note.hidden = true;
+    }, 8000));
+  }
+}
+
+class DocumentStore {
+  /**
+   * @param {TeachboxHandle} handle
+   * @param {string} homeName
+   */
+  constructor(handle, homeName) {
+    this.handle = handle;
+    this.homeName = homeName;
+    /** @type {string | null} the document's signature when it was last saved */
+    this.saved = null;
+    /** Saving failed (full, blocked): said once, tried again on the next change. */
+    this.failing = false;
+    /** A saved document could not be loaded nor kept aside: never overwrite it. */
+    this.readOnly = false;
+  }
+
+  /** Restores the saved document, or takes over the older page's positions once. */
+  restore() {
+    let raw = null;
+    let old = null;
+    try {
+      raw = localStorage.getItem(DOCUMENT_KEY);
+      if (raw === null) old = localStorage.getItem(POSITIONS_KEY);
+    } catch (error) {
+      // Storage blocked (private mode, a policy): the page works, nothing survives a reload.
+      pageNote(tf('storage_failed', { error: errorText(error) }), 'warn');
+      return;
+    }
+    if (raw !== null) {
+      const refused = this.handle.loadDocument(raw);
+      if (refused !== null) {
+        try {
+          localStorage.setItem(DOCUMENT_UNRESTORED_KEY, raw);
+        } catch {
+          this.readOnly = true;
+        }
+        console.warn(`rm501: the saved document in localStorage["${DOCUMENT_KEY}"] was not loaded (kept as "${DOCUMENT_UNRESTORED_KEY}"): ${refused}`);
+        pageNote(tf('storage_restore_failed', { key: DOCUMENT_UNRESTORED_KEY, error: refused }), 'error');
+      }
+      this.handle.clearMessage();
+      return;
+    }
+    if (old === null) return;
+    const { restored, refused } = restorePositions(this.handle, this.homeName, old);
+    this.handle.clearMessage();
+    if (refused > 0) pageNote(tf('storage_migrated_some', { n: restored, m: refused, key: UNRESTORED_KEY }), 'warn');
+    else if (restored > 0) pageNote(tf('storage_migrated', { n: restored }), 'ok');
+  }
+
+  /**
+   * Saves the document when it changed (or always, `force`).
+   * @param {PageState} state
+   * @param {boolean} [force]
+   */
+  save(state, force = false) {
+    if (this.readOnly) return;
+    const signature = JSON.stringify([state.tool_mm, state.positions, state.program.lines]);
+    if (!force && signature === this.saved) return;
+    this.saved = signature;
+    try {
+      localStorage.setItem(DOCUMENT_KEY, this.handle.documentJson());
+      if (this.failing) {
+        this.failing = false;
+        $('#file-note').hidden = true;
+      }
+    } catch (error) {
+      if (!this.failing) {
+        this.failing = true;
+        console.warn(`rm501: could not save the document in localStorage: ${errorText(error)}`);
+        pageNote(tf('storage_failed', { error: errorText(error) }), 'error');
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files: open (picker or drop), save the document, export the listing.
+
+/**
+ * Offers `text` as a download named `name`.
+ * @param {string} name
+ * @param {string} text
+ * @param {string} type
+ */
+function download(name, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const link = document.createElement('a');
+  link.href = url;
+  link.download = name;
+  link.hidden = true;
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+/**
+ * @param {TeachboxHandle} handle
+ */
+function wireFiles(handle) {
+  const input = $as('#file-input', HTMLInputElement);
+  /** @param {File} file */
+  const open = async (file) => {
+    let text;
+    try {
+      text = await file.text();
+    } catch (error) {
+      pageNote(tf('file_unreadable', { name: file.name, error: errorText(error) }), 'error');
+      return;
+    }
+    // The core reads JSON or a Movemaster listing; a bad file changes nothing and says why.
+    const refused = handle.loadDocument(text);
+    if (refused === null) pageNote(tf('file_opened', { name: file.name }), 'ok');
+    else pageNote(tf('file_not_opened', { name: file.name, error: refused }), 'error');
+  };
+  $('[data-action="open-file"]').addEventListener('click', () => input.click());
+  input.addEventListener('change', () => {
+    const file = input.files?.[0];
+    if (file) open(file).finally(() => { input.value = ''; });
+  });
+  $('[data-action="save-file"]').addEventListener('click', () => {
+    download('rm501-document.json', handle.documentJson(), 'application/json');
+    pageNote(tf('file_saved', { name: 'rm501-document.json' }), 'ok');
+  });
+  $('[data-action="export-listing"]').addEventListener('click', () => {
+    const listing = handle.listing();
+    if (typeof listing === 'string') {
+      download('rm501-program.txt', listing, 'text/plain');
+      pageNote(tf('file_saved', { name: 'rm501-program.txt' }), 'ok');
+    } else {
+      pageNote(tf('listing_refused', { error: listing.error }), 'error');
+    }
+  });
+
+  // Drag and drop anywhere on the page.
+  /** @param {DragEvent} event */
+  const hasFiles = (event) => [...(event.dataTransfer?.types ?? [])].includes('Files');
+  let depth = 0;
+  document.addEventListener('dragenter', (event) => {
+    if (!hasFiles(event)) return;
+    depth += 1;
+    document.body.classList.add('dropping');
+  });
+  document.addEventListener('dragover', (event) => {
+    if (!hasFiles(event)) return;
+    event.preventDefault();
+    if (event.dataTransfer) event.dataTransfer.dropEffect = 'copy';
+  });
+  document.addEventListener('dragleave', (event) => {
+    if (!hasFiles(event)) return;
+    depth = Math.max(0, depth - 1);
+    if (depth === 0) document.body.classList.remove('dropping');
+  });
+  document.addEventListener('drop', (event) => {
+    if (!hasFiles(event)) return;
+    event.preventDefault();
+    depth = 0;
+    document.body.classList.remove('dropping');
+    const file = event.dataTransfer?.files[0];
+    if (file) open(file);
+  });
 }
 
 /** @type {Record<Backend, string>} */
@@ -1073,17 +1987,25 @@ async function main() {
   $('#backend-badge').textContent = BACKEND_NAMES[backend] ?? String(backend);
   document.body.dataset.backend = backend;
 
-  restorePositions(handle, config.home_name);
+  const store = new DocumentStore(handle, config.home_name);
+  store.restore();
   // The readouts save on every change; a reload can come before the next frame, so save then too.
   window.addEventListener('pagehide', () => {
-    if (!handle.hasPanicked()) savePositions(handle.state().positions, config.home_name);
+    if (!handle.hasPanicked()) store.save(handle.state(), true);
   });
-  const readouts = new Readouts(canvas, config);
+  const editor = new ProgramEditor(handle);
+  const readouts = new Readouts(canvas, config, editor, store);
   const jogPress = new JogPress(handle);
+  /** Undo: edits the core has not taken are discarded first, then the core's history. */
+  const undoRedo = {
+    undo: () => (editor.dirty() ? editor.discard() : handle.undo()),
+    redo: () => handle.redo(),
+  };
   wireResize(handle, canvas);
   wireCamera(handle, canvas);
-  wirePendant(handle, config, readouts, jogPress);
-  wireKeyboard(handle, jogPress);
+  wirePendant(handle, config, readouts, jogPress, undoRedo);
+  wireFiles(handle);
+  wireKeyboard(handle, jogPress, undoRedo);
 
   let firstFrame = true;
   let panicShown = false;

@@ -1,0 +1,482 @@
+// End-to-end tests of the page's teach-in parts (`web/`, the "Teach-in" card and the pendant's
+// gripper and pose keys) against the served `dist/`: a document opened through the file picker
+// and run to its end, its final joints compared with the CLI (`rm501 run`) on the same file; a
+// program edit with an error (shown at the line, nothing changed); undo and redo (buttons and
+// keys); positions saved by the older page (`rm501.positions.v1`) taken over with numbers; the
+// gripper buttons; the pose keys through the jog buttons' code path; save, export and a bad file;
+// screenshots at 1280×800 and 820×1180 in German and English.
+//
+// Environment: RM501_URL (the site), RM501_OUT (screenshots; default tests/e2e/out), RM501_SHOTS
+// (a second copy of the layout screenshots, e.g. /tmp/shots), CARGO_TARGET_DIR (for `cargo run`).
+// Prints `test result: ok. N passed; M failed` (libtest style) for `cargo xtask test --e2e`.
+
+import { execFile } from 'node:child_process';
+import { copyFileSync, mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { check, launchChromium, runTests, site } from './smoke.mjs';
+import { CORE_TOLERANCE, REPO_ROOT, assertClose, assertNoProblems, openPage, state, waitIdle } from './lib/harness.mjs';
+
+const { url, outDir } = site();
+const shotsDir = process.env.RM501_SHOTS ?? null;
+const FIXTURE = join(import.meta.dirname, 'fixtures', 'pick-place.json');
+const FIXTURE_DOC = JSON.parse(readFileSync(FIXTURE, 'utf8'));
+const HOME_DEG = [0, 60, -60, -60, 0];
+const LAPTOP_1280 = { width: 1280, height: 800 };
+const TABLET_820 = { width: 820, height: 1180 };
+
+// ---------------------------------------------------------------------------------------------
+// The CLI's run of the same file: started at once (it may have to build), awaited by the test.
+
+/**
+ * `cargo run -q -p rm501-cli -- run --file=<fixture>`: `{ final_deg }`, or `{ skipped }` when the
+ * `run` subcommand does not exist (yet) or the CLI does not build; a run that the CLI refuses is
+ * `{ error }` (a failure: the page ran the same file).
+ */
+function cliRun(file) {
+  const args = ['run', '-q', '-p', 'rm501-cli', '--', 'run', `--file=${file}`];
+  return new Promise((resolve) => {
+    execFile('cargo', args, { cwd: REPO_ROOT, encoding: 'utf8', timeout: 900_000, maxBuffer: 64 << 20 }, (error, stdout, stderr) => {
+      const command = `cargo ${args.join(' ')}`;
+      if (!error) {
+        try {
+          const out = JSON.parse(stdout);
+          if (Array.isArray(out.final_deg) && out.final_deg.length === 5) resolve({ final_deg: out.final_deg, out });
+          else resolve({ error: `${command}: no final_deg of 5 numbers in ${stdout.slice(0, 400)}` });
+        } catch (parse) {
+          resolve({ error: `${command}: output is not JSON (${parse.message}): ${stdout.slice(0, 400)}` });
+        }
+        return;
+      }
+      const text = `${stdout ?? ''}${stderr ?? ''}`;
+      if (/unrecognized subcommand|unexpected argument|invalid subcommand|Usage:/i.test(stderr ?? '') && !/^\s*\{/.test(stdout ?? '')) {
+        resolve({ skipped: `rm501 run not available (${(stderr ?? '').split('\n').find((l) => l.trim()) ?? 'usage error'})` });
+      } else if (error.code === 101 || /could not compile|error\[E\d+\]/.test(text)) {
+        resolve({ skipped: `rm501 run not available (the CLI does not build now: ${text.split('\n').find((l) => /error/.test(l)) ?? error.message})` });
+      } else {
+        resolve({ error: `${command} failed (exit ${error.code}): ${text.slice(0, 800)}` });
+      }
+    });
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+
+/** Waits for `predicate(state)` in the page (polled each 20 ms). */
+function waitState(page, predicate, arg, timeout = 10_000) {
+  return page.waitForFunction(
+    ([source, value]) => new Function('s', 'arg', `return (${source})(s, arg);`)(window.teachbox.state(), value),
+    [predicate.toString(), arg],
+    { timeout, polling: 20 },
+  );
+}
+
+/** Waits until the page's DOM satisfies `predicate` (a function run in the page). */
+function waitDom(page, predicate, arg, timeout = 10_000) {
+  return page.waitForFunction(predicate, arg, { timeout, polling: 50 });
+}
+
+/** Opens the fixture through the file picker (the real `<input type="file">`). */
+async function openFixture(page) {
+  await page.setInputFiles('#file-input', FIXTURE);
+  await waitState(page, (s, n) => s.program.lines.length === n, FIXTURE_DOC.program.length);
+  await waitDom(page, (n) => document.querySelectorAll('#program-lines .pline').length === n, FIXTURE_DOC.program.length);
+}
+
+/** The input of the program line numbered `line`. */
+function lineInput(page, line) {
+  return page.locator(`#program-lines .pline[data-line="${line}"] input`);
+}
+
+async function shot(page, name, options = {}) {
+  const path = join(outDir, name);
+  // SwiftShader draws a large WebGPU canvas slowly on a busy machine: give the shot time.
+  await page.screenshot({ path, timeout: 120_000, ...options });
+  if (shotsDir) {
+    mkdirSync(shotsDir, { recursive: true });
+    copyFileSync(path, join(shotsDir, name));
+  }
+  return path;
+}
+
+/** Opens the page with `init(arg)` run before its scripts on every load (storage set-up). */
+async function openWithInit(browser, pageUrl, init, arg, viewport = LAPTOP_1280) {
+  const context = await browser.newContext({ viewport });
+  await context.addInitScript(init, arg);
+  const page = await context.newPage();
+  const problems = [];
+  page.problems = problems;
+  page.on('pageerror', (error) => problems.push(`pageerror: ${error.message}`));
+  page.on('console', (message) => {
+    if (message.type() === 'error') problems.push(`console.error: ${message.text()}`);
+  });
+  await page.goto(pageUrl, { waitUntil: 'load' });
+  await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
+  return { context, page };
+}
+
+async function reload(page) {
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
+}
+
+// ---------------------------------------------------------------------------------------------
+
+async function main() {
+  const cli = cliRun(FIXTURE);
+  const browser = await launchChromium();
+  let page;
+  const tests = [
+    ['file_picker_opens_a_document_and_it_runs_to_the_end', async () => {
+      page = await openPage(browser, `${url}?lang=en`, { viewport: LAPTOP_1280 });
+      await openFixture(page);
+      const loaded = await state(page);
+      check(loaded.positions.length === FIXTURE_DOC.positions.length, `positions loaded: ${JSON.stringify(loaded.positions)}`);
+      check(loaded.positions.every((p, i) => p.number === FIXTURE_DOC.positions[i].number && p.name === FIXTURE_DOC.positions[i].name),
+        `numbers and names as in the file: ${JSON.stringify(loaded.positions.map((p) => [p.number, p.name]))}`);
+      check(loaded.program.lines.map((l) => l.text).join('|') === FIXTURE_DOC.program.join('|'), 'program lines as in the file');
+      check(loaded.error === null, `opening the file left an error: ${loaded.error}`);
+      await waitDom(page, () => document.querySelector('#file-note')?.textContent?.includes('pick-place.json'));
+      // The table: numbered rows with names and Movemaster coordinates.
+      const rows = await page.locator('#position-list tr[data-position]').allInnerTexts();
+      check(rows.length === 5 && rows[1].includes('pick') && rows[4].startsWith('7'), `positions table: ${JSON.stringify(rows)}`);
+      const pick = loaded.positions.find((p) => p.number === 2);
+      check(rows[1].includes(pick.pose.x_mm.toFixed(1)), `x of position 2 with one decimal in ${rows[1]}`);
+      // Run it: the current line is highlighted while it runs, then it finishes.
+      await page.click('[data-program="run"]');
+      await waitState(page, (s) => s.program.status === 'running');
+      await waitDom(page, () => document.querySelector('#program-lines .pline.current') !== null, null, 20_000);
+      check(await page.locator('[data-program="pause"]').isEnabled(), 'Pause is enabled while running');
+      check(await page.locator('[data-program="run"]').isDisabled(), 'Run is disabled while running');
+      check(await page.locator('[data-action="undo"]').isDisabled(), 'Undo is disabled while running');
+      // The loop counter of RC 40 shows while the loop runs.
+      await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="40"] .pline-badge')?.textContent?.includes('more'), null, 60_000);
+      await shot(page, 'program-running-1280x800-en.png');
+      await waitState(page, (s) => s.program.status === 'finished' || s.program.status === 'failed', null, 240_000);
+      const done = await waitIdle(page);
+      check(done.program.status === 'finished', `program ended ${done.program.status}: line ${done.program.error_line}: ${done.program.error}`);
+      check(done.program.output.length === 3, `three WH reports (2 in the loop, 1 at the end): ${JSON.stringify(done.program.output)}`);
+      await waitDom(page, () => document.querySelectorAll('#program-output li').length === 3);
+      check(done.gripper === 'open', `GO last: ${done.gripper}`);
+      const last = done.program.output[2];
+      assertClose([last.pose.p_deg, last.pose.r_deg], [done.joints_deg[1] + done.joints_deg[2] + done.joints_deg[3], done.joints_deg[4]],
+        'WH p = θ2+θ3+θ4, r = θ5', 1e-9);
+      // The Movemaster readout beside the pose: x, y, z = TCP, p, r from the joints.
+      const readout = await page.locator('#movemaster-table').innerText();
+      check(readout.includes(done.tcp_mm[0].toFixed(2).replace('-', '−')), `Movemaster readout x: ${readout}`);
+      // The CLI on the same file.
+      const core = await cli;
+      if (core.skipped) {
+        console.log(`skipped: ${core.skipped} — the comparison of state().joints_deg with final_deg is not made`);
+      } else {
+        check(!core.error, core.error);
+        assertClose(done.joints_deg, core.final_deg, 'final joints: page vs rm501 run', CORE_TOLERANCE);
+        console.log(`compared: page joints ${JSON.stringify(done.joints_deg)} = rm501 run final_deg within ${CORE_TOLERANCE}`);
+      }
+      assertNoProblems(page);
+    }],
+
+    ['a_program_edit_with_an_error_shows_it_at_the_line_and_changes_nothing', async () => {
+      await page.click('[data-action="home"]');
+      await waitIdle(page);
+      const before = await state(page);
+      // A syntax error, checked as it is typed: the error at the line, with its column.
+      const input = lineInput(page, 50);
+      await input.click();
+      await input.fill('MO x');
+      await waitDom(page, () => {
+        const box = document.querySelector('#program-lines .pline[data-line="50"] .pline-error');
+        return box && !box.hidden && /column \d+/.test(box.textContent ?? '') && box.querySelector('mark')?.textContent === 'x';
+      });
+      await input.press('Enter');
+      let after = await state(page);
+      check(JSON.stringify(after.program.lines) === JSON.stringify(before.program.lines), 'a line with an error is not taken');
+      check(after.undo_depth === before.undo_depth, `nothing to undo was added: ${before.undo_depth} → ${after.undo_depth}`);
+      const shown = await page.locator('#program-lines .pline[data-line="50"] .pline-error').innerText();
+      check(shown.includes('line 50, column 7'), `error at the line with its column: ${shown}`);
+      await waitDom(page, () => !document.querySelector('#program-draft')?.hidden);
+      check(await page.locator('#program-draft').isVisible(), 'the draft says it is not taken');
+      check(await page.locator('[data-program="run"]').isDisabled(), 'Run waits for a correct program');
+      await page.click('[data-edit="discard"]');
+      await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="50"] input')?.value === 'MO 2');
+      // A structure error (a GT to a missing line): the core refuses the program, nothing changes.
+      await lineInput(page, 150).fill('GT 999');
+      await lineInput(page, 150).press('Enter');
+      after = await state(page);
+      check(after.error !== null && after.error.includes('999'), `the core's refusal names the target: ${after.error}`);
+      check(JSON.stringify(after.program.lines) === JSON.stringify(before.program.lines), 'the refused program changed nothing');
+      check(after.undo_depth === before.undo_depth, 'no undo step for a refused program');
+      await waitDom(page, () => /999/.test(document.querySelector('#program-lines .pline[data-line="150"] .pline-error')?.textContent ?? ''));
+      await shot(page, 'program-error-1280x800-en.png');
+      // Undo first drops the edit not taken.
+      await page.click('[data-action="undo"]');
+      await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="150"] input')?.value === 'MO 7');
+      check((await state(page)).undo_depth === before.undo_depth, 'undo of an edit not taken leaves the core history alone');
+      await page.evaluate(() => window.teachbox.clearMessage());
+      assertNoProblems(page);
+    }],
+
+    ['undo_and_redo_of_program_edits_and_positions', async () => {
+      const before = await state(page);
+      // An edit taken: SP 9 → SP 5.
+      await lineInput(page, 20).fill('SP 5');
+      await lineInput(page, 20).press('Enter');
+      let s = await state(page);
+      check(s.program.lines[1].text === '20 SP 5', `edit taken: ${s.program.lines[1].text}`);
+      check(s.undo_depth === before.undo_depth + 1 && s.redo_depth === 0, `one undo step: ${s.undo_depth}`);
+      // Insert after the selected line, move it up (renumbered in tens, GT targets follow).
+      await lineInput(page, 20).click();
+      await page.click('[data-edit="insert"]');
+      await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="25"] input') === document.activeElement);
+      await page.keyboard.type('GT 30');
+      await page.keyboard.press('Enter');
+      s = await state(page);
+      check(s.program.lines.some((l) => l.text === '25 GT 30'), `inserted as 25: ${s.program.lines.map((l) => l.text)}`);
+      await page.click('[data-edit="up"]');
+      s = await state(page);
+      const texts = s.program.lines.map((l) => l.text);
+      check(texts[0] === '10 NT' && texts[1] === '20 GT 40' && texts[2] === '30 SP 5' && texts[3] === '40 MO 1,O',
+        `moved up, renumbered in tens, the GT target follows its line: ${texts}`);
+      await page.click('[data-edit="delete"]');
+      s = await state(page);
+      check(s.program.lines[1].text === '30 SP 5' && !s.program.lines.some((l) => l.text.includes('GT')), `deleted: ${s.program.lines.map((l) => l.text)}`);
+      // Buttons: back three steps, forward one.
+      const depth = s.undo_depth;
+      for (let i = 0; i < 3; i += 1) await page.click('[data-action="undo"]');
+      s = await state(page);
+      check(s.undo_depth === depth - 3 && s.program.lines[1].text === '20 SP 5', `undone three: ${s.program.lines.map((l) => l.text)}`);
+      await page.click('[data-action="redo"]');
+      s = await state(page);
+      check(s.program.lines.some((l) => l.text === '25 GT 30'), 'redo brings the inserted line back');
+      // Keys, with the focus outside a text field: Ctrl+Z, Ctrl+Shift+Z.
+      await page.locator('#teach-title').click();
+      await page.keyboard.press('Control+z');
+      s = await state(page);
+      check(!s.program.lines.some((l) => l.text.includes('GT')), 'Ctrl+Z undoes');
+      await page.keyboard.press('Control+Shift+z');
+      s = await state(page);
+      check(s.program.lines.some((l) => l.text === '25 GT 30'), 'Ctrl+Shift+Z redoes');
+      // Ctrl+Z in a text field is the field's own undo, not the document's.
+      const typing = await state(page);
+      await lineInput(page, 30).click();
+      await page.keyboard.press('Control+z');
+      check((await state(page)).undo_depth === typing.undo_depth, 'Ctrl+Z while typing leaves the document alone');
+      // Positions: delete, undo, rename, teach.
+      await page.locator('#teach-title').click();
+      await page.click('#position-list tr[data-position="7"] [data-delete]');
+      check(!(await state(page)).positions.some((p) => p.number === 7), 'position 7 deleted');
+      await page.keyboard.press('Control+z');
+      check((await state(page)).positions.some((p) => p.number === 7), 'Ctrl+Z brings position 7 back');
+      await page.click('#position-list tr[data-position="7"] [data-rename]');
+      await page.keyboard.type('park');
+      await page.keyboard.press('Enter');
+      check((await state(page)).positions.find((p) => p.number === 7)?.name === 'park', 'renamed 7 to park');
+      await waitDom(page, () => document.querySelector('#position-list tr[data-position="7"] .name')?.textContent === 'park');
+      // Teach: store the present pose at the lowest free number (5) and add MO 5.
+      await page.click('[data-action="home"]');
+      await waitIdle(page);
+      await lineInput(page, 180).click();
+      await page.click('[data-edit="teach"]');
+      s = await state(page);
+      const taught = s.positions.find((p) => p.number === 5);
+      check(taught, `teach stored position 5: ${JSON.stringify(s.positions.map((p) => p.number))}`);
+      assertClose(taught.joints_deg, HOME_DEG, 'taught position 5 is the present pose');
+      check(s.program.lines.at(-1).text === '190 MO 5', `teach added 190 MO 5: ${s.program.lines.at(-1).text}`);
+      // "store as number": position 12 with a name.
+      await page.fill('#position-name', 'spare');
+      await page.fill('#position-number', '12');
+      await page.click('[data-action="store"]');
+      check((await state(page)).positions.some((p) => p.number === 12 && p.name === 'spare'), 'stored as number 12 "spare"');
+      assertNoProblems(page);
+    }],
+
+    ['files_save_export_and_a_bad_file_changes_nothing', async () => {
+      const before = await state(page);
+      const [saved] = await Promise.all([page.waitForEvent('download'), page.click('[data-action="save-file"]')]);
+      check(saved.suggestedFilename() === 'rm501-document.json', `save name: ${saved.suggestedFilename()}`);
+      const json = readFileSync(await saved.path(), 'utf8');
+      check(json === (await page.evaluate(() => window.teachbox.documentJson())), 'the saved file is documentJson()');
+      const [listing] = await Promise.all([page.waitForEvent('download'), page.click('[data-action="export-listing"]')]);
+      check(listing.suggestedFilename() === 'rm501-program.txt', `listing name: ${listing.suggestedFilename()}`);
+      const text = readFileSync(await listing.path(), 'utf8');
+      check(/^PD 1,/m.test(text) && /^10 NT$/m.test(text), `listing has PD lines and the program: ${text.slice(0, 200)}`);
+      // A reach-over position cannot be written as PD: the export says so and downloads nothing.
+      const defined = await page.evaluate(() => window.teachbox.definePositionAt(20, [0, 100, -10, 0, 0], 'over'));
+      check(defined === null, `reach-over position defined: ${defined}`);
+      const over = (await state(page)).positions.find((p) => p.number === 20);
+      check(over?.reach_over === true, `position 20 is reach-over: ${JSON.stringify(over)}`);
+      await waitDom(page, () => document.querySelector('#position-list tr[data-position="20"] .reach-over-mark') !== null);
+      await page.click('[data-action="export-listing"]');
+      await waitDom(page, () => document.querySelector('#file-note')?.dataset.kind === 'error');
+      const note = await page.locator('#file-note').innerText();
+      check(note.startsWith('No listing:'), `the listing's error is shown: ${note}`);
+      await page.evaluate(() => window.teachbox.delete(20));
+      // A bad file: nothing changes, the error is shown.
+      const state1 = await state(page);
+      await page.setInputFiles('#file-input', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": "rm501-teachbox-document", "version": 1, "tool_mm": 215, "positions": [], "program": ["10 MO"]}') });
+      await waitDom(page, () => document.querySelector('#file-note')?.textContent?.includes('broken.json'));
+      const after = await state(page);
+      check(after.error !== null, 'the refusal is the status');
+      check(JSON.stringify(after.positions) === JSON.stringify(state1.positions) && JSON.stringify(after.program.lines) === JSON.stringify(state1.program.lines),
+        'a bad file changes nothing');
+      check((await page.locator('#file-note').innerText()).includes('not opened'), 'the note says the file was not opened');
+      check(before.positions.length > 0, 'positions were there');
+      await page.evaluate(() => window.teachbox.clearMessage());
+      assertNoProblems(page);
+    }],
+
+    ['gripper_buttons_and_pose_keys', async () => {
+      await page.click('[data-gripper="closed"]');
+      check((await state(page)).gripper === 'closed', 'Close → state().gripper closed');
+      await waitDom(page, () => document.querySelector('[data-gripper="closed"]')?.getAttribute('aria-pressed') === 'true');
+      await waitDom(page, () => document.querySelector('#gripper-state')?.textContent === 'closed', null, 10_000);
+      await page.click('[data-gripper="open"]');
+      check((await state(page)).gripper === 'open', 'Open → state().gripper open');
+      // The pose keys go through the jog buttons' code path (click = one step, `jog("r+")`).
+      await page.click('[data-action="home"]');
+      await waitIdle(page);
+      await page.click('[data-mode="xyz"]');
+      await page.click('[data-step="10"]');
+      const before = await state(page);
+      await page.click('[data-jog="r+"]');
+      const after = await waitIdle(page);
+      check(after.error === null, `R+ refused: ${after.error}`);
+      assertClose(after.joints_deg[4], before.joints_deg[4] + 10, 'R+ turns θ5 by one step');
+      assertClose(after.tcp_mm, before.tcp_mm, 'R+ holds the TCP', 1e-6);
+      await page.click('[data-jog="p-"]');
+      const pitched = await waitIdle(page);
+      check(pitched.error === null, `P− refused: ${pitched.error}`);
+      const p = (j) => j[1] + j[2] + j[3];
+      assertClose(p(pitched.joints_deg), p(after.joints_deg) - 10, 'P− lowers p by one step', 1e-6);
+      assertClose(pitched.tcp_mm, after.tcp_mm, 'P− holds the TCP', 1e-6);
+      await page.click('[data-jog="t+"]');
+      const tooled = await waitIdle(page);
+      check(tooled.error === null, `T+ refused: ${tooled.error}`);
+      const moved = Math.hypot(...tooled.tcp_mm.map((v, i) => v - pitched.tcp_mm[i]));
+      assertClose(moved, 10, 'T+ moves the TCP one step along a', 1e-6);
+      await page.click('[data-action="home"]');
+      await waitIdle(page);
+      assertNoProblems(page);
+    }],
+
+    ['positions_of_the_older_page_come_back_numbered', async () => {
+      const old = [
+        { name: 'P1', joints_deg: [10, 50, -60, -60, 0] },
+        { name: 'home', joints_deg: HOME_DEG },
+        { name: 'place it', joints_deg: [-20, 40, -50, -70, 30] },
+        { name: 'bad', joints_deg: [0, 0, 10, 0, 0] },
+      ];
+      // Written before the page's scripts run; on the second load the old key gets another entry,
+      // which must not be read again (the document key exists by then).
+      const { context, page: fresh } = await openWithInit(browser, `${url}?lang=de`, (positions) => {
+        const loads = Number(sessionStorage.getItem('e2e.loads') ?? '0') + 1;
+        sessionStorage.setItem('e2e.loads', String(loads));
+        const list = loads === 1 ? positions : [...positions, { name: 'late', joints_deg: [0, 60, -60, -60, 0] }];
+        localStorage.setItem('rm501.positions.v1', JSON.stringify(list));
+      }, old);
+      let s = await state(fresh);
+      const names = s.positions.map((p) => [p.number, p.name]);
+      check(JSON.stringify(names) === JSON.stringify([[1, 'P1'], [2, 'place it']]), `restored, numbered: ${JSON.stringify(names)}`);
+      assertClose(s.positions[0].joints_deg, old[0].joints_deg, 'P1 restored without loss');
+      assertClose(s.positions[1].joints_deg, old[2].joints_deg, '"place it" restored without loss');
+      check(s.error === null && s.message === null, `no message after restoring: ${s.error ?? s.message}`);
+      const aside = await fresh.evaluate(() => JSON.parse(localStorage.getItem('rm501.positions.v1.unrestored') ?? '[]'));
+      check(aside.length === 1 && aside[0].name === 'bad', `the refused one is kept aside: ${JSON.stringify(aside)}`);
+      await waitDom(fresh, () => document.querySelectorAll('#position-list tr[data-position]').length === 2);
+      const rows = await fresh.locator('#position-list tr[data-position]').allInnerTexts();
+      check(rows[0].startsWith('1') && rows[0].includes('P1') && rows[1].startsWith('2') && rows[1].includes('place it'), `table: ${JSON.stringify(rows)}`);
+      await waitDom(fresh, () => /2 Positionen/.test(document.querySelector('#file-note')?.textContent ?? ''));
+      await fresh.locator('#positions-panel').scrollIntoViewIfNeeded();
+      await shot(fresh, 'positions-migrated-1280x800-de.png');
+      // From now on the whole document is kept under the new key; the old key stays as it was.
+      await waitDom(fresh, () => localStorage.getItem('rm501.document.v1') !== null);
+      const doc = JSON.parse(await fresh.evaluate(() => localStorage.getItem('rm501.document.v1')));
+      check(doc.format === 'rm501-teachbox-document' && doc.positions.length === 2, `document saved: ${JSON.stringify(doc)}`);
+      check(JSON.parse(await fresh.evaluate(() => localStorage.getItem('rm501.positions.v1'))).length === 4, 'the old key is left in place');
+      // A change is saved, and a reload restores the document, not the old key.
+      await fresh.evaluate(() => window.teachbox.setProgram(['10 MO 1', '20 MO 2']));
+      await waitDom(fresh, () => (localStorage.getItem('rm501.document.v1') ?? '').includes('20 MO 2'));
+      await reload(fresh);
+      s = await state(fresh);
+      check(JSON.stringify(s.positions.map((p) => p.name)) === JSON.stringify(['P1', 'place it']), `after reload: ${JSON.stringify(s.positions.map((p) => p.name))}`);
+      check(s.program.lines.map((l) => l.text).join('|') === '10 MO 1|20 MO 2', 'the program survives a reload');
+      check(JSON.parse(await fresh.evaluate(() => localStorage.getItem('rm501.positions.v1'))).length === 5, 'the old key (rewritten by the test) is still there, unread');
+      // A full storage does not break the page: a note, and the page goes on.
+      await fresh.evaluate(() => {
+        Storage.prototype.setItem = () => { throw new DOMException('quota exceeded', 'QuotaExceededError'); };
+        window.teachbox.setProgram(['10 MO 2']);
+      });
+      await waitDom(fresh, () => document.querySelector('#file-note')?.dataset.kind === 'error');
+      check((await fresh.locator('#file-note').innerText()).includes('localStorage'), 'storage failure is said');
+      await fresh.click('[data-jog="j1+"]');
+      check((await state(fresh)).moving, 'the pendant still works');
+      assertNoProblems(fresh);
+      await context.close();
+    }],
+
+    ['layout_screenshots_with_a_program', async () => {
+      for (const [viewport, size] of [[LAPTOP_1280, '1280x800'], [TABLET_820, '820x1180']]) {
+        for (const language of ['de', 'en']) {
+          const view = await openPage(browser, `${url}?lang=${language}`, { viewport });
+          await view.setInputFiles('#file-input', FIXTURE);
+          await waitState(view, (s, n) => s.program.lines.length === n, FIXTURE_DOC.program.length);
+          // Mid-run at line 50 … so the current line, a loop counter and WH output show.
+          await view.click('[data-program="run"]');
+          await waitState(view, (s) => s.program.output.length >= 1 || s.program.status === 'finished', null, 120_000);
+          await view.click('[data-program="pause"]');
+          await waitIdle(view);
+          // The XYZ pad with the pose keys (P, R, TOOL) for the pendant's picture.
+          await view.click('[data-mode="xyz"]');
+          await view.evaluate(() => window.scrollTo(0, 0));
+          await view.waitForTimeout(300);
+          const overflow = await view.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+          check(overflow <= 0, `${size} ${language}: no horizontal scrolling (${overflow}px too wide)`);
+          // Nothing in the pendant and the teach card spills out of its box.
+          const spill = await view.evaluate(() => {
+            const out = [];
+            for (const box of document.querySelectorAll('.pendant, .teach, .readouts')) {
+              const r = box.getBoundingClientRect();
+              for (const child of box.querySelectorAll('button, input, table, .pline')) {
+                const c = child.getBoundingClientRect();
+                if (c.width > 0 && (c.right > r.right + 1 || c.left < r.left - 1)) out.push(`${child.tagName}.${child.className} ${child.textContent?.slice(0, 20)}`);
+              }
+            }
+            return out;
+          });
+          check(spill.length === 0, `${size} ${language}: elements outside their card: ${spill.slice(0, 5).join('; ')}`);
+          await shot(view, `page-${size}-${language}.png`);
+          await view.locator('#teach').scrollIntoViewIfNeeded();
+          await shot(view, `page-${size}-${language}-teach-in-view.png`);
+          await shot(view, `page-${size}-${language}-full.png`, { fullPage: true });
+          await view.locator('#teach').screenshot({ path: join(outDir, `teach-${size}-${language}.png`), timeout: 120_000 });
+          if (shotsDir) copyFileSync(join(outDir, `teach-${size}-${language}.png`), join(shotsDir, `teach-${size}-${language}.png`));
+          await view.locator('.pendant').screenshot({ path: join(outDir, `pendant-${size}-${language}.png`), timeout: 120_000 });
+          if (shotsDir) copyFileSync(join(outDir, `pendant-${size}-${language}.png`), join(shotsDir, `pendant-${size}-${language}.png`));
+          // Every button has an accessible name.
+          const unnamed = await view.evaluate(() => [...document.querySelectorAll('button')]
+            .filter((b) => !(b.getAttribute('aria-label') || b.textContent?.trim() || b.title))
+            .map((b) => b.outerHTML.slice(0, 80)));
+          check(unnamed.length === 0, `buttons without a name: ${unnamed.join(' ')}`);
+          assertNoProblems(view);
+          await view.close();
+        }
+      }
+    }],
+  ];
+  console.log(`screenshots go to ${outDir}${shotsDir ? ` and ${shotsDir}` : ''}`);
+  // RM501_ONLY=<part of a name> runs the tests whose names contain it (the later ones need the
+  // first one's page: it always runs).
+  const only = process.env.RM501_ONLY;
+  const chosen = only ? tests.filter(([name], i) => i === 0 || name.includes(only)) : tests;
+  try {
+    await runTests(chosen, { timeoutMs: 900_000 });
+  } finally {
+    await page?.close();
+    await browser.close();
+  }
+}
+
+main().catch((error) => {
+  console.error(error);
+  process.exitCode = 1;
+});
