@@ -204,7 +204,7 @@ function fmtExp(value) {
 /**
  * `class` and `text` set className and textContent; the others are attributes.
  * @typedef {{ class?: string, text?: string, title?: string, type?: string, role?: string, placeholder?: string,
- *   spellcheck?: string, autocomplete?: string, [data: `data-${string}`]: string, [aria: `aria-${string}`]: string }} ElProps
+ *   spellcheck?: string, autocomplete?: string, disabled?: string, [data: `data-${string}`]: string, [aria: `aria-${string}`]: string }} ElProps
  */
 
 /**
@@ -607,16 +607,18 @@ class Readouts {
   positions(state) {
     const signature = JSON.stringify(state.positions);
     const homeName = this.config.home_name;
-    // Storing needs the arm at rest (during a move it would be an intermediate pose).
-    if (this.changed('store-enabled', `${lang}|${state.moving}`)) {
+    // Storing needs the arm at rest (during a move it would be an intermediate pose); while a
+    // program runs the core refuses position changes and moves.
+    const running = state.program.status === 'running';
+    if (this.changed('store-enabled', `${lang}|${state.moving}|${running}`)) {
       const store = $as('[data-action="store"]', HTMLButtonElement);
-      store.disabled = state.moving;
-      store.title = state.moving ? t(lang, 'store_at_rest') : '';
+      store.disabled = state.moving || running;
+      store.title = state.moving ? t(lang, 'store_at_rest') : running ? t(lang, 'program_is_running') : '';
     }
     const body = $('#position-list');
     // A name being typed into the table is not thrown away by a redraw: it waits for the blur.
     if (body.contains(document.activeElement) && document.activeElement instanceof HTMLInputElement) return;
-    if (!this.changed('positions', `${lang}|${signature}`)) return;
+    if (!this.changed('positions', `${lang}|${running}|${signature}`)) return;
     $('#positions-count').textContent = `(${tf('positions_count', { n: state.positions.length, max: this.config.max_positions })})`;
     /** @type {(value: number) => HTMLElement} */
     const cell = (value) => el('td', { class: 'n', text: fmt(value, 1) });
@@ -629,9 +631,10 @@ class Readouts {
       el('td', { class: 'name', text: homeName }),
       el('td', { class: 'home-note', text: t(lang, 'home_row') }),
       el('td', { class: 'actions' },
-        el('button', { type: 'button', 'data-goto': homeName, text: '→', title: named('goto_position', homeName), 'aria-label': named('goto_position', homeName) })));
+        el('button', { type: 'button', 'data-goto': homeName, text: '→', title: named('goto_position', homeName), 'aria-label': named('goto_position', homeName), ...(running ? { disabled: '' } : {}) })));
     /** @type {HTMLTableCellElement} */ (home.children[2]).colSpan = 5;
     body.replaceChildren(home, ...state.positions.map((position) => {
+      const disabled = running ? { disabled: '' } : {};
       const label = positionLabel(position);
       // A named position keeps its name as the buttons' key (`data-goto="P1"`), else its number.
       const key = position.name ?? String(position.number);
@@ -645,9 +648,9 @@ class Readouts {
             : null),
         cell(p.x_mm), cell(p.y_mm), cell(p.z_mm), cell(p.p_deg), cell(p.r_deg),
         el('td', { class: 'actions' },
-          el('button', { type: 'button', 'data-goto': key, text: '→', title: named('goto_position', label), 'aria-label': named('goto_position', label) }),
-          el('button', { type: 'button', 'data-rename': String(position.number), text: '✎', title: named('rename_position', label), 'aria-label': named('rename_position', label) }),
-          el('button', { type: 'button', 'data-delete': key, text: '✕', title: named('delete_position', label), 'aria-label': named('delete_position', label) })));
+          el('button', { type: 'button', 'data-goto': key, text: '→', title: named('goto_position', label), 'aria-label': named('goto_position', label), ...disabled }),
+          el('button', { type: 'button', 'data-rename': String(position.number), text: '✎', title: named('rename_position', label), 'aria-label': named('rename_position', label), ...disabled }),
+          el('button', { type: 'button', 'data-delete': key, text: '✕', title: named('delete_position', label), 'aria-label': named('delete_position', label), ...disabled })));
     }));
   }
 
