@@ -321,6 +321,26 @@ async function main() {
         'a bad file changes nothing');
       check((await page.locator('#file-note').innerText()).includes('not opened'), 'the note says the file was not opened');
       check(before.positions.length > 0, 'positions were there');
+      // A file dropped on the page opens like a picked one: the exported listing (no names).
+      await page.evaluate(({ name, content }) => {
+        const data = new DataTransfer();
+        data.items.add(new File([content], name, { type: 'text/plain' }));
+        for (const type of ['dragenter', 'dragover', 'drop']) {
+          document.body.dispatchEvent(new DragEvent(type, { dataTransfer: data, bubbles: true, cancelable: true }));
+        }
+      }, { name: 'rm501-program.txt', content: text });
+      await waitDom(page, () => document.querySelector('#file-note')?.textContent?.includes('rm501-program.txt'));
+      const dropped = await state(page);
+      check(dropped.error === null, `the dropped listing was refused: ${dropped.error}`);
+      check(dropped.positions.length === state1.positions.length && dropped.positions.every((p) => p.name === null),
+        `the listing's positions came back without names: ${JSON.stringify(dropped.positions.map((p) => [p.number, p.name]))}`);
+      check(JSON.stringify(dropped.program.lines) === JSON.stringify(state1.program.lines), 'the listing has the same program');
+      check(!(await page.evaluate(() => document.body.classList.contains('dropping'))), 'the drop overlay is gone');
+      // Opening a file is one undo step: the names come back.
+      await page.locator('#teach-title').click();
+      await page.keyboard.press('Control+z');
+      const undone = await state(page);
+      check(JSON.stringify(undone.positions) === JSON.stringify(state1.positions), 'undo after opening a file restores the document');
       await page.evaluate(() => window.teachbox.clearMessage());
       assertNoProblems(page);
     }],
