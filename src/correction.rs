@@ -64,6 +64,23 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// Which Δ a jog applies: the corrected one (default) or the task's literal formula, for
+    /// comparing the two (`setCorrection`, `rm501 jog --correction=literal`).
+    #[derive(Default)]
+    pub enum CorrectionPolicy {
+        /// The three traps handled ([`CorrectionCase`]): Δ in (−90°, 90°], 0 where α or α' is
+        /// undefined.
+        #[default]
+        Corrected = "corrected",
+        /// Δ = α − α' exactly as the task writes it, wrapped into (−180°, 180°]; an undefined α
+        /// or α' is what a plain ATAN2(0, 0) gives, 0. The target Rz(Δ)·RS is solved by the
+        /// ordinary IK, the in-range solution nearest the start on either waist branch: in the
+        /// antiparallel case the wrist flips, with the tool vertical the roll turns by α.
+        Literal = "literal",
+    }
+}
+
 /// Every number of one Δ correction, for the UI and the CLI. Radians inside.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Correction {
@@ -82,6 +99,10 @@ pub struct Correction {
     /// The Δ actually applied.
     pub delta_rad: f64,
     pub case: CorrectionCase,
+    /// The policy that chose `delta_rad`.
+    pub policy: CorrectionPolicy,
+    /// The joints the jog started from (`None` for a correction of a bare frame).
+    pub start_joints: Option<Joints>,
     /// S: the pose before the jog (result of the Vorwärtsrechnung).
     pub frame_from: DAffine3,
     /// [RS | p_new]: the orientation kept literally; usually not a pose of the RM-501.
@@ -109,6 +130,7 @@ impl Correction {
             delta_literal_deg: self.delta_literal_rad.map(degrees),
             delta_deg: degrees(self.delta_rad),
             case: self.case,
+            policy: self.policy,
             p0_new_mm: self.p0_new_mm.to_array(),
             a0_uncorrected: self.a0_uncorrected.to_array(),
             a0_corrected: self.a0_corrected.to_array(),
@@ -131,6 +153,7 @@ pub struct CorrectionReport {
     pub delta_literal_deg: Option<f64>,
     pub delta_deg: f64,
     pub case: CorrectionCase,
+    pub policy: CorrectionPolicy,
     pub p0_new_mm: [f64; 2],
     pub a0_uncorrected: [f64; 2],
     pub a0_corrected: [f64; 2],
@@ -154,6 +177,16 @@ pub struct CorrectionReport {
 /// assert!(c.residual_target_mm().abs() < 1e-9);
 /// ```
 pub fn correct(frame_from: &DAffine3, tcp_new_mm: DVec3) -> Correction {
+    correct_with(frame_from, tcp_new_mm, CorrectionPolicy::Corrected)
+}
+
+/// [`correct`] under a policy: with [`CorrectionPolicy::Literal`] the applied Δ is the task's
+/// formula as written (the case is still named, so the trap is seen).
+pub fn correct_with(
+    frame_from: &DAffine3,
+    tcp_new_mm: DVec3,
+    policy: CorrectionPolicy,
+) -> Correction {
     let a = frame_from.matrix3.z_axis;
     let a0_uncorrected = DVec2::new(a.x, a.y);
     let p0_new_mm = DVec2::new(tcp_new_mm.x, tcp_new_mm.y);
@@ -175,6 +208,13 @@ pub fn correct(frame_from: &DAffine3, tcp_new_mm: DVec3) -> Correction {
         }
         Some(d) => (CorrectionCase::Normal, d),
     };
+    let delta_rad = match policy {
+        CorrectionPolicy::Corrected => delta_rad,
+        // A plain ATAN2(0, 0) is 0: the literal program takes that for the undefined angle.
+        CorrectionPolicy::Literal => {
+            wrap_pi(alpha_rad.unwrap_or(0.0) - alpha_prime_rad.unwrap_or(0.0))
+        }
+    };
     let frame_uncorrected = DAffine3 {
         matrix3: frame_from.matrix3,
         translation: tcp_new_mm,
@@ -193,6 +233,8 @@ pub fn correct(frame_from: &DAffine3, tcp_new_mm: DVec3) -> Correction {
         delta_literal_rad,
         delta_rad,
         case,
+        policy,
+        start_joints: None,
         frame_from: *frame_from,
         frame_uncorrected,
         frame_target,
@@ -224,12 +266,7 @@ pub fn plan_xyz_jog(
     axis: Axis,
     step_mm: f64,
 ) -> Result<XyzJog, Refusal> {
-    if !step_mm.is_finite() {
-        return Err(Refusal::NotFinite {
-            what: Quantity::Step,
-        });
-    }
-    plan_tcp_move(robot, from, axis.unit() * step_mm)
+    plan_xyz_jog_with(robot, from, axis, step_mm, CorrectionPolicy::Corrected)
 }
 
 /// Plans a relative BKS move of the TCP by `displacement_mm` with the orientation kept as far as
@@ -243,6 +280,73 @@ pub fn plan_tcp_move(
     from: &Joints,
     displacement_mm: DVec3,
 ) -> Result<XyzJog, Refusal> {
+    plan_tcp_move_with(robot, from, displacement_mm, CorrectionPolicy::Corrected)
+}
+
+/// [`plan_xyz_jog`] under a correction policy.
+///
+/// # Errors
+/// As [`plan_xyz_jog`].
+pub fn plan_xyz_jog_with(
+    robot: &Robot,
+    from: &Joints,
+    axis: Axis,
+    step_mm: f64,
+    policy: CorrectionPolicy,
+) -> Result<XyzJog, Refusal> {
+    if !step_mm.is_finite() {
+        return Err(Refusal::NotFinite {
+            what: Quantity::Step,
+        });
+    }
+    plan_tcp_move_with(robot, from, axis.unit() * step_mm, policy)
+}
+
+/// [`plan_tcp_move`] under a correction policy. With [`CorrectionPolicy::Literal`] the target
+/// is the in-range IK solution nearest the start on either waist branch ([`choose_nearest`]).
+///
+/// # Errors
+/// As [`plan_xyz_jog`].
+pub fn plan_tcp_move_with(
+    robot: &Robot,
+    from: &Joints,
+    displacement_mm: DVec3,
+    policy: CorrectionPolicy,
+) -> Result<XyzJog, Refusal> {
+    let correction = corrected_target(robot, from, displacement_mm, policy)?;
+    let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
+    let chosen = match policy {
+        CorrectionPolicy::Corrected => {
+            choose_on_branch(robot, &ik, from, from.get(0) + correction.delta_rad)?
+        }
+        CorrectionPolicy::Literal => choose_nearest(robot, &ik, from)?,
+    };
+    // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
+    // (The literal Δ of a zero jog is not 0 in the traps: the flip is what the literal formula does.)
+    let still = policy == CorrectionPolicy::Corrected || correction.delta_rad == 0.0;
+    let target = if displacement_mm == DVec3::ZERO && still {
+        *from
+    } else {
+        chosen
+    };
+    Ok(XyzJog {
+        correction,
+        ik,
+        target,
+    })
+}
+
+/// The correction of a TCP move, before any IK: what a refused XYZ jog would have applied (the
+/// page shows it, marked refused). Checks the displacement and the start.
+///
+/// # Errors
+/// [`Refusal::NotFinite`], [`Refusal::StartOutOfLimit`].
+pub fn corrected_target(
+    robot: &Robot,
+    from: &Joints,
+    displacement_mm: DVec3,
+    policy: CorrectionPolicy,
+) -> Result<Correction, Refusal> {
     if !displacement_mm.is_finite() {
         return Err(Refusal::NotFinite {
             what: Quantity::Step,
@@ -253,19 +357,13 @@ pub fn plan_tcp_move(
         .check(from)
         .map_err(|limit| Refusal::StartOutOfLimit { limit })?;
     let frame_from = forward(&robot.geometry, from);
-    let correction = correct(&frame_from, frame_from.translation + displacement_mm);
-    let ik = robot.inverse_computed(&correction.frame_target, Some(from))?;
-    let chosen = choose_on_branch(robot, &ik, from, from.get(0) + correction.delta_rad)?;
-    // A zero-length jog is a literal no-op (the IK of the start reproduces it only to rounding).
-    let target = if displacement_mm == DVec3::ZERO {
-        *from
-    } else {
-        chosen
-    };
-    Ok(XyzJog {
-        correction,
-        ik,
-        target,
+    Ok(Correction {
+        start_joints: Some(*from),
+        ..correct_with(
+            &frame_from,
+            frame_from.translation + displacement_mm,
+            policy,
+        )
     })
 }
 
@@ -300,22 +398,7 @@ pub fn choose_on_branch(
     from: &Joints,
     expected_waist_rad: f64,
 ) -> Result<Joints, Refusal> {
-    // For the move, θ5 is taken nearest the current roll (no full wrist turn across ±180°): that
-    // representative can be out of range where the Rückwärtsrechnung's is not.
-    let candidates: Vec<IkSolution> = ik
-        .solutions
-        .iter()
-        .map(|s| {
-            let mut rad = s.joints.rad();
-            rad[4] = nearest_roll(rad[4], from.get(4), &robot.limits);
-            let joints = Joints::from_rad(rad).unwrap_or(s.joints);
-            IkSolution {
-                joints,
-                violation: robot.limits.violation(&joints),
-                ..*s
-            }
-        })
-        .collect();
+    let candidates = rolled_candidates(robot, ik, from);
     let waist_gap = |j: &Joints| wrap_pi(j.get(0) - expected_waist_rad).abs();
     // The branch first (θ1 nearest the expected waist), then within it the in-range solution,
     // then the reachable elbow (θ3 ≤ 0: the up elbow is never in range), then the nearest.
@@ -328,15 +411,7 @@ pub fn choose_on_branch(
         .filter(|s| Some(s.branch) == branch)
         .min_by(|x, y| x.rank(y, from))
     else {
-        // No geometric solution at all: `inverse` always gives the reach as the reason then.
-        let reason = ik
-            .reason
-            .unwrap_or(crate::kinematics::NoSolution::Unreachable {
-                wrist_distance_mm: f64::NAN,
-                min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
-                max_reach_mm: robot.geometry.upper_arm_mm + robot.geometry.forearm_mm,
-            });
-        return Err(reason.into());
+        return Err(no_solution(robot, ik));
     };
     if let Some(limit) = chosen.violation {
         let other = candidates
@@ -351,6 +426,53 @@ pub fn choose_on_branch(
         });
     }
     Ok(chosen.joints)
+}
+
+/// The in-range solution nearest `from` on either waist branch, θ5 nearest the current roll:
+/// the literal policy's choice (the task's program takes what the IK gives).
+///
+/// # Errors
+/// [`Refusal::Unreachable`] (no geometric solution) or [`Refusal::JointOutOfLimit`] (every
+/// solution violates a range: the limit of the nearest reachable-elbow solution).
+pub fn choose_nearest(robot: &Robot, ik: &IkResult, from: &Joints) -> Result<Joints, Refusal> {
+    let candidates = rolled_candidates(robot, ik, from);
+    candidates
+        .iter()
+        .min_by(|x, y| x.rank(y, from))
+        .ok_or_else(|| no_solution(robot, ik))
+        .and_then(|best| match best.violation {
+            None => Ok(best.joints),
+            Some(limit) => Err(Refusal::JointOutOfLimit { limit }),
+        })
+}
+
+/// The IK's solutions with θ5 taken nearest the current roll (no full wrist turn across ±180°):
+/// that representative can be out of range where the Rückwärtsrechnung's is not.
+fn rolled_candidates(robot: &Robot, ik: &IkResult, from: &Joints) -> Vec<IkSolution> {
+    ik.solutions
+        .iter()
+        .map(|s| {
+            let mut rad = s.joints.rad();
+            rad[4] = nearest_roll(rad[4], from.get(4), &robot.limits);
+            let joints = Joints::from_rad(rad).unwrap_or(s.joints);
+            IkSolution {
+                joints,
+                violation: robot.limits.violation(&joints),
+                ..*s
+            }
+        })
+        .collect()
+}
+
+/// The refusal of an IK without any geometric solution (`inverse` gives the reach as the reason).
+fn no_solution(robot: &Robot, ik: &IkResult) -> Refusal {
+    ik.reason
+        .unwrap_or(crate::kinematics::NoSolution::Unreachable {
+            wrist_distance_mm: f64::NAN,
+            min_reach_mm: (robot.geometry.upper_arm_mm - robot.geometry.forearm_mm).abs(),
+            max_reach_mm: robot.geometry.upper_arm_mm + robot.geometry.forearm_mm,
+        })
+        .into()
 }
 
 #[cfg(test)]

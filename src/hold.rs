@@ -27,6 +27,7 @@ use crate::kinematics::{IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot};
 use crate::motion::MotionLimits;
 use crate::pose_jog::{self, PoseKey};
 use crate::refusal::Refusal;
+use crate::workspace::TableLimit;
 
 /// The control period of a hold, seconds (100 Hz).
 pub const HOLD_PERIOD_SECS: f64 = 0.01;
@@ -58,6 +59,8 @@ pub struct HoldSettings {
     /// Fraction of the joint's speed limit a joint hold runs at; a P or R hold turns the tool at
     /// this fraction of the slowest speed limit of the joints it moves (J2…J4, or J5).
     pub joint_speed_fraction: f64,
+    /// The table top: a hold brakes before the TCP or the wrist would go below it.
+    pub table: TableLimit,
 }
 
 /// What a hold moves along.
@@ -88,7 +91,19 @@ struct PathJog {
 
 impl Along {
     /// The jog by `u` (signed; mm, or radians for P and R) from `from`.
-    fn jog(self, robot: &Robot, from: &Joints, u: f64) -> Result<PathJog, Refusal> {
+    fn jog(
+        self,
+        robot: &Robot,
+        table: &TableLimit,
+        from: &Joints,
+        u: f64,
+    ) -> Result<PathJog, Refusal> {
+        let jog = self.jog_in_limits(robot, from, u)?;
+        table.check(&robot.geometry, from, &jog.target)?;
+        Ok(jog)
+    }
+
+    fn jog_in_limits(self, robot: &Robot, from: &Joints, u: f64) -> Result<PathJog, Refusal> {
         match self {
             Self::Axis(axis) => plan_xyz_jog(robot, from, axis, u).map(|jog| PathJog {
                 target: jog.target,
@@ -266,7 +281,47 @@ impl HoldJog {
         } else {
             robot.limits.min_rad[i]
         };
-        let free = ((bound - q) * self.sign).max(0.0);
+        let mut free = ((bound - q) * self.sign).max(0.0);
+        // The table top: look as far ahead as braking takes (with a lower deceleration, as the
+        // path holds do) and stop before the TCP or the wrist would go below it.
+        let turned = |by: f64| {
+            let mut rad = joints.rad();
+            rad[i] += self.sign * by;
+            Joints::from_rad(rad).unwrap_or(*joints)
+        };
+        let reach = (self.speed * h
+            + self.speed * self.speed / (2.0 * LOOKAHEAD_ACCEL_SHARE * a)
+            + PROBE_RAD)
+            .min(free);
+        let mut table_blocked = None;
+        if let Err(refusal) = settings
+            .table
+            .check(&robot.geometry, joints, &turned(reach))
+        {
+            let (mut lo, mut hi) = (0.0, reach);
+            for _ in 0..LOOKAHEAD_STEPS {
+                let mid = 0.5 * (lo + hi);
+                if settings
+                    .table
+                    .check(&robot.geometry, joints, &turned(mid))
+                    .is_ok()
+                {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            free = free.min(lo);
+            table_blocked = Some(refusal);
+        }
+        if let Some(refusal) = table_blocked {
+            self.blocked.get_or_insert(HoldEnd::Blocked(refusal));
+        } else if matches!(
+            self.blocked,
+            Some(HoldEnd::Blocked(Refusal::BelowTable { .. }))
+        ) {
+            self.blocked = None;
+        }
         let v_brake = brake_speed(a, free);
         let wanted = if self.releasing { 0.0 } else { v_max };
         let v = wanted
@@ -274,12 +329,12 @@ impl HoldJog {
             .min(v_brake)
             .max(0.0);
         if v * h <= STOP_EPS * 1e-3
-            && (self.releasing || free <= STOP_EPS)
+            && (self.releasing || free <= STOP_EPS || self.blocked.is_some() && free <= PROBE_RAD)
             && self.can_stop_now(settings)
         {
             let [min_deg, max_deg] = robot.limits.range_deg(i);
             let bound_deg = if self.sign > 0.0 { max_deg } else { min_deg };
-            let why = if self.releasing {
+            let why = if self.releasing || self.blocked.is_some() {
                 HoldEnd::Released
             } else {
                 HoldEnd::AtLimit(JointOutOfLimit {
@@ -318,7 +373,7 @@ impl HoldJog {
         let probe_len = along.probe();
         let (nominal_speed, nominal_accel) = along.nominal(settings);
         let rates = |from: &Joints| -> Result<(Joints, [f64; JOINT_COUNT]), Refusal> {
-            let probe = along.jog(robot, from, self.sign * probe_len)?;
+            let probe = along.jog(robot, &settings.table, from, self.sign * probe_len)?;
             let (a, b) = (from.rad(), probe.target.rad());
             Ok((
                 probe.target,
@@ -353,7 +408,7 @@ impl HoldJog {
         // along the path.
         let reach = s * h + s * s / (2.0 * LOOKAHEAD_ACCEL_SHARE * a_cap) + probe_len;
         let v_brake;
-        match along.jog(robot, joints, self.sign * reach) {
+        match along.jog(robot, &settings.table, joints, self.sign * reach) {
             Ok(ahead) => {
                 self.blocked = None; // the path ahead is free (again: the look-ahead shortened)
                 // The speed limit ahead (g may grow, e.g. towards a stretched elbow).
@@ -367,7 +422,7 @@ impl HoldJog {
                 };
             }
             Err(refusal) => {
-                let free = free_length(robot, joints, along, self.sign, reach);
+                let free = free_length(robot, &settings.table, joints, along, self.sign, reach);
                 v_brake = brake_speed(a_cap, (free - probe_len).max(0.0));
                 if self.blocked.is_none() {
                     self.blocked = Some(HoldEnd::Blocked(refusal));
@@ -395,7 +450,7 @@ impl HoldJog {
         // try speeds between this one and the present one and take the first that obeys every
         // limit, or the one that breaks them least.
         let mut v = v;
-        let mut jog = along.jog(robot, joints, self.sign * v * h);
+        let mut jog = along.jog(robot, &settings.table, joints, self.sign * v * h);
         for _ in 0..8 {
             let Ok(planned) = &jog else { break };
             let (from, to) = (joints.rad(), planned.target.rad());
@@ -414,7 +469,7 @@ impl HoldJog {
                 break;
             }
             v /= ratio * (1.0 + 1e-6);
-            jog = along.jog(robot, joints, self.sign * v * h);
+            jog = along.jog(robot, &settings.table, joints, self.sign * v * h);
         }
         let breach = |jog: &Result<PathJog, Refusal>| -> f64 {
             let Ok(planned) = jog else {
@@ -436,7 +491,7 @@ impl HoldJog {
             const TRIES: usize = 8;
             for k in 1..=TRIES {
                 let candidate = v + (s - v) * k as f64 / TRIES as f64;
-                let tried = along.jog(robot, joints, self.sign * candidate * h);
+                let tried = along.jog(robot, &settings.table, joints, self.sign * candidate * h);
                 let b = breach(&tried);
                 if b < worst {
                     (v, jog, worst) = (candidate, tried, b);
@@ -472,11 +527,18 @@ fn brake_speed(accel: f64, free: f64) -> f64 {
 
 /// How far (mm or radians, up to `reach`) the path of jogs from `joints` is free: the longest jog
 /// that is not refused, by bisection.
-fn free_length(robot: &Robot, joints: &Joints, along: Along, sign: f64, reach: f64) -> f64 {
+fn free_length(
+    robot: &Robot,
+    table: &TableLimit,
+    joints: &Joints,
+    along: Along,
+    sign: f64,
+    reach: f64,
+) -> f64 {
     let (mut lo, mut hi) = (0.0, reach);
     for _ in 0..LOOKAHEAD_STEPS {
         let mid = 0.5 * (lo + hi);
-        if along.jog(robot, joints, sign * mid).is_ok() {
+        if along.jog(robot, table, joints, sign * mid).is_ok() {
             lo = mid;
         } else {
             hi = mid;

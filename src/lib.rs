@@ -36,6 +36,7 @@
 #[macro_use]
 mod names;
 
+pub mod computation;
 pub mod correction;
 pub mod document;
 pub mod hold;
@@ -48,7 +49,9 @@ pub mod pose_jog;
 pub mod program;
 pub mod refusal;
 pub mod runner;
+pub mod situations;
 pub mod teachbox;
+pub mod workspace;
 
 // The unit tests also run as wasm in headless Chromium (`cargo xtask test`).
 #[cfg(all(test, target_arch = "wasm32"))]

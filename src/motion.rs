@@ -60,6 +60,99 @@ pub fn min_time_secs(distance_rad: f64, max_speed_rad_s: f64, max_accel_rad_s2: 
     }
 }
 
+/// The path profile s(t) of a move: from path speed `v0`, change speed at `a1` (signed) for `t1`
+/// to `vp`, cruise for `t2`, brake at `a3` for `t3` to rest at s = 1. A move from rest is the
+/// symmetric trapezoid (or triangle); a move re-timed under way ([`JointMove::continued`]) starts
+/// at its present speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+struct Profile {
+    v0: f64,
+    a1: f64,
+    t1: f64,
+    vp: f64,
+    t2: f64,
+    a3: f64,
+    t3: f64,
+}
+
+impl Profile {
+    const STILL: Self = Self {
+        v0: 0.0,
+        a1: 0.0,
+        t1: 0.0,
+        vp: 0.0,
+        t2: 0.0,
+        a3: 0.0,
+        t3: 0.0,
+    };
+
+    /// The fastest profile over s ∈ [0, 1] from path speed `v0` under the path limits `vmax`,
+    /// `amax`. If the move cannot stop within the path at `amax` (the override was lowered), it
+    /// brakes harder, just enough — what the old limits allowed — rather than overshoot.
+    fn from_speed(v0: f64, vmax: f64, amax: f64) -> Self {
+        let v0 = v0.max(0.0);
+        if v0 * v0 / (2.0 * amax) >= 1.0 {
+            let a3 = v0 * v0 / 2.0;
+            return Self {
+                v0,
+                vp: v0,
+                a3,
+                t3: v0 / a3,
+                ..Self::STILL
+            };
+        }
+        if v0 > vmax {
+            let d1 = (v0 * v0 - vmax * vmax) / (2.0 * amax);
+            let d3 = vmax * vmax / (2.0 * amax);
+            return Self {
+                v0,
+                a1: -amax,
+                t1: (v0 - vmax) / amax,
+                vp: vmax,
+                t2: ((1.0 - d1 - d3) / vmax).max(0.0),
+                a3: amax,
+                t3: vmax / amax,
+            };
+        }
+        let vp = vmax.min(((2.0 * amax + v0 * v0) / 2.0).sqrt());
+        let d1 = (vp * vp - v0 * v0) / (2.0 * amax);
+        let d3 = vp * vp / (2.0 * amax);
+        Self {
+            v0,
+            a1: amax,
+            t1: (vp - v0) / amax,
+            vp,
+            t2: ((1.0 - d1 - d3) / vp).max(0.0),
+            a3: amax,
+            t3: vp / amax,
+        }
+    }
+
+    fn duration_secs(&self) -> f64 {
+        self.t1 + self.t2 + self.t3
+    }
+
+    /// (s, ṡ) at τ ∈ [0, duration].
+    fn at(&self, tau: f64) -> (f64, f64) {
+        let s1 = self.v0 * self.t1 + 0.5 * self.a1 * self.t1 * self.t1;
+        if tau < self.t1 {
+            return (
+                self.v0 * tau + 0.5 * self.a1 * tau * tau,
+                self.v0 + self.a1 * tau,
+            );
+        }
+        let s2 = s1 + self.vp * self.t2;
+        if tau < self.t1 + self.t2 {
+            return (s1 + self.vp * (tau - self.t1), self.vp);
+        }
+        let r = tau - self.t1 - self.t2;
+        (
+            s2 + self.vp * r - 0.5 * self.a3 * r * r,
+            (self.vp - self.a3 * r).max(0.0),
+        )
+    }
+}
+
 /// A synchronous joint move, sampled at any time.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct JointMove {
@@ -74,6 +167,8 @@ pub struct JointMove {
     path_speed: f64,
     /// 1-based joint whose own fastest time is longest (it leads); `None` for a zero move.
     leading_joint: Option<usize>,
+    /// The profile s(t) (from rest: the trapezoid of `accel_secs`, `path_accel`, `path_speed`).
+    profile: Profile,
 }
 
 impl JointMove {
@@ -118,6 +213,19 @@ impl JointMove {
             let ta = path_speed / path_accel;
             (ta + 1.0 / path_speed, ta)
         };
+        let profile = if leading.is_none() {
+            Profile::STILL
+        } else {
+            Profile {
+                v0: 0.0,
+                a1: path_accel,
+                t1: accel_secs,
+                vp: path_speed,
+                t2: (duration_secs - 2.0 * accel_secs).max(0.0),
+                a3: path_accel,
+                t3: accel_secs,
+            }
+        };
         Self {
             start: *start,
             target: *target,
@@ -126,7 +234,40 @@ impl JointMove {
             path_accel,
             path_speed,
             leading_joint: leading.map(|(j, _)| j),
+            profile,
         }
+    }
+
+    /// The rest of this move from `t_secs` on, re-timed under new `limits` (the speed override
+    /// changed while it runs): the same straight joint path from where the arm is at `t_secs` to
+    /// the same target, starting at the present speed (no jump), then the fastest profile the new
+    /// limits allow. Lowering the override brakes at the new limits; if the rest is too short to
+    /// brake that gently, just as hard as needed (never harder than the limits the move was
+    /// running under allowed). All joints still start and stop together; the leading joint is
+    /// the one that binds the new limits.
+    pub fn continued(&self, t_secs: f64, limits: &MotionLimits) -> Self {
+        if !(t_secs > 0.0) || t_secs >= self.duration_secs {
+            return if t_secs >= self.duration_secs {
+                Self::plan(&self.target, &self.target, limits)
+            } else {
+                Self::plan(&self.start, &self.target, limits)
+            };
+        }
+        let here = self.sample(t_secs);
+        let rest = 1.0 - self.progress(t_secs);
+        let mut next = Self::plan(&here, &self.target, limits);
+        if next.leading_joint.is_none() || rest <= STILL_TOL_RAD {
+            return next;
+        }
+        // In the new path units (s' = 0 here, 1 at the target) the speed is ṡ / (1 − s).
+        let v0 = self.path_speed(t_secs) / rest;
+        next.profile =
+            Profile::from_speed(v0, next.path_speed.max(f64::MIN_POSITIVE), next.path_accel);
+        next.duration_secs = next.profile.duration_secs();
+        next.accel_secs = next.profile.t1.max(next.profile.t3);
+        next.path_speed = next.profile.v0.max(next.profile.vp);
+        next.path_accel = next.profile.a1.abs().max(next.profile.a3);
+        next
     }
 
     /// Start joints.
@@ -162,15 +303,7 @@ impl JointMove {
         if t_secs >= total {
             return 1.0;
         }
-        let ta = self.accel_secs;
-        let s = if t_secs < ta {
-            0.5 * self.path_accel * t_secs * t_secs
-        } else if t_secs <= total - ta {
-            0.5 * self.path_accel * ta * ta + self.path_speed * (t_secs - ta)
-        } else {
-            let rest = total - t_secs;
-            1.0 - 0.5 * self.path_accel * rest * rest
-        };
+        let (s, _) = self.profile.at(t_secs);
         s.clamp(0.0, 1.0)
     }
 
@@ -180,14 +313,7 @@ impl JointMove {
         if (t_secs.is_nan() || t_secs <= 0.0) || t_secs >= total {
             return 0.0;
         }
-        let ta = self.accel_secs;
-        if t_secs < ta {
-            self.path_accel * t_secs
-        } else if t_secs <= total - ta {
-            self.path_speed
-        } else {
-            self.path_accel * (total - t_secs)
-        }
+        self.profile.at(t_secs).1
     }
 
     /// The joints at time `t_secs` since the start; exactly the target from the end on.

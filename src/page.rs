@@ -57,6 +57,31 @@ pub struct PageState {
     pub ui: UiState,
     pub backend: Backend,
     pub overlay: Overlay,
+    /// Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
+    pub time_scale: f64,
+}
+
+/// One entry of `situations()`: a teaching situation's script name and its titles.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct SituationInfo {
+    pub name: crate::situations::SituationName,
+    pub title_de: String,
+    pub title_en: String,
+}
+
+impl SituationInfo {
+    /// Every situation, in menu order.
+    pub fn all() -> Vec<Self> {
+        crate::situations::SITUATIONS
+            .iter()
+            .map(|s| Self {
+                name: s.name,
+                title_de: s.title_de.to_string(),
+                title_en: s.title_en.to_string(),
+            })
+            .collect()
+    }
 }
 
 /// An inclusive range `[min, max]`.
@@ -92,12 +117,22 @@ pub struct PageConfig {
     pub name_max_chars: usize,
     /// The most stored positions: their numbers are 1 … max_positions (home is built in, no number).
     pub max_positions: usize,
-    /// Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-` then `j1+ j1- … j5+ j5-`.
+    /// Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-`, `j1+ j1- … j5+ j5-`, then the
+    /// pose keys `p+ p- r+ r- t+ t-`.
     pub jog_keys: Vec<String>,
     pub modes: Vec<Mode>,
     pub languages: Vec<Lang>,
     pub views: Vec<View>,
+    /// `setCorrection`'s choices.
+    pub correction_policies: Vec<crate::correction::CorrectionPolicy>,
+    /// `setTableClearance`'s range, mm.
+    pub table_clearance_mm: Range,
+    /// `setTimeScale`'s range (slow motion: 1 = real time).
+    pub time_scale: Range,
 }
+
+/// The slowest slow motion the page offers (1/20 of real time).
+pub const MIN_TIME_SCALE: f64 = 0.05;
 
 impl PageConfig {
     /// The page's facts of a teachbox configured with `config`.
@@ -107,8 +142,12 @@ impl PageConfig {
             .iter()
             .map(|a| a.name().to_string());
         let joints = (1..=JOINT_COUNT).map(|j| format!("j{j}"));
+        let poses = crate::pose_jog::PoseKey::ALL
+            .iter()
+            .map(|p| p.name().to_string());
         let jog_keys = axes
             .chain(joints)
+            .chain(poses)
             .flat_map(|key| [format!("{key}+"), format!("{key}-")])
             .collect();
         Self {
@@ -135,6 +174,15 @@ impl PageConfig {
             modes: Mode::ALL.to_vec(),
             languages: Lang::ALL.to_vec(),
             views: View::ALL.to_vec(),
+            correction_policies: crate::correction::CorrectionPolicy::ALL.to_vec(),
+            table_clearance_mm: Range {
+                min: 0.0,
+                max: crate::workspace::MAX_TABLE_CLEARANCE_MM,
+            },
+            time_scale: Range {
+                min: MIN_TIME_SCALE,
+                max: 1.0,
+            },
         }
     }
 }
@@ -215,6 +263,14 @@ mod typescript {
             WhereReport::decl(&cfg),
             Gripper::decl(&cfg),
             crate::pose_jog::PoseKey::decl(&cfg),
+            crate::teachbox::CorrectionState::decl(&cfg),
+            crate::teachbox::ComparisonReport::decl(&cfg),
+            crate::teachbox::SituationReport::decl(&cfg),
+            crate::correction::CorrectionPolicy::decl(&cfg),
+            crate::situations::SituationName::decl(&cfg),
+            SituationInfo::decl(&cfg),
+            crate::computation::ComputationReport::decl(&cfg),
+            crate::computation::ComputationStep::decl(&cfg),
         ];
         let mut out = String::from(
             "// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by\n\

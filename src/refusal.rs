@@ -48,6 +48,10 @@ pub enum Quantity {
     PositionNumber,
     /// The speed level of `SP` (0…9).
     SpeedLevel,
+    /// The table clearance, mm.
+    TableClearance,
+    /// The slow-motion time scale of the page.
+    TimeScale,
 }
 
 impl Quantity {
@@ -78,6 +82,10 @@ impl Quantity {
             (Self::PositionNumber, Lang::De) => "die Positionsnummer".into(),
             (Self::SpeedLevel, Lang::En) => "the speed level (SP)".into(),
             (Self::SpeedLevel, Lang::De) => "die Geschwindigkeitsstufe (SP)".into(),
+            (Self::TableClearance, Lang::En) => "the table clearance (mm)".into(),
+            (Self::TableClearance, Lang::De) => "der Tischabstand (mm)".into(),
+            (Self::TimeScale, Lang::En) => "the slow-motion factor".into(),
+            (Self::TimeScale, Lang::De) => "der Zeitlupenfaktor".into(),
         }
     }
 }
@@ -94,6 +102,8 @@ pub enum AtRestOnly {
     LoadDocument,
     /// Starting a program (it starts where the arm rests).
     RunProgram,
+    /// Setting up a teaching situation (it moves the arm to its start).
+    Situation,
 }
 
 /// A named choice of the page's API (the names come from the core's enums).
@@ -110,6 +120,12 @@ pub enum Choice {
     JogKey,
     /// `gripper`: [`crate::movemaster::Gripper`].
     Gripper,
+    /// `setCorrection`: [`crate::correction::CorrectionPolicy`].
+    CorrectionPolicy,
+    /// `situation`: [`crate::situations::SituationName`].
+    Situation,
+    /// `setComparison`: `true` or `false`.
+    Comparison,
 }
 
 /// What a text was given for.
@@ -263,6 +279,14 @@ pub enum Refusal {
     },
     NothingToUndo,
     NothingToRedo,
+    /// The move's target puts the TCP or the wrist below the table top (z = 0 of the BKS plus
+    /// the clearance), lower than where it starts: a workspace limit of motion (a pose already
+    /// below may always be left upwards).
+    BelowTable {
+        point: crate::workspace::TablePoint,
+        z_mm: f64,
+        clearance_mm: f64,
+    },
 }
 
 impl From<NoSolution> for Refusal {
@@ -454,6 +478,20 @@ fn choice_list(choice: Choice, lang: Lang) -> String {
                 (format!("\"{}\"", g.name()), Some(gloss))
             })
             .collect(),
+        Choice::CorrectionPolicy => crate::correction::CorrectionPolicy::ALL
+            .iter()
+            .map(|p| {
+                let gloss = match p {
+                    crate::correction::CorrectionPolicy::Corrected => "korrigiert",
+                    crate::correction::CorrectionPolicy::Literal => "wörtlich",
+                };
+                (format!("\"{}\"", p.name()), Some(gloss))
+            })
+            .collect(),
+        Choice::Comparison => vec![("true".to_string(), None), ("false".to_string(), None)],
+        Choice::Situation => crate::situations::SituationName::names()
+            .map(|n| (format!("\"{n}\""), None))
+            .collect(),
         Choice::JogKey => {
             let mut keys: Vec<(String, Option<&str>)> = crate::correction::Axis::names()
                 .flat_map(|a| [format!("{a}+"), format!("{a}-")])
@@ -503,8 +541,13 @@ fn given_text(value: f64) -> String {
 }
 
 impl Refusal {
-    /// The message in the given language; the robot did not move.
+    /// The message in the given language; the robot did not move. Negative numbers carry the
+    /// readouts' minus sign "−" ([`typographic_minus`]).
     pub fn message(&self, lang: Lang) -> String {
+        typographic_minus(&self.message_ascii(lang))
+    }
+
+    fn message_ascii(&self, lang: Lang) -> String {
         let de = lang == Lang::De;
         match self {
             Self::JointOutOfLimit { limit } => {
@@ -635,6 +678,12 @@ impl Refusal {
                 (AtRestOnly::RunProgram, Lang::De) => {
                     "Abgelehnt: ein Programm startet nur im Stillstand".into()
                 }
+                (AtRestOnly::Situation, Lang::En) => {
+                    "Refused: a situation can only be set up while the robot is at rest and no program runs".into()
+                }
+                (AtRestOnly::Situation, Lang::De) => {
+                    "Abgelehnt: eine Situation lässt sich nur im Stillstand einrichten, wenn kein Programm läuft".into()
+                }
             },
             Self::UnknownChoice { what, given } => {
                 let list = choice_list(*what, lang);
@@ -649,6 +698,12 @@ impl Refusal {
                     (Choice::JogKey, Lang::De) => "unbekannte Tipptaste",
                     (Choice::Gripper, Lang::En) => "unknown gripper state",
                     (Choice::Gripper, Lang::De) => "unbekannter Greiferzustand",
+                    (Choice::CorrectionPolicy, Lang::En) => "unknown correction policy",
+                    (Choice::CorrectionPolicy, Lang::De) => "unbekannte Korrekturart",
+                    (Choice::Situation, Lang::En) => "unknown situation",
+                    (Choice::Situation, Lang::De) => "unbekannte Situation",
+                    (Choice::Comparison, Lang::En) => "not a switch",
+                    (Choice::Comparison, Lang::De) => "kein Schalter",
                 };
                 if de {
                     format!("{DE_LEAD}{noun} {given}: erwartet {list}")
@@ -794,13 +849,101 @@ impl Refusal {
                     format!("{EN_LEAD}nothing to redo")
                 }
             }
+            Self::BelowTable {
+                point,
+                z_mm,
+                clearance_mm,
+            } => {
+                let z = small_mm_text(*z_mm);
+                let table = deg_text(*clearance_mm);
+                if de {
+                    let point = match point {
+                        crate::workspace::TablePoint::Tcp => "der TCP",
+                        crate::workspace::TablePoint::Wrist => "der Handpunkt",
+                    };
+                    format!(
+                        "{DE_LEAD}{point} läge bei z = {z} mm, unter der Tischplatte (z ≥ {table} mm) und tiefer als am Start"
+                    )
+                } else {
+                    let point = match point {
+                        crate::workspace::TablePoint::Tcp => "the TCP",
+                        crate::workspace::TablePoint::Wrist => "the wrist point",
+                    };
+                    format!(
+                        "{EN_LEAD}{point} would be at z = {z} mm, below the table top (z ≥ {table} mm) and lower than at the start"
+                    )
+                }
+            }
         }
     }
 }
 
+/// What the correction's case did, with its numbers, in a language (the readout's sentence; true
+/// for the policy in force: the literal formula's trap is named as such).
+pub fn case_sentence(c: &crate::correction::Correction, lang: Lang) -> String {
+    use crate::correction::{CorrectionCase, CorrectionPolicy};
+    let d = |rad: f64| format!("{:.4}°", rad.to_degrees());
+    let de = lang == Lang::De;
+    let literal = c.policy == CorrectionPolicy::Literal;
+    let delta = d(c.delta_rad);
+    let text = match c.case {
+        CorrectionCase::Normal => {
+            let (al, alp) = (d(c.alpha_rad.unwrap_or(0.0)), d(c.alpha_prime_rad.unwrap_or(0.0)));
+            if de {
+                format!("Normalfall: Δ = α − α' = {al} − {alp} = {delta}.")
+            } else {
+                format!("Normal case: Δ = α − α' = {al} − {alp} = {delta}.")
+            }
+        }
+        CorrectionCase::Antiparallel => {
+            let lit = d(c.delta_literal_rad.unwrap_or(c.delta_rad));
+            match (de, literal) {
+                (true, false) => format!("Antiparallel: das Werkzeug zeigt zur Achse zurück. Das wörtliche Δ = α − α' = {lit} ist größer als 90° und würde die Hand so weit drehen; angewandt wird Δ modulo 180° = {delta}, p und r bleiben."),
+                (false, false) => format!("Antiparallel: the tool points back towards the axis. The literal Δ = α − α' = {lit} is more than 90° in size and would turn the wrist that far; Δ modulo 180° = {delta} is applied, p and r are kept."),
+                (true, true) => format!("Antiparallel, wörtlich gerechnet: Δ = α − α' = {lit} wird so angewandt — die Hand schlägt um (korrigiert wäre Δ = {lit} ± 180° in (−90°, 90°])."),
+                (false, true) => format!("Antiparallel, computed literally: Δ = α − α' = {lit} is applied as it is — the wrist flips (corrected, Δ would be {lit} ± 180° into (−90°, 90°])."),
+            }
+        }
+        CorrectionCase::ToolVertical => match (de, literal) {
+            (true, false) => "Werkzeug senkrecht: a⁰ = 0, α' = ATAN2(0, 0) ist undefiniert. Keine Korrektur nötig: Δ = 0, θ5 dreht mit θ1, die Orientierung bleibt exakt.".to_string(),
+            (false, false) => "Tool vertical: a⁰ = 0, α' = ATAN2(0, 0) is undefined. No correction is needed: Δ = 0, θ5 turns with θ1 and the orientation stays exactly.".to_string(),
+            (true, true) => format!("Werkzeug senkrecht, wörtlich gerechnet: α' = ATAN2(0, 0) wird als 0 genommen, Δ = α = {delta} — die Hand dreht sich, obwohl keine Korrektur nötig wäre."),
+            (false, true) => format!("Tool vertical, computed literally: α' = ATAN2(0, 0) is taken as 0, Δ = α = {delta} — the hand turns although no correction was needed."),
+        },
+        CorrectionCase::OnAxis => match (de, literal) {
+            (true, false) => "Ziel auf der Drehachse: p⁰ = 0, α = ATAN2(0, 0) ist undefiniert und a⁰ ∥ p⁰ gilt von selbst: Δ = 0, θ1 ergibt sich aus a⁰.".to_string(),
+            (false, false) => "Target on the waist axis: p⁰ = 0, α = ATAN2(0, 0) is undefined and a⁰ ∥ p⁰ holds by itself: Δ = 0, θ1 follows from a⁰.".to_string(),
+            (true, true) => format!("Ziel auf der Drehachse, wörtlich gerechnet: α = ATAN2(0, 0) wird als 0 genommen, Δ = −α' = {delta}."),
+            (false, true) => format!("Target on the waist axis, computed literally: α = ATAN2(0, 0) is taken as 0, Δ = −α' = {delta}."),
+        },
+    };
+    typographic_minus(&text)
+}
+
+/// "−" (U+2212, as the readouts print it) for the ASCII minus of a negative number: a "-" before a
+/// digit that starts a number (after a space, an opening bracket, "=", "," or at the start), not
+/// the one of an exponent ("1e-7") or a range ("J1-J3").
+pub fn typographic_minus(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut previous: Option<char> = None;
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        let starts_number = c == '-'
+            && chars.peek().is_some_and(|n| n.is_ascii_digit())
+            && previous.is_none_or(|p| matches!(p, ' ' | '(' | '[' | '=' | ',' | '…' | '/'));
+        out.push(if starts_number { '−' } else { c });
+        previous = Some(c);
+    }
+    out
+}
+
 impl Status {
-    /// The status text in a language.
+    /// The status text in a language (negative numbers with "−", as the readouts print them).
     pub fn message(&self, lang: Lang) -> String {
+        typographic_minus(&self.message_ascii(lang))
+    }
+
+    fn message_ascii(&self, lang: Lang) -> String {
         match (self, lang) {
             (Self::Refused { refusal }, _) => refusal.message(lang),
             (Self::HoldEnded { refusal }, Lang::En) => {
@@ -838,6 +981,28 @@ impl Status {
                 deg_text(limit.value_deg),
                 deg_text(limit.min_deg),
                 deg_text(limit.max_deg)
+            ),
+            (
+                Self::LargeTurn {
+                    joint,
+                    turn_deg,
+                    step_mm,
+                },
+                Lang::En,
+            ) => format!(
+                "Note: this {} mm jog turns J{joint} by {turn_deg:.1}°, far more than the step suggests — near the waist axis a small move of the TCP needs a large turn of the arm",
+                deg_text(*step_mm)
+            ),
+            (
+                Self::LargeTurn {
+                    joint,
+                    turn_deg,
+                    step_mm,
+                },
+                Lang::De,
+            ) => format!(
+                "Hinweis: dieser Schritt von {} mm dreht J{joint} um {turn_deg:.1}°, weit mehr als der Schritt erwarten lässt — nahe der Drehachse braucht eine kleine TCP-Bewegung eine große Drehung des Arms",
+                deg_text(*step_mm)
             ),
             (Self::Stopped { joints_deg: j }, Lang::En) => format!(
                 "Emergency stop: halted at θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",

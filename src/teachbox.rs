@@ -34,7 +34,7 @@
 //! [`Snapshot::motion_phase`] names the state; [`Snapshot::motion`] is a view of the running or
 //! last move or hold, built from it.
 
-use crate::correction::{Axis, Correction, plan_xyz_jog};
+use crate::correction::{Axis, Correction, CorrectionPolicy, plan_xyz_jog_with};
 use crate::document::Document;
 use crate::hold::{HOLD_PERIOD_SECS, HoldEnd, HoldJog, HoldPath, HoldSettings, HoldStep};
 use crate::kinematics::{
@@ -47,12 +47,16 @@ use crate::pose_jog::{PoseKey, plan_pose_jog};
 use crate::program::Program;
 use crate::refusal::{AtRestOnly, Lang, Quantity, Refusal};
 use crate::runner::{LoopFrame, ProgramStatus, Runner, Wait, WhereReport};
+use crate::workspace::{MAX_TABLE_CLEARANCE_MM, TableLimit};
 use glam::{DAffine3, DVec3};
 use serde::Serialize;
 use std::sync::Arc;
 
 mod exec;
 mod positions;
+mod teaching;
+use teaching::{ArmedSituation, Comparison};
+pub use teaching::{ComparisonView, LARGE_TURN_MIN_DEG, LARGE_TURN_MM_PER_RAD, SituationView};
 
 pub use exec::speed_percent;
 use positions::{PositionRef, overwritten};
@@ -182,6 +186,8 @@ pub struct TeachboxConfig {
     pub hold_accel_mm_s2: f64,
     /// Fraction of each joint's speed limit used by a joint hold-to-jog.
     pub hold_joint_speed_fraction: f64,
+    /// The table top as a workspace limit of motion.
+    pub table: TableLimit,
 }
 
 impl Default for TeachboxConfig {
@@ -193,6 +199,7 @@ impl Default for TeachboxConfig {
             hold_speed_mm_s: 50.0,
             hold_accel_mm_s2: 200.0,
             hold_joint_speed_fraction: 0.5,
+            table: TableLimit::default(),
         }
     }
 }
@@ -287,6 +294,16 @@ pub enum Command {
     Undo,
     /// Redo what was undone.
     Redo,
+    /// Which Δ an XYZ step jog applies (the task's literal formula, to compare; holds and `DW`
+    /// always use the corrected one).
+    SetCorrection(CorrectionPolicy),
+    /// Show (or hide) the second arm that carries out the same XYZ step jogs with the other
+    /// policy.
+    SetComparison(bool),
+    /// The table clearance, mm (0 … [`MAX_TABLE_CLEARANCE_MM`]).
+    SetTableClearance(f64),
+    /// Set up a teaching situation: move there, select its mode and step, arm its jog.
+    Situation(crate::situations::SituationName),
     /// Clear the status message.
     ClearMessage,
 }
@@ -302,6 +319,9 @@ impl Command {
                 | Self::SetStep(_)
                 | Self::SetOverride(_)
                 | Self::SetLanguage(_)
+                | Self::SetCorrection(_)
+                | Self::SetComparison(_)
+                | Self::SetTableClearance(_)
                 | Self::HoldStop
                 | Self::EmergencyStop
                 | Self::ClearMessage
@@ -345,6 +365,10 @@ pub enum MoveOrigin {
     /// A line of the running program (its own line number).
     Program {
         line: u32,
+    },
+    /// The move to a teaching situation's start.
+    Situation {
+        name: crate::situations::SituationName,
     },
 }
 
@@ -656,6 +680,13 @@ pub enum Status {
     HoldAtLimit {
         limit: JointOutOfLimit,
     },
+    /// A jog turns a joint far more than its step suggests (near the waist axis a millimetre can
+    /// swing the waist by tens of degrees): the move runs, the student is told.
+    LargeTurn {
+        joint: usize,
+        turn_deg: f64,
+        step_mm: f64,
+    },
     /// `Store` replaced a stored position of that name; its old angles, so nothing is lost unseen.
     Overwritten {
         number: u16,
@@ -685,8 +716,17 @@ pub struct Teachbox {
     /// The one motion state (idle, moving, holding, braking) with what waits.
     motion: Motion,
     last_correction: Option<Correction>,
+    /// `last_correction` is the would-be correction of a refused XYZ jog: why it was refused.
+    correction_refusal: Option<Refusal>,
+    correction_policy: CorrectionPolicy,
+    /// The second arm of the literal ↔ corrected comparison, when shown.
+    comparison: Option<Comparison>,
+    /// The teaching situation set up last and its armed jog.
+    situation: Option<ArmedSituation>,
     last_ik: Option<IkResult>,
     status: Option<Status>,
+    /// Counts every status set: a successful command that set none clears the old one.
+    status_serial: u64,
     /// Sorted by number, numbers unique.
     positions: Vec<StoredPosition>,
     /// The program and where its run is.
@@ -717,8 +757,13 @@ impl Teachbox {
             lang: Lang::En,
             motion: Motion::Idle { last: None },
             last_correction: None,
+            correction_refusal: None,
+            correction_policy: CorrectionPolicy::Corrected,
+            comparison: None,
+            situation: None,
             last_ik: None,
             status: None,
+            status_serial: 0,
             positions: Vec::new(),
             runner: Runner::default(),
             undo: Vec::new(),
@@ -778,6 +823,7 @@ impl Teachbox {
             tcp_speed_mm_s: self.config.hold_speed_mm_s * k,
             tcp_accel_mm_s2: self.config.hold_accel_mm_s2 * k * k,
             joint_speed_fraction: self.config.hold_joint_speed_fraction,
+            table: self.config.table,
         }
     }
 
@@ -785,14 +831,29 @@ impl Teachbox {
     ///
     /// # Errors
     /// The [`Refusal`] that says why the command was not carried out.
+    /// A successful command replaces the status: it sets its own note, or clears what was shown
+    /// (a refusal never outlives the next thing that worked). Switching the language, releasing a
+    /// hold key and clearing keep it.
     pub fn handle(&mut self, command: Command) -> Result<(), Refusal> {
+        let keeps_status = matches!(
+            command,
+            Command::SetLanguage(_) | Command::HoldStop | Command::ClearMessage
+        );
+        let serial = self.status_serial;
         let result = self.apply(command);
-        if let Err(refusal) = &result {
-            self.status = Some(Status::Refused {
+        match &result {
+            Err(refusal) => self.set_status(Status::Refused {
                 refusal: refusal.clone(),
-            });
+            }),
+            Ok(()) if !keeps_status && self.status_serial == serial => self.status = None,
+            Ok(()) => {}
         }
         result
+    }
+
+    fn set_status(&mut self, status: Status) {
+        self.status = Some(status);
+        self.status_serial += 1;
     }
 
     fn apply(&mut self, command: Command) -> Result<(), Refusal> {
@@ -811,6 +872,16 @@ impl Teachbox {
                     MIN_OVERRIDE_PERCENT,
                     MAX_OVERRIDE_PERCENT,
                 )?;
+                // As on a real pendant, the override acts on the running move at once: the rest
+                // is re-timed from where the arm is, at its present speed.
+                let limits = self.limits();
+                if let Motion::Moving { run, .. } = &mut self.motion {
+                    run.planned.plan = run.planned.plan.continued(run.elapsed_secs, &limits);
+                    run.elapsed_secs = 0.0;
+                }
+                if let Some(c) = &mut self.comparison {
+                    c.retime(&limits);
+                }
             }
             Command::SetLanguage(lang) => self.lang = lang,
             Command::SetToolLength(mm) => {
@@ -825,14 +896,29 @@ impl Teachbox {
                 let sign = checked_sign(sign)?;
                 checked_key(key)?;
                 let from = self.plan_origin();
-                let planned = self.plan_jog(&from, key, sign * self.step)?;
+                let amount = sign * self.step;
+                self.compare_jog(&from, key, amount);
+                let planned = match self.plan_jog(&from, key, amount) {
+                    Ok(planned) => planned,
+                    Err(refusal) => {
+                        self.keep_refused_correction(&from, key, amount, &refusal);
+                        return Err(refusal);
+                    }
+                };
                 self.mode = key.mode();
+                self.keep_situation_if_armed(key, sign);
+                let note = teaching::large_turn(&from, planned.plan.target(), key, amount);
                 self.enqueue(planned);
+                if let Some(note) = note {
+                    self.set_status(note);
+                }
             }
             Command::HoldStart { key, sign } => {
                 let sign = checked_sign(sign)?;
                 checked_key(key)?;
                 self.mode = key.mode();
+                self.situation = None;
+                self.comparison_follow();
                 let waiting = Some(Waiting::Hold { key, sign });
                 self.motion = match self.take_motion() {
                     // The same key pressed again while braking: hold on (what waited is dropped).
@@ -887,9 +973,12 @@ impl Teachbox {
                     self.runner.status = ProgramStatus::Stopped;
                     self.runner.wait = None;
                 }
-                self.status = Some(Status::Stopped {
+                self.set_status(Status::Stopped {
                     joints_deg: self.joints.deg(),
                 });
+                if let Some(c) = &mut self.comparison {
+                    c.halt();
+                }
             }
             Command::Home => {
                 let target = self.config.home;
@@ -909,7 +998,7 @@ impl Teachbox {
                 let previous = self.put_by_ref(&reference, self.joints)?;
                 // Overwriting is what a pendant's store key does; say so, with the old angles.
                 if let Some(status) = overwritten(previous) {
-                    self.status = Some(status);
+                    self.set_status(status);
                 }
             }
             Command::StoreAt { number, name } => {
@@ -917,7 +1006,7 @@ impl Teachbox {
                 let set_name = name.is_some();
                 let previous = self.put_position(number, name, set_name, self.joints)?;
                 if let Some(status) = overwritten(previous) {
-                    self.status = Some(status);
+                    self.set_status(status);
                 }
             }
             Command::DefinePosition { name, joints_deg } => {
@@ -1026,6 +1115,20 @@ impl Teachbox {
             }
             Command::Undo => self.undo()?,
             Command::Redo => self.redo()?,
+            Command::SetCorrection(policy) => {
+                if policy != self.correction_policy {
+                    self.correction_policy = policy;
+                    self.comparison_follow();
+                }
+            }
+            Command::SetComparison(on) => {
+                self.comparison = on.then(|| Comparison::following(self.joints));
+            }
+            Command::SetTableClearance(mm) => {
+                self.config.table.clearance_mm =
+                    checked_range(Quantity::TableClearance, mm, 0.0, MAX_TABLE_CLEARANCE_MM)?;
+            }
+            Command::Situation(name) => self.set_up_situation(name)?,
             Command::ClearMessage => self.status = None,
         }
         Ok(())
@@ -1110,7 +1213,7 @@ impl Teachbox {
         let robot = &self.config.robot;
         let (target, correction, ik) = match key {
             JogKey::Axis(axis) => {
-                let jog = plan_xyz_jog(robot, from, axis, amount)?;
+                let jog = plan_xyz_jog_with(robot, from, axis, amount, self.correction_policy)?;
                 (jog.target, Some(jog.correction), Some(jog.ik))
             }
             JogKey::Joint(i) => {
@@ -1129,7 +1232,7 @@ impl Teachbox {
             sign: amount.signum(),
             step: amount.abs(),
         };
-        Ok(self.planned(from, target, origin, correction, ik))
+        self.planned(from, target, origin, correction, ik)
     }
 
     fn plan_joint_move(&self, target: Joints, origin: MoveOrigin) -> Result<PlannedMove, Refusal> {
@@ -1140,7 +1243,7 @@ impl Teachbox {
             .check(&target)
             .map_err(|limit| Refusal::JointOutOfLimit { limit })?;
         let ik = ik_near(&self.config.robot, &target, &target);
-        Ok(self.planned(&from, target, origin, None, ik))
+        self.planned(&from, target, origin, None, ik)
     }
 
     fn planned(
@@ -1150,7 +1253,10 @@ impl Teachbox {
         origin: MoveOrigin,
         correction: Option<Correction>,
         ik: Option<IkResult>,
-    ) -> PlannedMove {
+    ) -> Result<PlannedMove, Refusal> {
+        self.config
+            .table
+            .check(&self.config.robot.geometry, from, &target)?;
         let plan = JointMove::plan(from, &target, &self.limits());
         let geometry = &self.config.robot.geometry;
         let tcp_path_mm = (0..=PATH_SAMPLES)
@@ -1159,13 +1265,13 @@ impl Teachbox {
                 forward(geometry, &plan.sample(t)).translation
             })
             .collect();
-        PlannedMove {
+        Ok(PlannedMove {
             plan,
             origin,
             correction,
             ik,
             tcp_path_mm,
-        }
+        })
     }
 
     /// Starts a planned move now, or lets it wait (replacing what waited) behind the running move
@@ -1195,6 +1301,9 @@ impl Teachbox {
         planned.plan = JointMove::plan(&self.joints, planned.plan.target(), &self.limits());
         if let Some(c) = planned.correction {
             self.last_correction = Some(c);
+            self.correction_refusal = None;
+        } else {
+            self.comparison_follow();
         }
         if let Some(ik) = &planned.ik {
             self.last_ik = Some(ik.clone());
@@ -1247,6 +1356,9 @@ impl Teachbox {
             return;
         }
         self.step_motion(dt_secs);
+        if let Some(c) = &mut self.comparison {
+            c.step(dt_secs);
+        }
         self.step_gripper(dt_secs);
         self.step_program(dt_secs);
     }
@@ -1319,6 +1431,7 @@ impl Teachbox {
                     self.joints = joints;
                     if let Some(c) = correction {
                         self.last_correction = Some(c);
+                        self.correction_refusal = None;
                     }
                     if let Some(ik) = ik {
                         self.last_ik = Some(ik);
@@ -1340,8 +1453,8 @@ impl Teachbox {
         trace.last = self.joints;
         match why {
             HoldEnd::Released => {}
-            HoldEnd::AtLimit(limit) => self.status = Some(Status::HoldAtLimit { limit }),
-            HoldEnd::Blocked(refusal) => self.status = Some(Status::HoldEnded { refusal }),
+            HoldEnd::AtLimit(limit) => self.set_status(Status::HoldAtLimit { limit }),
+            HoldEnd::Blocked(refusal) => self.set_status(Status::HoldEnded { refusal }),
         }
         let last = Finished::Hold {
             trace,
@@ -1369,6 +1482,12 @@ impl Teachbox {
             motion_phase,
             motion: self.motion.view(),
             correction: self.last_correction,
+            correction_refusal: self.correction_refusal.clone(),
+            correction_policy: self.correction_policy,
+            comparison: self.comparison_view(),
+            situation: self.situation_view(),
+            table_clearance_mm: self.config.table.clearance_mm,
+            motion_limits: self.limits(),
             ik: self.last_ik.clone(),
             status: self.status.clone(),
             positions: self.positions.clone(),
@@ -1467,8 +1586,20 @@ pub struct Snapshot {
     pub motion_phase: MotionPhase,
     /// The running or last move or hold-to-jog.
     pub motion: Option<MoveState>,
-    /// The Δ correction of the last XYZ jog.
+    /// The Δ correction of the last XYZ jog (or the would-be one of a refused XYZ jog).
     pub correction: Option<Correction>,
+    /// `correction` belongs to a refused XYZ jog: why it was refused.
+    pub correction_refusal: Option<Refusal>,
+    /// Which Δ XYZ step jogs apply.
+    pub correction_policy: CorrectionPolicy,
+    /// The second arm of the literal ↔ corrected comparison, when shown.
+    pub comparison: Option<ComparisonView>,
+    /// The teaching situation set up last, with its armed jog.
+    pub situation: Option<SituationView>,
+    /// The table clearance in force, mm.
+    pub table_clearance_mm: f64,
+    /// The joints' speed and acceleration limits at the present override.
+    pub motion_limits: MotionLimits,
     /// The IK result of the running or last move's target (every move has one).
     pub ik: Option<IkResult>,
     pub status: Option<Status>,
@@ -1535,6 +1666,9 @@ impl Snapshot {
     /// Whether [`Snapshot::correction`] belongs to the running or last move: it was an XYZ jog
     /// or an XYZ hold (then the Δ overlay is drawn and the readout is current).
     pub fn correction_is_current(&self) -> bool {
+        if self.correction.is_some() && self.correction_refusal.is_some() {
+            return true; // a refused XYZ jog's would-be correction, shown as refused
+        }
         self.correction.is_some()
             && self.motion.as_ref().is_some_and(|m| {
                 matches!(
@@ -1642,7 +1776,40 @@ impl Snapshot {
             lang: self.lang,
             tool_mm: self.robot.geometry.tool_mm,
             limits_deg: std::array::from_fn(|i| self.robot.limits.range_deg(i)),
-            correction: self.correction.as_ref().map(Correction::report),
+            correction: self.correction.as_ref().map(|c| CorrectionState {
+                report: c.report(),
+                refused: self.correction_refusal.is_some(),
+                refusal: self
+                    .correction_refusal
+                    .as_ref()
+                    .map(|r| r.message(self.lang)),
+                explanation: crate::refusal::case_sentence(c, self.lang),
+            }),
+            correction_policy: self.correction_policy,
+            comparison: self.comparison.as_ref().map(|c| ComparisonReport {
+                policy: c.policy,
+                joints_deg: c.joints.deg(),
+                following: c.following,
+                moving: c.moving,
+                correction: c.correction.as_ref().map(|k| CorrectionState {
+                    report: k.report(),
+                    refused: c.refusal.is_some(),
+                    refusal: c.refusal.as_ref().map(|r| r.message(self.lang)),
+                    explanation: crate::refusal::case_sentence(k, self.lang),
+                }),
+                refusal: c.refusal.as_ref().map(|r| r.message(self.lang)),
+            }),
+            situation: self.situation.as_ref().map(|v| {
+                let s = crate::situations::situation(v.name);
+                SituationReport {
+                    name: v.name,
+                    jog: v.jog.clone(),
+                    step_mm: v.step_mm,
+                    title: s.title(self.lang).to_string(),
+                    explanation: s.explanation(self.lang).to_string(),
+                }
+            }),
+            table_clearance_mm: self.table_clearance_mm,
             ik: self.ik.as_ref().map(|ik| IkReport {
                 chosen: self.chosen_solution(),
                 ..IkReport::new(ik, self.lang)
@@ -1664,6 +1831,47 @@ impl Snapshot {
             redo_depth: self.redo_depth,
         }
     }
+}
+
+/// A correction as the page shows it: the numbers, whether it was a refused jog's, and the
+/// sentence that says what the case did with these numbers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct CorrectionState {
+    #[serde(flatten)]
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(flatten))]
+    pub report: crate::correction::CorrectionReport,
+    /// The jog was refused: these are the numbers it would have used.
+    pub refused: bool,
+    /// Why it was refused (the status message of then).
+    pub refusal: Option<String>,
+    /// What the case did, with the numbers (in the page's language).
+    pub explanation: String,
+}
+
+/// The comparison arm at the edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct ComparisonReport {
+    pub policy: CorrectionPolicy,
+    pub joints_deg: [f64; JOINT_COUNT],
+    pub following: bool,
+    pub moving: bool,
+    pub correction: Option<CorrectionState>,
+    pub refusal: Option<String>,
+}
+
+/// The armed teaching situation at the edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct SituationReport {
+    pub name: crate::situations::SituationName,
+    /// The armed jog key, e.g. `"y+"`.
+    pub jog: String,
+    pub step_mm: f64,
+    pub title: String,
+    /// Two or three sentences on what the jog will show and why.
+    pub explanation: String,
 }
 
 /// The IK result at the edge (the CLI's `ik` names).
@@ -1905,8 +2113,17 @@ pub struct UiState {
     pub tool_mm: f64,
     /// Joint ranges, [min, max] in degrees per joint.
     pub limits_deg: [[f64; 2]; JOINT_COUNT],
-    /// The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
-    pub correction: Option<crate::correction::CorrectionReport>,
+    /// The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`),
+    /// or the would-be one of a refused XYZ jog (`refused: true`).
+    pub correction: Option<CorrectionState>,
+    /// Which Δ XYZ step jogs apply (`setCorrection`).
+    pub correction_policy: CorrectionPolicy,
+    /// The second arm of the literal ↔ corrected comparison (`setComparison(true)`).
+    pub comparison: Option<ComparisonReport>,
+    /// The teaching situation set up last, with its armed jog (`jog(state().situation.jog)`).
+    pub situation: Option<SituationReport>,
+    /// The table clearance, mm: the TCP and the wrist keep z ≥ this in every move.
+    pub table_clearance_mm: f64,
     /// `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
     /// drawn; otherwise it is the last XYZ jog's, shown as such.
     pub correction_current: bool,

@@ -75,7 +75,11 @@ struct Trace {
 
 /// Holds `key` for `hold_secs` at `override_percent` from `start`, releases, and runs to rest.
 fn run_hold(start: Joints, key: JogKey, sign: f64, override_percent: f64, hold_secs: f64) -> Trace {
-    let mut tb = Teachbox::default();
+    // The joint limits alone (the table's own test is below).
+    let mut tb = Teachbox::new(rm501_teachbox::teachbox::TeachboxConfig {
+        table: rm501_teachbox::workspace::TableLimit::NONE,
+        ..Default::default()
+    });
     tb.handle(Command::MoveToDeg(start.deg())).unwrap();
     tb.step(1e6);
     assert!(!tb.is_moving());
@@ -363,4 +367,64 @@ fn an_override_change_during_a_hold_takes_effect_with_the_next_hold() {
     }
     let moved = (tb.joints().deg()[0] - before.deg()[0]).abs();
     assert!(moved < 0.5, "1 % of J1's speed for 2 s: {moved}°");
+}
+
+#[test]
+fn a_hold_brakes_before_the_table_and_says_so() {
+    // Down along z, and J2 down: both stop with the TCP and the wrist on or above z = 0 (and a
+    // clearance raises the floor), braking within the limits, with the `below_table` reason.
+    for (start, key, sign, clearance) in [
+        (
+            [0.0, 20.0, -40.0, -70.0, 0.0],
+            JogKey::Axis(Axis::Z),
+            -1.0,
+            0.0,
+        ),
+        ([0.0, 20.0, -40.0, -70.0, 0.0], JogKey::Joint(1), -1.0, 0.0),
+        (
+            [0.0, 60.0, -60.0, -60.0, 0.0],
+            JogKey::Axis(Axis::Z),
+            -1.0,
+            120.0,
+        ),
+        ([0.0, 0.0, -40.0, 0.0, 0.0], JogKey::Joint(3), -1.0, 0.0),
+    ] {
+        let mut tb = Teachbox::default();
+        tb.handle(Command::MoveToDeg(start)).unwrap();
+        tb.step(1e6);
+        tb.handle(Command::SetTableClearance(clearance)).unwrap();
+        tb.handle(Command::HoldStart { key, sign }).unwrap();
+        let geometry = Robot::default().geometry;
+        let mut joints = vec![tb.joints()];
+        for _ in 0..(40.0 / HOLD_PERIOD_SECS) as usize {
+            tb.step(HOLD_PERIOD_SECS);
+            joints.push(tb.joints());
+            for (_, z) in rm501_teachbox::workspace::TableLimit::heights_mm(&geometry, &tb.joints())
+            {
+                assert!(z >= clearance - 1e-6, "{key:?} below the table: z = {z}");
+            }
+            if !tb.is_moving() {
+                break;
+            }
+        }
+        assert!(!tb.is_moving(), "{key:?} still moving");
+        let trace = Trace {
+            joints,
+            status: tb.snapshot().status,
+        };
+        check_limits(&trace, 100.0, &format!("{key:?} to the table"));
+        let status = serde_json::to_value(&trace.status).unwrap();
+        assert_eq!(
+            status["refusal"]["kind"], "below_table",
+            "{key:?}: {status}"
+        );
+        let lowest = rm501_teachbox::workspace::TableLimit::heights_mm(&geometry, &tb.joints())
+            .into_iter()
+            .map(|(_, z)| z)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            lowest < clearance + 2.0,
+            "{key:?} stopped {lowest} mm above the floor"
+        );
+    }
 }

@@ -569,6 +569,7 @@ fn settings(override_percent: f64) -> HoldSettings {
         tcp_speed_mm_s: 50.0 * k,
         tcp_accel_mm_s2: 200.0 * k * k,
         joint_speed_fraction: 0.5,
+        table: rm501_teachbox::workspace::TableLimit::default(),
     }
 }
 

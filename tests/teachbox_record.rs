@@ -108,7 +108,7 @@ impl Rng {
 
 /// The command variants, for the coverage tally (the match is exhaustive: a new variant has to be
 /// added here, and to [`command`]).
-const VARIANTS: [&str; 29] = [
+const VARIANTS: [&str; 33] = [
     "SetMode",
     "SetStep",
     "SetOverride",
@@ -138,6 +138,10 @@ const VARIANTS: [&str; 29] = [
     "StopProgram",
     "Undo",
     "Redo",
+    "SetCorrection",
+    "SetComparison",
+    "SetTableClearance",
+    "Situation",
 ];
 
 fn variant(c: &Command) -> usize {
@@ -171,11 +175,15 @@ fn variant(c: &Command) -> usize {
         Command::StopProgram => 26,
         Command::Undo => 27,
         Command::Redo => 28,
+        Command::SetCorrection(_) => 29,
+        Command::SetComparison(_) => 30,
+        Command::SetTableClearance(_) => 31,
+        Command::Situation(_) => 32,
     }
 }
 
 /// Variants that are never refused (the others must be seen both accepted and refused).
-const NEVER_REFUSED: [usize; 5] = [0, 3, 7, 8, 15];
+const NEVER_REFUSED: [usize; 7] = [0, 3, 7, 8, 15, 29, 30];
 
 /// A jog key: mostly a valid one of either mode, rarely a joint number out of range.
 fn key(r: &mut Rng) -> JogKey {
@@ -269,9 +277,12 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
             Command::ResumeProgram,
             Command::StopProgram,
             Command::StepLine,
+            // Refused while the program runs.
+            Command::Home,
+            Command::SetGripper(Gripper::Closed),
         ]);
     }
-    match r.below(78) {
+    match r.below(84) {
         0..=9 => Command::Jog {
             key: key(r),
             sign: sign(r),
@@ -350,7 +361,7 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
             name: optional_name(r),
         },
         63 => Command::SetGripper(r.pick(&[Gripper::Open, Gripper::Closed])),
-        64 | 65 => Command::SetProgram(program(r)),
+        64 | 65 | 75..=77 => Command::SetProgram(program(r)),
         66 => Command::LoadDocument(Box::new(Document {
             tool_mm: r.pick(&[215.0, 180.0]),
             positions: Vec::new(),
@@ -366,6 +377,14 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
         72 => Command::StopProgram,
         73 => Command::Undo,
         74 => Command::Redo,
+        // Teaching: the policy, the comparison arm, the table, the situations.
+        78 => Command::SetCorrection(r.pick(&[
+            rm501_teachbox::correction::CorrectionPolicy::Corrected,
+            rm501_teachbox::correction::CorrectionPolicy::Literal,
+        ])),
+        79 => Command::SetComparison(r.below(2) == 0),
+        80 => Command::SetTableClearance(r.pick(&[0.0, 0.0, 50.0, 250.0, -1.0, 600.0, f64::NAN])),
+        81 | 82 => Command::Situation(r.pick(rm501_teachbox::situations::SituationName::ALL)),
         _ => {
             let (key, sign) = (key(r), sign(r));
             m.last_hold = Some((key, sign));
@@ -459,7 +478,6 @@ struct Run {
 }
 
 /// What the scripts exercised (checked so the record stays meaningful).
-#[derive(Default)]
 struct Tally {
     issued: [usize; VARIANTS.len()],
     accepted: [usize; VARIANTS.len()],
@@ -468,6 +486,20 @@ struct Tally {
     waiting: usize,
     commands: usize,
     steps: usize,
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Self {
+            issued: [0; VARIANTS.len()],
+            accepted: [0; VARIANTS.len()],
+            refused: [0; VARIANTS.len()],
+            phases: [0; 4],
+            waiting: 0,
+            commands: 0,
+            steps: 0,
+        }
+    }
 }
 
 fn phase_index(p: MotionPhase) -> usize {
@@ -636,6 +668,12 @@ fn teachbox_scripts_match_the_record() {
     );
 
     // The scripts exercise what they are for.
+    for (v, name) in VARIANTS.iter().enumerate() {
+        println!(
+            "{name}: issued {}, accepted {}, refused {}",
+            tally.issued[v], tally.accepted[v], tally.refused[v]
+        );
+    }
     for (v, name) in VARIANTS.iter().enumerate() {
         assert!(
             tally.issued[v] >= 20,

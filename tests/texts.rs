@@ -29,6 +29,8 @@ fn quantities() -> Vec<Quantity> {
         Quantity::PoseCoordinate(3),
         Quantity::PositionNumber,
         Quantity::SpeedLevel,
+        Quantity::TableClearance,
+        Quantity::TimeScale,
     ];
     // A new quantity must be added above: this match has no wildcard.
     for q in all {
@@ -42,7 +44,9 @@ fn quantities() -> Vec<Quantity> {
             | Quantity::StoredPositions
             | Quantity::PoseCoordinate(_)
             | Quantity::PositionNumber
-            | Quantity::SpeedLevel => {}
+            | Quantity::SpeedLevel
+            | Quantity::TableClearance
+            | Quantity::TimeScale => {}
         }
     }
     all.to_vec()
@@ -141,6 +145,9 @@ fn refusals() -> Vec<Refusal> {
         Choice::View,
         Choice::JogKey,
         Choice::Gripper,
+        Choice::CorrectionPolicy,
+        Choice::Situation,
+        Choice::Comparison,
     ] {
         all.push(Refusal::UnknownChoice {
             what,
@@ -189,6 +196,13 @@ fn refusals() -> Vec<Refusal> {
     });
     all.push(Refusal::NothingToUndo);
     all.push(Refusal::NothingToRedo);
+    for point in rm501_teachbox::workspace::TablePoint::ALL {
+        all.push(Refusal::BelowTable {
+            point: *point,
+            z_mm: -12.5,
+            clearance_mm: 0.0,
+        });
+    }
     // Every kind is above: this match has no wildcard, so a new kind fails to compile here.
     for refusal in &all {
         match refusal {
@@ -223,7 +237,8 @@ fn refusals() -> Vec<Refusal> {
             | Refusal::NextWithoutRepeat { .. }
             | Refusal::AtLine { .. }
             | Refusal::NothingToUndo
-            | Refusal::NothingToRedo => {}
+            | Refusal::NothingToRedo
+            | Refusal::BelowTable { .. } => {}
         }
     }
     all
@@ -263,13 +278,19 @@ fn statuses() -> Vec<Status> {
         name: Some("Ablage".into()),
         previous_deg: [1.0, 2.0, -3.0, 4.0, 5.0],
     });
+    all.push(Status::LargeTurn {
+        joint: 1,
+        turn_deg: -49.2,
+        step_mm: 1.0,
+    });
     for status in &all {
         match status {
             Status::Refused { .. }
             | Status::Stopped { .. }
             | Status::HoldEnded { .. }
             | Status::HoldAtLimit { .. }
-            | Status::Overwritten { .. } => {}
+            | Status::Overwritten { .. }
+            | Status::LargeTurn { .. } => {}
         }
     }
     all

@@ -188,7 +188,7 @@ impl Teachbox {
                     origin,
                     Some(jog.correction),
                     Some(jog.ik),
-                );
+                )?;
                 moved(self, planned, record);
                 wait_motion
             }

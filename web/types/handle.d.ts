@@ -8,7 +8,7 @@
 // throws. After a Rust panic (`hasPanicked()`) every method is a no-op that returns the panic
 // sentence, `state()` and `config()` included: check `hasPanicked()` before reading them.
 
-import type { Backend, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, View } from './teachbox';
+import type { Backend, ComputationReport, CorrectionPolicy, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, SituationInfo, SituationName, View } from './teachbox';
 
 /** `null`: done; a string: refused (the robot stays where it was), or why nothing was done. */
 export type Refusal = string | null;
@@ -85,6 +85,20 @@ export interface TeachboxHandle {
   redo(): Refusal;
   /** Clears the status message (and the error). */
   clearMessage(): Refusal;
+  /** Which Δ XYZ step jogs apply: "corrected" (default) or "literal" (the task's formula as written). */
+  setCorrection(policy: CorrectionPolicy): Refusal;
+  /** Shows or hides the second arm that carries out the same XYZ step jogs with the other policy (`state().comparison`). */
+  setComparison(on: boolean): Refusal;
+  /** The table clearance, mm (0…500): no move takes the TCP or the wrist below it (refusal kind `below_table`). */
+  setTableClearance(mm: number): Refusal;
+  /** Slow motion: simulated seconds per real second, 0.05…1 (`state().time_scale`). */
+  setTimeScale(scale: number): Refusal;
+  /** The teaching situations, in menu order. */
+  situations(): SituationInfo[];
+  /** Sets up a situation: moves there, selects XYZ mode and its step, arms its jog (`state().situation.jog`). */
+  situation(name: SituationName): Refusal;
+  /** The task's computation with the numbers of the last XYZ jog (or refused jog); `null` before any. */
+  computation(): ComputationReport | null;
 
   setView(view: View): Refusal;
   /** Orbit by a drag of (dx, dy) physical pixels. */

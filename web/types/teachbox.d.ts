@@ -1,7 +1,11 @@
 // Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by
 // `cargo test -p rm501-teachbox --lib typescript` with RM501_BLESS_TYPES=1. Do not edit.
 
-export type PageState = { backend: Backend, overlay: Overlay, mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
+export type PageState = { backend: Backend, overlay: Overlay, 
+/**
+ * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
+ */
+time_scale: number, mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
 /**
  * The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
  */
@@ -23,9 +27,26 @@ motion_phase: MotionPhase, step: number, step_unit: StepUnit, override_percent: 
  */
 limits_deg: [[number, number], [number, number], [number, number], [number, number], [number, number]], 
 /**
- * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
+ * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`),
+ * or the would-be one of a refused XYZ jog (`refused: true`).
  */
-correction: CorrectionReport | null, 
+correction: CorrectionState | null, 
+/**
+ * Which Δ XYZ step jogs apply (`setCorrection`).
+ */
+correction_policy: CorrectionPolicy, 
+/**
+ * The second arm of the literal ↔ corrected comparison (`setComparison(true)`).
+ */
+comparison: ComparisonReport | null, 
+/**
+ * The teaching situation set up last, with its armed jog (`jog(state().situation.jog)`).
+ */
+situation: SituationReport | null, 
+/**
+ * The table clearance, mm: the TCP and the wrist keep z ≥ this in every move.
+ */
+table_clearance_mm: number, 
 /**
  * `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
  * drawn; otherwise it is the last XYZ jog's, shown as such.
@@ -70,9 +91,26 @@ motion_phase: MotionPhase, step: number, step_unit: StepUnit, override_percent: 
  */
 limits_deg: [[number, number], [number, number], [number, number], [number, number], [number, number]], 
 /**
- * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`).
+ * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`),
+ * or the would-be one of a refused XYZ jog (`refused: true`).
  */
-correction: CorrectionReport | null, 
+correction: CorrectionState | null, 
+/**
+ * Which Δ XYZ step jogs apply (`setCorrection`).
+ */
+correction_policy: CorrectionPolicy, 
+/**
+ * The second arm of the literal ↔ corrected comparison (`setComparison(true)`).
+ */
+comparison: ComparisonReport | null, 
+/**
+ * The teaching situation set up last, with its armed jog (`jog(state().situation.jog)`).
+ */
+situation: SituationReport | null, 
+/**
+ * The table clearance, mm: the TCP and the wrist keep z ≥ this in every move.
+ */
+table_clearance_mm: number, 
 /**
  * `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
  * drawn; otherwise it is the last XYZ jog's, shown as such.
@@ -141,9 +179,22 @@ name_max_chars: number,
  */
 max_positions: number, 
 /**
- * Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-` then `j1+ j1- … j5+ j5-`.
+ * Every jog key as `jog()` takes it: `x+ x- y+ y- z+ z-`, `j1+ j1- … j5+ j5-`, then the
+ * pose keys `p+ p- r+ r- t+ t-`.
  */
-jog_keys: Array<string>, modes: Array<Mode>, languages: Array<Lang>, views: Array<View>, };
+jog_keys: Array<string>, modes: Array<Mode>, languages: Array<Lang>, views: Array<View>, 
+/**
+ * `setCorrection`'s choices.
+ */
+correction_policies: Array<CorrectionPolicy>, 
+/**
+ * `setTableClearance`'s range, mm.
+ */
+table_clearance_mm: Range, 
+/**
+ * `setTimeScale`'s range (slow motion: 1 = real time).
+ */
+time_scale: Range, };
 
 export type Range = { min: number, max: number, };
 
@@ -171,7 +222,7 @@ export type Lang = "de" | "en";
 
 export type MotionPhase = "idle" | "moving" | "holding" | "braking";
 
-export type CorrectionReport = { alpha_deg: number | null, alpha_prime_deg: number | null, delta_literal_deg: number | null, delta_deg: number, case: CorrectionCase, p0_new_mm: [number, number], a0_uncorrected: [number, number], a0_corrected: [number, number], frame_from: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_uncorrected: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_target: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], 
+export type CorrectionReport = { alpha_deg: number | null, alpha_prime_deg: number | null, delta_literal_deg: number | null, delta_deg: number, case: CorrectionCase, policy: CorrectionPolicy, p0_new_mm: [number, number], a0_uncorrected: [number, number], a0_corrected: [number, number], frame_from: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_uncorrected: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_target: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], 
 /**
  * (row, column), 0-based, of the six elements that Rz(Δ) changes.
  */
@@ -235,7 +286,7 @@ stopped: boolean,
  */
 samples: Array<[number, number, number, number, number, number]>, };
 
-export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", number: number, name: string | null, } | { "kind": "program", line: number, };
+export type MoveOrigin = { "kind": "jog", key: JogKey, sign: number, step: number, } | { "kind": "hold", key: JogKey, sign: number, } | { "kind": "home" } | { "kind": "move_to" } | { "kind": "go_to", number: number, name: string | null, } | { "kind": "program", line: number, } | { "kind": "situation", name: SituationName, };
 
 export type JogKey = { "joint": number } | { "axis": Axis } | { "pose": PoseKey };
 
@@ -299,3 +350,43 @@ export type WhereReport = { line: number, pose: MovemasterPose, };
 export type Gripper = "open" | "closed";
 
 export type PoseKey = "p" | "r" | "t";
+
+export type CorrectionState = { 
+/**
+ * The jog was refused: these are the numbers it would have used.
+ */
+refused: boolean, 
+/**
+ * Why it was refused (the status message of then).
+ */
+refusal: string | null, 
+/**
+ * What the case did, with the numbers (in the page's language).
+ */
+explanation: string, alpha_deg: number | null, alpha_prime_deg: number | null, delta_literal_deg: number | null, delta_deg: number, case: CorrectionCase, policy: CorrectionPolicy, p0_new_mm: [number, number], a0_uncorrected: [number, number], a0_corrected: [number, number], frame_from: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_uncorrected: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], frame_target: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], 
+/**
+ * (row, column), 0-based, of the six elements that Rz(Δ) changes.
+ */
+changed_elements: [[number, number], [number, number], [number, number], [number, number], [number, number], [number, number]], residual_uncorrected_mm: number, residual_target_mm: number, };
+
+export type ComparisonReport = { policy: CorrectionPolicy, joints_deg: [number, number, number, number, number], following: boolean, moving: boolean, correction: CorrectionState | null, refusal: string | null, };
+
+export type SituationReport = { name: SituationName, 
+/**
+ * The armed jog key, e.g. `"y+"`.
+ */
+jog: string, step_mm: number, title: string, 
+/**
+ * Two or three sentences on what the jog will show and why.
+ */
+explanation: string, };
+
+export type CorrectionPolicy = "corrected" | "literal";
+
+export type SituationName = "worked-example" | "antiparallel" | "vertical-tool" | "on-axis" | "reach-over" | "joint-limit" | "out-of-reach";
+
+export type SituationInfo = { name: SituationName, title_de: string, title_en: string, };
+
+export type ComputationReport = { steps: Array<ComputationStep>, markdown: string, };
+
+export type ComputationStep = { title: string, lines: Array<string>, };

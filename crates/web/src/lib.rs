@@ -27,12 +27,16 @@ pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use view::{GpuView, RECOVERY_RETRY_MS, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
+use rm501_teachbox::correction::CorrectionPolicy;
 use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::JOINT_COUNT;
 use rm501_teachbox::movemaster::{Gripper, MAX_POSITION, MIN_POSITION};
-use rm501_teachbox::page::{Overlay, PageConfig, PageState, View as ViewName};
+use rm501_teachbox::page::{
+    MIN_TIME_SCALE, Overlay, PageConfig, PageState, SituationInfo, View as ViewName,
+};
 use rm501_teachbox::program::parse_line;
 use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal, TextFor};
+use rm501_teachbox::situations::SituationName;
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -95,6 +99,8 @@ struct Inner {
     camera: CameraInput,
     clock: Clock,
     stats: FrameStatsSet,
+    /// Slow motion: simulated seconds per real second (`setTimeScale`).
+    time_scale: f64,
 }
 
 /// `performance.now()` and the time of the last frame.
@@ -164,7 +170,7 @@ impl Inner {
     fn frame(&mut self, time_ms: f64) -> bool {
         let start_ms = self.clock.now_ms();
         let dt_secs = self.clock.advance(time_ms);
-        self.teachbox.step(dt_secs);
+        self.teachbox.step(dt_secs * self.time_scale);
         self.snapshot = None;
         let scene = scene_input(self.snapshot());
         let updated_ms = self.clock.now_ms();
@@ -201,6 +207,7 @@ impl Inner {
         };
         to_js(&PageState {
             ui,
+            time_scale: self.time_scale,
             backend,
             overlay,
         })
@@ -632,6 +639,105 @@ impl TeachboxHandle {
     }
 
     /// Clear the status message (and error).
+    /// `"corrected"` (default) or `"literal"`: which Δ XYZ step jogs apply (the task's formula
+    /// as written, to compare; `state().correction_policy`).
+    #[wasm_bindgen(js_name = setCorrection)]
+    pub fn set_correction(&self, policy: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            match string_arg(&policy)
+                .as_deref()
+                .map(str::trim)
+                .and_then(CorrectionPolicy::from_name)
+            {
+                Some(policy) => inner.command(Command::SetCorrection(policy)),
+                None => inner.refuse(Refusal::UnknownChoice {
+                    what: Choice::CorrectionPolicy,
+                    given: describe(&policy),
+                }),
+            }
+        })
+    }
+
+    /// `true` shows the second arm that carries out the same XYZ step jogs with the other
+    /// policy (`state().comparison`), `false` hides it.
+    #[wasm_bindgen(js_name = setComparison)]
+    pub fn set_comparison(&self, on: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match on.as_bool() {
+            Some(on) => inner.command(Command::SetComparison(on)),
+            None => inner.refuse(Refusal::UnknownChoice {
+                what: Choice::Comparison,
+                given: describe(&on),
+            }),
+        })
+    }
+
+    /// The table clearance, mm (0…500): no move takes the TCP or the wrist below it.
+    #[wasm_bindgen(js_name = setTableClearance)]
+    pub fn set_table_clearance(&self, mm: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match number_arg(&mm) {
+            Some(mm) => inner.command(Command::SetTableClearance(mm)),
+            None => not_a_number(inner, Quantity::TableClearance, &mm),
+        })
+    }
+
+    /// Slow motion: simulated seconds per real second, 0.05…1 (1 = real time).
+    #[wasm_bindgen(js_name = setTimeScale)]
+    pub fn set_time_scale(&self, scale: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match number_arg(&scale) {
+            Some(x) if x.is_finite() && (MIN_TIME_SCALE..=1.0).contains(&x) => {
+                inner.adapter_error = None;
+                inner.time_scale = x;
+                JsValue::NULL
+            }
+            Some(x) if !x.is_finite() => inner.refuse(Refusal::NotFinite {
+                what: Quantity::TimeScale,
+            }),
+            Some(x) => inner.refuse(Refusal::OutOfRange {
+                what: Quantity::TimeScale,
+                value: x,
+                min: MIN_TIME_SCALE,
+                max: 1.0,
+            }),
+            None => not_a_number(inner, Quantity::TimeScale, &scale),
+        })
+    }
+
+    /// The teaching situations: `[{name, title_de, title_en}]`, in menu order.
+    pub fn situations(&self) -> JsValue {
+        to_js(&SituationInfo::all()).unwrap_or(JsValue::NULL)
+    }
+
+    /// Set up a situation by its name (`"worked-example"`, …): the arm moves to its start, XYZ
+    /// mode and its step are selected and its jog is armed (`state().situation.jog`). `null` or
+    /// the refusal.
+    pub fn situation(&self, name: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            match string_arg(&name)
+                .as_deref()
+                .map(str::trim)
+                .and_then(SituationName::from_name)
+            {
+                Some(name) => inner.command(Command::Situation(name)),
+                None => inner.refuse(Refusal::UnknownChoice {
+                    what: Choice::Situation,
+                    given: describe(&name),
+                }),
+            }
+        })
+    }
+
+    /// The task's computation written out with the numbers of the last XYZ jog (or refused
+    /// jog): `{steps: [{title, lines}], markdown}` in the page's language, or `null` before any.
+    pub fn computation(&self) -> JsValue {
+        with_inner(
+            &self.inner,
+            |inner| match rm501_teachbox::computation::computation(inner.snapshot()) {
+                Some(report) => to_js(&report).unwrap_or(JsValue::NULL),
+                None => JsValue::NULL,
+            },
+        )
+    }
+
     #[wasm_bindgen(js_name = clearMessage)]
     pub fn clear_message(&self) -> JsValue {
         with_inner(&self.inner, |inner| inner.command(Command::ClearMessage))
@@ -779,6 +885,7 @@ impl TeachboxHandle {
                 last_time_ms: None,
             },
             stats: FrameStatsSet::default(),
+            time_scale: 1.0,
         };
         Ok(TeachboxHandle {
             inner: Rc::new(RefCell::new(inner)),
