@@ -9,7 +9,8 @@
 use clap::builder::TypedValueParser;
 use clap::error::ErrorKind;
 use clap::{Args, CommandFactory, Parser, Subcommand};
-use rm501_teachbox::correction::Axis;
+use rm501_teachbox::correction::{Axis, CorrectionPolicy};
+use rm501_teachbox::workspace::MAX_TABLE_CLEARANCE_MM;
 use rm501_teachbox::kinematics::JOINT_COUNT;
 use rm501_teachbox::pose_jog::PoseKey;
 use rm501_teachbox::teachbox::MAX_TOOL_MM;
@@ -274,8 +275,39 @@ pub struct JogArgs {
         help = format!("Signed step in degrees for p and r, |D| ≤ {MAX_DELTA_DEG}")
     )]
     pub delta_deg: Option<f64>,
+    #[arg(
+        long,
+        value_name = "POLICY",
+        default_value = "corrected",
+        value_parser = Checked(parse_policy),
+        help = "corrected: the Δ correction, its traps handled; literal: the task's\n\
+                Δ = α − α' as written, the IK solution nearest the start on\n\
+                either waist branch"
+    )]
+    pub correction: CorrectionPolicy,
+    #[arg(
+        long = "table-clearance-mm",
+        value_name = "MM",
+        default_value = "0",
+        allow_hyphen_values = true,
+        value_parser = Checked(parse_table_clearance),
+        help = format!(
+            "The table top as a workspace limit: a jog whose TCP or wrist would end below\n\
+             z = MM (and lower than it starts) is refused, 0 ≤ MM ≤ {MAX_TABLE_CLEARANCE_MM}"
+        )
+    )]
+    pub table_clearance_mm: f64,
     #[command(flatten)]
     pub common: Common,
+}
+
+impl JogArgs {
+    /// `--table-clearance-mm` as the core's limit.
+    pub fn table(&self) -> rm501_teachbox::workspace::TableLimit {
+        rm501_teachbox::workspace::TableLimit {
+            clearance_mm: self.table_clearance_mm,
+        }
+    }
 }
 
 /// What `--axis` names: a base axis (the XYZ jog) or a pose key of the teaching box.
@@ -452,6 +484,8 @@ pub enum ValueError {
     OutOfRange { value: f64, range: String },
     /// `--axis` other than x, y, z, p, r or tool.
     BadAxis { text: String },
+    /// `--correction` other than corrected or literal.
+    BadPolicy { text: String },
     /// `--frame` is not valid JSON.
     FrameJson { message: String },
     /// `--frame` is JSON of the wrong shape.
@@ -502,6 +536,9 @@ impl fmt::Display for ValueError {
                 f,
                 "'{text}' is not an axis (expected x, y, z, or p, r, tool for the pose keys)"
             ),
+            Self::BadPolicy { text } => {
+                write!(f, "'{text}' is not a correction policy (expected corrected or literal)")
+            }
             Self::FrameJson { message } => write!(f, "not valid JSON: {message}"),
             Self::FrameShape { message } => write!(
                 f,
@@ -619,6 +656,27 @@ fn parse_delta_deg(text: &str) -> Result<f64, ValueError> {
 }
 
 /// `--axis`: x, y, z, p, r or tool, either case, spaces ignored.
+fn parse_policy(text: &str) -> Result<CorrectionPolicy, ValueError> {
+    CorrectionPolicy::from_name(text.trim().to_ascii_lowercase().as_str()).ok_or_else(|| {
+        ValueError::BadPolicy {
+            text: text.to_owned(),
+        }
+    })
+}
+
+/// `--table-clearance-mm`: 0 ≤ MM ≤ [`MAX_TABLE_CLEARANCE_MM`].
+fn parse_table_clearance(text: &str) -> Result<f64, ValueError> {
+    let value = parse_number(None, text)?;
+    if (0.0..=MAX_TABLE_CLEARANCE_MM).contains(&value) {
+        Ok(value)
+    } else {
+        Err(ValueError::OutOfRange {
+            value,
+            range: format!("0 … {MAX_TABLE_CLEARANCE_MM} (mm)"),
+        })
+    }
+}
+
 fn parse_axis(text: &str) -> Result<JogAxis, ValueError> {
     let name = text.trim().to_ascii_lowercase();
     let axis = match name.as_str() {

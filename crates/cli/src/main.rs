@@ -11,7 +11,8 @@ mod args;
 mod program;
 
 use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs, JogAxis, JogRequest};
-use rm501_teachbox::correction::{Axis, CorrectionReport, plan_xyz_jog};
+use rm501_teachbox::correction::{Axis, CorrectionPolicy, CorrectionReport, plan_xyz_jog_with};
+use rm501_teachbox::workspace::TableLimit;
 use rm501_teachbox::kinematics::{
     Elbow, IkKind, IkKindTask, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward,
     frame_rows, max_abs_difference,
@@ -50,12 +51,14 @@ fn run(command: &Command) -> ExitCode {
             common,
         }) => emit(ik(frame, current.as_ref(), common), common.pretty),
         Command::Jog(args @ JogArgs { from, common, .. }) => match args.request() {
-            Ok(JogRequest::Xyz { axis, delta_mm }) => {
-                emit(jog(from, axis, delta_mm, common), common.pretty)
-            }
-            Ok(JogRequest::Pose { key, amount }) => {
-                emit(pose_jog(from, key, amount, common), common.pretty)
-            }
+            Ok(JogRequest::Xyz { axis, delta_mm }) => emit(
+                jog(from, axis, delta_mm, args.correction, args.table(), common),
+                common.pretty,
+            ),
+            Ok(JogRequest::Pose { key, amount }) => emit(
+                pose_jog(from, key, amount, args.table(), common),
+                common.pretty,
+            ),
             // `args::parse` refused this already (a usage error).
             Err(message) => emit::<JogOutput>(Err(Failure::Internal(message)), common.pretty),
         },
@@ -295,11 +298,17 @@ fn jog(
     from_deg: &[f64; JOINT_COUNT],
     axis: Axis,
     delta_mm: f64,
+    policy: CorrectionPolicy,
+    table: TableLimit,
     common: &Common,
 ) -> Result<JogOutput, Failure> {
     let robot = robot_for(common);
     let from = joints_from_deg(from_deg)?;
-    let plan = plan_xyz_jog(&robot, &from, axis, delta_mm).map_err(Failure::Refused)?;
+    let plan =
+        plan_xyz_jog_with(&robot, &from, axis, delta_mm, policy).map_err(Failure::Refused)?;
+    table
+        .check(&robot.geometry, &from, &plan.target)
+        .map_err(Failure::Refused)?;
     let reached = forward(&robot.geometry, &plan.target);
     let target_frame = plan.correction.frame_target;
     let orientation_error = max_abs_difference(&reached.matrix3, &target_frame.matrix3);
@@ -370,11 +379,15 @@ fn pose_jog(
     from_deg: &[f64; JOINT_COUNT],
     key: PoseKey,
     amount: f64,
+    table: TableLimit,
     common: &Common,
 ) -> Result<PoseJogOutput, Failure> {
     let robot = robot_for(common);
     let from = joints_from_deg(from_deg)?;
     let plan = plan_pose_jog(&robot, &from, key, amount).map_err(Failure::Refused)?;
+    table
+        .check(&robot.geometry, &from, &plan.target)
+        .map_err(Failure::Refused)?;
     let reached = forward(&robot.geometry, &plan.target);
     let motion = joint_move(&from, &plan.target)?;
     let (delta_mm, delta_deg) = if key.step_unit_is_mm() {

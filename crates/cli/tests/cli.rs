@@ -730,8 +730,8 @@ fn refused_pose_jogs_name_the_joint_that_limits() {
     let home = "--from=0,60,-60,-60,0";
     let cases: &[(&[&str], &[&str])] = &[
         // From home J4 reaches −90° at p ≈ −70.9°, J3 −90° at p ≈ −44.4°.
-        (&[home, "--axis=p", "--delta-deg=-11"], &["J4", "-90.0"]),
-        (&[home, "--axis=p", "--delta-deg=16"], &["J3", "-90.0"]),
+        (&[home, "--axis=p", "--delta-deg=-11"], &["J4", "−90.0"]),
+        (&[home, "--axis=p", "--delta-deg=16"], &["J3", "−90.0"]),
         // p = −150° is far out of reach with the TCP held.
         (
             &[home, "--axis=p", "--delta-deg=-90"],
@@ -773,7 +773,7 @@ fn refused_jogs_name_the_reason() {
             &["J1", "150.0"],
         ),
         // θ4 at −90° with a vertical tool: moving sideways needs θ4 < −90°.
-        (&[0.0, 60.0, -60.0, -90.0, 0.0], "y", 20.0, &["J4", "-90.0"]),
+        (&[0.0, 60.0, -60.0, -90.0, 0.0], "y", 20.0, &["J4", "−90.0"]),
         // Stretched arm: out of reach.
         (
             &[0.0, 0.0, 0.0, 0.0, 0.0],
@@ -2346,7 +2346,7 @@ fn issue6_7_refusal_json_reports_the_configured_degrees() {
     let args = ["jog", "--from=0,-28,-60,60,0", "--axis=z", "--delta-mm=-20"];
     let message = refused(&args);
     assert!(
-        message.contains("J2") && message.contains("-30.0°"),
+        message.contains("J2") && message.contains("−30.0°"),
         "{message}"
     );
     let body: Value = serde_json::from_str(&run(&args).stdout).unwrap_or_default();
