@@ -87,32 +87,57 @@ impl Profile {
     };
 
     /// The fastest profile over s ∈ [0, 1] from path speed `v0` under the path limits `vmax`,
-    /// `amax`. If the move cannot stop within the path at `amax` (the override was lowered), it
-    /// brakes harder, just enough — what the old limits allowed — rather than overshoot.
-    fn from_speed(v0: f64, vmax: f64, amax: f64) -> Self {
+    /// `amax`. Slowing down to a lower `vmax` may use `a_transition` (≥ `amax`: the deceleration
+    /// the move was running under, which the arm can do); the final braking uses `amax` where the
+    /// rest of the path allows it, else just as hard as needed (never beyond `a_transition`).
+    fn from_speed(v0: f64, vmax: f64, amax: f64, a_transition: f64) -> Self {
         let v0 = v0.max(0.0);
-        if v0 * v0 / (2.0 * amax) >= 1.0 {
+        let at = a_transition.max(amax);
+        // Braking all the way at the gentlest deceleration that still stops on the target.
+        let brake_only = |v0: f64| {
             let a3 = v0 * v0 / 2.0;
-            return Self {
+            Self {
                 v0,
                 vp: v0,
                 a3,
-                t3: v0 / a3,
+                t3: if a3 > 0.0 { v0 / a3 } else { 0.0 },
                 ..Self::STILL
-            };
-        }
+            }
+        };
         if v0 > vmax {
-            let d1 = (v0 * v0 - vmax * vmax) / (2.0 * amax);
+            let d1 = (v0 * v0 - vmax * vmax) / (2.0 * at);
             let d3 = vmax * vmax / (2.0 * amax);
-            return Self {
-                v0,
-                a1: -amax,
-                t1: (v0 - vmax) / amax,
-                vp: vmax,
-                t2: ((1.0 - d1 - d3) / vmax).max(0.0),
-                a3: amax,
-                t3: vmax / amax,
-            };
+            if d1 + d3 <= 1.0 {
+                return Self {
+                    v0,
+                    a1: -at,
+                    t1: (v0 - vmax) / at,
+                    vp: vmax,
+                    t2: (1.0 - d1 - d3) / vmax,
+                    a3: amax,
+                    t3: vmax / amax,
+                };
+            }
+            // No room to cruise: slow down at `at` to vp, then brake at `amax` (if that fits).
+            let room = 1.0 - v0 * v0 / (2.0 * at);
+            if room >= 0.0 && at > amax {
+                let vp = (room / (1.0 / (2.0 * amax) - 1.0 / (2.0 * at)))
+                    .sqrt()
+                    .min(v0);
+                return Self {
+                    v0,
+                    a1: -at,
+                    t1: (v0 - vp) / at,
+                    vp,
+                    t2: 0.0,
+                    a3: amax,
+                    t3: vp / amax,
+                };
+            }
+            return brake_only(v0);
+        }
+        if v0 * v0 / (2.0 * amax) >= 1.0 {
+            return brake_only(v0);
         }
         let vp = vmax.min(((2.0 * amax + v0 * v0) / 2.0).sqrt());
         let d1 = (vp * vp - v0 * v0) / (2.0 * amax);
@@ -259,10 +284,17 @@ impl JointMove {
         if next.leading_joint.is_none() || rest <= STILL_TOL_RAD {
             return next;
         }
-        // In the new path units (s' = 0 here, 1 at the target) the speed is ṡ / (1 − s).
+        // In the new path units (s' = 0 here, 1 at the target) speeds and accelerations are
+        // divided by the rest (1 − s). The speed cap is the new limits' (not the peak of a
+        // triangle that `plan` reached from rest).
         let v0 = self.path_speed(t_secs) / rest;
-        next.profile =
-            Profile::from_speed(v0, next.path_speed.max(f64::MIN_POSITIVE), next.path_accel);
+        let (here_rad, target_rad) = (here.rad(), self.target.rad());
+        let vmax = (0..JOINT_COUNT)
+            .filter(|&i| (target_rad[i] - here_rad[i]).abs() > STILL_TOL_RAD)
+            .map(|i| limits.max_speed_rad_s[i] / (target_rad[i] - here_rad[i]).abs())
+            .fold(f64::INFINITY, f64::min);
+        let a_running = self.path_accel / rest;
+        next.profile = Profile::from_speed(v0, vmax, next.path_accel, a_running);
         next.duration_secs = next.profile.duration_secs();
         next.accel_secs = next.profile.t1.max(next.profile.t3);
         next.path_speed = next.profile.v0.max(next.profile.vp);
@@ -307,10 +339,11 @@ impl JointMove {
         s.clamp(0.0, 1.0)
     }
 
-    /// Path speed ṡ(t) (1/s).
+    /// Path speed ṡ(t) (1/s); at t = 0 the speed the move starts with (0 from rest, the present
+    /// speed of a re-timed move).
     pub fn path_speed(&self, t_secs: f64) -> f64 {
         let total = self.duration_secs;
-        if (t_secs.is_nan() || t_secs <= 0.0) || t_secs >= total {
+        if (t_secs.is_nan() || t_secs < 0.0) || t_secs >= total {
             return 0.0;
         }
         self.profile.at(t_secs).1
