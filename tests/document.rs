@@ -1244,7 +1244,9 @@ fn a_629_position_document_parses() {
         eprintln!(
             "629 positions + 629 lines: JSON {json_time:?}, listing {listing_time:?} per parse"
         );
-        assert!(json_time.as_millis() < 50, "{json_time:?}");
-        assert!(listing_time.as_millis() < 50, "{listing_time:?}");
+        // A few ms on an idle machine; the bound catches a quadratic reader, not a busy CPU (the
+        // suites run beside the wasm and browser builds on two cores).
+        assert!(json_time.as_millis() < 250, "{json_time:?}");
+        assert!(listing_time.as_millis() < 250, "{listing_time:?}");
     }
 }
