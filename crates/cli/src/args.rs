@@ -10,10 +10,10 @@ use clap::builder::TypedValueParser;
 use clap::error::ErrorKind;
 use clap::{Args, CommandFactory, Parser, Subcommand};
 use rm501_teachbox::correction::{Axis, CorrectionPolicy};
-use rm501_teachbox::workspace::MAX_TABLE_CLEARANCE_MM;
 use rm501_teachbox::kinematics::JOINT_COUNT;
 use rm501_teachbox::pose_jog::PoseKey;
 use rm501_teachbox::teachbox::MAX_TOOL_MM;
+use rm501_teachbox::workspace::MAX_TABLE_CLEARANCE_MM;
 use std::ffi::{OsStr, OsString};
 use std::fmt;
 
@@ -537,7 +537,10 @@ impl fmt::Display for ValueError {
                 "'{text}' is not an axis (expected x, y, z, or p, r, tool for the pose keys)"
             ),
             Self::BadPolicy { text } => {
-                write!(f, "'{text}' is not a correction policy (expected corrected or literal)")
+                write!(
+                    f,
+                    "'{text}' is not a correction policy (expected corrected or literal)"
+                )
             }
             Self::FrameJson { message } => write!(f, "not valid JSON: {message}"),
             Self::FrameShape { message } => write!(

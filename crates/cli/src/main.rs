@@ -12,7 +12,6 @@ mod program;
 
 use args::{Command, Common, Early, FkArgs, IkArgs, JogArgs, JogAxis, JogRequest};
 use rm501_teachbox::correction::{Axis, CorrectionPolicy, CorrectionReport, plan_xyz_jog_with};
-use rm501_teachbox::workspace::TableLimit;
 use rm501_teachbox::kinematics::{
     Elbow, IkKind, IkKindTask, JOINT_COUNT, Joints, Robot, WaistBranch, affine_from_rows, forward,
     frame_rows, max_abs_difference,
@@ -22,6 +21,7 @@ use rm501_teachbox::movemaster::{MovemasterPose, pose_of};
 use rm501_teachbox::pose_jog::{PoseKey, plan_pose_jog};
 use rm501_teachbox::refusal::{Lang, Quantity, Refusal};
 use rm501_teachbox::teachbox::{IkReport, ProjectionReport};
+use rm501_teachbox::workspace::TableLimit;
 use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;

@@ -2438,3 +2438,97 @@ fn convert_round_trips_between_json_and_the_listing() {
     assert_eq!(back.code, 0, "{}", back.stderr);
     assert_eq!(back.stdout.trim_end(), listing.trim_end());
 }
+
+/// Issue 9: `--correction=literal` applies the task's Δ as written (the antiparallel situation's
+/// wrist flip; the vertical tool's turn by α) and equals the corrected jog in the normal case; the
+/// table clearance refuses a jog that would end below it.
+#[test]
+fn jog_literal_policy_and_the_table() {
+    let flip = ok_json(&[
+        "jog",
+        "--from=0,45,-10,75,0",
+        "--axis=y",
+        "--delta-mm=20",
+        "--correction=literal",
+    ]);
+    assert_eq!(flip["case"], "antiparallel");
+    assert_eq!(flip["policy"], "literal");
+    let literal = num(&flip["delta_literal_deg"], "delta_literal_deg");
+    assert!(literal < -170.0, "{literal}");
+    assert!((num(&flip["delta_deg"], "delta_deg") - literal).abs() < 1e-12);
+    let target = vec_of(&flip["target_deg"], "target_deg");
+    assert!(
+        (target[4] - 180.0).abs() < 1e-6,
+        "the roll flips: {target:?}"
+    );
+    assert!(
+        num(
+            &flip["reached_position_error_mm"],
+            "reached_position_error_mm"
+        ) < 1e-9
+    );
+    let corrected = jog(&[0.0, 45.0, -10.0, 75.0, 0.0], "y", 20.0);
+    assert_eq!(corrected["policy"], "corrected");
+    assert!((num(&corrected["delta_deg"], "delta_deg") - (literal + 180.0)).abs() < 1e-9);
+    // Vertical tool: literal Δ = α, corrected Δ = 0.
+    let vertical = ok_json(&[
+        "jog",
+        "--from=0,50,-70,-70,20",
+        "--axis=y",
+        "--delta-mm=20",
+        "--correction=literal",
+    ]);
+    assert_eq!(vertical["case"], "tool_vertical");
+    assert!(
+        (num(&vertical["delta_deg"], "delta_deg") - num(&vertical["alpha_deg"], "alpha_deg")).abs()
+            < 1e-12
+    );
+    // Normal case: the same numbers.
+    let a = jog(&[0.0, 60.0, -60.0, -60.0, 15.0], "y", 20.0);
+    let b = ok_json(&[
+        "jog",
+        "--from=0,60,-60,-60,15",
+        "--axis=y",
+        "--delta-mm=20",
+        "--correction=literal",
+    ]);
+    assert_close(
+        &vec_of(&b["target_deg"], "target_deg"),
+        &vec_of(&a["target_deg"], "target_deg"),
+        1e-12,
+        "normal",
+    );
+    usage_error(
+        &[
+            "jog",
+            "--from=0,60,-60,-60,0",
+            "--axis=y",
+            "--delta-mm=1",
+            "--correction=wrong",
+        ],
+        &["corrected", "literal"],
+    );
+    // The table: 200 mm of clearance refuses 60 mm down from z = 254.3 mm; 0 allows it.
+    let message = refused(&[
+        "jog",
+        "--from=0,60,-60,-60,0",
+        "--axis=z",
+        "--delta-mm=-60",
+        "--table-clearance-mm=200",
+    ]);
+    assert!(
+        message.contains("table") && message.contains("200"),
+        "{message}"
+    );
+    ok_json(&["jog", "--from=0,60,-60,-60,0", "--axis=z", "--delta-mm=-60"]);
+    usage_error(
+        &[
+            "jog",
+            "--from=0,60,-60,-60,0",
+            "--axis=z",
+            "--delta-mm=-1",
+            "--table-clearance-mm=-5",
+        ],
+        &["--table-clearance-mm"],
+    );
+}
