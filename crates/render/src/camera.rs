@@ -123,6 +123,48 @@ impl OrbitCamera {
         }
     }
 
+    /// Zoom about `focus_mm` (the TCP, say) instead of the view centre: `factor > 1` brings the
+    /// eye closer along its line to the focus, so the focus stays where it is on the screen while
+    /// everything around it grows (the orbit centre moves towards the focus by the same factor).
+    /// Zooming back out by the inverse factor undoes it exactly (until a distance or pan bound
+    /// clamps). Non-positive or non-finite factors and a non-finite focus are ignored.
+    pub fn zoom_toward(&mut self, factor: f32, focus_mm: Vec3) {
+        if !(factor.is_finite() && factor > 0.0 && focus_mm.is_finite()) {
+            return;
+        }
+        let distance_mm = (self.distance_mm / factor).clamp(MIN_DISTANCE_MM, MAX_DISTANCE_MM);
+        // The factor actually applied once the distance is clamped.
+        let shrink = distance_mm / self.distance_mm;
+        let target_mm = focus_mm + (self.target_mm - focus_mm) * shrink;
+        self.distance_mm = distance_mm;
+        self.target_mm = target_mm.clamp(Vec3::splat(-MAX_PAN_MM), Vec3::splat(MAX_PAN_MM));
+    }
+
+    /// A camera looking straight down (x right, y up on the screen, as [`ViewPreset::Top`]) at
+    /// `centre_mm` on the table, from `height_mm` above it, whose view is `half_extent_mm` wide
+    /// either side of the centre in its shorter screen direction (`aspect` = width / height).
+    /// With a large height the view is nearly orthographic: a top-view inset.
+    pub fn looking_down(centre_mm: Vec3, half_extent_mm: f32, height_mm: f32, aspect: f32) -> Self {
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
+        // The vertical half extent that makes the shorter side `half_extent_mm`.
+        let half_height_mm = if aspect >= 1.0 {
+            half_extent_mm
+        } else {
+            half_extent_mm / aspect
+        };
+        Self {
+            target_mm: centre_mm,
+            yaw_rad: -std::f32::consts::FRAC_PI_2,
+            pitch_rad: MAX_PITCH_RAD,
+            distance_mm: height_mm,
+            fov_y_rad: 2.0 * (half_height_mm / height_mm).atan(),
+        }
+    }
+
     /// Pan by a mouse drag of (`dx_px`, `dy_px`) screen pixels (y down) in a viewport of
     /// `size_px`: the point under the cursor at the target's depth follows the cursor.
     pub fn pan(&mut self, dx_px: f32, dy_px: f32, size_px: (u32, u32)) {
@@ -297,6 +339,89 @@ mod tests {
         camera.pan(f32::NAN, 0.0, (0, 0));
         assert!(camera.target_mm.is_finite());
         assert!(camera.view_proj(f32::NAN).is_finite());
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn zoom_toward_keeps_the_focus_on_screen_and_brings_it_closer() {
+        for preset in [ViewPreset::Perspective, ViewPreset::Top, ViewPreset::Front] {
+            let mut camera = OrbitCamera::from_preset(preset);
+            // The worked example's TCP, off the view centre.
+            let tcp = Vec3::new(377.5, 20.0, 254.3);
+            let before = camera
+                .project_to_px(tcp.as_dvec3(), SIZE_PX)
+                .expect("visible");
+            let distance = camera.eye_mm().distance(tcp);
+            camera.zoom_toward(2.0, tcp);
+            let after = camera
+                .project_to_px(tcp.as_dvec3(), SIZE_PX)
+                .expect("visible");
+            assert!(
+                before.distance(after) < 0.05,
+                "{preset:?}: the TCP moved on the screen from {before} to {after}"
+            );
+            assert!((camera.eye_mm().distance(tcp) - distance / 2.0).abs() < 0.05);
+            // A point 50 mm beside the TCP now lies twice as far from it on the screen.
+            let beside = (tcp + camera.right_dir() * 50.0).as_dvec3();
+            let spread = camera
+                .project_to_px(beside, SIZE_PX)
+                .expect("visible")
+                .distance(after);
+            let mut plain = OrbitCamera::from_preset(preset);
+            let plain_spread = plain
+                .project_to_px(beside, SIZE_PX)
+                .expect("visible")
+                .distance(before);
+            assert!(spread > 1.9 * plain_spread, "{spread} vs {plain_spread}");
+            // Zooming out again undoes it.
+            camera.zoom_toward(0.5, tcp);
+            plain.zoom(1.0);
+            assert!(camera.target_mm.distance(plain.target_mm) < 1e-2);
+            assert!((camera.distance_mm - plain.distance_mm).abs() < 1e-2);
+        }
+        // Garbage is ignored; the nearest distance clamps the factor actually applied.
+        let mut camera = OrbitCamera::from_preset(ViewPreset::Top);
+        let before = camera;
+        camera.zoom_toward(f32::NAN, Vec3::ZERO);
+        camera.zoom_toward(2.0, Vec3::splat(f32::INFINITY));
+        camera.zoom_toward(-1.0, Vec3::ZERO);
+        assert_eq!(camera, before);
+        let tcp = Vec3::new(377.5, 20.0, 0.0);
+        camera.zoom_toward(1e9, tcp);
+        assert_eq!(camera.distance_mm, MIN_DISTANCE_MM);
+        let on_screen = camera
+            .project_to_px(tcp.as_dvec3(), SIZE_PX)
+            .expect("visible");
+        let was = before
+            .project_to_px(tcp.as_dvec3(), SIZE_PX)
+            .expect("visible");
+        assert!(on_screen.distance(was) < 0.05, "{was} → {on_screen}");
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn looking_down_frames_the_half_extent() {
+        let centre = Vec3::new(400.0, 50.0, 0.0);
+        for (size, aspect) in [((200, 200), 1.0), ((300, 150), 2.0), ((150, 300), 0.5)] {
+            let camera = OrbitCamera::looking_down(centre, 120.0, 3000.0, aspect);
+            let project = |dx: f64, dy: f64| {
+                camera
+                    .project_to_px(DVec3::new(400.0 + dx, 50.0 + dy, 0.0), size)
+                    .expect("visible")
+            };
+            let middle = project(0.0, 0.0);
+            assert!((middle.x - size.0 as f32 / 2.0).abs() < 0.01);
+            // 120 mm either side reach the edge of the shorter side exactly.
+            let short_px = size.0.min(size.1) as f32;
+            let (right, up) = (project(120.0, 0.0), project(0.0, 120.0));
+            let reach = if size.0 <= size.1 {
+                right.x - middle.x
+            } else {
+                middle.y - up.y
+            };
+            assert!((reach - short_px / 2.0).abs() < 0.01, "{size:?}: {reach}");
+            assert!(right.x > middle.x && up.y < middle.y, "x right, y up");
+        }
     }
 
     #[test]

@@ -13,12 +13,22 @@
 //!   [`GRIPPER_CLOSED_GAP_MM`] closed to [`GRIPPER_OPEN_GAP_MM`] open, linear in
 //!   [`SceneInput::gripper_opening`] ([`finger_tips_mm`] says where the tips are);
 //! - the tool frame at the TCP as three arrows: **n red, o green, a blue**, and a yellow TCP dot;
-//! - on the floor: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue arrow
-//!   from that floor point, 200 mm per unit of |a⁰|), a dashed drop line TCP → floor; the BKS
-//!   axes and p⁰ also show faintly through the robot (an x-ray pass without depth test), since
-//!   the arm always stands right above p⁰;
-//! - with a [`CorrectionOverlay`]: the uncorrected a⁰ (grey, dashed), the corrected a⁰ (bright
-//!   cyan), both from p⁰_new, and the Δ arc between them (yellow);
+//! - the construction of the Δ correction, drawn *on top of everything* (its own pass after the
+//!   depth buffer is cleared: the arm, its gripper and the tool-frame arrows never cover it) and
+//!   lying on the table: p⁰ (magenta arrow from the origin to the TCP's floor point), a⁰ (blue
+//!   arrow from that floor point, [`A0_ARROW_MM_PER_UNIT`] per unit of |a⁰|: comparable to p⁰),
+//!   a dashed drop line TCP → floor (in the scene); the BKS axes also show faintly through the
+//!   robot (an x-ray pass without depth test);
+//! - with a [`CorrectionOverlay`]: at p⁰_new the a⁰ before the correction (dark, dashed), the a⁰
+//!   after it (bright cyan), thin rays along both out to the Δ arc, the arc itself (yellow, thick,
+//!   at [`DELTA_ARC_RADIUS_MM`] whatever Δ is, so a 3° Δ opens by 21 mm there) and, for
+//!   |Δ| ≤ [`DELTA_WEDGE_MAX_DEG`], the wedge between the rays filled translucent yellow;
+//! - with a correction, unless the camera looks down already, a top-view inset in the top-right
+//!   corner ([`TopInset`]): the construction from straight above, fitted to the inset;
+//! - the comparison arm ([`SceneInput::comparison_joints`], translucent orange, only the links from
+//!   the first joint that differs from the main arm on) and its correction
+//!   ([`SceneInput::comparison_correction`]: its a⁰ after the correction and its Δ arc in orange,
+//!   at [`COMPARISON_ARC_RADIUS_FRACTION`] of the main arc's radius);
 //! - the ghost robot (translucent blue) at `ghost_joints`, drawn after everything opaque, its
 //!   gripper as open as the robot's;
 //! - the TCP path of the last move (orange tubes) and the straight start → target line (teal).
@@ -50,12 +60,14 @@
 //! ```
 
 mod camera;
+mod inset;
 mod mesh;
 mod renderer;
 mod scene;
 mod snapshot;
 
 pub use camera::{OrbitCamera, ViewPreset};
+pub use inset::{InsetView, TopInset};
 pub use renderer::{
     DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba,
 };
@@ -83,6 +95,14 @@ pub struct SceneInput {
     pub ghost_joints: Option<Joints>,
     /// Δ correction of the last/current XYZ jog.
     pub correction: Option<CorrectionOverlay>,
+    /// A second arm beside the main one, for the comparison of the task's literal Δ with the
+    /// corrected Δ: the same jog under the other policy. Drawn translucent orange, and only from
+    /// the first joint on that differs from [`Self::joints`] by more than
+    /// [`COMPARISON_SAME_JOINT_RAD`] (nothing when none does).
+    pub comparison_joints: Option<Joints>,
+    /// The Δ correction of the comparison arm's jog: its a⁰ after the correction and its Δ arc,
+    /// in orange, at p⁰_new beside the main construction.
+    pub comparison_correction: Option<CorrectionOverlay>,
     /// TCP path of the last move (joint-interpolated: curved), BKS mm.
     pub tcp_path_mm: Vec<DVec3>,
     /// Start → target TCP straight line, BKS mm, for comparison with the path.
@@ -94,17 +114,33 @@ pub struct SceneInput {
 }
 
 impl SceneInput {
-    /// Just the robot at `joints` with its gripper open: no ghost, overlay or path.
+    /// Just the robot at `joints` with its gripper open: no ghost, overlay, comparison or path.
     pub fn new(geometry: Geometry, joints: Joints) -> Self {
         Self {
             geometry,
             joints,
             ghost_joints: None,
             correction: None,
+            comparison_joints: None,
+            comparison_correction: None,
             tcp_path_mm: Vec::new(),
             straight_line_mm: None,
             gripper_opening: 1.0,
         }
+    }
+
+    /// The comparison arm as drawn: [`Self::comparison_joints`] unless every joint equals the
+    /// main arm's (within [`COMPARISON_SAME_JOINT_RAD`]), with the index (0 = θ1) of the first
+    /// joint that differs — the links before it are the main arm's and are not drawn again.
+    pub fn comparison_arm(&self) -> Option<(Joints, usize)> {
+        let comparison = self.comparison_joints?;
+        let first = self
+            .joints
+            .rad()
+            .iter()
+            .zip(comparison.rad())
+            .position(|(main, other)| (main - other).abs() > COMPARISON_SAME_JOINT_RAD)?;
+        Some((comparison, first))
     }
 }
 
@@ -114,7 +150,11 @@ impl Default for SceneInput {
     }
 }
 
-/// The Δ correction of an XYZ jog, drawn on the floor around the new TCP floor point.
+/// Two joint angles closer than this (radians, 10⁻⁴ ≈ 0.006°) count as the same for the
+/// comparison arm: a link whose joints all agree with the main arm's is not drawn twice.
+pub const COMPARISON_SAME_JOINT_RAD: f64 = 1e-4;
+
+/// The Δ correction of an XYZ jog, drawn on the table around the new TCP floor point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CorrectionOverlay {
     /// p⁰ of the jog's target (x, y of the new TCP), mm.
@@ -127,33 +167,45 @@ pub struct CorrectionOverlay {
     pub delta_rad: f64,
 }
 
-/// Height above the table of the correction overlay's arrows and arc, mm.
-pub const DELTA_ARC_LIFT_MM: f64 = 3.0;
-/// The Δ arc's radius as a fraction of the shorter a⁰ arrow.
-pub const DELTA_ARC_RADIUS_FRACTION: f64 = 0.72;
-/// Smallest Δ arc radius, mm (a nearly vertical tool has tiny a⁰ arrows).
-pub const DELTA_ARC_MIN_RADIUS_MM: f64 = 40.0;
+/// Height above the table of the Δ arc (and the HTML Δ label at its end), mm. The construction
+/// is drawn on top of the scene whatever its height; the heights only stack its parts (the arc
+/// above the a⁰ arrows, the a⁰ arrows above p⁰) and keep it on the table in an oblique view.
+pub const DELTA_ARC_LIFT_MM: f64 = 14.0;
+/// Radius of the Δ arc, mm, whatever Δ and |a⁰| are: large, so that a small Δ opens visibly
+/// (3° → 21 mm of arc, about 15 px in a 1280×800 top view); the rays of both a⁰ run out to it.
+pub const DELTA_ARC_RADIUS_MM: f64 = 400.0;
+/// Up to this |Δ| (degrees) the wedge between the two rays is filled (a small angle reads as a
+/// sliver; a large one is plain from the arc and would cover the table).
+pub const DELTA_WEDGE_MAX_DEG: f64 = 45.0;
+/// The comparison arm's Δ arc, as a fraction of [`DELTA_ARC_RADIUS_MM`] (inside the main arc, so
+/// the two never lie on each other).
+pub const COMPARISON_ARC_RADIUS_FRACTION: f64 = 0.72;
 
 impl CorrectionOverlay {
     /// Centre (at p⁰_new, [`DELTA_ARC_LIFT_MM`] above the table) and radius (mm) of the drawn
     /// Δ arc.
     pub fn arc_centre_and_radius_mm(&self) -> (DVec3, f64) {
-        let scale = f64::from(A0_ARROW_MM_PER_UNIT);
-        let shorter_mm =
-            (self.a0_uncorrected.length() * scale).min(self.a0_corrected.length() * scale);
-        let radius_mm = (DELTA_ARC_RADIUS_FRACTION * shorter_mm).max(DELTA_ARC_MIN_RADIUS_MM);
-        (self.p0_new_mm.extend(DELTA_ARC_LIFT_MM), radius_mm)
+        (
+            self.p0_new_mm.extend(DELTA_ARC_LIFT_MM),
+            DELTA_ARC_RADIUS_MM,
+        )
     }
 
     /// Where the drawn Δ arc ends (BKS mm): the place for the HTML Δ label, to project with
     /// [`OrbitCamera::project_to_px`]. The arc's centre when a⁰ is (nearly) zero.
     pub fn delta_label_mm(&self) -> DVec3 {
         let (centre, radius_mm) = self.arc_centre_and_radius_mm();
+        self.arc_end_mm(centre, radius_mm).unwrap_or(centre)
+    }
+
+    /// The point at angle Δ along an arc of `radius_mm` about `centre` that starts on the
+    /// uncorrected a⁰; `None` when a⁰ is (nearly) zero or not finite.
+    fn arc_end_mm(&self, centre: DVec3, radius_mm: f64) -> Option<DVec3> {
         let uncorrected = self.a0_uncorrected;
         if !(uncorrected.is_finite()
             && uncorrected.length() * f64::from(A0_ARROW_MM_PER_UNIT) > 1e-3)
         {
-            return centre;
+            return None;
         }
         let delta = if self.delta_rad.is_finite() {
             self.delta_rad
@@ -161,7 +213,35 @@ impl CorrectionOverlay {
             0.0
         };
         let angle = uncorrected.y.atan2(uncorrected.x) + delta;
-        centre + (DVec2::from_angle(angle) * radius_mm).extend(0.0)
+        Some(centre + (DVec2::from_angle(angle) * radius_mm).extend(0.0))
+    }
+
+    /// Every point of the drawn construction (apex, arrow tips, arc and ray ends), BKS mm on the
+    /// table: what the top-view inset must show.
+    pub fn extent_points_mm(&self, radius_mm: f64) -> Vec<DVec2> {
+        let apex = self.p0_new_mm;
+        let scale = f64::from(A0_ARROW_MM_PER_UNIT);
+        let mut points = vec![
+            apex,
+            apex + self.a0_uncorrected * scale,
+            apex + self.a0_corrected * scale,
+        ];
+        let uncorrected = self.a0_uncorrected;
+        if uncorrected.is_finite() && uncorrected.length() * scale > 1e-3 {
+            let start = uncorrected.y.atan2(uncorrected.x);
+            let delta = if self.delta_rad.is_finite() {
+                self.delta_rad
+            } else {
+                0.0
+            };
+            let steps = 16;
+            points.extend((0..=steps).map(|k| {
+                apex + DVec2::from_angle(start + delta * f64::from(k) / f64::from(steps))
+                    * radius_mm
+            }));
+        }
+        points.retain(|p| p.is_finite());
+        points
     }
 }
 

@@ -1,10 +1,16 @@
 //! GPU side: pipelines, unit-mesh buffers, the per-frame instance buffer, MSAA and depth
-//! targets, and the offscreen readback. Works with WebGPU, Vulkan and WebGL2 limits: one
-//! uniform buffer, vertex/instance buffers only, no storage buffers, no compute.
+//! targets, and the offscreen readback. Works with WebGPU, Vulkan and WebGL2 limits: uniform
+//! buffers (one per view), vertex/instance buffers only, no storage buffers, no compute.
+//!
+//! A frame is one render pass, or two with the top-view inset ([`TopInset`]): the scene, then
+//! (load, depth cleared, viewport in the corner) its frame line, background and the scene again
+//! from the inset's camera. Within a pass: the grid, the opaque instances, the comparison arm
+//! (depth, then colour), the ghost, the x-ray copies, and last the construction without depth
+//! test in its stacking order.
 
 use super::mesh::{MeshKind, MeshVertex, unit_mesh};
 use super::scene::{Instance, Layer, LineVertex, SceneInstances, grid_lines, palette};
-use super::{OrbitCamera, RenderError, SceneInput};
+use super::{InsetView, OrbitCamera, RenderError, SceneInput, TopInset};
 use bytemuck::{Pod, Zeroable};
 use std::future::Future;
 use std::pin::Pin;
@@ -20,6 +26,17 @@ pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unor
 pub const DEFAULT_SAMPLE_COUNT: u32 = 4;
 /// Direction towards the key light, world (front-right, high).
 const LIGHT_DIR: [f32; 3] = [0.36, -0.48, 0.80];
+/// sRGB colour of the inset's frame line.
+const INSET_BORDER_RGB: [f32; 3] = [0.20, 0.22, 0.26];
+/// The inset's background: a shade lighter than the main view's, so it reads as a panel.
+const INSET_BACKGROUND_RGB: [f32; 3] = [0.90, 0.92, 0.95];
+/// Depth bias of the comparison arm (towards the eye, in depth units and per unit of slope): it
+/// wins a tie with a main-arm surface it lies on instead of flickering.
+const COMPARISON_DEPTH_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState {
+    constant: -4,
+    slope_scale: -1.0,
+    clamp: 0.0,
+};
 
 /// The camera uniform, as the shader's `Camera` struct.
 #[repr(C)]
@@ -44,24 +61,59 @@ struct FrameTargets {
     depth: wgpu::TextureView,
 }
 
+/// A camera uniform buffer and its bind group (one per view: the main one and the inset's).
+struct CameraBinding {
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+/// How a pipeline treats colour and depth.
+#[derive(Clone, Copy)]
+struct PipelineSpec {
+    label: &'static str,
+    /// What it draws: instanced meshes, the grid's line list, screen-space triangles.
+    kind: PipelineKind,
+    /// Alpha blending (else replace).
+    blended: bool,
+    /// Write colour at all (the comparison's depth-only pass does not).
+    color: bool,
+    depth_write: bool,
+    depth_compare: wgpu::CompareFunction,
+    bias: wgpu::DepthBiasState,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum PipelineKind {
+    Mesh,
+    Line,
+    Screen,
+}
+
 /// Draws [`SceneInput`]s into a colour target of a fixed format.
 pub struct Renderer {
     color_format: wgpu::TextureFormat,
     sample_count: u32,
     mesh_pipeline: wgpu::RenderPipeline,
+    comparison_depth_pipeline: wgpu::RenderPipeline,
+    comparison_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
     xray_pipeline: wgpu::RenderPipeline,
+    overlay_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    camera_buffer: wgpu::Buffer,
-    camera_bind_group: wgpu::BindGroup,
+    screen_pipeline: wgpu::RenderPipeline,
+    main_camera: CameraBinding,
+    inset_camera: CameraBinding,
     meshes: Vec<GpuMesh>,
     grid_vertices: wgpu::Buffer,
     grid_vertex_count: u32,
+    /// The inset's frame line (first 6 vertices) and background (next 6), clip space.
+    inset_backdrop: wgpu::Buffer,
     instance_buffer: wgpu::Buffer,
     instance_capacity: usize,
     targets: Option<FrameTargets>,
     scene: SceneInstances,
     packed: Vec<Instance>,
+    inset: Option<TopInset>,
 }
 
 impl Renderer {
@@ -94,20 +146,27 @@ impl Renderer {
                 count: None,
             }],
         });
-        let camera_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("rm501 camera uniform"),
-            size: size_of::<CameraUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let camera_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("rm501 camera"),
-            layout: &camera_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: camera_buffer.as_entire_binding(),
-            }],
-        });
+        let camera_binding = |label: &str| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size_of::<CameraUniform>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &camera_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            CameraBinding { buffer, bind_group }
+        };
+        let (main_camera, inset_camera) = (
+            camera_binding("rm501 camera"),
+            camera_binding("rm501 inset camera"),
+        );
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rm501 layout"),
             bind_group_layouts: &[Some(&camera_layout)],
@@ -137,15 +196,14 @@ impl Renderer {
             attributes: &line_attributes,
         })];
 
-        // `blended`: translucent, no depth writes; `xray`: also no depth test.
-        let pipeline = |label: &str, blended: bool, xray: bool, line: bool| {
-            let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) = if line {
-                ("vs_line", "fs_line", &line_buffers)
-            } else {
-                ("vs_mesh", "fs_mesh", &mesh_buffers)
+        let pipeline = |spec: PipelineSpec| {
+            let (vs, fs, buffers): (_, _, &[Option<wgpu::VertexBufferLayout>]) = match spec.kind {
+                PipelineKind::Mesh => ("vs_mesh", "fs_mesh", &mesh_buffers),
+                PipelineKind::Line => ("vs_line", "fs_line", &line_buffers),
+                PipelineKind::Screen => ("vs_screen", "fs_line", &line_buffers),
             };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+                label: Some(spec.label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &shader,
@@ -154,24 +212,20 @@ impl Renderer {
                     buffers,
                 },
                 primitive: wgpu::PrimitiveState {
-                    topology: if line {
+                    topology: if spec.kind == PipelineKind::Line {
                         wgpu::PrimitiveTopology::LineList
                     } else {
                         wgpu::PrimitiveTopology::TriangleList
                     },
-                    cull_mode: if line { None } else { Some(wgpu::Face::Back) },
+                    cull_mode: (spec.kind == PipelineKind::Mesh).then_some(wgpu::Face::Back),
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(!blended),
-                    depth_compare: Some(if xray {
-                        wgpu::CompareFunction::Always
-                    } else {
-                        wgpu::CompareFunction::Less
-                    }),
+                    depth_write_enabled: Some(spec.depth_write),
+                    depth_compare: Some(spec.depth_compare),
                     stencil: Default::default(),
-                    bias: Default::default(),
+                    bias: spec.bias,
                 }),
                 multisample: wgpu::MultisampleState {
                     count: sample_count,
@@ -183,22 +237,79 @@ impl Renderer {
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: color_format,
-                        blend: Some(if blended {
+                        blend: Some(if spec.blended {
                             wgpu::BlendState::ALPHA_BLENDING
                         } else {
                             wgpu::BlendState::REPLACE
                         }),
-                        write_mask: wgpu::ColorWrites::ALL,
+                        write_mask: if spec.color {
+                            wgpu::ColorWrites::ALL
+                        } else {
+                            wgpu::ColorWrites::empty()
+                        },
                     })],
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
-        let mesh_pipeline = pipeline("rm501 opaque meshes", false, false, false);
-        let ghost_pipeline = pipeline("rm501 ghost meshes", true, false, false);
-        let xray_pipeline = pipeline("rm501 x-ray meshes", true, true, false);
-        let line_pipeline = pipeline("rm501 grid lines", false, false, true);
+        use wgpu::CompareFunction::{Always, Less, LessEqual};
+        let opaque = PipelineSpec {
+            label: "rm501 opaque meshes",
+            kind: PipelineKind::Mesh,
+            blended: false,
+            color: true,
+            depth_write: true,
+            depth_compare: Less,
+            bias: Default::default(),
+        };
+        // Translucent: no depth writes.
+        let blended = PipelineSpec {
+            blended: true,
+            depth_write: false,
+            ..opaque
+        };
+        let mesh_pipeline = pipeline(opaque);
+        let comparison_depth_pipeline = pipeline(PipelineSpec {
+            label: "rm501 comparison depth",
+            color: false,
+            bias: COMPARISON_DEPTH_BIAS,
+            ..opaque
+        });
+        let comparison_pipeline = pipeline(PipelineSpec {
+            label: "rm501 comparison",
+            depth_compare: LessEqual,
+            bias: COMPARISON_DEPTH_BIAS,
+            ..blended
+        });
+        let ghost_pipeline = pipeline(PipelineSpec {
+            label: "rm501 ghost meshes",
+            ..blended
+        });
+        // No depth test: the x-ray copies and the construction's translucent wedge.
+        let xray_pipeline = pipeline(PipelineSpec {
+            label: "rm501 x-ray meshes",
+            depth_compare: Always,
+            ..blended
+        });
+        let overlay_pipeline = pipeline(PipelineSpec {
+            label: "rm501 construction",
+            depth_write: false,
+            depth_compare: Always,
+            ..opaque
+        });
+        let line_pipeline = pipeline(PipelineSpec {
+            label: "rm501 grid lines",
+            kind: PipelineKind::Line,
+            ..opaque
+        });
+        let screen_pipeline = pipeline(PipelineSpec {
+            label: "rm501 inset frame",
+            kind: PipelineKind::Screen,
+            depth_write: false,
+            depth_compare: Always,
+            ..opaque
+        });
 
         let meshes = MeshKind::ALL
             .iter()
@@ -225,26 +336,55 @@ impl Renderer {
             contents: bytemuck::cast_slice(&grid),
             usage: wgpu::BufferUsages::VERTEX,
         });
+        let inset_backdrop = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("rm501 inset frame"),
+            contents: bytemuck::cast_slice(&inset_backdrop_vertices()),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
         let instance_capacity = 1024;
         let instance_buffer = create_instance_buffer(device, instance_capacity);
         Self {
             color_format,
             sample_count,
             mesh_pipeline,
+            comparison_depth_pipeline,
+            comparison_pipeline,
             ghost_pipeline,
             xray_pipeline,
+            overlay_pipeline,
             line_pipeline,
-            camera_buffer,
-            camera_bind_group,
+            screen_pipeline,
+            main_camera,
+            inset_camera,
             meshes,
             grid_vertices,
             grid_vertex_count: grid.len() as u32,
+            inset_backdrop,
             instance_buffer,
             instance_capacity,
             targets: None,
             scene: SceneInstances::default(),
             packed: Vec::new(),
+            inset: Some(TopInset::default()),
         }
+    }
+
+    /// Whether frames get the top-view inset of the Δ construction (on by default): `None`
+    /// switches it off.
+    pub fn set_inset(&mut self, inset: Option<TopInset>) {
+        self.inset = inset;
+    }
+
+    /// The inset this renderer draws for `scene` seen by `camera` in a frame of `size_px` (for
+    /// an HTML caption of the inset, say): `None` when it draws none.
+    pub fn inset_view(
+        &self,
+        scene: &SceneInput,
+        camera: &OrbitCamera,
+        size_px: (u32, u32),
+    ) -> Option<InsetView> {
+        self.inset
+            .and_then(|inset| inset.view(scene, camera, size_px))
     }
 
     /// The colour format this renderer draws into.
@@ -277,23 +417,22 @@ impl Renderer {
         self.ensure_targets(device, size_px);
         let Some(targets) = &self.targets else { return };
 
-        // CPU part of the frame: instances for this scene, packed opaque, then ghost, then x-ray.
+        // CPU part of the frame: instances for this scene, packed layer by layer in drawing order.
         self.scene.build(scene);
         self.packed.clear();
-        let mut draws: Vec<(Layer, usize, std::ops::Range<u64>)> = Vec::with_capacity(12);
-        let layers = [
-            (Layer::Opaque, &self.scene.opaque),
-            (Layer::Ghost, &self.scene.ghost),
-            (Layer::Xray, &self.scene.xray),
-        ];
-        for (layer, lists) in layers {
-            for (mesh_index, list) in lists.iter().enumerate() {
+        let mut draws: Vec<Draw> = Vec::with_capacity(24);
+        for layer in Layer::ALL {
+            for (mesh_index, list) in self.scene.layer(layer).iter().enumerate() {
                 if list.is_empty() {
                     continue;
                 }
                 let start = self.packed.len() as u64;
                 self.packed.extend_from_slice(list);
-                draws.push((layer, mesh_index, start..self.packed.len() as u64));
+                draws.push(Draw {
+                    layer,
+                    mesh_index,
+                    instances: start..self.packed.len() as u64,
+                });
             }
         }
         if self.packed.len() > self.instance_capacity {
@@ -303,25 +442,33 @@ impl Renderer {
         if !self.packed.is_empty() {
             queue.write_buffer(&self.instance_buffer, 0, bytemuck::cast_slice(&self.packed));
         }
-        let aspect = size_px.0 as f32 / size_px.1 as f32;
-        let uniform = CameraUniform {
+        let encode_srgb = if self.color_format.is_srgb() {
+            0.0
+        } else {
+            1.0
+        };
+        let uniform = |camera: &OrbitCamera, aspect: f32| CameraUniform {
             clip_from_world: camera.view_proj(aspect).to_cols_array_2d(),
             light_dir: glam::Vec3::from(LIGHT_DIR)
                 .normalize()
                 .extend(0.0)
                 .to_array(),
-            params: [
-                if self.color_format.is_srgb() {
-                    0.0
-                } else {
-                    1.0
-                },
-                0.0,
-                0.0,
-                0.0,
-            ],
+            params: [encode_srgb, 0.0, 0.0, 0.0],
         };
-        queue.write_buffer(&self.camera_buffer, 0, bytemuck::bytes_of(&uniform));
+        let aspect = size_px.0 as f32 / size_px.1 as f32;
+        queue.write_buffer(
+            &self.main_camera.buffer,
+            0,
+            bytemuck::bytes_of(&uniform(camera, aspect)),
+        );
+        let inset = self.inset_view(scene, camera, size_px);
+        if let Some(inset) = &inset {
+            queue.write_buffer(
+                &self.inset_camera.buffer,
+                0,
+                bytemuck::bytes_of(&uniform(&inset.camera, 1.0)),
+            );
+        }
 
         let background = palette::BACKGROUND.map(|c| {
             let c = f64::from(c);
@@ -334,68 +481,107 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("rm501 frame"),
         });
+        // The MSAA target resolves into `target` at the end of the frame's last pass.
+        let pass_targets = |last: bool| match &targets.msaa_color {
+            Some(msaa) => (msaa, last.then_some(target)),
+            None => (target, None),
+        };
         {
-            let (view, resolve_target) = match &targets.msaa_color {
-                Some(msaa) => (msaa, Some(target)),
-                None => (target, None),
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("rm501 scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: background[0],
-                            g: background[1],
-                            b: background[2],
-                            a: 1.0,
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
+            let (view, resolve_target) = pass_targets(inset.is_none());
+            let mut pass = begin_pass(
+                &mut encoder,
+                "rm501 scene",
+                view,
+                resolve_target,
+                &targets.depth,
+                wgpu::LoadOp::Clear(wgpu::Color {
+                    r: background[0],
+                    g: background[1],
+                    b: background[2],
+                    a: 1.0,
                 }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &self.camera_bind_group, &[]);
-            pass.set_pipeline(&self.line_pipeline);
-            pass.set_vertex_buffer(0, self.grid_vertices.slice(..));
-            pass.draw(0..self.grid_vertex_count, 0..1);
-
-            let stride = size_of::<Instance>() as u64;
-            let mut current_layer = None;
-            for (layer, mesh_index, range) in draws {
-                if current_layer != Some(layer) {
-                    pass.set_pipeline(match layer {
-                        Layer::Opaque => &self.mesh_pipeline,
-                        Layer::Ghost => &self.ghost_pipeline,
-                        Layer::Xray => &self.xray_pipeline,
-                    });
-                    current_layer = Some(layer);
-                }
-                let mesh = &self.meshes[mesh_index];
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                // Offsetting the buffer (instead of first_instance) works on WebGL2 too.
-                pass.set_vertex_buffer(
-                    1,
-                    self.instance_buffer
-                        .slice(range.start * stride..range.end * stride),
-                );
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..(range.end - range.start) as u32);
-            }
+            );
+            self.encode_scene(&mut pass, &draws, &self.main_camera.bind_group);
+        }
+        if let Some(inset) = &inset {
+            let (view, resolve_target) = pass_targets(true);
+            let mut pass = begin_pass(
+                &mut encoder,
+                "rm501 inset",
+                view,
+                resolve_target,
+                &targets.depth,
+                wgpu::LoadOp::Load,
+            );
+            let [x, y, width, height] = inset.rect_px;
+            let border = inset.border_px;
+            pass.set_bind_group(0, &self.inset_camera.bind_group, &[]);
+            pass.set_pipeline(&self.screen_pipeline);
+            pass.set_vertex_buffer(0, self.inset_backdrop.slice(..));
+            pass.set_viewport(
+                (x - border) as f32,
+                (y - border) as f32,
+                (width + 2 * border) as f32,
+                (height + 2 * border) as f32,
+                0.0,
+                1.0,
+            );
+            pass.draw(0..6, 0..1);
+            pass.set_viewport(x as f32, y as f32, width as f32, height as f32, 0.0, 1.0);
+            pass.set_scissor_rect(x, y, width, height);
+            pass.draw(6..12, 0..1);
+            self.encode_scene(&mut pass, &draws, &self.inset_camera.bind_group);
         }
         queue.submit([encoder.finish()]);
+    }
+
+    /// The draws of one view: the grid, then every layer in drawing order with its pipeline(s).
+    fn encode_scene(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: &[Draw],
+        camera: &wgpu::BindGroup,
+    ) {
+        pass.set_bind_group(0, camera, &[]);
+        pass.set_pipeline(&self.line_pipeline);
+        pass.set_vertex_buffer(0, self.grid_vertices.slice(..));
+        pass.draw(0..self.grid_vertex_count, 0..1);
+
+        let stride = size_of::<Instance>() as u64;
+        let mut start = 0;
+        while start < draws.len() {
+            let layer = draws[start].layer;
+            let end = start
+                + draws[start..]
+                    .iter()
+                    .take_while(|draw| draw.layer == layer)
+                    .count();
+            let pipelines: &[&wgpu::RenderPipeline] = match layer {
+                Layer::Opaque => &[&self.mesh_pipeline],
+                Layer::Comparison => &[&self.comparison_depth_pipeline, &self.comparison_pipeline],
+                Layer::Ghost => &[&self.ghost_pipeline],
+                Layer::Xray => &[&self.xray_pipeline],
+                Layer::Annotation(level) if level.is_translucent() => &[&self.xray_pipeline],
+                Layer::Annotation(_) => &[&self.overlay_pipeline],
+            };
+            for pipeline in pipelines {
+                pass.set_pipeline(pipeline);
+                for draw in &draws[start..end] {
+                    let mesh = &self.meshes[draw.mesh_index];
+                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    // Offsetting the buffer (instead of first_instance) works on WebGL2 too.
+                    let range = &draw.instances;
+                    pass.set_vertex_buffer(
+                        1,
+                        self.instance_buffer
+                            .slice(range.start * stride..range.end * stride),
+                    );
+                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint16);
+                    pass.draw_indexed(0..mesh.index_count, 0, 0..(range.end - range.start) as u32);
+                }
+            }
+            start = end;
+        }
     }
 
     /// Builds the instances of `scene` without touching the GPU (the CPU part of [`Self::render`]);
@@ -438,6 +624,70 @@ impl Renderer {
             depth,
         });
     }
+}
+
+/// One instanced draw: a layer's instances of one mesh, a range of the packed instance buffer.
+struct Draw {
+    layer: Layer,
+    mesh_index: usize,
+    instances: std::ops::Range<u64>,
+}
+
+/// A render pass into `view` (resolving into `resolve_target` when given) that loads or clears
+/// the colour as `load` says, always clears the depth, and keeps the colour for a next pass.
+fn begin_pass<'a>(
+    encoder: &'a mut wgpu::CommandEncoder,
+    label: &str,
+    view: &wgpu::TextureView,
+    resolve_target: Option<&wgpu::TextureView>,
+    depth: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target,
+            ops: wgpu::Operations {
+                load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// The inset's frame line (a quad over the whole viewport it is drawn in) and its background
+/// (the same quad, drawn in the inner viewport), clip space.
+fn inset_backdrop_vertices() -> Vec<LineVertex> {
+    let quad = [
+        (-1.0, -1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, -1.0),
+        (1.0, 1.0),
+        (-1.0, 1.0),
+    ];
+    [INSET_BORDER_RGB, INSET_BACKGROUND_RGB]
+        .iter()
+        .flat_map(|rgb| {
+            quad.iter().map(move |&(x, y)| LineVertex {
+                position: [x, y, 0.0],
+                color: [rgb[0], rgb[1], rgb[2], 1.0],
+            })
+        })
+        .collect()
 }
 
 /// Index data padded to a multiple of 4 bytes (wgpu's copy alignment).

@@ -6,13 +6,17 @@
 //! Every link pose comes from [`rm501_teachbox::kinematics::link_frames`]; f64 → f32 happens once, here.
 
 use super::mesh::MeshKind;
-use super::{CorrectionOverlay, SceneInput};
+use super::{
+    COMPARISON_ARC_RADIUS_FRACTION, CorrectionOverlay, DELTA_ARC_LIFT_MM, DELTA_WEDGE_MAX_DEG,
+    SceneInput,
+};
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 
-/// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm.
-pub const A0_ARROW_MM_PER_UNIT: f32 = 200.0;
+/// Length of a⁰ arrows per unit of |a⁰| (a⁰ is the projection of the unit vector a), mm: an
+/// arrow comparable to p⁰ (the worked example: |a⁰| = 0.5 → 200 mm beside |p⁰| = 378 mm).
+pub const A0_ARROW_MM_PER_UNIT: f32 = 400.0;
 /// Length of each tool-frame arrow (n, o, a) at the TCP, mm.
 pub const TOOL_ARROW_MM: f32 = 75.0;
 /// Half the edge of the table square, mm (the grid spans ±this).
@@ -105,10 +109,20 @@ pub mod palette {
     pub const A0: [f32; 3] = [0.15, 0.40, 1.00];
     /// Corrected a⁰ of the jog: bright cyan.
     pub const A0_CORRECTED: [f32; 3] = [0.00, 0.92, 1.00];
-    /// Uncorrected a⁰ of the jog: grey, dashed.
-    pub const A0_UNCORRECTED: [f32; 3] = [0.45, 0.45, 0.47];
+    /// Uncorrected a⁰ of the jog (before the correction): dark navy, dashed — it stands out on
+    /// the grey table and beside the cyan a⁰ after the correction.
+    pub const A0_UNCORRECTED: [f32; 3] = [0.08, 0.10, 0.30];
     /// The Δ arc: yellow.
     pub const DELTA_ARC: [f32; 3] = [1.00, 0.85, 0.00];
+    /// The wedge between a⁰ before and after a small correction: yellow, translucent (the
+    /// alpha here is the one of a 22.5° wedge; a smaller one is stronger, a larger fainter).
+    pub const DELTA_WEDGE: [f32; 4] = [1.00, 0.82, 0.00, 0.60];
+    /// The comparison arm (the same jog under the other Δ policy): translucent orange, and a
+    /// darker orange for its joints and roll housing.
+    pub const COMPARISON: [f32; 4] = [1.00, 0.42, 0.00, 0.72];
+    pub const COMPARISON_DARK: [f32; 4] = [0.62, 0.22, 0.00, 0.78];
+    /// The comparison's a⁰ after its correction and its Δ arc: deep orange.
+    pub const COMPARISON_A0: [f32; 3] = [0.95, 0.36, 0.00];
     /// Drop line TCP → floor.
     pub const DROP_LINE: [f32; 3] = [0.15, 0.15, 0.17];
     /// TCP path of the last move (joint-interpolated, curved): orange.
@@ -129,20 +143,129 @@ pub struct Instance {
     pub color: [f32; 4],
 }
 
-/// The pass an instance is drawn in.
+/// The pass an instance is drawn in, in drawing order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layer {
     /// Depth-tested and depth-writing.
     Opaque,
+    /// The comparison arm: translucent, after the opaque pass, drawn twice — depth only, then
+    /// colour where it is the front-most surface — so each pixel blends it once (a clean
+    /// translucent solid, not a pile of overlapping boxes). Pulled a hair towards the eye, so
+    /// where it lies on the main arm (a symmetric housing) it shows instead of flickering.
+    Comparison,
     /// Translucent, depth-tested, after the opaque pass (the ghost robot).
     Ghost,
-    /// Translucent, not depth-tested, last: a faint see-through copy of the BKS axes and p⁰ so
-    /// they stay readable where the robot's base hides them.
+    /// Translucent, not depth-tested, last: a faint see-through copy of the BKS axes so they stay
+    /// readable where the robot's base hides them.
     Xray,
+    /// The construction (p⁰, a⁰, the Δ overlay), drawn last without depth test, in the order of
+    /// its [`Stack`] level (a painter's order): it lies on top of the arm, its gripper and the
+    /// tool-frame arrows, and its parts stack as the level says (the arc on top).
+    Annotation(Stack),
+}
+
+/// The construction's levels, bottom to top.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stack {
+    /// p⁰ and the floor-point markers.
+    P0,
+    /// The present a⁰.
+    A0Now,
+    /// The translucent Δ wedge.
+    Wedge,
+    /// a⁰ before the correction and its ray.
+    Before,
+    /// The comparison's a⁰ after its correction, its ray and its arc.
+    Comparison,
+    /// a⁰ after the correction and its ray.
+    After,
+    /// The Δ arc.
+    Arc,
+}
+
+impl Stack {
+    /// Translucent (blended) rather than opaque.
+    pub fn is_translucent(self) -> bool {
+        self == Stack::Wedge
+    }
+}
+
+impl Layer {
+    /// Every layer, in drawing order.
+    pub const ALL: [Layer; 11] = [
+        Layer::Opaque,
+        Layer::Comparison,
+        Layer::Ghost,
+        Layer::Xray,
+        Layer::Annotation(Stack::P0),
+        Layer::Annotation(Stack::A0Now),
+        Layer::Annotation(Stack::Wedge),
+        Layer::Annotation(Stack::Before),
+        Layer::Annotation(Stack::Comparison),
+        Layer::Annotation(Stack::After),
+        Layer::Annotation(Stack::Arc),
+    ];
 }
 
 /// Alpha of the see-through copies in [`Layer::Xray`].
 const XRAY_ALPHA: f32 = 0.32;
+
+/// Height of the construction's arrows above the table, mm (they are drawn on top in a fixed
+/// order, [`Stack`]; the height keeps them on the table in an oblique view).
+const CONSTRUCTION_LIFT_MM: f32 = 6.0;
+/// Radius of the Δ arc's tube, mm: a thick line (about 8 px wide in a 1280×800 top view).
+pub const DELTA_ARC_TUBE_MM: f32 = 5.5;
+/// Radius of the rays along both a⁰ out to the arc, mm.
+const DELTA_RAY_MM: f32 = 1.4;
+/// How far the rays run past the arc, mm.
+const DELTA_RAY_OVERSHOOT_MM: f32 = 30.0;
+/// The Δ wedge's alpha for Δ → 0 and at [`DELTA_WEDGE_MAX_DEG`], linear between.
+const WEDGE_ALPHA: (f32, f32) = (0.85, 0.35);
+/// Thickness of a flat triangle (the wedge), mm.
+const FLAT_THICKNESS_MM: f32 = 0.05;
+
+/// How one Δ construction is drawn: the main one, or the comparison's beside it.
+struct ConstructionStyle {
+    /// The arc's radius as a fraction of [`crate::DELTA_ARC_RADIUS_MM`].
+    radius_fraction: f64,
+    /// Draw the floor marker at p⁰_new and the a⁰ before the correction (the comparison shares
+    /// them with the main construction when both are there).
+    with_apex_and_before: bool,
+    /// Colour and level of the a⁰ after the correction and its ray.
+    after: [f32; 3],
+    level: Stack,
+    /// Colour and level of the arc.
+    arc: [f32; 3],
+    arc_level: Stack,
+    /// Fill a small Δ's wedge.
+    wedge: bool,
+}
+
+const MAIN_CONSTRUCTION: ConstructionStyle = ConstructionStyle {
+    radius_fraction: 1.0,
+    with_apex_and_before: true,
+    after: palette::A0_CORRECTED,
+    level: Stack::After,
+    arc: palette::DELTA_ARC,
+    arc_level: Stack::Arc,
+    wedge: true,
+};
+
+const COMPARISON_CONSTRUCTION: ConstructionStyle = ConstructionStyle {
+    radius_fraction: COMPARISON_ARC_RADIUS_FRACTION,
+    with_apex_and_before: false,
+    after: palette::COMPARISON_A0,
+    level: Stack::Comparison,
+    arc: palette::COMPARISON_A0,
+    arc_level: Stack::Comparison,
+    wedge: false,
+};
+
+/// The comparison's construction where the main one is missing or elsewhere.
+const COMPARISON_CONSTRUCTION_ALONE: ConstructionStyle = ConstructionStyle {
+    with_apex_and_before: true,
+    ..COMPARISON_CONSTRUCTION
+};
 
 /// One vertex of the grid line list (world position, sRGB colour).
 #[repr(C)]
@@ -156,28 +279,55 @@ pub struct LineVertex {
 #[derive(Debug, Default, Clone)]
 pub struct SceneInstances {
     pub opaque: [Vec<Instance>; 4],
+    pub comparison: [Vec<Instance>; 4],
     pub ghost: [Vec<Instance>; 4],
     pub xray: [Vec<Instance>; 4],
+    /// The construction, one set of lists per [`Stack`] level.
+    pub annotation: [[Vec<Instance>; 4]; 7],
 }
 
 impl SceneInstances {
+    /// The lists of one layer.
+    pub fn layer(&self, layer: Layer) -> &[Vec<Instance>; 4] {
+        match layer {
+            Layer::Opaque => &self.opaque,
+            Layer::Comparison => &self.comparison,
+            Layer::Ghost => &self.ghost,
+            Layer::Xray => &self.xray,
+            Layer::Annotation(level) => &self.annotation[level as usize],
+        }
+    }
+
+    fn layer_mut(&mut self, layer: Layer) -> &mut [Vec<Instance>; 4] {
+        match layer {
+            Layer::Opaque => &mut self.opaque,
+            Layer::Comparison => &mut self.comparison,
+            Layer::Ghost => &mut self.ghost,
+            Layer::Xray => &mut self.xray,
+            Layer::Annotation(level) => &mut self.annotation[level as usize],
+        }
+    }
+
     /// Empties every list, keeping the allocations.
     pub fn clear(&mut self) {
-        self.opaque
-            .iter_mut()
-            .chain(self.ghost.iter_mut())
-            .chain(self.xray.iter_mut())
-            .for_each(Vec::clear);
+        for layer in Layer::ALL {
+            self.layer_mut(layer).iter_mut().for_each(Vec::clear);
+        }
     }
 
     /// Number of instances in all lists.
     pub fn len(&self) -> usize {
-        self.opaque
+        Layer::ALL
             .iter()
-            .chain(self.ghost.iter())
-            .chain(self.xray.iter())
+            .flat_map(|&layer| self.layer(layer).iter())
             .map(Vec::len)
             .sum()
+    }
+
+    /// Number of instances in one layer.
+    #[cfg(test)]
+    pub fn layer_len(&self, layer: Layer) -> usize {
+        self.layer(layer).iter().map(Vec::len).sum()
     }
 
     /// Rebuilds every instance for `scene` (clears first).
@@ -186,14 +336,35 @@ impl SceneInstances {
         self.table_and_axes();
         let geometry = &scene.geometry;
         let opening = scene.gripper_opening;
-        self.robot(geometry, &scene.joints, opening, Layer::Opaque);
+        self.robot(geometry, &scene.joints, opening, Layer::Opaque, 0);
+        if let Some((comparison, first_joint)) = scene.comparison_arm() {
+            self.robot(
+                geometry,
+                &comparison,
+                opening,
+                Layer::Comparison,
+                first_joint,
+            );
+        }
         if let Some(ghost) = &scene.ghost_joints {
             // The ghost's gripper shows the present opening (a move's target has none).
-            self.robot(geometry, ghost, opening, Layer::Ghost);
+            self.robot(geometry, ghost, opening, Layer::Ghost, 0);
         }
         self.tool_frame_and_floor(geometry, &scene.joints);
         if let Some(correction) = &scene.correction {
-            self.correction(correction);
+            self.correction(correction, &MAIN_CONSTRUCTION);
+        }
+        if let Some(correction) = &scene.comparison_correction {
+            // The apex and the a⁰ before are the main construction's unless it has none.
+            let style = if scene.correction.is_some_and(|main| {
+                main.p0_new_mm.distance(correction.p0_new_mm) < 1e-6
+                    && main.a0_uncorrected.distance(correction.a0_uncorrected) < 1e-9
+            }) {
+                &COMPARISON_CONSTRUCTION
+            } else {
+                &COMPARISON_CONSTRUCTION_ALONE
+            };
+            self.correction(correction, style);
         }
         self.polyline(&scene.tcp_path_mm, 2.6, palette::TCP_PATH);
         if let Some((start_mm, target_mm)) = scene.straight_line_mm {
@@ -205,12 +376,7 @@ impl SceneInstances {
         if !world_from_mesh.is_finite() {
             return; // never hand NaN to the GPU; a bad input just loses one shape
         }
-        let list = match layer {
-            Layer::Opaque => &mut self.opaque[mesh.index()],
-            Layer::Ghost => &mut self.ghost[mesh.index()],
-            Layer::Xray => &mut self.xray[mesh.index()],
-        };
-        list.push(Instance {
+        self.layer_mut(layer)[mesh.index()].push(Instance {
             model: world_from_mesh.to_cols_array_2d(),
             color,
         });
@@ -282,6 +448,18 @@ impl SceneInstances {
         self.arrow_in(Layer::Opaque, start, end, radius, opaque(color));
     }
 
+    /// [`Self::arrow`] in the construction, on top of the scene at `level`.
+    fn annotation_arrow(
+        &mut self,
+        level: Stack,
+        start: Vec3,
+        end: Vec3,
+        radius: f32,
+        color: [f32; 3],
+    ) {
+        self.arrow_in(Layer::Annotation(level), start, end, radius, opaque(color));
+    }
+
     /// [`Self::arrow`], and again faintly in [`Layer::Xray`] so it shows through the robot.
     fn see_through_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
         self.arrow_in(Layer::Opaque, start, end, radius, opaque(color));
@@ -305,8 +483,8 @@ impl SceneInstances {
         self.between(layer, MeshKind::Cone, neck, end, radius * 2.4, color);
     }
 
-    /// Like [`Self::arrow`] with a dashed shaft.
-    fn dashed_arrow(&mut self, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
+    /// Like [`Self::arrow`] with a dashed shaft, in the construction at `level`.
+    fn dashed_arrow(&mut self, level: Stack, start: Vec3, end: Vec3, radius: f32, color: [f32; 3]) {
         let length = (end - start).length();
         if length.is_nan() || length <= 1e-3 {
             return;
@@ -319,7 +497,7 @@ impl SceneInstances {
         while at < shaft {
             let stop = (at + dash_mm).min(shaft);
             self.between(
-                Layer::Opaque,
+                Layer::Annotation(level),
                 MeshKind::Cylinder,
                 start + dir * at,
                 start + dir * stop,
@@ -330,7 +508,7 @@ impl SceneInstances {
         }
         let neck = start + dir * shaft;
         self.between(
-            Layer::Opaque,
+            Layer::Annotation(level),
             MeshKind::Cone,
             neck,
             end,
@@ -355,8 +533,18 @@ impl SceneInstances {
         self.see_through_arrow(Vec3::ZERO, Vec3::Z * 430.0, 4.0, palette::AXIS_Z);
     }
 
-    /// The RM-501 (opaque) or its ghost (translucent, without the fixed base).
-    fn robot(&mut self, geometry: &Geometry, joints: &Joints, opening: f32, layer: Layer) {
+    /// The RM-501 (opaque), its ghost (translucent, without the fixed base) or the comparison
+    /// arm (translucent orange, without the fixed base and the round waist housing, and only the
+    /// links that turn with joint `first_joint` (0 = θ1) and the ones after it: the links before
+    /// are the main arm's).
+    fn robot(
+        &mut self,
+        geometry: &Geometry,
+        joints: &Joints,
+        opening: f32,
+        layer: Layer,
+        first_joint: usize,
+    ) {
         let frames = link_frames(geometry, joints);
         let mat = |frame: glam::DAffine3| Mat4::from(frame.as_affine3a());
         let (waist, shoulder, elbow) = (mat(frames.waist), mat(frames.shoulder), mat(frames.elbow));
@@ -367,17 +555,30 @@ impl SceneInstances {
         // Fingers end at the TCP: tool length beyond the flange.
         let finger_end = finger_end_mm(geometry);
 
-        let color = |c: [f32; 3]| match layer {
-            Layer::Opaque => opaque(c),
-            Layer::Ghost | Layer::Xray => palette::GHOST,
+        let [body, dark, accent, blue, finger] = match layer {
+            Layer::Comparison => {
+                let (light, deep) = (palette::COMPARISON, palette::COMPARISON_DARK);
+                [light, deep, light, deep, light]
+            }
+            Layer::Opaque => [
+                palette::BODY,
+                palette::JOINT,
+                palette::ACCENT,
+                palette::ACCENT_BLUE,
+                palette::FINGER,
+            ]
+            .map(opaque),
+            _ => [palette::GHOST; 5],
         };
-        let (body, dark, accent) = (
-            color(palette::BODY),
-            color(palette::JOINT),
-            color(palette::ACCENT),
-        );
-        let (blue, finger) = (color(palette::ACCENT_BLUE), color(palette::FINGER));
         let world = Mat4::IDENTITY;
+        // Which links to draw: those that turn with `first_joint` or a later joint.
+        let (waist_links, upper_arm, forearm, wrist_links, hand) = (
+            first_joint == 0,
+            first_joint <= 1,
+            first_joint <= 2,
+            first_joint <= 3,
+            first_joint <= 4,
+        );
 
         if layer == Layer::Opaque {
             // Fixed base: a dark plate and a cream column.
@@ -405,19 +606,67 @@ impl SceneInstances {
                 accent,
             );
         }
-        // Waist: the turning housing and the shoulder block on it.
-        self.frame_cylinder(
-            layer,
-            &waist,
-            Vec3::new(0.0, 0.0, 128.0),
-            Vec3::new(0.0, 0.0, 170.0),
-            92.0,
-            dark,
-        );
+        if layer != Layer::Comparison {
+            // Waist: the turning housing (round: the comparison's would lie on the main one's).
+            self.frame_cylinder(
+                layer,
+                &waist,
+                Vec3::new(0.0, 0.0, 128.0),
+                Vec3::new(0.0, 0.0, 170.0),
+                92.0,
+                dark,
+            );
+        }
+        if waist_links {
+            self.shoulder_block(layer, &waist, d1, [body, dark]);
+        }
+        if upper_arm {
+            self.upper_arm(layer, &shoulder, a2, [body, dark, accent]);
+        }
+        if forearm {
+            self.forearm(layer, &elbow, a3, [body, dark, accent]);
+        }
+        if wrist_links {
+            // Wrist: J4 axle, a short dark neck along a.
+            self.frame_cylinder(
+                layer,
+                &wrist,
+                Vec3::new(0.0, -38.0, 0.0),
+                Vec3::new(0.0, 38.0, 0.0),
+                25.0,
+                dark,
+            );
+            let flange_at = geometry.wrist_to_flange_mm as f32;
+            self.frame_cylinder(
+                layer,
+                &wrist,
+                Vec3::ZERO,
+                Vec3::new(flange_at - 28.0, 0.0, 0.0),
+                22.0,
+                dark,
+            );
+        }
+        if hand {
+            // The blue roll housing (flange frame: x = n, y = o, z = a) carrying the two-finger
+            // gripper.
+            self.frame_cylinder(
+                layer,
+                &flange,
+                Vec3::new(0.0, 0.0, -28.0),
+                Vec3::ZERO,
+                27.0,
+                blue,
+            );
+            self.gripper(layer, &flange, finger_end, opening, [dark, finger]);
+        }
+    }
+
+    /// The shoulder block on the waist, its clevis plates and the J2 axle (waist frame).
+    fn shoulder_block(&mut self, layer: Layer, waist: &Mat4, d1: f32, [body, dark]: [[f32; 4]; 2]) {
         let block_top = d1 - 10.0;
         self.frame_box(
             layer,
-            &waist,
+            waist,
             Vec3::new(-25.0, 0.0, (170.0 + block_top) * 0.5),
             Vec3::new(150.0, 150.0, block_top - 170.0),
             body,
@@ -426,7 +675,7 @@ impl SceneInstances {
         for side in [-1.0, 1.0] {
             self.frame_box(
                 layer,
-                &waist,
+                waist,
                 Vec3::new(0.0, side * 62.0, d1),
                 Vec3::new(96.0, 22.0, 96.0),
                 body,
@@ -434,17 +683,25 @@ impl SceneInstances {
         }
         self.frame_cylinder(
             layer,
-            &waist,
+            waist,
             Vec3::new(0.0, -80.0, d1),
             Vec3::new(0.0, 80.0, d1),
             36.0,
             dark,
         );
+    }
 
-        // Upper arm (shoulder frame: x along the arm, y the J2 axis) with a counterweight motor.
+    /// The upper arm (shoulder frame: x along the arm, y the J2 axis) with a counterweight motor.
+    fn upper_arm(
+        &mut self,
+        layer: Layer,
+        shoulder: &Mat4,
+        a2: f32,
+        [body, dark, accent]: [[f32; 4]; 3],
+    ) {
         self.frame_box(
             layer,
-            &shoulder,
+            shoulder,
             Vec3::new(a2 * 0.5, 0.0, 0.0),
             Vec3::new(a2 + 40.0, 82.0, 68.0),
             body,
@@ -452,7 +709,7 @@ impl SceneInstances {
         for side in [-1.0, 1.0] {
             self.frame_box(
                 layer,
-                &shoulder,
+                shoulder,
                 Vec3::new(a2 * 0.5, side * 41.5, 0.0),
                 Vec3::new(a2 - 40.0, 2.0, 14.0),
                 accent,
@@ -460,17 +717,25 @@ impl SceneInstances {
         }
         self.frame_cylinder(
             layer,
-            &shoulder,
+            shoulder,
             Vec3::new(-20.0, 0.0, 0.0),
             Vec3::new(-95.0, 0.0, 0.0),
             30.0,
             dark,
         );
+    }
 
-        // Elbow (J3 axle) and forearm.
+    /// The elbow (J3 axle) and the forearm (elbow frame).
+    fn forearm(
+        &mut self,
+        layer: Layer,
+        elbow: &Mat4,
+        a3: f32,
+        [body, dark, accent]: [[f32; 4]; 3],
+    ) {
         self.frame_cylinder(
             layer,
-            &elbow,
+            elbow,
             Vec3::new(0.0, -50.0, 0.0),
             Vec3::new(0.0, 50.0, 0.0),
             32.0,
@@ -478,7 +743,7 @@ impl SceneInstances {
         );
         self.frame_box(
             layer,
-            &elbow,
+            elbow,
             Vec3::new(a3 * 0.5, 0.0, 0.0),
             Vec3::new(a3 + 30.0, 60.0, 50.0),
             body,
@@ -486,41 +751,12 @@ impl SceneInstances {
         for side in [-1.0, 1.0] {
             self.frame_box(
                 layer,
-                &elbow,
+                elbow,
                 Vec3::new(a3 * 0.5, side * 30.5, 0.0),
                 Vec3::new(a3 - 50.0, 2.0, 10.0),
                 accent,
             );
         }
-
-        // Wrist: J4 axle, a short dark neck along a, then the blue roll housing (flange frame:
-        // x = n, y = o, z = a) carrying the two-finger gripper.
-        self.frame_cylinder(
-            layer,
-            &wrist,
-            Vec3::new(0.0, -38.0, 0.0),
-            Vec3::new(0.0, 38.0, 0.0),
-            25.0,
-            dark,
-        );
-        let flange_at = geometry.wrist_to_flange_mm as f32;
-        self.frame_cylinder(
-            layer,
-            &wrist,
-            Vec3::ZERO,
-            Vec3::new(flange_at - 28.0, 0.0, 0.0),
-            22.0,
-            dark,
-        );
-        self.frame_cylinder(
-            layer,
-            &flange,
-            Vec3::new(0.0, 0.0, -28.0),
-            Vec3::ZERO,
-            27.0,
-            blue,
-        );
-        self.gripper(layer, &flange, finger_end, opening, [dark, finger]);
     }
 
     /// The two-finger parallel gripper under the roll housing, in the flange frame (x = n,
@@ -613,70 +849,153 @@ impl SceneInstances {
             );
             z += dash_mm + gap_mm;
         }
-        // Floor arrows are tubes lying on the table; p⁰ lies a little above the BKS x/y axes.
+        // The construction lies on the table and is drawn on top of everything (last, without
+        // depth test): the TCP's floor point, p⁰ and the present a⁰ under the Δ overlay.
         self.floor_marker(floor, palette::P0);
-        let p0_lift = Vec3::Z * 5.5;
-        self.see_through_arrow(p0_lift, floor + p0_lift, 4.5, palette::P0);
-        let a0_lift = Vec3::Z * 3.5;
+        let lift = Vec3::Z * CONSTRUCTION_LIFT_MM;
+        self.annotation_arrow(Stack::P0, lift, floor + lift, 4.5, palette::P0);
         let a0 = Vec3::new(a.x, a.y, 0.0) * A0_ARROW_MM_PER_UNIT;
-        self.arrow(floor + a0_lift, floor + a0_lift + a0, 3.5, palette::A0);
+        self.annotation_arrow(
+            Stack::A0Now,
+            floor + lift,
+            floor + lift + a0,
+            3.5,
+            palette::A0,
+        );
     }
 
+    /// A flat disc marking a floor point, in the construction's lowest level.
     fn floor_marker(&mut self, at_floor: Vec3, color: [f32; 3]) {
         self.between(
-            Layer::Opaque,
+            Layer::Annotation(Stack::P0),
             MeshKind::Cylinder,
-            at_floor,
-            at_floor + Vec3::Z * 1.5,
+            at_floor + Vec3::Z * 1.0,
+            at_floor + Vec3::Z * 2.5,
             9.0,
             opaque(color),
         );
     }
 
-    /// Uncorrected (dashed grey) and corrected (bright) a⁰ at p⁰_new, and the Δ arc between them.
-    fn correction(&mut self, overlay: &CorrectionOverlay) {
-        let (centre_mm, radius_mm) = overlay.arc_centre_and_radius_mm();
-        let (centre, radius) = (centre_mm.as_vec3(), radius_mm as f32);
+    /// One Δ construction at p⁰_new: the a⁰ before (dashed) and after the correction, thin rays
+    /// along both out past the arc, the thick Δ arc at the style's radius with a dot at each end,
+    /// and, for a small Δ, the wedge between the rays filled translucent.
+    fn correction(&mut self, overlay: &CorrectionOverlay, style: &ConstructionStyle) {
+        let (centre_mm, main_radius_mm) = overlay.arc_centre_and_radius_mm();
+        let radius = (main_radius_mm * style.radius_fraction) as f32;
+        let apex = Vec3::new(centre_mm.x as f32, centre_mm.y as f32, 0.0);
         let uncorrected = overlay.a0_uncorrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
         let corrected = overlay.a0_corrected.as_vec2() * A0_ARROW_MM_PER_UNIT;
-        self.floor_marker(Vec3::new(centre.x, centre.y, 0.0), palette::P0);
-        self.dashed_arrow(
-            centre,
-            centre + uncorrected.extend(0.0),
-            3.0,
-            palette::A0_UNCORRECTED,
-        );
-        self.arrow(
-            centre,
-            centre + corrected.extend(0.0),
+        let start = apex + Vec3::Z * CONSTRUCTION_LIFT_MM;
+        let ray_length = radius + DELTA_RAY_OVERSHOOT_MM;
+        if style.with_apex_and_before {
+            self.floor_marker(apex, palette::P0);
+            let before = palette::A0_UNCORRECTED;
+            self.dashed_arrow(
+                Stack::Before,
+                start,
+                start + uncorrected.extend(0.0),
+                3.0,
+                before,
+            );
+            self.ray(Stack::Before, start, uncorrected, ray_length, before);
+        }
+        self.annotation_arrow(
+            style.level,
+            start,
+            start + corrected.extend(0.0),
             3.8,
-            palette::A0_CORRECTED,
+            style.after,
         );
+        self.ray(style.level, start, corrected, ray_length, style.after);
 
         let delta = overlay.delta_rad as f32;
         if !(delta.is_finite() && uncorrected.length() > 1e-3 && delta.abs() > 1e-5) {
             return;
         }
         let start_angle = uncorrected.y.atan2(uncorrected.x);
+        let arc_at = apex + Vec3::Z * DELTA_ARC_LIFT_MM as f32;
+        // Segments of at most 2° (at least 2 of them), one tube each.
         let steps = ((delta.abs() / 2f32.to_radians()).ceil() as usize).clamp(2, 90);
         let point = |k: usize| {
             let angle = start_angle + delta * k as f32 / steps as f32;
-            centre + (Vec2::from_angle(angle) * radius).extend(0.0)
+            (Vec2::from_angle(angle) * radius).extend(0.0)
         };
-        let arc_color = opaque(palette::DELTA_ARC);
+        let (arc, arc_color) = (Layer::Annotation(style.arc_level), opaque(style.arc));
         for k in 0..steps {
+            let (from, to) = (arc_at + point(k), arc_at + point(k + 1));
             self.between(
-                Layer::Opaque,
+                arc,
                 MeshKind::Cylinder,
-                point(k),
-                point(k + 1),
-                2.4,
+                from,
+                to,
+                DELTA_ARC_TUBE_MM,
                 arc_color,
             );
         }
         for k in [0, steps] {
-            self.sphere(Layer::Opaque, point(k), 4.0, arc_color);
+            // Round ends (between the ≤ 2° segments the gap is a fraction of a millimetre).
+            self.sphere(arc, arc_at + point(k), DELTA_ARC_TUBE_MM, arc_color);
         }
+        let max_wedge = (DELTA_WEDGE_MAX_DEG as f32).to_radians();
+        if style.wedge && delta.abs() <= max_wedge {
+            // A sliver strong, a wide wedge faint (it lies over the table and the arm).
+            let [r, g, b, _] = palette::DELTA_WEDGE;
+            let alpha = WEDGE_ALPHA.0 + (WEDGE_ALPHA.1 - WEDGE_ALPHA.0) * delta.abs() / max_wedge;
+            for k in 0..steps {
+                self.flat_triangle(
+                    Layer::Annotation(Stack::Wedge),
+                    start,
+                    start + point(k),
+                    start + point(k + 1),
+                    [r, g, b, alpha],
+                );
+            }
+        }
+    }
+
+    /// A thin line along the arrow `direction` (table plane, mm: the arrow's own length) from
+    /// its tip out to `length` mm from `start`; nothing when the arrow is (nearly) zero or
+    /// reaches that far itself.
+    fn ray(&mut self, level: Stack, start: Vec3, direction: Vec2, length: f32, color: [f32; 3]) {
+        if !(direction.length() > 1e-3 && direction.length() < length) {
+            return;
+        }
+        let tip = start + direction.extend(0.0);
+        let end = start + (direction.normalize() * length).extend(0.0);
+        self.between(
+            Layer::Annotation(level),
+            MeshKind::Cylinder,
+            tip,
+            end,
+            DELTA_RAY_MM,
+            opaque(color),
+        );
+    }
+
+    /// A flat triangle `apex`, `a`, `b` lying in a horizontal plane (a cone squashed flat: its
+    /// base circle is the segment a–b, its tip the apex), its lit side up.
+    fn flat_triangle(&mut self, layer: Layer, apex: Vec3, a: Vec3, b: Vec3, color: [f32; 4]) {
+        let base_mid = (a + b) * 0.5;
+        let half = (b - a) * 0.5;
+        let axis = apex - base_mid;
+        if !(half.length() > 1e-4 && axis.length() > 1e-4) {
+            return;
+        }
+        // A right-handed (u, v, w) keeps the counter-clockwise faces front-facing; the base
+        // circle spans u and the flattened v = up, so the normals point up and down.
+        let up = Vec3::Z * FLAT_THICKNESS_MM;
+        let u = if half.cross(up).dot(axis) >= 0.0 {
+            half
+        } else {
+            -half
+        };
+        let model = Mat4::from_cols(
+            u.extend(0.0),
+            up.extend(0.0),
+            axis.extend(0.0),
+            base_mid.extend(1.0),
+        );
+        self.push(layer, MeshKind::Cone, model, color);
     }
 
     /// A polyline of thin tubes with round joints (subsampled above [`MAX_PATH_SEGMENTS`]).
@@ -853,12 +1172,8 @@ mod tests {
             along.normalize().angle_to(overlay.a0_corrected).abs() < 1e-9,
             "label on the corrected a⁰"
         );
-        assert!(
-            (radius_mm
-                - super::super::DELTA_ARC_RADIUS_FRACTION * 0.5 * f64::from(A0_ARROW_MM_PER_UNIT))
-            .abs()
-                < 1e-9
-        );
+        assert_eq!(radius_mm, crate::DELTA_ARC_RADIUS_MM);
+        assert_eq!(centre.z, crate::DELTA_ARC_LIFT_MM);
         // A vertical tool (a⁰ = 0): the label falls back to the arc's centre.
         let vertical = CorrectionOverlay {
             a0_uncorrected: glam::DVec2::ZERO,
@@ -866,6 +1181,145 @@ mod tests {
             ..overlay
         };
         assert_eq!(vertical.delta_label_mm(), centre);
+    }
+
+    fn worked_example_overlay() -> CorrectionOverlay {
+        let delta_rad = 3.0327f64.to_radians();
+        let a0 = glam::DVec2::new(0.5, 0.0);
+        CorrectionOverlay {
+            p0_new_mm: glam::DVec2::new(377.5, 20.0),
+            a0_uncorrected: a0,
+            a0_corrected: glam::DVec2::from_angle(delta_rad).rotate(a0),
+            delta_rad,
+        }
+    }
+
+    fn annotation_len(instances: &SceneInstances) -> usize {
+        Layer::ALL
+            .iter()
+            .filter(|layer| matches!(layer, Layer::Annotation(_)))
+            .map(|&layer| instances.layer_len(layer))
+            .sum()
+    }
+
+    /// The construction is drawn last without depth test (never in the depth-tested layers), the
+    /// arc at its radius on top of everything else of it, the wedge translucent.
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_construction_is_drawn_on_top_with_the_arc_last() {
+        let mut input = scene([0.0, 60.0, -60.0, -60.0, 15.0]);
+        let mut instances = SceneInstances::default();
+        instances.build(&input);
+        let (plain_opaque, plain_annotation) = (
+            instances.layer_len(Layer::Opaque),
+            annotation_len(&instances),
+        );
+        assert!(
+            instances.layer_len(Layer::Annotation(Stack::P0)) >= 3,
+            "p⁰ and its marker"
+        );
+        assert!(instances.layer_len(Layer::Annotation(Stack::A0Now)) >= 2);
+        input.correction = Some(worked_example_overlay());
+        instances.build(&input);
+        assert_eq!(
+            instances.layer_len(Layer::Opaque),
+            plain_opaque,
+            "the overlay adds nothing to the depth-tested scene"
+        );
+        assert!(annotation_len(&instances) > plain_annotation + 10);
+        // The arc's tubes lie on the circle of DELTA_ARC_RADIUS_MM about p⁰_new.
+        let overlay = worked_example_overlay();
+        let (centre, radius_mm) = overlay.arc_centre_and_radius_mm();
+        let arc = &instances.layer(Layer::Annotation(Stack::Arc))[MeshKind::Cylinder.index()];
+        assert!(arc.len() >= 2);
+        for tube in arc {
+            let start = Vec3::from_slice(&tube.model[3][..3]);
+            let off = (start.as_dvec3() - centre).length() - radius_mm;
+            assert!(
+                off.abs() < 1e-2,
+                "an arc tube starts {off} mm off the circle"
+            );
+        }
+        let wedge = instances.layer(Layer::Annotation(Stack::Wedge));
+        assert!(wedge.iter().flatten().count() >= 2);
+        assert!(
+            wedge
+                .iter()
+                .flatten()
+                .all(|i| i.color[3] < 1.0 && i.color[3] > 0.5)
+        );
+        assert!(Stack::Wedge.is_translucent() && !Stack::Arc.is_translucent());
+        // No wedge over a large Δ.
+        input.correction = Some(CorrectionOverlay {
+            delta_rad: 120f64.to_radians(),
+            ..overlay
+        });
+        instances.build(&input);
+        assert_eq!(instances.layer_len(Layer::Annotation(Stack::Wedge)), 0);
+        assert!(instances.layer_len(Layer::Annotation(Stack::Arc)) > 60);
+    }
+
+    /// The comparison arm draws only from its first joint that differs, nothing when none does,
+    /// and its correction beside the main one.
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_comparison_arm_draws_from_the_first_joint_that_differs() {
+        let main = [0.0, 60.0, -30.0, 60.0, 0.0];
+        let mut input = scene(main);
+        let mut instances = SceneInstances::default();
+        let mut counts = Vec::new();
+        for first in 0..5 {
+            let mut other = main;
+            for deg in &mut other[first..] {
+                *deg -= 20.0;
+            }
+            input.comparison_joints = Some(Joints::from_deg(other).expect("finite"));
+            assert_eq!(input.comparison_arm().map(|(_, f)| f), Some(first));
+            instances.build(&input);
+            let drawn = instances.layer_len(Layer::Comparison);
+            assert!(drawn > 0, "joint {first}");
+            assert!(
+                instances
+                    .comparison
+                    .iter()
+                    .flatten()
+                    .all(|i| i.color[3] < 1.0),
+                "translucent"
+            );
+            counts.push(drawn);
+        }
+        assert!(
+            counts.windows(2).all(|w| w[0] > w[1]),
+            "fewer links the later the arms part: {counts:?}"
+        );
+        // The same pose (to 10⁻⁵ rad): no second arm.
+        let mut same = input.joints.rad();
+        same[3] += 1e-5;
+        input.comparison_joints = Some(Joints::from_rad(same).expect("finite"));
+        assert_eq!(input.comparison_arm(), None);
+        instances.build(&input);
+        assert_eq!(instances.layer_len(Layer::Comparison), 0);
+        // Its correction: the orange a⁰ and arc, in its own level; with the main one beside it
+        // the apex and the a⁰ before are not drawn twice.
+        input.correction = Some(worked_example_overlay());
+        instances.build(&input);
+        let before = instances.layer_len(Layer::Annotation(Stack::Before));
+        input.comparison_correction = Some(CorrectionOverlay {
+            delta_rad: -176f64.to_radians(),
+            ..worked_example_overlay()
+        });
+        instances.build(&input);
+        assert_eq!(
+            instances.layer_len(Layer::Annotation(Stack::Before)),
+            before
+        );
+        assert!(instances.layer_len(Layer::Annotation(Stack::Comparison)) > 80);
+        input.correction = None;
+        instances.build(&input);
+        assert_eq!(
+            instances.layer_len(Layer::Annotation(Stack::Before)),
+            before
+        );
     }
 
     #[test]

@@ -1,4 +1,5 @@
-// RM-501 scene shader: instanced unit meshes with Lambert + ambient light, and an unlit line list.
+// RM-501 scene shader: instanced unit meshes with Lambert + ambient light, an unlit line list, and
+// unlit screen-space triangles (the inset's frame).
 // Colours arrive in sRGB and are lit in linear light; `camera.params.x = 1` encodes the output
 // to sRGB for targets without an *Srgb format. No storage buffers: runs on WebGL2.
 
@@ -23,7 +24,8 @@ struct MeshIn {
 };
 
 struct MeshOut {
-    @builtin(position) clip: vec4<f32>,
+    // Invariant: the comparison arm is drawn twice (depth, then colour where equal).
+    @builtin(position) @invariant clip: vec4<f32>,
     @location(0) normal_world: vec3<f32>,
     @location(1) color: vec4<f32>,
 };
@@ -92,6 +94,15 @@ struct LineOut {
 fn vs_line(v: LineIn) -> LineOut {
     var out: LineOut;
     out.clip = camera.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.color = vec4<f32>(srgb_to_linear(v.color.rgb), v.color.a);
+    return out;
+}
+
+// The inset's frame and background: positions are clip-space already (x, y in −1…1).
+@vertex
+fn vs_screen(v: LineIn) -> LineOut {
+    var out: LineOut;
+    out.clip = vec4<f32>(v.position.xy, 0.0, 1.0);
     out.color = vec4<f32>(srgb_to_linear(v.color.rgb), v.color.a);
     return out;
 }

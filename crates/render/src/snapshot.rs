@@ -37,6 +37,8 @@ pub fn scene_input(snapshot: &Snapshot) -> SceneInput {
         joints: snapshot.joints,
         ghost_joints: snapshot.ghost(),
         correction: correction_overlay(snapshot),
+        comparison_joints: None,
+        comparison_correction: None,
         tcp_path_mm,
         straight_line_mm,
         gripper_opening: gripper_opening(snapshot),

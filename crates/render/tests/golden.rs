@@ -12,14 +12,14 @@
 
 #[path = "support/pixels.rs"]
 mod pixels;
-use glam::DVec3;
-use pixels::{fraction, is_background, is_body, window};
+use glam::{DAffine3, DMat3, DVec2, DVec3};
+use pixels::{fraction, is_background, is_body, window, window_in};
 use rm501_render::{
-    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, ViewPreset, finger_tips_mm,
+    OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, TopInset, ViewPreset, finger_tips_mm,
     render_offscreen_rgba, scene_input,
 };
-use rm501_teachbox::correction::Axis;
-use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
+use rm501_teachbox::correction::{Axis, CorrectionCase, plan_tcp_move};
+use rm501_teachbox::kinematics::{Geometry, Joints, Robot, link_frames, nearest_roll};
 use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 use std::path::{Path, PathBuf};
@@ -77,10 +77,19 @@ fn gpu() -> &'static Gpu {
 }
 
 fn render(scene: &SceneInput, camera: &OrbitCamera) -> Vec<u8> {
+    render_sized(scene, camera, SIZE_PX)
+}
+
+/// [`render`] at another size (the page-sized goldens).
+fn render_sized(scene: &SceneInput, camera: &OrbitCamera, size_px: (u32, u32)) -> Vec<u8> {
     let gpu = gpu();
     if let Some(dir) = std::env::var_os("RM501_GOLDEN_PREVIEW") {
         // A large frame of the same scene, for a person to look at (not compared).
-        let size = (4 * SIZE_PX.0, 4 * SIZE_PX.1);
+        let size = if size_px == SIZE_PX {
+            (4 * SIZE_PX.0, 4 * SIZE_PX.1)
+        } else {
+            size_px
+        };
         let rgba = pollster::block_on(render_offscreen_rgba(
             &gpu.device,
             &gpu.queue,
@@ -100,7 +109,7 @@ fn render(scene: &SceneInput, camera: &OrbitCamera) -> Vec<u8> {
     pollster::block_on(render_offscreen_rgba(
         &gpu.device,
         &gpu.queue,
-        SIZE_PX,
+        size_px,
         scene,
         camera,
     ))
@@ -195,10 +204,6 @@ fn golden_dir() -> PathBuf {
         .join("golden")
 }
 
-fn write_png(path: &Path, rgba: &[u8]) {
-    write_png_sized(path, rgba, SIZE_PX);
-}
-
 fn write_png_sized(path: &Path, rgba: &[u8], size_px: (u32, u32)) {
     let file =
         std::fs::File::create(path).unwrap_or_else(|e| panic!("create {}: {e}", path.display()));
@@ -210,7 +215,7 @@ fn write_png_sized(path: &Path, rgba: &[u8], size_px: (u32, u32)) {
     writer.write_image_data(rgba).expect("png data");
 }
 
-fn read_png(path: &Path) -> Option<Vec<u8>> {
+fn read_png(path: &Path, size_px: (u32, u32)) -> Option<Vec<u8>> {
     let file = std::fs::File::open(path).ok()?;
     let mut reader = png::Decoder::new(std::io::BufReader::new(file))
         .read_info()
@@ -218,8 +223,8 @@ fn read_png(path: &Path) -> Option<Vec<u8>> {
     let mut buf = vec![0; reader.output_buffer_size()?];
     let info = reader.next_frame(&mut buf).ok()?;
     let expected = (
-        info.width,
-        info.height,
+        size_px.0,
+        size_px.1,
         png::ColorType::Rgba,
         png::BitDepth::Eight,
     );
@@ -254,6 +259,12 @@ fn difference(a: &[u8], b: &[u8]) -> (f64, f64) {
 
 #[track_caller]
 fn check_golden(name: &str, rgba: &[u8]) {
+    check_golden_sized(name, rgba, SIZE_PX);
+}
+
+#[track_caller]
+fn check_golden_sized(name: &str, rgba: &[u8], size_px: (u32, u32)) {
+    let write_png = |path: &Path, rgba: &[u8]| write_png_sized(path, rgba, size_px);
     let dir = golden_dir();
     let golden_path = dir.join(format!("{name}.png"));
     let actual_path = dir.join(format!("{name}.actual.png"));
@@ -263,14 +274,14 @@ fn check_golden(name: &str, rgba: &[u8]) {
         let _ = std::fs::remove_file(&actual_path);
         return;
     }
-    let Some(golden) = read_png(&golden_path) else {
+    let Some(golden) = read_png(&golden_path, size_px) else {
         write_png(&actual_path, rgba);
         panic!(
             "golden image {} is missing or not {}×{} RGBA8; the actual frame is in {}; \
              regenerate with RM501_UPDATE_GOLDEN=1",
             golden_path.display(),
-            SIZE_PX.0,
-            SIZE_PX.1,
+            size_px.0,
+            size_px.1,
             actual_path.display()
         );
     };
@@ -385,7 +396,7 @@ fn jog_top_view_shows_p0_a0_and_the_delta_arc() {
     let half = overlay.p0_new_mm
         + overlay.a0_corrected * 0.5 * f64::from(rm501_render::A0_ARROW_MM_PER_UNIT);
     let at = camera
-        .project_to_px(half.extend(3.0), SIZE_PX)
+        .project_to_px(half.extend(6.0), SIZE_PX)
         .expect("visible");
     let cyan = window(&rgba, at, 3)
         .into_iter()
@@ -631,4 +642,299 @@ fn cpu_time_per_frame_is_far_below_two_ms() {
         "build + encode + submit takes {:.3} ms",
         median_secs * 1e3
     );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Δ construction readable at a glance, and the literal-Δ comparison arm (issue 9)
+
+/// The page's canvas at its size in a 1280×800 window is about 640×430; a screenshot-sized
+/// render is what the issue asks for ("a 3° Δ must be visible at 1280×800").
+const SCREEN_PX: (u32, u32) = (1280, 800);
+
+/// The task's worked example on a real teachbox: from θ = (0, 60, −60, −60, 15)° +20 mm in y
+/// (Δ = 3.0327°), the move finished, mapped as the page maps it.
+fn worked_example_scene() -> SceneInput {
+    let mut teachbox = Teachbox::default();
+    let settle = |teachbox: &mut Teachbox| {
+        for _ in 0..3000 {
+            if !teachbox.snapshot().moving {
+                return;
+            }
+            teachbox.step(0.01);
+        }
+        panic!("still moving after 30 s");
+    };
+    for command in [
+        Command::MoveToDeg([0.0, 60.0, -60.0, -60.0, 15.0]),
+        Command::SetMode(Mode::Xyz),
+        Command::SetStep(20.0),
+        Command::Jog {
+            key: JogKey::Axis(Axis::Y),
+            sign: 1.0,
+        },
+    ] {
+        teachbox.handle(command).expect("accepted");
+        settle(&mut teachbox);
+    }
+    let scene = scene_input(&teachbox.snapshot());
+    let overlay = scene
+        .correction
+        .expect("the jog's Δ overlay stays after the move");
+    assert!((overlay.delta_rad.to_degrees() - 3.0327).abs() < 1e-4);
+    scene
+}
+
+fn is_arc_yellow([r, g, b]: [u8; 3]) -> bool {
+    r > 200 && g > 160 && b < 110
+}
+
+fn is_cyan([r, g, b]: [u8; 3]) -> bool {
+    r < 110 && g > 150 && b > 170
+}
+
+fn is_navy([r, g, b]: [u8; 3]) -> bool {
+    r < 60 && g < 60 && b > 45 && b < 140 && b > r + 15
+}
+
+fn is_magenta([r, g, b]: [u8; 3]) -> bool {
+    r > 150 && g < 90 && b > 120
+}
+
+/// The comparison's orange, opaque (its a⁰ and arc) or translucent over the scene (its arm).
+fn is_orange([r, g, b]: [u8; 3]) -> bool {
+    let [r, g, b] = [r, g, b].map(i32::from);
+    // The cream body has r − g ≤ 24, the table and the background are grey-blue.
+    r > 120 && r >= g + 30 && r >= b + 30
+}
+
+/// Pixels of `rgba` (a `size_px` frame) within `radius_px` of `point_mm` seen by `camera` that
+/// `predicate` accepts.
+fn count_near(
+    rgba: &[u8],
+    size_px: (u32, u32),
+    camera: &OrbitCamera,
+    point_mm: DVec3,
+    radius_px: i64,
+    predicate: impl Fn([u8; 3]) -> bool,
+) -> usize {
+    let at = camera
+        .project_to_px(point_mm, size_px)
+        .expect("in front of the camera");
+    window_in(rgba, size_px, at, radius_px)
+        .into_iter()
+        .filter(|&p| predicate(p))
+        .count()
+}
+
+/// The top view of the worked example at screenshot size: p⁰, a⁰ before (navy, dashed) and
+/// after (cyan) the 3° correction and the yellow Δ arc are drawn on top of the arm (none of them
+/// is hidden under the gripper or the tool-frame arrows) and the 3° opens visibly: the arc is more
+/// than 10 px long and the two rays stand more than 10 px apart where they cross it.
+#[test]
+fn worked_example_top_view_shows_the_3_degree_arc() {
+    let scene = worked_example_scene();
+    let camera = OrbitCamera::from_preset(ViewPreset::Top);
+    let rgba = render_sized(&scene, &camera, SCREEN_PX);
+    let overlay = scene.correction.expect("overlay");
+    let (centre, radius_mm) = overlay.arc_centre_and_radius_mm();
+    let px = |p: DVec3| camera.project_to_px(p, SCREEN_PX).expect("visible");
+    let arc_point = |fraction: f64| {
+        let start = overlay.a0_uncorrected.y.atan2(overlay.a0_uncorrected.x);
+        centre + (DVec2::from_angle(start + fraction * overlay.delta_rad) * radius_mm).extend(0.0)
+    };
+    let arc_px = px(arc_point(0.0)).distance(px(arc_point(1.0)));
+    assert!(arc_px > 10.0, "the 3° arc is only {arc_px:.1} px long");
+    let yellow = count_near(&rgba, SCREEN_PX, &camera, arc_point(0.5), 3, is_arc_yellow);
+    assert!(
+        yellow >= 20,
+        "{yellow} yellow pixels at the middle of the Δ arc"
+    );
+    // Along both a⁰ (to scale, from p⁰_new): before navy, after cyan; the TCP stands right
+    // above p⁰_new, so the gripper and the tool frame would cover them if drawn in the scene.
+    let scale = f64::from(rm501_render::A0_ARROW_MM_PER_UNIT);
+    let along = |a0: DVec2, t: f64| (overlay.p0_new_mm + a0 * scale * t).extend(6.0);
+    for t in [0.12, 0.3, 0.6] {
+        let cyan = count_near(
+            &rgba,
+            SCREEN_PX,
+            &camera,
+            along(overlay.a0_corrected, t),
+            2,
+            is_cyan,
+        );
+        assert!(
+            cyan >= 3,
+            "no cyan a⁰ after the correction at {t} of its length"
+        );
+    }
+    let navy = (1..10)
+        .map(|k| {
+            let t = 0.08 * f64::from(k);
+            count_near(
+                &rgba,
+                SCREEN_PX,
+                &camera,
+                along(overlay.a0_uncorrected, t),
+                3,
+                is_navy,
+            )
+        })
+        .sum::<usize>();
+    assert!(
+        navy >= 20,
+        "{navy} navy pixels along the a⁰ before the correction"
+    );
+    let p0_mid = (overlay.p0_new_mm * 0.6).extend(6.0);
+    let magenta = count_near(&rgba, SCREEN_PX, &camera, p0_mid, 3, is_magenta);
+    assert!(magenta >= 6, "p⁰ is hidden: {magenta} magenta pixels");
+    check_golden_sized("worked_example_top", &rgba, SCREEN_PX);
+}
+
+/// The worked example in the default perspective view at the page's canvas size: the inset in the
+/// bottom-right corner shows the construction from above, the arc with it.
+#[test]
+fn worked_example_perspective_has_the_top_view_inset() {
+    let size_px = (640, 430);
+    let scene = worked_example_scene();
+    let camera = perspective();
+    let rgba = render_sized(&scene, &camera, size_px);
+    let inset = TopInset::default()
+        .view(&scene, &camera, size_px)
+        .expect("an inset");
+    let [x, y, w, h] = inset.rect_px;
+    assert!(x > size_px.0 / 2 && y < size_px.1 / 2 && w == h && w > 150);
+    let overlay = scene.correction.expect("overlay");
+    let (centre, radius_mm) = overlay.arc_centre_and_radius_mm();
+    let start = overlay.a0_uncorrected.y.atan2(overlay.a0_uncorrected.x);
+    let middle =
+        centre + (DVec2::from_angle(start + 0.5 * overlay.delta_rad) * radius_mm).extend(0.0);
+    let in_inset = inset.camera.project_to_px(middle, (w, h)).expect("visible")
+        + glam::Vec2::new(x as f32, y as f32);
+    let yellow = window_in(&rgba, size_px, in_inset, 3)
+        .into_iter()
+        .filter(|&p| is_arc_yellow(p))
+        .count();
+    assert!(
+        yellow >= 8,
+        "{yellow} yellow pixels at the arc in the inset ({in_inset})"
+    );
+    check_golden_sized("worked_example_inset", &rgba, size_px);
+}
+
+/// The antiparallel case with the comparison arm: from θ = (−35, 70, −10, 65, 0)° (the tool leans
+/// back towards the waist axis, 32 mm from it) 10 mm in −x. The corrected Δ (−13.6°) keeps the
+/// waist branch; the task's literal Δ (166.4°) turns a⁰ round, and the IK of Rz(Δ_literal)·RS at
+/// p_new is in range only on the other waist branch: θ1 turned by 180° and the arm reaching over
+/// the top (θ2 ≈ 90°), the tool pointing away from the axis.
+fn antiparallel_scene() -> SceneInput {
+    let robot = Robot::default();
+    let start = joints([-35.0, 70.0, -10.0, 65.0, 0.0]);
+    let step = DVec3::new(-10.0, 0.0, 0.0);
+    let corrected = plan_tcp_move(&robot, &start, step).expect("the corrected jog is in range");
+    let c = corrected.correction;
+    assert_eq!(c.case, CorrectionCase::Antiparallel);
+    let literal_rad = c.delta_literal_rad.expect("α and α' are defined");
+    let frame = DAffine3 {
+        matrix3: DMat3::from_rotation_z(literal_rad) * c.frame_from.matrix3,
+        translation: c.frame_target.translation,
+    };
+    let ik = robot
+        .inverse_computed(&frame, Some(&start))
+        .expect("a valid frame");
+    let literal = ik.best().expect("the literal target is reachable").joints;
+    let mut rad = literal.rad();
+    rad[4] = nearest_roll(rad[4], start.get(4), &robot.limits);
+    let literal = Joints::from_rad(rad).expect("finite");
+    robot.limits.check(&literal).expect("in range");
+    let [t1, t2, ..] = literal.deg();
+    let main_t1 = corrected.target.deg()[0];
+    assert!(
+        (t1 - (main_t1 + 180.0)).abs() < 1.0,
+        "the other waist branch: θ1 {t1} against {main_t1}"
+    );
+    // Over the top: the upper arm leans back beyond the vertical; the tool keeps its pitch and
+    // roll relative to the arm, the whole arm has turned round.
+    assert!(t2 > 88.0, "the literal arm reaches over: θ2 {t2}");
+    let overlay = |delta_rad: f64| rm501_render::CorrectionOverlay {
+        p0_new_mm: c.p0_new_mm,
+        a0_uncorrected: c.a0_uncorrected,
+        a0_corrected: DVec2::from_angle(delta_rad).rotate(c.a0_uncorrected),
+        delta_rad,
+    };
+    let mut scene = SceneInput::new(robot.geometry, corrected.target);
+    scene.correction = Some(overlay(c.delta_rad));
+    scene.comparison_joints = Some(literal);
+    scene.comparison_correction = Some(overlay(literal_rad));
+    scene
+}
+
+/// The literal Δ beside the corrected one: the comparison arm (translucent orange) reaches over
+/// the waist axis where the main arm stays on its side, and the orange a⁰ of the literal Δ points
+/// the other way round from the cyan corrected one.
+#[test]
+fn antiparallel_comparison_arm_shows_the_flip() {
+    let size_px = (640, 430);
+    let scene = antiparallel_scene();
+    // Square onto the plane both arms lie in (θ1 of the main arm + 90°), a little from above.
+    let plane_yaw = scene.joints.deg()[0] as f32 + 90.0;
+    let camera = OrbitCamera {
+        target_mm: glam::Vec3::new(0.0, 0.0, 390.0),
+        yaw_rad: plane_yaw.to_radians(),
+        pitch_rad: 16f32.to_radians(),
+        distance_mm: 1800.0,
+        ..perspective()
+    };
+    let rgba = render_sized(&scene, &camera, size_px);
+    let (comparison, first) = scene.comparison_arm().expect("the arms differ");
+    assert_eq!(first, 0, "θ1 differs: the whole arm is drawn");
+    // The comparison's upper arm is drawn orange (translucent over the background).
+    let frames = link_frames(&scene.geometry, &comparison);
+    let upper =
+        frames
+            .shoulder
+            .transform_point3(DVec3::new(0.5 * scene.geometry.upper_arm_mm, 0.0, 0.0));
+    let orange = count_near(&rgba, size_px, &camera, upper, 3, is_orange);
+    assert!(
+        orange >= 10,
+        "{orange} orange pixels at the comparison's upper arm"
+    );
+    // The main arm is still there, cream, on its side of the axis (its upper arm lies partly
+    // behind the comparison's, which stands nearly upright).
+    let main = link_frames(&scene.geometry, &scene.joints);
+    let main_forearm =
+        main.elbow
+            .transform_point3(DVec3::new(0.5 * scene.geometry.forearm_mm, 0.0, 0.0));
+    let at = camera
+        .project_to_px(main_forearm, size_px)
+        .expect("visible");
+    let cream = window_in(&rgba, size_px, at, 3)
+        .into_iter()
+        .filter(|&p| is_body(p))
+        .count();
+    assert!(
+        cream >= 5,
+        "{cream} cream pixels at the main forearm ({at})"
+    );
+    check_golden_sized("antiparallel_comparison", &rgba, size_px);
+}
+
+/// The same comparison from above at screenshot size: the literal a⁰ (orange) turned by 166°
+/// against the corrected one (cyan, −13.6°), both arcs drawn.
+#[test]
+fn antiparallel_comparison_top_view() {
+    let scene = antiparallel_scene();
+    let camera = OrbitCamera::from_preset(ViewPreset::Top);
+    let rgba = render_sized(&scene, &camera, SCREEN_PX);
+    let literal = scene.comparison_correction.expect("set");
+    let (centre, radius_mm) = literal.arc_centre_and_radius_mm();
+    let radius_mm = radius_mm * rm501_render::COMPARISON_ARC_RADIUS_FRACTION;
+    let start = literal.a0_uncorrected.y.atan2(literal.a0_uncorrected.x);
+    let middle =
+        centre + (DVec2::from_angle(start + 0.5 * literal.delta_rad) * radius_mm).extend(0.0);
+    let orange = count_near(&rgba, SCREEN_PX, &camera, middle, 3, is_orange);
+    assert!(
+        orange >= 10,
+        "{orange} orange pixels at the middle of the literal Δ arc"
+    );
+    check_golden_sized("antiparallel_top", &rgba, SCREEN_PX);
 }
