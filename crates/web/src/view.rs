@@ -4,7 +4,7 @@
 
 use crate::context_loss::{self, ContextLossWatch};
 use crate::gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
-use rm501_render::{OrbitCamera, Renderer, SceneInput};
+use rm501_render::{OrbitCamera, Renderer, SceneInput, TopInset};
 use std::sync::atomic::Ordering;
 use web_sys::HtmlCanvasElement;
 
@@ -128,6 +128,8 @@ pub struct GpuView {
     /// The canvas' drawing-buffer size, physical pixels (clamped to the device limit).
     size_px: (u32, u32),
     max_texture_px: u32,
+    /// The top-view inset the renderer draws (`None`: off).
+    inset: Option<TopInset>,
 }
 
 impl GpuView {
@@ -157,6 +159,7 @@ impl GpuView {
             context_loss,
             size_px,
             max_texture_px,
+            inset: Some(TopInset::default()),
         })
     }
 
@@ -259,8 +262,9 @@ impl GpuView {
     /// Takes the result of a re-creation: the new view, or a retry later.
     pub fn recovered(&mut self, result: Result<View, GpuError>, now_ms: f64) {
         match result {
-            Ok(view) => {
+            Ok(mut view) => {
                 self.max_texture_px = view.max_texture_px();
+                view.renderer.set_inset(self.inset);
                 self.view = Some(view);
                 self.recovery = Recovery::Idle;
                 self.recoveries += 1;
@@ -292,6 +296,23 @@ impl GpuView {
                 }
             }
         }
+    }
+
+    /// Switches the top-view inset of the Δ construction on or off (on by default; see
+    /// [`rm501_render::TopInset`]). Kept across a GPU re-creation.
+    pub fn set_inset(&mut self, on: bool) {
+        self.inset = on.then(TopInset::default);
+        if let Some(view) = &mut self.view {
+            view.renderer.set_inset(self.inset);
+        }
+    }
+
+    /// Where the inset is drawn for `scene` and `camera` (x, y, width, height in the canvas'
+    /// physical pixels), for a caption beside it; `None` when there is none.
+    pub fn inset_rect_px(&self, scene: &SceneInput, camera: &OrbitCamera) -> Option<[u32; 4]> {
+        self.inset
+            .and_then(|inset| inset.view(scene, camera, self.size_px))
+            .map(|inset| inset.rect_px)
     }
 
     /// Uncaptured wgpu errors of the present device.
