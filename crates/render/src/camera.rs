@@ -123,11 +123,12 @@ impl OrbitCamera {
         }
     }
 
-    /// Zoom about `focus_mm` (the TCP, say) instead of the view centre: `factor > 1` brings the
-    /// eye closer along its line to the focus, so the focus stays where it is on the screen while
-    /// everything around it grows (the orbit centre moves towards the focus by the same factor).
-    /// Zooming back out by the inverse factor undoes it exactly (until a distance or pan bound
-    /// clamps). Non-positive or non-finite factors and a non-finite focus are ignored.
+    /// Zoom toward `focus_mm` (the TCP) instead of the view centre: `factor > 1` brings the eye
+    /// closer and the focus along — its offset from the middle of the screen shrinks by about the
+    /// same factor as the distance (the orbit centre moves towards the focus by the factor
+    /// squared), so a few notches in put the TCP in the middle, large, and orbiting then turns
+    /// about it. Zooming out by the inverse factor undoes it exactly (until a distance or pan
+    /// bound clamps). Non-positive or non-finite factors and a non-finite focus are ignored.
     pub fn zoom_toward(&mut self, factor: f32, focus_mm: Vec3) {
         if !(factor.is_finite() && factor > 0.0 && focus_mm.is_finite()) {
             return;
@@ -135,7 +136,7 @@ impl OrbitCamera {
         let distance_mm = (self.distance_mm / factor).clamp(MIN_DISTANCE_MM, MAX_DISTANCE_MM);
         // The factor actually applied once the distance is clamped.
         let shrink = distance_mm / self.distance_mm;
-        let target_mm = focus_mm + (self.target_mm - focus_mm) * shrink;
+        let target_mm = focus_mm + (self.target_mm - focus_mm) * (shrink * shrink);
         self.distance_mm = distance_mm;
         self.target_mm = target_mm.clamp(Vec3::splat(-MAX_PAN_MM), Vec3::splat(MAX_PAN_MM));
     }
@@ -343,41 +344,43 @@ mod tests {
 
     #[test]
     #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-    fn zoom_toward_keeps_the_focus_on_screen_and_brings_it_closer() {
+    fn zoom_toward_brings_the_focus_closer_and_to_the_middle() {
+        let middle = Vec2::new(SIZE_PX.0 as f32, SIZE_PX.1 as f32) * 0.5;
         for preset in [ViewPreset::Perspective, ViewPreset::Top, ViewPreset::Front] {
             let mut camera = OrbitCamera::from_preset(preset);
             // The worked example's TCP, off the view centre.
             let tcp = Vec3::new(377.5, 20.0, 254.3);
-            let before = camera
-                .project_to_px(tcp.as_dvec3(), SIZE_PX)
-                .expect("visible");
+            let on_screen = |camera: &OrbitCamera| {
+                camera
+                    .project_to_px(tcp.as_dvec3(), SIZE_PX)
+                    .expect("visible")
+            };
+            let before = on_screen(&camera).distance(middle);
             let distance = camera.eye_mm().distance(tcp);
             camera.zoom_toward(2.0, tcp);
-            let after = camera
-                .project_to_px(tcp.as_dvec3(), SIZE_PX)
-                .expect("visible");
+            let after = on_screen(&camera).distance(middle);
             assert!(
-                before.distance(after) < 0.05,
-                "{preset:?}: the TCP moved on the screen from {before} to {after}"
+                after < 0.75 * before && after > 0.25 * before,
+                "{preset:?}: the TCP {before} px from the middle, then {after} px"
             );
-            assert!((camera.eye_mm().distance(tcp) - distance / 2.0).abs() < 0.05);
-            // A point 50 mm beside the TCP now lies twice as far from it on the screen.
-            let beside = (tcp + camera.right_dir() * 50.0).as_dvec3();
-            let spread = camera
-                .project_to_px(beside, SIZE_PX)
-                .expect("visible")
-                .distance(after);
-            let mut plain = OrbitCamera::from_preset(preset);
-            let plain_spread = plain
-                .project_to_px(beside, SIZE_PX)
-                .expect("visible")
-                .distance(before);
-            assert!(spread > 1.9 * plain_spread, "{spread} vs {plain_spread}");
+            let closer = camera.eye_mm().distance(tcp);
+            assert!(
+                closer < 0.6 * distance,
+                "{preset:?}: {distance} → {closer} mm"
+            );
+            // A few notches more put it in the middle.
+            for _ in 0..4 {
+                camera.zoom_toward(1.25, tcp);
+            }
+            assert!(on_screen(&camera).distance(middle) < 0.3 * before);
             // Zooming out again undoes it.
+            for _ in 0..4 {
+                camera.zoom_toward(0.8, tcp);
+            }
             camera.zoom_toward(0.5, tcp);
-            plain.zoom(1.0);
-            assert!(camera.target_mm.distance(plain.target_mm) < 1e-2);
-            assert!((camera.distance_mm - plain.distance_mm).abs() < 1e-2);
+            let plain = OrbitCamera::from_preset(preset);
+            assert!(camera.target_mm.distance(plain.target_mm) < 0.05);
+            assert!((camera.distance_mm - plain.distance_mm).abs() < 0.05);
         }
         // Garbage is ignored; the nearest distance clamps the factor actually applied.
         let mut camera = OrbitCamera::from_preset(ViewPreset::Top);
@@ -389,13 +392,7 @@ mod tests {
         let tcp = Vec3::new(377.5, 20.0, 0.0);
         camera.zoom_toward(1e9, tcp);
         assert_eq!(camera.distance_mm, MIN_DISTANCE_MM);
-        let on_screen = camera
-            .project_to_px(tcp.as_dvec3(), SIZE_PX)
-            .expect("visible");
-        let was = before
-            .project_to_px(tcp.as_dvec3(), SIZE_PX)
-            .expect("visible");
-        assert!(on_screen.distance(was) < 0.05, "{was} → {on_screen}");
+        assert!(camera.target_mm.distance(tcp) < 5.0, "{}", camera.target_mm);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Input → camera: the orbit camera driven by the page's drags, wheel and view presets, in the
 //! canvas' physical pixels, and the projection of scene points to canvas pixels for the HTML
-//! overlay (Δ label, TCP). The wheel zooms toward a focus point (the TCP: it stays where it is on
-//! the canvas while the scene around it grows), not toward the view centre.
+//! overlay (Δ label, TCP). The wheel zooms toward a focus point (the TCP: it comes closer and
+//! towards the middle of the canvas), not toward the view centre.
 
 use glam::DVec3;
 use rm501_render::{OrbitCamera, ViewPreset};
@@ -38,8 +38,9 @@ impl CameraInput {
         self.camera.zoom(factor as f32);
     }
 
-    /// Factor > 1 brings the camera closer to `focus_mm` (BKS, mm: the TCP), which keeps its
-    /// place on the canvas; the inverse factor zooms back out the same way.
+    /// Factor > 1 brings the camera closer to `focus_mm` (BKS, mm: the TCP), which moves towards
+    /// the middle of the canvas ([`OrbitCamera::zoom_toward`]); the inverse factor zooms back out
+    /// the same way.
     pub fn zoom_toward(&mut self, factor: f64, focus_mm: DVec3) {
         self.camera.zoom_toward(factor as f32, focus_mm.as_vec3());
     }
