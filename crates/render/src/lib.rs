@@ -34,10 +34,12 @@
 //! - the TCP path of the last move (orange tubes) and the straight start → target line (teal).
 //!
 //! Architecture: four unit meshes (box, cylinder, cone, sphere) + one instance vertex buffer
-//! (model matrix + colour per instance, rebuilt every frame on the CPU) + one camera uniform,
-//! and a line list for the grid; 4× MSAA, 24-bit depth. Nothing needs storage buffers or
-//! compute, so it runs within `wgpu::Limits::downlevel_webgl2_defaults()`. This module never
-//! touches the DOM: the web adapter creates surface, device and queue and calls
+//! (model matrix + colour per instance, rebuilt every frame on the CPU) + a camera uniform per
+//! view (the main one, the inset's), and a line list for the grid; 4× MSAA, 24-bit depth. One
+//! render pass per view, each drawing the layers in order: opaque, comparison arm (depth, then
+//! colour), ghost, x-ray, then the construction without depth test. Nothing needs storage
+//! buffers or compute, so it runs within `wgpu::Limits::downlevel_webgl2_defaults()`. This
+//! module never touches the DOM: the web adapter creates surface, device and queue and calls
 //! [`Renderer::render`] once per frame.
 //!
 //! Kinematics stay f64; the conversion to f32 happens once, in the scene builder.
@@ -52,6 +54,7 @@
 //! let mut renderer = Renderer::new(device, wgpu::TextureFormat::Bgra8Unorm, 4);
 //! let mut camera = OrbitCamera::from_preset(ViewPreset::Perspective);
 //! camera.orbit(0.1, 0.0); // from pointer drags
+//! camera.zoom_toward(1.2, glam::Vec3::new(377.5, 0.0, 254.3)); // the wheel, toward the TCP
 //! // Every frame (immediate mode): build the input and draw; the HTML Δ label goes to
 //! // `camera.project_to_px(point_mm, size_px)`.
 //! let scene = SceneInput::new(Geometry::default(), Joints::ZERO);
