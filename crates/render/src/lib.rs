@@ -78,7 +78,7 @@ pub use scene::{
     A0_ARROW_MM_PER_UNIT, GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, finger_tips_mm,
     gripper_gap_mm, palette,
 };
-pub use snapshot::{correction_overlay, gripper_opening, scene_input};
+pub use snapshot::{comparison, correction_overlay, gripper_opening, scene_input};
 
 #[doc(no_inline)]
 pub use rm501_teachbox::teachbox::Snapshot;

@@ -21,6 +21,7 @@ use rm501_render::{
 use rm501_teachbox::correction::{Axis, CorrectionCase, plan_tcp_move};
 use rm501_teachbox::kinematics::{Geometry, Joints, Robot, link_frames, nearest_roll};
 use rm501_teachbox::movemaster::Gripper;
+use rm501_teachbox::situations::{SituationName, situation};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -937,4 +938,66 @@ fn antiparallel_comparison_top_view() {
         "{orange} orange pixels at the middle of the literal Δ arc"
     );
     check_golden_sized("antiparallel_top", &rgba, SCREEN_PX);
+}
+
+/// The core's antiparallel situation on a real teachbox with the comparison on: from
+/// θ = (0, 45, −10, 75, 0)° (the tool 110° up, leaning back towards the waist axis) +20 mm in y,
+/// the main arm with the corrected Δ (≈ +5°) and the comparison arm with the task's literal Δ
+/// (≈ −175°), both at rest, mapped as the page maps the snapshot.
+fn antiparallel_situation_scene() -> SceneInput {
+    let mut teachbox = Teachbox::default();
+    let rest = |teachbox: &mut Teachbox| {
+        for _ in 0..6000 {
+            let snapshot = teachbox.snapshot();
+            if !snapshot.moving && snapshot.comparison.as_ref().is_none_or(|c| !c.moving) {
+                return;
+            }
+            teachbox.step(0.01);
+        }
+        panic!("still moving after 60 s");
+    };
+    let armed = situation(SituationName::Antiparallel);
+    for command in [
+        Command::Situation(SituationName::Antiparallel),
+        Command::SetComparison(true),
+        Command::Jog {
+            key: JogKey::Axis(armed.axis),
+            sign: armed.sign,
+        },
+    ] {
+        teachbox.handle(command).expect("accepted");
+        rest(&mut teachbox);
+    }
+    let scene = scene_input(&teachbox.snapshot());
+    assert!(scene.comparison_arm().is_some(), "the arms stand apart");
+    scene
+}
+
+/// The antiparallel situation seen square onto the arm's plane: the comparison arm (translucent
+/// orange, the literal Δ) folded over beside the main arm (the corrected Δ), its orange a⁰ and
+/// arc of ≈ −175° beside the small yellow one, and the inset from above.
+#[test]
+fn antiparallel_situation_shows_both_arms() {
+    let size_px = (640, 430);
+    let scene = antiparallel_situation_scene();
+    let camera = OrbitCamera {
+        target_mm: glam::Vec3::new(120.0, 0.0, 330.0),
+        yaw_rad: (-78f32).to_radians(),
+        pitch_rad: 14f32.to_radians(),
+        distance_mm: 1550.0,
+        ..perspective()
+    };
+    let rgba = render_sized(&scene, &camera, size_px);
+    let (comparison, _) = scene.comparison_arm().expect("drawn");
+    let frames = link_frames(&scene.geometry, &comparison);
+    let forearm =
+        frames
+            .elbow
+            .transform_point3(DVec3::new(0.5 * scene.geometry.forearm_mm, 0.0, 0.0));
+    let orange = count_near(&rgba, size_px, &camera, forearm, 3, is_orange);
+    assert!(
+        orange >= 8,
+        "{orange} orange pixels at the comparison's forearm"
+    );
+    check_golden_sized("antiparallel_situation", &rgba, size_px);
 }

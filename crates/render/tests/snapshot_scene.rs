@@ -8,9 +8,10 @@ use rm501_render::{
     GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, SceneInput, correction_overlay, finger_tips_mm,
     scene_input,
 };
-use rm501_teachbox::correction::Axis;
+use rm501_teachbox::correction::{Axis, CorrectionPolicy};
 use rm501_teachbox::kinematics::{Joints, forward};
 use rm501_teachbox::movemaster::Gripper;
+use rm501_teachbox::situations::{SituationName, situation};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
 
 /// Lengths that must agree to rounding, mm.
@@ -301,4 +302,92 @@ fn the_fingers_turn_with_the_roll() {
             "θ5 = {roll_deg}°: turned {angle}°"
         );
     }
+}
+
+/// Sets up a teaching situation with the comparison arm on and runs its armed jog to the end.
+fn situation_with_comparison(name: SituationName) -> Teachbox {
+    let mut teachbox = Teachbox::default();
+    run(&mut teachbox, Command::Situation(name));
+    settle(&mut teachbox);
+    run(&mut teachbox, Command::SetComparison(true));
+    let before = scene_input(&teachbox.snapshot());
+    assert_eq!(
+        (before.comparison_joints, before.comparison_correction),
+        (None, None),
+        "the comparison arm follows the main arm until an XYZ step jog"
+    );
+    assert!(teachbox.snapshot().situation.is_some(), "armed");
+    let armed = situation(name);
+    run(
+        &mut teachbox,
+        Command::Jog {
+            key: JogKey::Axis(armed.axis),
+            sign: armed.sign,
+        },
+    );
+    // Both arms at rest (the literal move may take longer).
+    for _ in 0..6000 {
+        let snapshot = teachbox.snapshot();
+        if !snapshot.moving && snapshot.comparison.as_ref().is_none_or(|c| !c.moving) {
+            return teachbox;
+        }
+        teachbox.step(0.01);
+    }
+    panic!("still moving after 60 s");
+}
+
+/// The antiparallel situation: the literal Δ (≈ −175°) beside the corrected one (≈ +5°) — the
+/// comparison arm stands apart, drawn, with its own correction; the main overlay is the
+/// corrected one.
+#[test]
+fn the_antiparallel_comparison_arm_stands_apart_with_its_literal_delta() {
+    let teachbox = situation_with_comparison(SituationName::Antiparallel);
+    let snapshot = teachbox.snapshot();
+    let view = snapshot.comparison.as_ref().expect("on");
+    assert_eq!(view.policy, CorrectionPolicy::Literal);
+    assert!(view.refusal.is_none(), "the literal target is reachable");
+    let scene = scene_input(&snapshot);
+    let main = scene.correction.expect("the corrected Δ overlay");
+    let literal = scene.comparison_correction.expect("the literal Δ overlay");
+    assert!(
+        main.delta_rad.to_degrees().abs() < 10.0,
+        "corrected: {main:?}"
+    );
+    assert!(
+        literal.delta_rad.to_degrees().abs() > 170.0,
+        "literal: {literal:?}"
+    );
+    assert_eq!(scene.comparison_joints, Some(view.joints));
+    let (arm, first) = scene.comparison_arm().expect("drawn");
+    assert!(
+        first <= 1,
+        "the arms part at θ1 or θ2, not only at the wrist: {first}"
+    );
+    assert!(
+        gap(&arm, &scene.joints) > 0.5,
+        "the wrist flips: {:?} vs {:?}",
+        arm.deg(),
+        scene.joints.deg()
+    );
+    // Both TCPs are where the jog put them.
+    let tcp = |joints: &Joints| forward(&scene.geometry, joints).translation;
+    assert!(tcp(&arm).distance(tcp(&scene.joints)) < 1e-6);
+}
+
+/// The worked example with the comparison on: literal and corrected Δ agree (the normal case), so
+/// there is no second arm and no second construction.
+#[test]
+fn in_the_normal_case_the_comparison_draws_nothing_extra() {
+    let teachbox = situation_with_comparison(SituationName::WorkedExample);
+    let snapshot = teachbox.snapshot();
+    assert!(snapshot.comparison.as_ref().is_some_and(|c| !c.following));
+    let scene = scene_input(&snapshot);
+    assert!(scene.correction.is_some());
+    assert_eq!(scene.comparison_joints, None, "same pose");
+    assert_eq!(scene.comparison_correction, None, "same Δ");
+    assert_eq!(scene.comparison_arm(), None);
+    // Switched off: nothing either.
+    let mut teachbox = teachbox;
+    run(&mut teachbox, Command::SetComparison(false));
+    assert!(teachbox.snapshot().comparison.is_none());
 }
