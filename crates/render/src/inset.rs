@@ -11,7 +11,7 @@ use crate::{COMPARISON_ARC_RADIUS_FRACTION, DELTA_ARC_RADIUS_MM, OrbitCamera, Sc
 use glam::{DVec2, Vec3};
 
 /// The inset's side as a fraction of the frame's shorter side.
-pub const INSET_SIDE_FRACTION: f32 = 0.48;
+pub const INSET_SIDE_FRACTION: f32 = 0.44;
 /// Room kept free above the inset, as a fraction of the frame's height (the page's backend badge
 /// sits in that corner).
 pub const INSET_TOP_FRACTION: f32 = 0.09;
@@ -155,6 +155,7 @@ mod tests {
             a0_uncorrected: a0,
             a0_corrected: DVec2::from_angle(delta_rad).rotate(a0),
             delta_rad,
+            refused: false,
         });
         scene
     }

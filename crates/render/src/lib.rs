@@ -22,7 +22,9 @@
 //! - with a [`CorrectionOverlay`]: at p⁰_new the a⁰ before the correction (dark, dashed), the a⁰
 //!   after it (bright cyan), thin rays along both out to the Δ arc, the arc itself (yellow, thick,
 //!   at [`DELTA_ARC_RADIUS_MM`] whatever Δ is, so a 3° Δ opens by 21 mm there) and, for
-//!   |Δ| ≤ [`DELTA_WEDGE_MAX_DEG`], the wedge between the rays filled translucent yellow;
+//!   |Δ| ≤ [`DELTA_WEDGE_MAX_DEG`], the wedge between the rays filled translucent yellow; the
+//!   would-be correction of a refused jog ([`CorrectionOverlay::refused`]) has its a⁰ after and
+//!   its arc dashed red instead, and no wedge;
 //! - with a correction, unless the camera looks down already, a top-view inset in the top-right
 //!   corner ([`TopInset`]): the construction from straight above, fitted to the inset;
 //! - the comparison arm ([`SceneInput::comparison_joints`], translucent orange, only the links from
@@ -168,6 +170,9 @@ pub struct CorrectionOverlay {
     pub a0_corrected: DVec2,
     /// Δ, radians (the arc is drawn from the uncorrected a⁰ turning by Δ).
     pub delta_rad: f64,
+    /// The would-be correction of a refused XYZ jog (the arm stayed): its a⁰ after and its arc
+    /// are drawn dashed in red, without the wedge.
+    pub refused: bool,
 }
 
 /// Height above the table of the Δ arc (and the HTML Δ label at its end), mm. The construction

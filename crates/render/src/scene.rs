@@ -123,6 +123,8 @@ pub mod palette {
     pub const COMPARISON_DARK: [f32; 4] = [0.62, 0.22, 0.00, 0.78];
     /// The comparison's a⁰ after its correction and its Δ arc: deep orange.
     pub const COMPARISON_A0: [f32; 3] = [0.95, 0.36, 0.00];
+    /// The would-be a⁰ after and Δ arc of a refused jog: red, dashed.
+    pub const REFUSED: [f32; 3] = [0.86, 0.08, 0.14];
     /// Drop line TCP → floor.
     pub const DROP_LINE: [f32; 3] = [0.15, 0.15, 0.17];
     /// TCP path of the last move (joint-interpolated, curved): orange.
@@ -899,14 +901,18 @@ impl SceneInstances {
             );
             self.ray(Stack::Before, start, uncorrected, ray_length, before);
         }
-        self.annotation_arrow(
-            style.level,
-            start,
-            start + corrected.extend(0.0),
-            3.8,
-            style.after,
-        );
-        self.ray(style.level, start, corrected, ray_length, style.after);
+        let (after, arc_rgb) = if overlay.refused {
+            (palette::REFUSED, palette::REFUSED)
+        } else {
+            (style.after, style.arc)
+        };
+        let end = start + corrected.extend(0.0);
+        if overlay.refused {
+            self.dashed_arrow(style.level, start, end, 3.8, after);
+        } else {
+            self.annotation_arrow(style.level, start, end, 3.8, after);
+        }
+        self.ray(style.level, start, corrected, ray_length, after);
 
         let delta = overlay.delta_rad as f32;
         if !(delta.is_finite() && uncorrected.length() > 1e-3 && delta.abs() > 1e-5) {
@@ -920,8 +926,10 @@ impl SceneInstances {
             let angle = start_angle + delta * k as f32 / steps as f32;
             (Vec2::from_angle(angle) * radius).extend(0.0)
         };
-        let (arc, arc_color) = (Layer::Annotation(style.arc_level), opaque(style.arc));
-        for k in 0..steps {
+        let (arc, arc_color) = (Layer::Annotation(style.arc_level), opaque(arc_rgb));
+        // A refused jog's arc is dashed: every other segment.
+        let stride = if overlay.refused { 2 } else { 1 };
+        for k in (0..steps).step_by(stride) {
             let (from, to) = (arc_at + point(k), arc_at + point(k + 1));
             self.between(
                 arc,
@@ -937,7 +945,7 @@ impl SceneInstances {
             self.sphere(arc, arc_at + point(k), DELTA_ARC_TUBE_MM, arc_color);
         }
         let max_wedge = (DELTA_WEDGE_MAX_DEG as f32).to_radians();
-        if style.wedge && delta.abs() <= max_wedge {
+        if style.wedge && !overlay.refused && delta.abs() <= max_wedge {
             // A sliver strong, a wide wedge faint (it lies over the table and the arm).
             let [r, g, b, _] = palette::DELTA_WEDGE;
             let alpha = WEDGE_ALPHA.0 + (WEDGE_ALPHA.1 - WEDGE_ALPHA.0) * delta.abs() / max_wedge;
@@ -1163,6 +1171,7 @@ mod tests {
             a0_uncorrected: a0,
             a0_corrected: glam::DVec2::from_angle(delta_rad).rotate(a0),
             delta_rad,
+            refused: false,
         };
         let (centre, radius_mm) = overlay.arc_centre_and_radius_mm();
         let label = overlay.delta_label_mm();
@@ -1191,6 +1200,7 @@ mod tests {
             a0_uncorrected: a0,
             a0_corrected: glam::DVec2::from_angle(delta_rad).rotate(a0),
             delta_rad,
+            refused: false,
         }
     }
 
@@ -1257,6 +1267,33 @@ mod tests {
         instances.build(&input);
         assert_eq!(instances.layer_len(Layer::Annotation(Stack::Wedge)), 0);
         assert!(instances.layer_len(Layer::Annotation(Stack::Arc)) > 60);
+    }
+
+    /// A refused jog's would-be correction: red and dashed, no wedge.
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn a_refused_correction_is_drawn_red_and_dashed() {
+        let mut input = scene([0.0, 60.0, -60.0, -60.0, 15.0]);
+        input.correction = Some(CorrectionOverlay {
+            delta_rad: 20f64.to_radians(),
+            ..worked_example_overlay()
+        });
+        let mut instances = SceneInstances::default();
+        instances.build(&input);
+        let arc = instances.layer_len(Layer::Annotation(Stack::Arc));
+        assert!(instances.layer_len(Layer::Annotation(Stack::Wedge)) > 0);
+        input.correction = input
+            .correction
+            .map(|o| CorrectionOverlay { refused: true, ..o });
+        instances.build(&input);
+        assert_eq!(instances.layer_len(Layer::Annotation(Stack::Wedge)), 0);
+        let refused_arc = instances.layer_len(Layer::Annotation(Stack::Arc));
+        assert!(refused_arc < arc, "dashed: {refused_arc} of {arc}");
+        let red = opaque(palette::REFUSED);
+        for level in [Stack::After, Stack::Arc] {
+            let layer = instances.layer(Layer::Annotation(level));
+            assert!(layer.iter().flatten().all(|i| i.color == red), "{level:?}");
+        }
     }
 
     /// The comparison arm draws only from its first joint that differs, nothing when none does,

@@ -16,7 +16,10 @@ pub fn correction_overlay(snapshot: &Snapshot) -> Option<CorrectionOverlay> {
         .correction
         .as_ref()
         .filter(|_| snapshot.correction_is_current())?;
-    Some(overlay_of(correction))
+    Some(CorrectionOverlay {
+        refused: snapshot.correction_refusal.is_some(),
+        ..overlay_of(correction)
+    })
 }
 
 fn overlay_of(correction: &Correction) -> CorrectionOverlay {
@@ -25,6 +28,7 @@ fn overlay_of(correction: &Correction) -> CorrectionOverlay {
         a0_uncorrected: correction.a0_uncorrected,
         a0_corrected: correction.a0_corrected,
         delta_rad: correction.delta_rad,
+        refused: false,
     }
 }
 
@@ -46,13 +50,20 @@ pub fn comparison(snapshot: &Snapshot) -> (Option<Joints>, Option<CorrectionOver
     .comparison_arm()
     .is_some();
     let main = correction_overlay(snapshot);
-    let correction = view.correction.as_ref().map(overlay_of).filter(|other| {
-        main.is_none_or(|main| {
-            (main.delta_rad - other.delta_rad).abs() > SAME_CORRECTION
-                || main.a0_uncorrected.distance(other.a0_uncorrected) > SAME_CORRECTION
-                || main.p0_new_mm.distance(other.p0_new_mm) > SAME_CORRECTION
+    let correction = view
+        .correction
+        .as_ref()
+        .map(|correction| CorrectionOverlay {
+            refused: view.refusal.is_some(),
+            ..overlay_of(correction)
         })
-    });
+        .filter(|other| {
+            main.is_none_or(|main| {
+                (main.delta_rad - other.delta_rad).abs() > SAME_CORRECTION
+                    || main.a0_uncorrected.distance(other.a0_uncorrected) > SAME_CORRECTION
+                    || main.p0_new_mm.distance(other.p0_new_mm) > SAME_CORRECTION
+            })
+        });
     (apart.then_some(view.joints), correction)
 }
 

@@ -861,6 +861,7 @@ fn antiparallel_scene() -> SceneInput {
         a0_uncorrected: c.a0_uncorrected,
         a0_corrected: DVec2::from_angle(delta_rad).rotate(c.a0_uncorrected),
         delta_rad,
+        refused: false,
     };
     let mut scene = SceneInput::new(robot.geometry, corrected.target);
     scene.correction = Some(overlay(c.delta_rad));

@@ -391,3 +391,30 @@ fn in_the_normal_case_the_comparison_draws_nothing_extra() {
     run(&mut teachbox, Command::SetComparison(false));
     assert!(teachbox.snapshot().comparison.is_none());
 }
+
+/// A refused XYZ jog keeps its would-be correction on screen, marked refused (drawn red and
+/// dashed); the next accepted XYZ jog's correction is an ordinary one again.
+#[test]
+fn a_refused_xyz_jog_shows_its_would_be_correction_as_refused() {
+    let mut teachbox = Teachbox::default();
+    run(&mut teachbox, Command::Situation(SituationName::JointLimit));
+    settle(&mut teachbox);
+    let armed = situation(SituationName::JointLimit);
+    let refused = teachbox.handle(Command::Jog {
+        key: JogKey::Axis(armed.axis),
+        sign: armed.sign,
+    });
+    assert!(refused.is_err(), "the jog into the J3 limit is refused");
+    let overlay = correction_overlay(&teachbox.snapshot()).expect("the would-be correction");
+    assert!(overlay.refused);
+    run(
+        &mut teachbox,
+        Command::Jog {
+            key: JogKey::Axis(Axis::Z),
+            sign: -1.0,
+        },
+    );
+    settle(&mut teachbox);
+    let overlay = correction_overlay(&teachbox.snapshot()).expect("the jog's correction");
+    assert!(!overlay.refused);
+}
