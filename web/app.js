@@ -85,6 +85,133 @@ function errorText(error) {
   return String(error);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The handle's newer parts (issue 9: situations, the correction policy and the comparison, the
+// worked computation, the table clearance, slow motion). Each is used behind a `typeof` guard, so
+// the page also runs on a core without them (the controls are then hidden or disabled).
+
+/**
+ * @typedef {{ name: string, title_de: string, title_en: string }} SituationInfo
+ * @typedef {{ name: string, jog: string, title?: string, explanation?: string }} SituationState
+ * @typedef {{ title: string, lines: string[] }} ComputationStep
+ * @typedef {{ markdown: string, steps: ComputationStep[] }} Computation
+ * @typedef {{ situations?: () => SituationInfo[], situation?: (name: string) => string | null,
+ *   setCorrection?: (policy: string) => string | null, setComparison?: (on: boolean) => string | null,
+ *   computation?: () => Computation | null, setTableClearance?: (mm: number) => string | null,
+ *   setTimeScale?: (scale: number) => string | null }} HandleExtras
+ * @typedef {{ policy: string, joints_deg: number[], correction: CorrectionExtras | null, refusal: string | null }} ComparisonState
+ * @typedef {{ situation?: SituationState | null, correction_policy?: string, comparison?: ComparisonState | null,
+ *   table_clearance_mm?: number, time_scale?: number }} StateExtras
+ * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null }} CorrectionExtras
+ */
+
+/**
+ * The handle with its newer methods typed as optional.
+ * @param {TeachboxHandle} handle
+ * @returns {HandleExtras}
+ */
+function extras(handle) {
+  return /** @type {HandleExtras} */ (/** @type {unknown} */ (handle));
+}
+
+/**
+ * The state's newer fields, typed as optional.
+ * @param {PageState} state
+ * @returns {StateExtras}
+ */
+function stateExtras(state) {
+  return /** @type {StateExtras} */ (/** @type {unknown} */ (state));
+}
+
+/**
+ * The correction with its newer fields (`refused`, `refusal`).
+ * @param {PageState} state
+ * @returns {CorrectionExtras | null}
+ */
+function correctionOf(state) {
+  return /** @type {CorrectionExtras | null} */ (state.correction);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Numbers typed by hand: the page language's decimal separator ("12,5" in German), also a point;
+// anything else is refused with a message that names the field (never read as something else).
+
+/**
+ * The number `text` says, or `null`. German takes "12,5" and "12.5"; English only "12.5" (a comma
+ * could be a thousands separator there). A leading + or − (also U+2212) and spaces around are fine.
+ * @param {string} text
+ * @param {Lang} language
+ * @returns {number | null}
+ */
+function parseDecimal(text, language) {
+  const trimmed = text.trim().replace(/\u2212/g, '-');
+  if (!/^[+-]?(\d+([.,]\d*)?|[.,]\d+)$/.test(trimmed)) return null;
+  if (trimmed.includes(',') && language !== 'de') return null;
+  const value = Number(trimmed.replace(',', '.'));
+  return Number.isFinite(value) ? value : null;
+}
+
+/**
+ * A number for an input field in the page language (ASCII minus, at most `digits` decimals).
+ * @param {number} value
+ * @param {number} [digits]
+ */
+function fieldText(value, digits = 3) {
+  const factor = 10 ** digits;
+  const rounded = Math.round(value * factor) / factor;
+  const text = String(Object.is(rounded, -0) ? 0 : rounded);
+  return lang === 'de' ? text.replace('.', ',') : text;
+}
+
+/** The field errors and the page's own refusal shown now (cleared by the next action). */
+const shownFieldErrors = new Set();
+/** @type {string | null} a refusal of the page itself (a field that is no number), in the status line */
+let pageError = null;
+
+/**
+ * Shows (or, with `null`, hides) a field's error under it and marks the input.
+ * @param {string} boxSelector
+ * @param {HTMLInputElement | null} input
+ * @param {string | null} message
+ */
+function showFieldError(boxSelector, input, message) {
+  const box = $(boxSelector);
+  box.hidden = message === null;
+  box.textContent = message ?? '';
+  if (input) input.setAttribute('aria-invalid', String(message !== null));
+  if (message !== null) {
+    shownFieldErrors.add(boxSelector);
+    pageError = message;
+  }
+}
+
+/** Hides every field error (a new action began: none of them is current any more). */
+function clearFieldErrors() {
+  for (const selector of shownFieldErrors) {
+    const box = $(selector);
+    box.hidden = true;
+    box.textContent = '';
+  }
+  shownFieldErrors.clear();
+  for (const input of $$('input[aria-invalid="true"]')) input.setAttribute('aria-invalid', 'false');
+  pageError = null;
+}
+
+/**
+ * Reads a typed number; on failure shows the error under the field and returns `null`.
+ * @param {HTMLInputElement} input
+ * @param {string} field the field's name in the message
+ * @param {string} boxSelector
+ * @returns {number | null}
+ */
+function readNumber(input, field, boxSelector) {
+  const text = input.value;
+  const value = parseDecimal(text, lang);
+  if (value !== null) return value;
+  showFieldError(boxSelector, input, text.trim() === '' ? tf('number_empty', { field }) : tf('number_invalid', { field, text: text.trim() }));
+  return null;
+}
+
 let lang = initialLanguage();
 applyLanguage(document, lang);
 applyJointNames();
@@ -227,6 +354,15 @@ function el(tag, props = {}, ...children) {
 }
 
 /**
+ * The nodes of a list without its gaps (`replaceChildren` takes no `null`).
+ * @param {...(Node | string | null | undefined)} items
+ * @returns {(Node | string)[]}
+ */
+function nodes(...items) {
+  return items.filter((item) => item !== null && item !== undefined);
+}
+
+/**
  * A 3×4 frame as a 4×4 matrix S with column heads n o a p.
  * @param {HTMLElement} container
  * @param {readonly (readonly number[])[]} rows
@@ -362,6 +498,14 @@ class Readouts {
     this.plot = new JointPlot($as('#plot', HTMLCanvasElement));
     this.plotMode = $as('#plot-mode', HTMLSelectElement);
     this.deltaLabel = $('#delta-label');
+    /** @type {string | null} the stopped plan whose stop message is shown */
+    this.stopKey = null;
+    /** @type {string | null | undefined} the status message the emergency stop left */
+    this.stopMessage = null;
+    /** @type {TargetFields | null} the "move to" fields (set by wirePendant) */
+    this.targets = null;
+    /** @type {((state: PageState) => void)[]} further sections (issue 9 panels), each keeps its own signature */
+    this.extra = [];
   }
 
   /**
@@ -396,20 +540,70 @@ class Readouts {
     this.movemaster(state);
     this.editor.update(state);
     this.undoRedo(state);
+    this.caseChip(state);
+    this.targets?.update(state);
+    for (const section of this.extra) section(state);
     this.store.save(state);
+  }
+
+  /**
+   * The case in force, always named at the readouts' head (the last XYZ jog's; marked when refused).
+   * @param {PageState} state
+   */
+  caseChip(state) {
+    const c = correctionOf(state);
+    const refused = Boolean(c?.refused);
+    if (!this.changed('case-chip', `${lang}|${c?.case}|${refused}|${state.correction_current}`)) return;
+    const chip = $('#case-chip');
+    chip.hidden = false;
+    if (!c) {
+      chip.textContent = t(lang, 'case_none');
+      chip.className = 'case-chip';
+      return;
+    }
+    const [title] = t(lang, 'cases')[c.case] ?? [c.case];
+    chip.textContent = `${tf('case_chip', { case: title })}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
+    chip.className = `case-chip${c.case !== 'normal' ? ' warn' : ''}${refused ? ' refused' : ''}`;
+  }
+
+  /**
+   * Whether the arm stands after an emergency stop and nothing has happened since: the stop's
+   * message is still the status (a later command replaces it).
+   * @param {PageState} state
+   */
+  stopShown(state) {
+    const plan = state.plan;
+    if (!plan || !plan.stopped || state.moving) {
+      this.stopMessage = null;
+      return false;
+    }
+    const key = `${plan.start_deg}|${plan.target_deg}|${plan.duration_secs}`;
+    if (this.stopKey !== key) {
+      this.stopKey = key;
+      this.stopMessage = state.message;
+    }
+    return this.stopMessage !== null && this.stopMessage !== undefined && state.message === this.stopMessage;
   }
 
   /** @param {PageState} state */
   status(state) {
-    const text = state.error ?? state.message ?? null;
-    if (this.changed('status', `${lang}|${state.error}|${state.message}`)) {
+    // The core's one status (every successful command replaces it), or the page's own refusal of a
+    // field that is no number (cleared by the next action); never a copy of an older message.
+    const stopped = this.stopShown(state);
+    const text = pageError ?? state.error ?? state.message ?? null;
+    if (this.changed('status', `${lang}|${pageError}|${state.error}|${state.message}|${stopped}`)) {
       const box = $('#status');
-      box.classList.toggle('error', Boolean(state.error));
-      box.classList.toggle('note', !state.error && Boolean(state.message));
-      $('#status-text').textContent = state.error
-        ? `${state.error} ${t(lang, 'robot_stays')}`
-        : text ?? t(lang, 'ready');
+      const error = pageError !== null || Boolean(state.error);
+      box.classList.toggle('error', error);
+      box.classList.toggle('estop-shown', stopped && !error);
+      box.classList.toggle('note', !error && !stopped && Boolean(state.message));
+      $('#status-text').textContent = text ?? t(lang, 'ready');
       $('#status-clear').hidden = !text;
+      $('#stop-badge').hidden = !stopped;
+      // A page note of a failed file stays only until the next command's outcome.
+      const note = $('#file-note');
+      if (!error && note.dataset.kind === 'error' && this.signatures.has('status-seen')) note.hidden = true;
+      this.signatures.set('status-seen', '1');
     }
     // The core's motion phase (a released hold brakes within the joints' acceleration limits
     // before it is at rest: "braking").
@@ -467,34 +661,80 @@ class Readouts {
 
   /** @param {PageState} state */
   correction(state) {
-    const c = state.correction;
+    const c = correctionOf(state);
+    const extra = stateExtras(state);
+    const comparison = extra.comparison ?? null;
+    const policy = extra.correction_policy ?? null;
     // The core says whether the correction belongs to the running or last move.
     const stale = Boolean(c) && !state.correction_current;
-    if (!this.changed('correction', `${lang}|${stale}|${JSON.stringify(c)}`)) return;
+    const refused = Boolean(c?.refused);
+    const ik = refused ? state.ik : null;
+    if (!this.changed('correction', `${lang}|${stale}|${policy}|${JSON.stringify(c)}|${JSON.stringify(comparison)}|${JSON.stringify(ik)}`)) return;
     $('#correction-none').hidden = Boolean(c);
     $('#correction-body').hidden = !c;
     $('#correction-stale').hidden = !stale;
     $('#correction-box').classList.toggle('is-stale', stale);
+    $('#correction-box').classList.toggle('is-refused', refused);
+    for (const button of $$('[data-correction]')) button.setAttribute('aria-pressed', String(button.dataset.correction === (policy ?? 'corrected')));
+    const toggle = $as('#comparison-toggle', HTMLInputElement);
+    if (document.activeElement !== toggle) toggle.checked = comparison !== null;
+    const policyName = (/** @type {string | null | undefined} */ name) =>
+      name === 'literal' ? t(lang, 'policy_literal') : t(lang, 'policy_corrected');
+    const legend = $('#comparison-legend');
+    legend.hidden = comparison === null;
+    legend.textContent = comparison
+      ? tf('comparison_legend', { main: policyName(policy), other: policyName(comparison.policy) })
+      : '';
+    const refusedBand = $('#correction-refused');
+    refusedBand.hidden = !refused;
+    refusedBand.replaceChildren(...(refused ? [el('b', { text: t(lang, 'refused_band') }), ' ', c?.refusal ?? state.error ?? ''] : []));
+    const failure = $('#correction-ik-failure');
+    failure.hidden = !refused || !ik;
+    if (refused && ik) {
+      const violated = ik.violations.filter((v) => v !== null);
+      const joints = [...new Set(violated.map((v) => /^J\d/.exec(v ?? '')?.[0]).filter(Boolean))];
+      failure.replaceChildren(...nodes(
+        el('span', {}, tf('ik_failure', { kind: `${ik.kind_task} – ${t(lang, 'ik_kinds')[ik.kind] ?? ik.kind}` })),
+        joints.length ? el('span', { text: ` · ${tf('ik_failure_joint', { joint: joints.join(', ') })}` }) : null,
+        ik.reason ? el('div', { class: 'reason', text: ik.reason }) : violated[0] ? el('div', { class: 'reason', text: violated[0] }) : null));
+    }
     if (!c) return;
     const [title, explanation] = t(lang, 'cases')[c.case] ?? [c.case, ''];
     const caseBox = $('#correction-case');
     caseBox.classList.toggle('warn', c.case !== 'normal');
-    caseBox.replaceChildren(el('b', { text: `${t(lang, 'case')}: ${title}` }), explanation);
+    const numbers = {
+      lit: c.delta_literal_deg === null ? '—' : fmt(c.delta_literal_deg, 2),
+      applied: fmt(c.delta_deg, 2),
+    };
+    caseBox.replaceChildren(...nodes(el('b', { text: `${t(lang, 'case')}: ${title}${refused ? ` (${t(lang, 'refused_word')})` : ''}` }),
+      fill(String(explanation), numbers),
+      policy === 'literal' && c.case !== 'normal' ? el('span', { class: 'policy-note', text: ` ${fill(t(lang, 'literal_policy_note'), numbers)}` }) : null));
     const undefinedText = lang === 'de' ? 'undefiniert (ATAN2_ERROR)' : 'undefined (ATAN2_ERROR)';
-    /** @param {number | null} v */
+    /** @param {number | null | undefined} v */
     const angle = (v) => (v === null || v === undefined ? undefinedText : `${fmt(v, 4)}°`);
-    /** @type {[TextKey & ('alpha' | 'alpha_prime' | 'delta_literal' | 'delta_applied' | 'residual_before' | 'residual_after'), string, string?][]} */
-    const rows = [
-      ['alpha', angle(c.alpha_deg)],
-      ['alpha_prime', angle(c.alpha_prime_deg)],
-      ['delta_literal', angle(c.delta_literal_deg)],
-      ['delta_applied', `${fmt(c.delta_deg, 4)}°`, 'applied'],
-      ['residual_before', `${fmtExp(c.residual_uncorrected_mm)} mm`],
-      ['residual_after', `${fmtExp(c.residual_target_mm)} mm`],
-    ];
+    /** @type {(k: CorrectionExtras | null) => string[]} */
+    const column = (k) => (k ? [
+      angle(k.alpha_deg), angle(k.alpha_prime_deg), angle(k.delta_literal_deg), `${fmt(k.delta_deg, 4)}°`,
+      `${fmtExp(k.residual_uncorrected_mm)} mm`, `${fmtExp(k.residual_target_mm)} mm`,
+    ] : ['—', '—', '—', '—', '—', '—']);
+    /** @type {[TextKey & ('alpha' | 'alpha_prime' | 'delta_literal' | 'delta_applied' | 'delta_would' | 'residual_before' | 'residual_after'), string?][]} */
+    const rows = [['alpha'], ['alpha_prime'], ['delta_literal'], [refused ? 'delta_would' : 'delta_applied', 'applied'], ['residual_before'], ['residual_after']];
+    const mine = column(c);
+    const theirs = comparison ? column(comparison.correction) : null;
+    $('#correction-angles thead').replaceChildren(...(theirs
+      ? [el('tr', {}, el('th', {}), el('th', { text: tf('main_head', { policy: policyName(policy) }) }),
+        el('th', { class: 'compare', text: tf('comparison_head', { policy: policyName(comparison?.policy) }) }))]
+      : []));
     $('#correction-angles tbody').replaceChildren(
-      ...rows.map(([key, value, cls]) => el('tr', { class: cls ?? '' }, el('th', { text: t(lang, key) }), el('td', { text: value }))),
+      ...rows.map(([key, cls], i) => el('tr', { class: cls ?? '' },
+        el('th', { text: t(lang, key) }),
+        el('td', { text: mine[i] }),
+        theirs ? el('td', { class: 'compare', text: theirs[i] }) : null)),
+      ...(comparison?.refusal ? [el('tr', { class: 'compare-refused' },
+        el('td', { text: tf('comparison_refused', { error: comparison.refusal }) }))] : []),
     );
+    const refusalRow = $('#correction-angles tbody').querySelector('.compare-refused td');
+    if (refusalRow instanceof HTMLTableCellElement) refusalRow.colSpan = 3;
     renderMatrix($('#matrix-from'), c.frame_from, { changed: c.changed_elements, mark: 'was-changed' });
     renderMatrix($('#matrix-target'), c.frame_target, { changed: c.changed_elements });
     renderMatrix($('#matrix-uncorrected'), c.frame_uncorrected, { changed: [[0, 3], [1, 3], [2, 3]], mark: 'was-changed' });
@@ -508,10 +748,13 @@ class Readouts {
     const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
     const x = show ? Math.round(at[0] * scale) : 0;
     const y = show ? Math.round(at[1] * scale) : 0;
-    if (!this.changed('delta-label', show ? `${x},${y},${c.delta_deg}` : 'hidden')) return;
+    const refused = Boolean(correctionOf(state)?.refused);
+    if (!this.changed('delta-label', show ? `${lang}|${x},${y},${c.delta_deg}|${c.case}|${refused}` : 'hidden')) return;
     this.deltaLabel.hidden = !show;
     if (show) {
-      this.deltaLabel.textContent = `Δ = ${fmt(c.delta_deg, 3)}°`;
+      const [title] = t(lang, 'cases')[c.case] ?? [c.case];
+      this.deltaLabel.textContent = `Δ = ${fmt(c.delta_deg, 3)}° · ${title}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
+      this.deltaLabel.classList.toggle('refused', refused);
       this.deltaLabel.style.left = `${x}px`;
       this.deltaLabel.style.top = `${y}px`;
     }
@@ -568,7 +811,7 @@ class Readouts {
   /** @param {PageState} state */
   motion(state) {
     const plan = state.plan;
-    if (!this.changed('plan', plan ? `${lang}|${plan.elapsed_secs}|${plan.duration_secs}|${plan.finished}|${plan.leading_joint}` : `${lang}|none`)) return;
+    if (!this.changed('plan', plan ? `${lang}|${plan.elapsed_secs}|${plan.duration_secs}|${plan.finished}|${plan.stopped}|${plan.leading_joint}` : `${lang}|none`)) return;
     const box = $('#motion-readout');
     if (!plan) {
       box.replaceChildren(el('span', { class: 'muted', text: t(lang, 'no_move') }));
@@ -576,14 +819,19 @@ class Readouts {
     }
     /** @type {(key: 'leading' | 'duration' | 'elapsed' | 'progress', value: string) => HTMLElement} */
     const line = (key, value) => el('div', {}, `${t(lang, key)}: `, el('b', { text: value }));
-    box.replaceChildren(
+    const leading = line('leading', plan.leading_joint ? `J${plan.leading_joint} ★` : '—');
+    leading.title = t(lang, 'leading_title');
+    box.classList.toggle('stopped', plan.stopped);
+    box.replaceChildren(...nodes(
+      plan.stopped ? el('div', { class: 'stopped-line', text: `■ ${t(lang, 'stopped')}` }) : null,
+      plan.stopped ? el('div', { class: 'stopped-when', text: tf('stopped_at', { t: fmt(plan.elapsed_secs, 3), T: fmt(plan.duration_secs, 3) }) }) : null,
       el('div', { text: originText(plan.origin) }),
       // `plan.leading_joint` is 1-based (J1 is 1), unlike `plan.origin.key.joint`.
-      line('leading', plan.leading_joint ? `J${plan.leading_joint}` : '—'),
+      leading,
       line('duration', `${fmt(plan.duration_secs, 3)} s`),
       line('elapsed', `${fmt(Math.min(plan.elapsed_secs, plan.duration_secs || plan.elapsed_secs), 3)} s`),
       line('progress', fmt(plan.progress, 3)),
-    );
+    ));
   }
 
   /** @param {PageState} state */
@@ -592,15 +840,17 @@ class Readouts {
     const mode = isPlotMode(this.plotMode.value) ? this.plotMode.value : 'change';
     const rect = this.plot.canvas.getBoundingClientRect();
     const signature = plan
-      ? `${lang}|${mode}|${rect.width}x${rect.height}|${plan.samples.length}|${plan.start_deg}|${plan.target_deg}|${plan.elapsed_secs}`
+      ? `${lang}|${mode}|${rect.width}x${rect.height}|${plan.samples.length}|${plan.start_deg}|${plan.target_deg}|${plan.elapsed_secs}|${plan.stopped}`
       : `${lang}|${rect.width}x${rect.height}|none`;
     if (!this.changed('plot', signature)) return;
     this.plot.draw(plan, {
       mode,
       // 1-based, as the plot's columns θ1…θ5 of `plan.samples` rows [t_secs, θ1…θ5].
       leadingJoint: plan?.leading_joint ?? null,
-      texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved') },
+      texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved'), stopped: t(lang, 'plot_stopped') },
     });
+    const st = $('#plot-st');
+    st.setAttribute('aria-pressed', String(mode === 'normalised'));
   }
 
   /** @param {PageState} state */
@@ -705,7 +955,7 @@ class Readouts {
       $('#override-value').textContent = `${fmt(state.override_percent, 0)} %`;
     }
     const tool = $as('#tool-mm', HTMLInputElement);
-    if (this.changed('tool', String(state.tool_mm)) && document.activeElement !== tool) tool.value = String(state.tool_mm);
+    if (this.changed('tool', `${lang}|${state.tool_mm}`) && document.activeElement !== tool) tool.value = fieldText(state.tool_mm, 3);
   }
 }
 
@@ -1262,19 +1512,13 @@ function targetJointInputs(config) {
  * @param {PageConfig} config
  */
 function applyConfig(config) {
+  // The typed numbers are text fields (a number field would swallow the German decimal comma):
+  // the page reads them (parseDecimal) and the core checks the ranges with its own messages.
   targetJointInputs(config).forEach((input, i) => {
     const range = config.joint_ranges_deg[i];
-    if (!range) return;
-    input.min = String(range.min);
-    input.max = String(range.max);
+    if (range) input.title = `${fmt(range.min, 0)}° … ${fmt(range.max, 0)}°`;
   });
-
-  // Any length > 0 up to the maximum: `min` 0 and `step` "any" let every positive value through
-  // and the core refuses 0 with its own message.
   const tool = $as('#tool-mm', HTMLInputElement);
-  tool.min = '0';
-  tool.step = 'any';
-  tool.max = String(config.tool_max_mm);
   tool.placeholder = String(config.tool_default_mm);
 
   const slider = $as('#override', HTMLInputElement);
@@ -1282,9 +1526,7 @@ function applyConfig(config) {
   slider.max = String(config.override_percent.max);
 
   $as('#position-name', HTMLInputElement).maxLength = config.name_max_chars;
-  const number = $as('#position-number', HTMLInputElement);
-  number.min = '1';
-  number.max = String(config.max_positions);
+  $as('#position-number', HTMLInputElement).maxLength = String(config.max_positions).length;
 
   // The step buttons (mm in XYZ mode, degrees in joint mode); `data-step` is the number as JS
   // writes it ("0.1", "10"), which the tests select by.
@@ -1422,33 +1664,55 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
   $('[data-action="home"]').addEventListener('click', () => handle.home());
   $('#status-clear').addEventListener('click', () => handle.clearMessage());
 
-  const targetInputs = targetJointInputs(config);
-  const takeCurrent = () => {
-    const joints = handle.state().joints_deg;
-    targetInputs.forEach((input, i) => {
-      input.value = String(Math.round(joints[i] * 1000) / 1000);
-    });
-  };
-  takeCurrent();
-  $('[data-action="take-current"]').addEventListener('click', takeCurrent);
-  $('[data-action="move-to"]').addEventListener('click', () => {
-    handle.moveToJoints(targetInputs.map((input) => input.valueAsNumber));
-  });
-  for (const input of targetInputs) {
+  const targets = new TargetFields(handle, config);
+  readouts.targets = targets;
+  targets.follow(handle.state());
+  $('[data-action="take-current"]').addEventListener('click', () => targets.reset());
+  $('[data-action="move-to"]').addEventListener('click', () => targets.go());
+  for (const input of targets.inputs) {
     input.addEventListener('keydown', (event) => {
-      if (event.key === 'Enter') handle.moveToJoints(targetInputs.map((field) => field.valueAsNumber));
+      if (event.key === 'Enter') targets.go();
     });
   }
 
-  $('#store-form').addEventListener('submit', (event) => {
+  readouts.extra.push(wireStep(handle, config));
+  wireTimeScale(handle, readouts);
+
+  $('#store-form').addEventListener('submit', async (event) => {
     event.preventDefault();
     const name = $as('#position-name', HTMLInputElement);
     const number = $as('#position-number', HTMLInputElement);
     const text = name.value.trim();
+    /** @type {number | null} */
+    let asNumber = null;
+    if (number.value.trim() !== '') {
+      const n = number.value.trim();
+      if (!/^\d+$/.test(n)) {
+        showFieldError('#store-error', number, tf('number_not_integer', { field: t(lang, 'field_number'), text: n, max: config.max_positions }));
+        return;
+      }
+      asNumber = Number(n);
+    }
+    // Storing over a position that exists asks first (in the page, keyboard operable).
+    const positions = handle.state().positions;
+    const existing = asNumber !== null
+      ? positions.find((p) => p.number === asNumber)
+      : /^\d+$/.test(text) ? positions.find((p) => p.number === Number(text))
+        : text !== '' ? positions.find((p) => p.name === text) : undefined;
+    if (existing) {
+      const now = handle.state().joints_deg;
+      const ok = await confirmDialog(
+        tf('confirm_overwrite_title', { p: positionLabel(existing) }),
+        tf('confirm_overwrite_text', {
+          old: existing.joints_deg.map((v) => fmt(v, 2)).join('; '),
+          now: now.map((v) => fmt(v, 2)).join('; '),
+        }));
+      if (!ok) return;
+    }
     let refused;
-    if (number.value !== '') {
+    if (asNumber !== null) {
       // "as number n": `storeAt` (the name, if any, goes with it; else an old name stays).
-      refused = handle.storeAt(number.valueAsNumber, text === '' ? null : text);
+      refused = handle.storeAt(asNumber, text === '' ? null : text);
     } else if (text === '') {
       // Neither: the lowest free number, without a name.
       const taken = new Set(handle.state().positions.map((p) => p.number));
@@ -1484,14 +1748,18 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
   $('#tool-form').addEventListener('submit', (event) => {
     event.preventDefault();
     const tool = $as('#tool-mm', HTMLInputElement);
-    handle.setTool(tool.valueAsNumber);
+    const mm = readNumber(tool, t(lang, 'field_tool'), '#tool-error');
+    if (mm === null) return;
+    handle.setTool(mm);
     tool.blur();
   });
+  wireTeaching(handle, readouts);
 
   for (const button of $$('[data-lang-set]')) {
     const chosen = button.dataset.langSet;
     if (!isLang(chosen)) continue;
     button.addEventListener('click', () => {
+      targets.relabel(lang, chosen);
       lang = chosen;
       try {
         localStorage.setItem('rm501.lang', lang);
@@ -1504,7 +1772,362 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
       readouts.invalidate();
     });
   }
-  $('#plot-mode').addEventListener('change', () => readouts.invalidate());
+  const plotMode = $as('#plot-mode', HTMLSelectElement);
+  plotMode.addEventListener('change', () => readouts.invalidate());
+  // The s(t) picture ("start and stop together") one click away.
+  $('#plot-st').addEventListener('click', () => {
+    plotMode.value = plotMode.value === 'normalised' ? 'change' : 'normalised';
+    readouts.invalidate();
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// The "move to joint angles" fields: they follow the arm until one is edited; an edited field
+// keeps its text and is marked where it differs from the arm; Go sends the edited values and the
+// arm's own for the rest; "↺" drops the edits.
+
+class TargetFields {
+  /**
+   * @param {TeachboxHandle} handle
+   * @param {PageConfig} config
+   */
+  constructor(handle, config) {
+    this.handle = handle;
+    this.inputs = targetJointInputs(config);
+    /** @type {boolean[]} */
+    this.edited = this.inputs.map(() => false);
+    this.signature = '';
+    this.inputs.forEach((input, i) => {
+      input.addEventListener('input', () => {
+        this.edited[i] = true;
+        input.setAttribute('aria-invalid', 'false');
+        this.signature = '';
+      });
+    });
+  }
+
+  /** Drops the edits: every field shows the arm again. */
+  reset() {
+    this.edited = this.edited.map(() => false);
+    this.signature = '';
+    this.follow(this.handle.state());
+    showFieldError('#target-error', null, null);
+  }
+
+  /**
+   * Before the language changes: edited texts are re-written with the new decimal separator.
+   * @param {Lang} from
+   * @param {Lang} to
+   */
+  relabel(from, to) {
+    this.inputs.forEach((input, i) => {
+      if (!this.edited[i]) return;
+      const value = parseDecimal(input.value, from);
+      if (value === null) return;
+      const text = String(value);
+      input.value = to === 'de' ? text.replace('.', ',') : text;
+    });
+    this.signature = '';
+  }
+
+  /** @param {PageState} state */
+  follow(state) {
+    this.inputs.forEach((input, i) => {
+      if (this.edited[i]) return;
+      const text = fieldText(state.joints_deg[i]);
+      if (input.value !== text) input.value = text;
+    });
+  }
+
+  /** @param {PageState} state */
+  update(state) {
+    const signature = `${lang}|${state.joints_deg.join(',')}|${this.edited.join(',')}|${this.inputs.map((input) => input.value).join('|')}`;
+    if (signature === this.signature) return;
+    this.signature = signature;
+    this.follow(state);
+    /** @type {string[]} */
+    const differs = [];
+    this.inputs.forEach((input, i) => {
+      const value = this.edited[i] ? parseDecimal(input.value, lang) : null;
+      const off = this.edited[i] && (value === null || Math.abs(value - state.joints_deg[i]) > 5e-4);
+      input.classList.toggle('differs', off);
+      input.closest('label')?.classList.toggle('differs', off);
+      if (off) {
+        differs.push(fill(t(lang, 'target_differs_item'), {
+          joint: `θ${i + 1}`, value: value === null ? `„${input.value.trim()}“` : fmt(value, 3), arm: fmt(state.joints_deg[i], 3),
+        }));
+      }
+    });
+    const note = $('#target-diff');
+    note.hidden = differs.length === 0;
+    note.textContent = differs.length ? tf('target_differs', { list: differs.join(', ') }) : '';
+  }
+
+  /** Go: the edited values, the arm's own for the fields not edited. */
+  go() {
+    const joints = this.handle.state().joints_deg;
+    /** @type {number[]} */
+    const target = [];
+    for (let i = 0; i < this.inputs.length; i += 1) {
+      if (!this.edited[i]) {
+        target.push(joints[i]);
+        continue;
+      }
+      const value = readNumber(this.inputs[i], `θ${i + 1}`, '#target-error');
+      if (value === null) {
+        this.inputs[i].focus();
+        return;
+      }
+      target.push(value);
+    }
+    if (this.handle.moveToJoints(target) === null) {
+      // Taken: the fields follow the arm again (it is on its way to these values).
+      this.edited = this.edited.map(() => false);
+      this.signature = '';
+    }
+  }
+}
+
+/**
+ * The free step entry beside the presets: Enter (or leaving the field) sets it; it shows the
+ * step while that is none of the presets.
+ * @param {TeachboxHandle} handle
+ * @param {PageConfig} config
+ */
+function wireStep(handle, config) {
+  const input = $as('#step-free', HTMLInputElement);
+  const apply = () => {
+    if (input.value.trim() === '' || input.dataset.shown === input.value) return;
+    const step = readNumber(input, t(lang, 'field_step'), '#step-error');
+    if (step === null) return;
+    if (handle.setStep(step) === null) input.dataset.shown = input.value;
+  };
+  input.addEventListener('keydown', (event) => {
+    if (event.key === 'Enter') {
+      event.preventDefault();
+      input.dataset.shown = '';
+      apply();
+    }
+  });
+  input.addEventListener('change', apply);
+  input.addEventListener('input', () => input.setAttribute('aria-invalid', 'false'));
+  /** @param {PageState} state */
+  const show = (state) => {
+    const preset = config.step_choices.some((step) => Math.abs(step - state.step) < 1e-12);
+    input.classList.toggle('active', !preset);
+    input.title = tf('step_free_title', { max: fmt(config.step_max, 0) });
+    if (document.activeElement === input) return;
+    const text = preset ? '' : fieldText(state.step, 4);
+    input.value = text;
+    input.dataset.shown = text;
+  };
+  let signature = '';
+  return /** @param {PageState} state */ (state) => {
+    const now = `${lang}|${state.step}|${document.activeElement === input}`;
+    if (now === signature) return;
+    signature = now;
+    show(state);
+  };
+}
+
+/** The slow-motion choices (`handle.setTimeScale`, 0.05 … 1). */
+const TIME_SCALE_TEXT = { 1: '1×', 0.25: '¼×', 0.1: '1/10×' };
+
+/**
+ * @param {TeachboxHandle} handle
+ * @param {Readouts} readouts
+ */
+function wireTimeScale(handle, readouts) {
+  const setTimeScale = extras(handle).setTimeScale;
+  const available = typeof setTimeScale === 'function';
+  let chosen = 1;
+  for (const button of $$('[data-time-scale]')) {
+    const scale = Number(button.dataset.timeScale);
+    button.addEventListener('click', () => {
+      const set = extras(handle).setTimeScale;
+      if (typeof set !== 'function') return;
+      if (set.call(handle, scale) === null) chosen = scale;
+      readouts.invalidate();
+    });
+  }
+  let signature = '';
+  readouts.extra.push((state) => {
+    const scale = stateExtras(state).time_scale ?? chosen;
+    const now = `${lang}|${available}|${scale}`;
+    if (now === signature) return;
+    signature = now;
+    for (const button of $$('[data-time-scale]')) {
+      const b = /** @type {HTMLButtonElement} */ (button);
+      b.disabled = !available;
+      b.title = available ? t(lang, 'slow_motion_title') : t(lang, 'slow_motion_unavailable');
+      b.setAttribute('aria-pressed', String(Math.abs(Number(b.dataset.timeScale) - scale) < 1e-9));
+    }
+    const badge = $('#slow-badge');
+    badge.hidden = !(scale < 1);
+    const label = /** @type {Record<string, string>} */ (TIME_SCALE_TEXT)[String(scale)] ?? `${fmt(scale, 2)}×`;
+    badge.textContent = `⏱ ${tf('slow_badge', { x: label })}`;
+  });
+}
+
+/**
+ * Asks in the page (a modal `<dialog>`: Tab between the buttons, Enter chooses, Esc cancels).
+ * @param {string} title
+ * @param {string} text
+ * @returns {Promise<boolean>} whether "overwrite" was chosen
+ */
+function confirmDialog(title, text) {
+  const dialog = $as('#confirm-dialog', HTMLDialogElement);
+  $('#confirm-title').textContent = title;
+  $('#confirm-text').textContent = text;
+  return new Promise((resolve) => {
+    dialog.returnValue = '';
+    dialog.addEventListener('close', () => resolve(dialog.returnValue === 'ok'), { once: true });
+    dialog.showModal();
+    $('#confirm-cancel').focus();
+  });
+}
+
+/**
+ * A jog key for the eye: "y+" → "Y+", "j2-" → "J2−".
+ * @param {string} key
+ */
+function jogKeyText(key) {
+  return key.toUpperCase().replace('-', '−');
+}
+
+/**
+ * The teaching parts (issue 9): the situations menu, the Δ policy and the comparison, the worked
+ * computation, the table clearance. Each part needs its handle method and stays hidden without it.
+ * @param {TeachboxHandle} handle
+ * @param {Readouts} readouts
+ */
+function wireTeaching(handle, readouts) {
+  const x = extras(handle);
+
+  // Situations: one click sets the task's situation up; the box says what will happen and why,
+  // and "Run the jog" runs the armed key.
+  const list = $('#situation-list');
+  /** @type {SituationInfo[]} */
+  const situations = typeof x.situations === 'function' ? x.situations.call(handle) ?? [] : [];
+  $('#situation-unavailable').hidden = situations.length > 0;
+  list.hidden = situations.length === 0;
+  const buildSituations = () => {
+    list.replaceChildren(...situations.map((info) => el('button', {
+      type: 'button', 'data-situation': info.name, text: lang === 'de' ? info.title_de : info.title_en,
+    })));
+  };
+  buildSituations();
+  list.addEventListener('click', (event) => {
+    const button = event.target instanceof Element ? event.target.closest('[data-situation]') : null;
+    const name = button?.getAttribute('data-situation');
+    if (!name || typeof x.situation !== 'function') return;
+    x.situation.call(handle, name);
+    readouts.invalidate();
+  });
+  const run = $as('[data-action="run-situation"]', HTMLButtonElement);
+  run.addEventListener('click', () => {
+    const armed = stateExtras(handle.state()).situation;
+    if (armed) handle.jog(armed.jog);
+  });
+  let situationSignature = '';
+  readouts.extra.push((state) => {
+    const armed = stateExtras(state).situation ?? null;
+    const now = `${lang}|${JSON.stringify(armed)}|${state.moving}`;
+    if (now === situationSignature) return;
+    if (!situationSignature.startsWith(`${lang}|`)) buildSituations();
+    situationSignature = now;
+    for (const button of $$('[data-situation]')) button.setAttribute('aria-pressed', String(button.dataset.situation === armed?.name));
+    const box = $('#situation-box');
+    box.hidden = armed === null;
+    if (!armed) return;
+    const info = situations.find((s) => s.name === armed.name);
+    $('#situation-title').textContent = armed.title ?? (info ? (lang === 'de' ? info.title_de : info.title_en) : armed.name);
+    $('#situation-text').textContent = armed.explanation ?? '';
+    $('#situation-key').textContent = jogKeyText(armed.jog);
+    run.disabled = state.moving;
+    run.title = tf('run_jog_title', { key: jogKeyText(armed.jog) });
+  });
+
+  // The Δ policy (the task's literal Δ or the corrected one) and the literal ↔ corrected comparison.
+  const hasPolicy = typeof x.setCorrection === 'function';
+  $('#policy-row').hidden = !hasPolicy;
+  for (const button of $$('[data-correction]')) {
+    button.addEventListener('click', () => {
+      if (typeof x.setCorrection === 'function') x.setCorrection.call(handle, button.dataset.correction ?? 'corrected');
+      readouts.invalidate();
+    });
+  }
+  const toggle = $as('#comparison-toggle', HTMLInputElement);
+  $('#comparison-label').hidden = typeof x.setComparison !== 'function';
+  toggle.addEventListener('change', () => {
+    if (typeof x.setComparison === 'function') x.setComparison.call(handle, toggle.checked);
+    readouts.invalidate();
+  });
+
+  // The worked computation: asked for when a new jog starts or the language changes, not per frame.
+  const steps = $('#computation-steps');
+  const textBox = $as('#computation-text', HTMLTextAreaElement);
+  /** @type {Computation | null} */
+  let computation = null;
+  let computationSignature = '';
+  const hasComputation = typeof x.computation === 'function';
+  readouts.extra.push((state) => {
+    const c = state.correction;
+    const plan = state.plan;
+    const now = [lang, stateExtras(state).correction_policy, c ? `${c.frame_from}|${c.frame_target}|${c.delta_deg}|${correctionOf(state)?.refused}` : 'none',
+      plan ? `${plan.start_deg}|${plan.target_deg}|${plan.duration_secs}` : 'none', state.tool_mm].join('#');
+    if (now === computationSignature) return;
+    computationSignature = now;
+    computation = hasComputation && typeof x.computation === 'function' ? x.computation.call(handle) ?? null : null;
+    const none = $('#computation-none');
+    none.hidden = computation !== null;
+    none.textContent = hasComputation ? t(lang, 'computation_none') : t(lang, 'computation_unavailable');
+    $as('[data-action="copy-computation"]', HTMLButtonElement).disabled = computation === null;
+    steps.replaceChildren(...(computation?.steps ?? []).map((step) => el('li', {},
+      el('h3', { text: step.title }),
+      el('pre', { text: step.lines.join('\n') }))));
+    textBox.value = computation?.markdown ?? '';
+    if (!computation) textBox.hidden = true;
+  });
+  $('[data-action="copy-computation"]').addEventListener('click', async () => {
+    if (!computation) return;
+    const note = $('#computation-note');
+    note.hidden = false;
+    try {
+      await navigator.clipboard.writeText(computation.markdown);
+      note.dataset.kind = 'ok';
+      note.textContent = t(lang, 'copied');
+      textBox.hidden = true;
+    } catch {
+      // No clipboard (permission, http): the text, selected, for Ctrl+C.
+      textBox.hidden = false;
+      textBox.value = computation.markdown;
+      textBox.focus();
+      textBox.select();
+      note.dataset.kind = 'warn';
+      note.textContent = t(lang, 'copy_selected');
+    }
+  });
+
+  // The table clearance (a workspace limit for motion).
+  const tableForm = $('#table-form');
+  const table = $as('#table-mm', HTMLInputElement);
+  tableForm.hidden = typeof x.setTableClearance !== 'function';
+  tableForm.addEventListener('submit', (event) => {
+    event.preventDefault();
+    const mm = readNumber(table, t(lang, 'field_table'), '#table-error');
+    if (mm === null || typeof x.setTableClearance !== 'function') return;
+    x.setTableClearance.call(handle, mm);
+    table.blur();
+  });
+  let tableSignature = '';
+  readouts.extra.push((state) => {
+    const mm = stateExtras(state).table_clearance_mm;
+    const now = `${lang}|${mm}|${document.activeElement === table}`;
+    if (now === tableSignature || mm === undefined) return;
+    tableSignature = now;
+    if (document.activeElement !== table) table.value = fieldText(mm, 2);
+  });
 }
 
 /**
@@ -1575,6 +2198,8 @@ function wireKeyboard(handle, jogPress, undoRedo) {
       jogPress.release(false);
       return;
     }
+    // An open dialog (the overwrite question) takes the keys: no jogs behind it.
+    if (document.querySelector('dialog[open]')) return;
     if (isTyping(event.target)) return;
     if (event.key === ' ' || event.code === 'Space') {
       event.preventDefault();
@@ -2009,6 +2634,19 @@ async function main() {
   wirePendant(handle, config, readouts, jogPress, undoRedo);
   wireFiles(handle);
   wireKeyboard(handle, jogPress, undoRedo);
+  // A new action begins: a field error and the page's own refusal of an earlier one are no longer
+  // current (the action's own check shows it again if it still holds).
+  document.addEventListener('pointerdown', (event) => {
+    if (event.target instanceof Element && event.target.closest('button, input, select, summary') && !event.target.closest('dialog')) clearFieldErrors();
+  }, true);
+  document.addEventListener('keydown', (event) => {
+    if (event.key === 'Enter' || !isTyping(event.target)) clearFieldErrors();
+  }, true);
+  // The status line stays on screen (sticky); the 3D view sticks below it on a tablet or phone.
+  const status = $('#status');
+  new ResizeObserver(() => {
+    document.documentElement.style.setProperty('--status-h', `${status.offsetHeight}px`);
+  }).observe(status);
 
   let firstFrame = true;
   let panicShown = false;

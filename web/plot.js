@@ -58,8 +58,10 @@ export class JointPlot {
    * Draws `plan.samples`: rows `[t_secs, θ1, θ2, θ3, θ4, θ5]` (degrees), so column `i` (1…5) is
    * joint `i` — the same 1-based numbering as `leadingJoint` (`plan.leading_joint`).
    * @param {PlanReport | null} plan `state().plan`
-   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string }, leadingJoint: number | null }} options
-   *   `leadingJoint`: 1-based joint number (`plan.leading_joint`), drawn thicker and starred.
+   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string, stopped?: string }, leadingJoint: number | null }} options
+   *   `leadingJoint`: 1-based joint number (`plan.leading_joint`), drawn thicker and starred. After an
+   *   emergency stop (`plan.stopped`) the time after the stop is greyed and crossed out, and any
+   *   planned part of a curve beyond it is drawn grey: it will not happen.
    */
   draw(plan, { mode, texts, leadingJoint }) {
     const normalised = mode === 'normalised';
@@ -129,31 +131,72 @@ export class JointPlot {
     g.strokeStyle = '#8a939d';
     g.strokeRect(PAD.left, PAD.top, w - PAD.left - PAD.right, h - PAD.top - PAD.bottom);
 
-    // The curves (the leading joint a bit thicker).
+    const stopped = Boolean(plan.stopped);
+    const stopAt = Math.min(Math.max(plan.elapsed_secs, t0), t1);
+    if (stopped) {
+      // What the stop cut off: grey, hatched.
+      g.save();
+      g.fillStyle = 'rgba(120, 128, 138, 0.18)';
+      g.fillRect(x(stopAt), PAD.top, x(t1) - x(stopAt), h - PAD.top - PAD.bottom);
+      g.beginPath();
+      g.rect(x(stopAt), PAD.top, x(t1) - x(stopAt), h - PAD.top - PAD.bottom);
+      g.clip();
+      g.strokeStyle = 'rgba(120, 128, 138, 0.35)';
+      g.lineWidth = 1;
+      const bottom = h - PAD.bottom;
+      const height = bottom - PAD.top;
+      for (let d = -height; d < w; d += 8) {
+        g.beginPath();
+        g.moveTo(x(stopAt) + d, bottom);
+        g.lineTo(x(stopAt) + d + height, PAD.top);
+        g.stroke();
+      }
+      g.restore();
+    }
+
+    // The curves (the leading joint a bit thicker); after a stop only up to the stop in colour.
     for (let i = 1; i <= 5; i += 1) {
       if (normalised && !moved[i - 1]) continue;
-      g.strokeStyle = JOINT_COLORS[i - 1];
       g.lineWidth = leadingJoint === i ? 3 : 1.8;
       g.setLineDash(normalised && i > 1 ? [6 + i, 3] : []);
-      g.beginPath();
-      samples.forEach((row, k) => {
-        const px = x(row[0]);
-        const py = y(value(row, i));
-        if (k === 0) g.moveTo(px, py);
-        else g.lineTo(px, py);
-      });
-      g.stroke();
+      for (const part of stopped ? ['done', 'cut'] : ['all']) {
+        const rows = part === 'all' ? samples
+          : part === 'done' ? samples.filter((row) => row[0] <= stopAt + 1e-9)
+            : samples.filter((row, k) => row[0] >= stopAt - 1e-9 || samples[k + 1]?.[0] > stopAt);
+        if (rows.length < 2) continue;
+        g.strokeStyle = part === 'cut' ? '#b3b9c0' : JOINT_COLORS[i - 1];
+        g.beginPath();
+        rows.forEach((row, k) => {
+          const px = x(row[0]);
+          const py = y(value(row, i));
+          if (k === 0) g.moveTo(px, py);
+          else g.lineTo(px, py);
+        });
+        g.stroke();
+      }
     }
     g.setLineDash([]);
 
-    // Cursor at the elapsed time.
-    const elapsed = Math.min(Math.max(plan.elapsed_secs, t0), t1);
-    g.strokeStyle = '#20262e';
-    g.lineWidth = 1;
+    // Cursor at the elapsed time (after an emergency stop: the stop, red and labelled).
+    const elapsed = stopAt;
+    g.strokeStyle = stopped ? '#d01818' : '#20262e';
+    g.lineWidth = stopped ? 2.5 : 1;
     g.beginPath();
     g.moveTo(x(elapsed), PAD.top);
     g.lineTo(x(elapsed), h - PAD.bottom);
     g.stroke();
+    if (stopped && texts.stopped) {
+      g.font = 'bold 11px system-ui, sans-serif';
+      const label = `■ ${texts.stopped}`;
+      const width = g.measureText(label).width;
+      const lx = Math.min(x(elapsed) + 4, w - PAD.right - width - 4);
+      g.fillStyle = '#d01818';
+      g.fillRect(lx - 2, h - PAD.bottom - 18, width + 4, 15);
+      g.fillStyle = '#fff';
+      g.textAlign = 'left';
+      g.fillText(label, lx, h - PAD.bottom - 7);
+      g.font = '11px system-ui, sans-serif';
+    }
 
     // Legend (top left inside the frame).
     g.textAlign = 'left';
