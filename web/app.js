@@ -1898,6 +1898,8 @@ function wireStep(handle, config) {
   const input = $as('#step-free', HTMLInputElement);
   const apply = () => {
     if (input.value.trim() === '' || input.dataset.shown === input.value) return;
+    // A text is judged once (leaving the field after Enter does not judge it again).
+    input.dataset.shown = input.value;
     const step = readNumber(input, t(lang, 'field_step'), '#step-error');
     if (step === null) return;
     if (handle.setStep(step) === null) input.dataset.shown = input.value;
