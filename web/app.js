@@ -102,7 +102,7 @@ function errorText(error) {
  * @typedef {{ policy: string, joints_deg: number[], correction: CorrectionExtras | null, refusal: string | null }} ComparisonState
  * @typedef {{ situation?: SituationState | null, correction_policy?: string, comparison?: ComparisonState | null,
  *   table_clearance_mm?: number, time_scale?: number }} StateExtras
- * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null }} CorrectionExtras
+ * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null, explanation?: string }} CorrectionExtras
  */
 
 /**
@@ -563,7 +563,8 @@ class Readouts {
     }
     const [title] = t(lang, 'cases')[c.case] ?? [c.case];
     chip.textContent = `${tf('case_chip', { case: title })}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
-    chip.className = `case-chip${c.case !== 'normal' ? ' warn' : ''}${refused ? ' refused' : ''}`;
+    chip.className = `case-chip${c.case !== 'normal' ? ' warn' : ''}${refused ? ' refused' : ''}${state.correction_current ? '' : ' stale'}`;
+    chip.title = state.correction_current ? '' : t(lang, 'correction_stale');
   }
 
   /**
@@ -706,9 +707,10 @@ class Readouts {
       lit: c.delta_literal_deg === null ? '—' : fmt(c.delta_literal_deg, 2),
       applied: fmt(c.delta_deg, 2),
     };
+    // The core's sentence for the case with the numbers of this jog, where it gives one.
     caseBox.replaceChildren(...nodes(el('b', { text: `${t(lang, 'case')}: ${title}${refused ? ` (${t(lang, 'refused_word')})` : ''}` }),
-      fill(String(explanation), numbers),
-      policy === 'literal' && c.case !== 'normal' ? el('span', { class: 'policy-note', text: ` ${fill(t(lang, 'literal_policy_note'), numbers)}` }) : null));
+      c.explanation ?? fill(String(explanation), numbers),
+      policy === 'literal' && c.case !== 'normal' && !c.explanation ? el('span', { class: 'policy-note', text: ` ${fill(t(lang, 'literal_policy_note'), numbers)}` }) : null));
     const undefinedText = lang === 'de' ? 'undefiniert (ATAN2_ERROR)' : 'undefined (ATAN2_ERROR)';
     /** @param {number | null | undefined} v */
     const angle = (v) => (v === null || v === undefined ? undefinedText : `${fmt(v, 4)}°`);
