@@ -105,6 +105,9 @@ function errorText(error) {
  * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null, explanation?: string }} CorrectionExtras
  */
 
+/** @type {Map<string, SituationInfo>} the situations' titles by name (filled once the handle is there) */
+const SITUATION_TITLES = new Map();
+
 /**
  * The handle with its newer methods typed as optional.
  * @param {TeachboxHandle} handle
@@ -450,9 +453,15 @@ function originText(origin) {
       return `${t(lang, 'origin_go_to')} ${origin.number > 0 ? `${t(lang, 'origin_position')} ` : ''}${origin.number > 0 ? positionLabel(origin) : `„${origin.name}“`}`;
     case 'program':
       return `${t(lang, 'origin_program')} ${origin.line}`;
-    default:
-      // A kind newer than this page (the switch covers every kind the types know).
-      return String(/** @type {{ kind?: unknown }} */ (origin).kind ?? '');
+    default: {
+      // A situation set up from the menu (issue 9), or a kind newer than this page.
+      const other = /** @type {{ kind?: unknown, name?: unknown }} */ (origin);
+      if (other.kind === 'situation') {
+        const info = SITUATION_TITLES.get(String(other.name));
+        return `${t(lang, 'origin_situation')}: ${info ? (lang === 'de' ? info.title_de : info.title_en) : String(other.name)}`;
+      }
+      return String(other.kind ?? '');
+    }
   }
 }
 
@@ -2013,6 +2022,7 @@ function wireTeaching(handle, readouts) {
   const list = $('#situation-list');
   /** @type {SituationInfo[]} */
   const situations = typeof x.situations === 'function' ? x.situations.call(handle) ?? [] : [];
+  for (const info of situations) SITUATION_TITLES.set(info.name, info);
   $('#situation-unavailable').hidden = situations.length > 0;
   list.hidden = situations.length === 0;
   const buildSituations = () => {

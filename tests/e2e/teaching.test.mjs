@@ -348,7 +348,7 @@ function teachingTests(browser) {
         let s = await waitIdle(page);
         check(s.error === null, `${name}: setting it up was refused: ${s.error}`);
         check(s.situation?.name === name && typeof s.situation.jog === 'string', `${name}: state().situation ${JSON.stringify(s.situation)}`);
-        check(s.mode === 'xyz' || /^[xyz][+-]$/.test(s.situation.jog) === false, `${name}: XYZ mode for an XYZ jog`);
+        check(s.mode === 'xyz', `${name}: the situation selects XYZ mode (${s.mode})`);
         await waitDom(page, () => !document.querySelector('#situation-box').hidden && !document.querySelector('[data-action="run-situation"]').disabled);
         const explanation = await page.locator('#situation-text').innerText();
         check(explanation.length > 40, `${name}: an explanation is shown: ${explanation}`);
