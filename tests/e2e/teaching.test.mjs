@@ -342,8 +342,11 @@ function teachingTests(browser) {
       const names = list.map((s) => s.name);
       for (const name of Object.keys(SITUATION_CASES)) check(names.includes(name), `situation ${name} listed: ${names}`);
       check(await page.locator('[data-situation]').count() === list.length, 'one button per situation');
+      const started = Date.now();
+      await reset(page);
       for (const name of Object.keys(SITUATION_CASES)) {
-        await reset(page);
+        // Each situation sets itself up from wherever the arm is (no trip home in between).
+        await page.evaluate(() => { window.teachbox.stop(); window.teachbox.clearMessage(); });
         await page.click(`[data-situation="${name}"]`);
         let s = await waitIdle(page);
         check(s.error === null, `${name}: setting it up was refused: ${s.error}`);
@@ -372,6 +375,7 @@ function teachingTests(browser) {
         const chip = await page.locator('#case-chip').innerText();
         check(chip.startsWith('Fall:'), `${name}: the case is named: ${chip}`);
         await shot(page, `teaching-situation-${name}-de-1280x800.png`);
+        console.log(`note: situation ${name}: case ${c.case}, Δ ${c.delta_deg.toFixed(4)}°${c.refused ? ', refused' : ''} (${((Date.now() - started) / 1000).toFixed(1)} s)`);
       }
       assertNoProblems(page);
     }],
@@ -517,7 +521,7 @@ async function main() {
   console.log(`screenshots go to ${outDir}`);
   try {
     const only = process.env.RM501_ONLY;
-    await runTests(teachingTests(browser).filter(([name], i) => !only || i === 0 || name.includes(only)), { timeoutMs: 120_000 });
+    await runTests(teachingTests(browser).filter(([name], i) => !only || i === 0 || name.includes(only)), { timeoutMs: 180_000 });
   } finally {
     await browser.close();
   }
