@@ -271,7 +271,7 @@ impl JointMove {
     /// running under allowed). All joints still start and stop together; the leading joint is
     /// the one that binds the new limits.
     pub fn continued(&self, t_secs: f64, limits: &MotionLimits) -> Self {
-        if !(t_secs > 0.0) || t_secs >= self.duration_secs {
+        if t_secs.is_nan() || t_secs <= 0.0 || t_secs >= self.duration_secs {
             return if t_secs >= self.duration_secs {
                 Self::plan(&self.target, &self.target, limits)
             } else {

@@ -778,7 +778,9 @@ impl TeachboxHandle {
     /// Zoom: factor > 1 brings the camera closer.
     pub fn zoom(&self, factor: f64) -> JsValue {
         with_inner(&self.inner, |inner| {
-            inner.camera.zoom(factor);
+            // Toward the TCP (it comes to the middle): the construction at the TCP grows.
+            let tcp_mm = inner.snapshot().base_from_tool.translation;
+            inner.camera.zoom_toward(factor, tcp_mm);
             JsValue::NULL
         })
     }
