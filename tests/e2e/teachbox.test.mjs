@@ -20,6 +20,10 @@ const BACKENDS = [
   { name: 'webgl2', url: `${url}?backend=webgl2` },
 ];
 const HOME_DEG = [0, 60, -60, -60, 0];
+// RM501_E2E_QUICK=1 (what .ci/run sets): the WebGL2 path runs only these of its page tests (the
+// load, the core's numbers, a refusal); `cargo xtask test` without it runs them all on both paths.
+const QUICK = Boolean(process.env.RM501_E2E_QUICK);
+const QUICK_WEBGL2 = ['_page_loads_without_errors', '_xyz_jogs_match_the_core', '_refused_jog_names_the_joint_and_the_robot_stays'];
 // Measured numbers are printed as they come (before the closing `test result:` line).
 const measurements = { push: (line) => console.log(`measure: ${line}`) };
 
@@ -461,7 +465,8 @@ async function main() {
     args: CHROMIUM_ARGS.filter((arg) => arg !== '--enable-unsafe-webgpu'),
   });
   const tests = [
-    ...BACKENDS.flatMap((backend) => backendTests(browser, backend)),
+    ...BACKENDS.flatMap((backend) => backendTests(browser, backend).filter(([name]) => !QUICK
+      || backend.name !== 'webgl2' || QUICK_WEBGL2.some((part) => name.endsWith(part)))),
     ['loader_falls_back_to_webgl2_without_webgpu', async () => {
       const page = await openPage(noWebgpu, url, { viewport: LAPTOP });
       const s = await state(page);
