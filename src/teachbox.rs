@@ -1305,6 +1305,17 @@ impl Teachbox {
         } else {
             self.comparison_follow();
         }
+        // Any other move disarms the situation (its own start and its own jog keep it).
+        let keeps_situation = match (&planned.origin, self.situation) {
+            (MoveOrigin::Situation { .. }, _) => true,
+            (MoveOrigin::Jog { key, sign, .. }, Some(armed)) => {
+                armed.key == *key && armed.sign == *sign
+            }
+            _ => false,
+        };
+        if !keeps_situation {
+            self.situation = None;
+        }
         if let Some(ik) = &planned.ik {
             self.last_ik = Some(ik.clone());
         }

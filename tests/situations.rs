@@ -201,3 +201,20 @@ fn literal_equals_corrected_in_the_normal_case() {
         assert!(a.target.distance_sq(&b.target) < 1e-20);
     }
 }
+
+#[test]
+fn another_move_disarms_the_situation() {
+    for other in [
+        Command::Home,
+        Command::MoveToDeg([10.0, 60.0, -60.0, -60.0, 0.0]),
+        Command::Jog {
+            key: JogKey::Joint(0),
+            sign: 1.0,
+        },
+    ] {
+        let mut tb = set_up(SituationName::WorkedExample);
+        tb.handle(other.clone()).unwrap();
+        settle(&mut tb);
+        assert!(tb.snapshot().ui_state().situation.is_none(), "{other:?}");
+    }
+}
