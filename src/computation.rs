@@ -29,8 +29,32 @@ pub struct ComputationReport {
 }
 
 fn n(x: f64) -> String {
-    let x = if x == 0.0 { 0.0 } else { x }; // no "-0.0000"
+    let x = if x.abs() < 5e-5 { 0.0 } else { x }; // no "−0.0000" for rounding noise
     format!("{x:.4}")
+}
+
+/// A factor of a product: negative ones in parentheses ("0.9986·(−0.1692)", never "− −0.1").
+fn f(x: f64) -> String {
+    let text = n(x);
+    if text.starts_with('-') {
+        format!("({text})")
+    } else {
+        text
+    }
+}
+
+/// The case's name in the page's language.
+fn case_name(case: crate::correction::CorrectionCase, de: bool) -> &'static str {
+    use crate::correction::CorrectionCase::*;
+    match (case, de) {
+        (Normal, true) => "Normalfall",
+        (Normal, false) => "normal",
+        (Antiparallel, _) => "antiparallel",
+        (ToolVertical, true) => "Werkzeug senkrecht",
+        (ToolVertical, false) => "tool vertical",
+        (OnAxis, true) => "Ziel auf der Drehachse",
+        (OnAxis, false) => "target on the waist axis",
+    }
 }
 
 fn deg(rad: f64) -> String {
@@ -147,9 +171,29 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
     });
 
     // 4. Δ
-    let literal = match c.delta_literal_rad {
-        Some(d) => format!("Δ_wörtlich = α − α' = {}", deg(d)),
-        None => t(
+    let literal = match (c.delta_literal_rad, c.alpha_rad, c.alpha_prime_rad) {
+        (Some(d), Some(al), Some(alp)) => {
+            let raw = al - alp;
+            let wrapped = if (raw - d).abs() > 1e-9 {
+                t(
+                    &format!(" → in (−180°, 180°]: {}", deg(d)),
+                    &format!(" → into (−180°, 180°]: {}", deg(d)),
+                )
+            } else {
+                String::new()
+            };
+            format!(
+                "Δ_wörtlich = α − α' = {} − {}° = {}{wrapped}",
+                deg(al),
+                f(alp.to_degrees()),
+                deg(raw)
+            )
+        }
+        (Some(d), _, _) => t(
+            &format!("Δ_wörtlich = α − α' mit ATAN2(0, 0) = 0: {}", deg(d)),
+            &format!("Δ_wörtlich = α − α' with ATAN2(0, 0) = 0: {}", deg(d)),
+        ),
+        (None, _, _) => t(
             "Δ_wörtlich = α − α': nicht definiert",
             "Δ_literal = α − α': not defined",
         ),
@@ -174,7 +218,7 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
                 t("Δ angewandt", "Δ applied"),
                 deg(c.delta_rad),
                 t("Fall", "case"),
-                c.case.name(),
+                case_name(c.case, de),
                 policy
             ),
             case_sentence(c, snapshot.lang),
@@ -204,19 +248,19 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
         let line = if r == 0 {
             format!(
                 "{v}x' = cos Δ·{v}x − sin Δ·{v}y = {}·{} − {}·{} = {}",
-                n(cd),
-                n(x),
-                n(sd),
-                n(y),
+                f(cd),
+                f(x),
+                f(sd),
+                f(y),
                 n(after[0][col])
             )
         } else {
             format!(
                 "{v}y' = sin Δ·{v}x + cos Δ·{v}y = {}·{} + {}·{} = {}",
-                n(sd),
-                n(x),
-                n(cd),
-                n(y),
+                f(sd),
+                f(x),
+                f(cd),
+                f(y),
                 n(after[1][col])
             )
         };
@@ -257,10 +301,20 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
             Err(refusal.clone())
         }
         Ok(ik) => {
+            use crate::kinematics::{Elbow, IkKind, WaistBranch};
+            let kind = match (ik.kind, de) {
+                (IkKind::None, true) => "keine Lösung",
+                (IkKind::None, false) => "no solution",
+                (IkKind::One, true) => "eine Lösung",
+                (IkKind::One, false) => "one solution",
+                (IkKind::Two, true) => "zwei Lösungen",
+                (IkKind::Two, false) => "two solutions",
+                (IkKind::Reduction, true) => "Reduktionslösung",
+                (IkKind::Reduction, false) => "reduction",
+            };
             lines.push(format!(
-                "{}: {} ({})",
+                "{}: {kind} ({})",
                 t("Lösungstyp", "solution kind"),
-                ik.kind.name(),
                 ik.kind.task().name()
             ));
             for (k, s) in ik.solutions.iter().enumerate() {
@@ -268,12 +322,22 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
                     None => t("im Bereich", "within limits"),
                     Some(v) => crate::refusal::limit_sentence(v, snapshot.lang),
                 };
+                let branch = match (s.branch, de) {
+                    (WaistBranch::Front, true) => "vorderer Ast",
+                    (WaistBranch::Front, false) => "front branch",
+                    (WaistBranch::Back, true) => "hinterer Ast",
+                    (WaistBranch::Back, false) => "back branch",
+                };
+                let elbow = match (s.elbow, de) {
+                    (Elbow::Down, true) => "Ellbogen unten",
+                    (Elbow::Down, false) => "elbow down",
+                    (Elbow::Up, true) => "Ellbogen oben",
+                    (Elbow::Up, false) => "elbow up",
+                };
                 lines.push(format!(
-                    "#{} θ = {}  [{}, {}] {}",
+                    "#{} θ = {}  [{branch}, {elbow}] {}",
                     k + 1,
                     joints_text(&s.joints),
-                    s.branch.name(),
-                    s.elbow.name(),
                     limit
                 ));
             }

@@ -192,8 +192,10 @@ pub fn correct_with(
     let p0_new_mm = DVec2::new(tcp_new_mm.x, tcp_new_mm.y);
     let tool_vertical = a0_uncorrected.length() <= A0_ZERO_TOL;
     let on_axis = p0_new_mm.length() <= P0_ZERO_TOL_MM;
-    let alpha_rad = (!on_axis).then(|| p0_new_mm.y.atan2(p0_new_mm.x));
-    let alpha_prime_rad = (!tool_vertical).then(|| a0_uncorrected.y.atan2(a0_uncorrected.x));
+    // In (−180°, 180°]: ATAN2(−0, −x) is −180° in IEEE arithmetic, the task's angle is +180°.
+    let alpha_rad = (!on_axis).then(|| wrap_pi(p0_new_mm.y.atan2(p0_new_mm.x)));
+    let alpha_prime_rad =
+        (!tool_vertical).then(|| wrap_pi(a0_uncorrected.y.atan2(a0_uncorrected.x)));
     let delta_literal_rad = alpha_rad
         .zip(alpha_prime_rad)
         .map(|(al, alp)| wrap_pi(al - alp));
@@ -208,11 +210,13 @@ pub fn correct_with(
         }
         Some(d) => (CorrectionCase::Normal, d),
     };
-    let delta_rad = match policy {
-        CorrectionPolicy::Corrected => delta_rad,
-        // A plain ATAN2(0, 0) is 0: the literal program takes that for the undefined angle.
+    let (delta_rad, delta_literal_rad) = match policy {
+        CorrectionPolicy::Corrected => (delta_rad, delta_literal_rad),
+        // A plain ATAN2(0, 0) is 0: the literal program takes that for the undefined angle, so
+        // its Δ is defined (and applied) in every case.
         CorrectionPolicy::Literal => {
-            wrap_pi(alpha_rad.unwrap_or(0.0) - alpha_prime_rad.unwrap_or(0.0))
+            let literal = wrap_pi(alpha_rad.unwrap_or(0.0) - alpha_prime_rad.unwrap_or(0.0));
+            (literal, Some(literal))
         }
     };
     let frame_uncorrected = DAffine3 {

@@ -907,7 +907,15 @@ impl Teachbox {
                 };
                 self.mode = key.mode();
                 self.keep_situation_if_armed(key, sign);
-                let note = teaching::large_turn(&from, planned.plan.target(), key, amount);
+                // The literal formula's flip in a trap is the case's own sentence, not this note
+                // (whose reason, a TCP near the waist axis, would not be true).
+                let literal_trap = planned.correction.is_some_and(|c| {
+                    c.policy == CorrectionPolicy::Literal
+                        && c.case != crate::correction::CorrectionCase::Normal
+                });
+                let note = (!literal_trap)
+                    .then(|| teaching::large_turn(&from, planned.plan.target(), key, amount))
+                    .flatten();
                 self.enqueue(planned);
                 if let Some(note) = note {
                     self.set_status(note);

@@ -185,6 +185,10 @@ fn joint_limit_and_out_of_reach_are_refused_with_their_correction_shown() {
         let ui = tb.snapshot().ui_state();
         let c = ui.correction.expect("the would-be correction");
         assert!(c.refused && c.refusal.is_some());
+        assert!(
+            c.report.delta_deg.abs() > 0.1,
+            "{name:?}: a Δ worth showing"
+        );
         assert!(tb.snapshot().correction_is_current());
     }
 }

@@ -46,8 +46,10 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-/// Largest time step one `frame()` advances the teachbox by, seconds (a stalled tab must not leap).
-pub const MAX_FRAME_DT_SECS: f64 = 0.1;
+/// Largest time step one `frame()` advances the teachbox by, seconds: slow frames (a busy page, a
+/// software GPU at 4 frames/s) still move the arm in real time; a tab that was hidden for longer
+/// resumes without a leap (the core steps a move analytically and a hold in control periods).
+pub const MAX_FRAME_DT_SECS: f64 = 0.25;
 
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
