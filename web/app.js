@@ -936,7 +936,9 @@ class Readouts {
     const [x, y, z] = state.tcp_mm;
     const pitch = j[1] + j[2] + j[3];
     const roll = j[4];
-    const which = state.correction ? state.correction.case : 'none';
+    const c = state.correction;
+    // The literal formula in a trap changes p and r too (the wrist turns or flips).
+    const which = !c ? 'none' : (c.policy === 'literal' && c.case !== 'normal' ? 'literal_trap' : c.case);
     if (!this.changed('movemaster', `${lang}|${which}|${x},${y},${z},${pitch},${roll}`)) return;
     /** @type {[string, number, string][]} */
     const rows = [['x', x, ' mm'], ['y', y, ' mm'], ['z', z, ' mm'], ['p', pitch, '°'], ['r', roll, '°']];

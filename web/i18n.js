@@ -153,6 +153,7 @@ const TEXT = {
       antiparallel: 'Werkzeug zeigt zur Achse zurück: auch hier ändert ein XYZ-Schritt x, y, z und behält p und r.',
       tool_vertical: 'Werkzeug senkrecht: die Orientierung bleibt, r dreht sich mit θ1 (θ5 gleicht die Drehung der Taille aus).',
       on_axis: 'TCP auf der Drehachse: θ1 ist unbestimmt – x, y, z, p, r legen θ1 nicht fest, der aktuelle bleibt.',
+      literal_trap: 'Wörtlich gerechnet (Aufgabe): in diesem Fall ändert der Schritt auch p oder r – die Hand dreht sich oder schlägt um.',
     },
     // Teach-in card: files, undo, positions
     teach: 'Teach-in: Positionen und Programm',
@@ -286,7 +287,7 @@ const TEXT = {
     leading_star: '= führende Achse: die Achse, die allein am längsten bräuchte; alle anderen werden auf ihre Dauer gestreckt.',
     leading_title: 'Die Achse, die allein am längsten bräuchte; alle anderen werden auf ihre Dauer gestreckt.',
     computation: 'Rechenweg',
-    copy_markdown: 'Als Text kopieren',
+    copy_markdown: 'Als Markdown kopieren',
     copy_markdown_title: 'Den Rechenweg als Markdown in die Zwischenablage kopieren',
     computation_none: 'Noch kein XYZ-Schritt – nach dem ersten steht hier der Rechenweg der Aufgabe mit seinen Zahlen.',
     computation_unavailable: 'Der Rechenweg braucht einen neueren Kern (computation() fehlt).',
@@ -321,7 +322,7 @@ const TEXT = {
         "α' ist undefiniert (ATAN2_ERROR); keine Korrektur nötig, Δ = 0, θ5 gleicht die Drehung von θ1 aus. Achtung: bei |a⁰| = 1e-9 ist das eine echte Unstetigkeit – knapp daneben bleibt θ5 stattdessen fest.",
       ],
       on_axis: [
-        'Ziel auf der Basisachse (|p⁰| ≤ 1e-9 mm)',
+        'Ziel auf der Drehachse (|p⁰| ≤ 1e-9 mm)',
         'α ist undefiniert und die Bedingung gilt trivial; Δ = 0, θ1 folgt aus a⁰. Auch das ist eine echte Unstetigkeit der Regel.',
       ],
     },
@@ -457,6 +458,7 @@ const TEXT = {
       antiparallel: 'The tool points back towards the axis: here too an XYZ jog changes x, y, z and keeps p and r.',
       tool_vertical: 'Tool vertical: the orientation is kept, r turns with θ1 (θ5 absorbs the waist turn).',
       on_axis: 'TCP on the waist axis: θ1 is undetermined – x, y, z, p, r do not fix it, the present one is kept.',
+      literal_trap: 'Computed literally (the task): in this case the jog changes p or r too – the hand turns or flips.',
     },
     // Teach-in card: files, undo, positions
     teach: 'Teach-in: positions and program',
