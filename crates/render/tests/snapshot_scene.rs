@@ -404,14 +404,17 @@ fn a_refused_xyz_jog_shows_its_would_be_correction_as_refused() {
         key: JogKey::Axis(armed.axis),
         sign: armed.sign,
     });
-    assert!(refused.is_err(), "the jog into the J3 limit is refused");
+    assert!(refused.is_err(), "the jog into the J4 limit is refused");
     let overlay = correction_overlay(&teachbox.snapshot()).expect("the would-be correction");
     assert!(overlay.refused);
+    // From home, the same key is carried out: its correction is drawn as not refused.
+    run(&mut teachbox, Command::Home);
+    settle(&mut teachbox);
     run(
         &mut teachbox,
         Command::Jog {
-            key: JogKey::Axis(Axis::Z),
-            sign: -1.0,
+            key: JogKey::Axis(Axis::Y),
+            sign: 1.0,
         },
     );
     settle(&mut teachbox);
