@@ -142,8 +142,14 @@ impl GpuView {
         backends: wgpu::Backends,
     ) -> Result<Self, GpuError> {
         let size_px = (canvas.width().max(1), canvas.height().max(1));
-        let view = View::create(&canvas, backends, size_px).await?;
+        let mut view = View::create(&canvas, backends, size_px).await?;
         let backend = view.gpu.backend;
+        // The inset is a second render pass that loads the multisampled target again: cheap on
+        // WebGPU, but on WebGL2 (SwiftShader) it took the frame from under 8 ms to ~190 ms
+        // (`frame_cpu_time_on_webgl2`), so WebGL2 goes without it (the wheel still zooms
+        // toward the TCP).
+        let inset = (backend == WebBackend::WebGpu).then(TopInset::default);
+        view.renderer.set_inset(inset);
         let size_px = (view.setup.config.width, view.setup.config.height);
         let max_texture_px = view.max_texture_px();
         let context_loss = match backend {
@@ -159,7 +165,7 @@ impl GpuView {
             context_loss,
             size_px,
             max_texture_px,
-            inset: Some(TopInset::default()),
+            inset,
         })
     }
 
