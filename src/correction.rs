@@ -351,15 +351,7 @@ pub fn corrected_target(
     displacement_mm: DVec3,
     policy: CorrectionPolicy,
 ) -> Result<Correction, Refusal> {
-    if !displacement_mm.is_finite() {
-        return Err(Refusal::NotFinite {
-            what: Quantity::Step,
-        });
-    }
-    robot
-        .limits
-        .check(from)
-        .map_err(|limit| Refusal::StartOutOfLimit { limit })?;
+    checked_start(robot, from, displacement_mm.is_finite())?;
     let frame_from = forward(&robot.geometry, from);
     Ok(Correction {
         start_joints: Some(*from),
@@ -369,6 +361,23 @@ pub fn corrected_target(
             policy,
         )
     })
+}
+
+/// The checks every pose jog makes first: a finite step (else [`Refusal::NotFinite`]) from a
+/// start within the joint ranges (else [`Refusal::StartOutOfLimit`]).
+///
+/// # Errors
+/// As said.
+pub fn checked_start(robot: &Robot, from: &Joints, step_is_finite: bool) -> Result<(), Refusal> {
+    if !step_is_finite {
+        return Err(Refusal::NotFinite {
+            what: Quantity::Step,
+        });
+    }
+    robot
+        .limits
+        .check(from)
+        .map_err(|limit| Refusal::StartOutOfLimit { limit })
 }
 
 /// A joint target from radians: finite (else the step was not: [`Refusal::NotFinite`]) and

@@ -28,7 +28,7 @@
 use crate::correction::choose_on_branch;
 use crate::kinematics::{IkResult, JOINT_COUNT, Joints, Robot, forward};
 use crate::math::wrap_pi;
-use crate::refusal::{Quantity, Refusal};
+use crate::refusal::Refusal;
 use glam::{DAffine3, DMat3};
 
 /// A solved joint that agrees with the one a pose jog asks for within this many radians (modulo a
@@ -122,15 +122,7 @@ pub(crate) fn plan_internal(
     key: PoseKey,
     amount: f64,
 ) -> Result<PoseJog, Refusal> {
-    if !amount.is_finite() {
-        return Err(Refusal::NotFinite {
-            what: Quantity::Step,
-        });
-    }
-    robot
-        .limits
-        .check(from)
-        .map_err(|limit| Refusal::StartOutOfLimit { limit })?;
+    crate::correction::checked_start(robot, from, amount.is_finite())?;
     let start = forward(&robot.geometry, from);
     let [t1, t2, t3, t4, t5] = from.rad();
     let pitch = from.tool_elevation_rad();
@@ -192,6 +184,7 @@ pub(crate) fn plan_internal(
 mod tests {
     use super::*;
     use crate::kinematics::JointOutOfLimit;
+    use crate::refusal::Quantity;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
