@@ -45,7 +45,8 @@ Exit status:
   0  success (an ik pose with no solution too: kind \"none\")
   1  refused: {\"error\": \"…\", \"refusal\": {\"kind\": …}} on stdout, rm501: <message> on stderr
   2  bad usage: the message on stderr names the flag and what is wrong
-  3  internal failure (a bug): rm501: internal error: <message> on stderr";
+  3  internal failure (a bug): rm501: internal error: <message> on stderr
+  4  the output could not be written (full disk, closed pipe): the reason on stderr";
 
 const FK_ABOUT: &str = "Forward kinematics (Vorwärtsrechnung): the frame of five joint angles";
 

@@ -4,7 +4,9 @@
 //!
 //! Exit status: 0 success, 1 a refused request (`{"error": …, "refusal": …}` on stdout, the
 //! message on stderr), 2 bad usage (clap's message on stderr, naming the flag), 3 an internal
-//! failure (a bug: the message on stderr). Degrees and millimetres at this edge, radians inside.
+//! failure (a bug: the message on stderr), 4 the output could not be written (a full disk,
+//! `> /dev/full`, a closed pipe: the reason on stderr). Degrees and millimetres at this edge,
+//! radians inside.
 //! The command line and its help are declared in `args` (clap).
 
 mod args;
@@ -26,8 +28,11 @@ use serde::Serialize;
 use std::io::Write;
 use std::process::ExitCode;
 
+/// Exit status when stdout could not be written (whatever the command's own status was).
+const EXIT_OUTPUT_FAILED: u8 = 4;
+
 fn main() -> ExitCode {
-    match args::parse(std::env::args_os()) {
+    let code = match args::parse(std::env::args_os()) {
         Ok(command) => run(&command),
         Err(Early::Print(text)) => {
             print_stdout(text.trim_end());
@@ -38,7 +43,23 @@ fn main() -> ExitCode {
             print_stderr(&format!("rm501: {}", text.trim_end()));
             ExitCode::from(2)
         }
+    };
+    match OUTPUT_FAILURE.with(std::cell::Cell::take) {
+        Some(kind) => {
+            print_stderr(&format!(
+                "rm501: cannot write the output to stdout: {}",
+                std::io::Error::from(kind)
+            ));
+            ExitCode::from(EXIT_OUTPUT_FAILED)
+        }
+        None => code,
     }
+}
+
+thread_local! {
+    /// The first failure to write stdout (the exit status becomes [`EXIT_OUTPUT_FAILED`]).
+    static OUTPUT_FAILURE: std::cell::Cell<Option<std::io::ErrorKind>> =
+        const { std::cell::Cell::new(None) };
 }
 
 /// Runs one subcommand and prints its JSON (or its refusal).
@@ -158,11 +179,18 @@ fn internal_failure(message: &str) -> ExitCode {
     ExitCode::from(3)
 }
 
-/// Writes a line to stdout; a closed pipe (`rm501 … | head -c0`) is not a panic.
+/// Writes a line to stdout. A write that fails (a full disk, a closed pipe) is not a panic: it is
+/// remembered, and the exit status is [`EXIT_OUTPUT_FAILED`] with the reason on stderr.
 fn print_stdout(text: &str) {
     let mut out = std::io::stdout().lock();
-    let _ = writeln!(out, "{text}");
-    let _ = out.flush();
+    let written = writeln!(out, "{text}").and_then(|()| out.flush());
+    if let Err(error) = written {
+        OUTPUT_FAILURE.with(|failure| {
+            if failure.get().is_none() {
+                failure.set(Some(error.kind()));
+            }
+        });
+    }
 }
 
 fn print_stderr(text: &str) {

@@ -2532,3 +2532,32 @@ fn jog_literal_policy_and_the_table() {
         &["--table-clearance-mm"],
     );
 }
+
+/// Output that cannot be written (`> /dev/full`) is exit status 4 with the reason on stderr,
+/// never a silent 0 — for an answer, a refusal and the help alike.
+#[cfg(target_os = "linux")]
+#[test]
+fn output_that_cannot_be_written_is_exit_4() {
+    let cases: [&[&str]; 3] = [
+        &["fk", "--joints=0,60,-60,-60,0"],
+        &["jog", "--from=0,60,-60,-60,0", "--axis=x", "--delta-mm=5000"],
+        &["--help"],
+    ];
+    for args in cases {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let output = Command::new(env!("CARGO_BIN_EXE_rm501"))
+            .args(args)
+            .stdout(full)
+            .output()
+            .expect("rm501 runs");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(4), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("rm501: cannot write the output to stdout:"),
+            "{args:?}: {stderr}"
+        );
+    }
+}
