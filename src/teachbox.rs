@@ -159,8 +159,11 @@ pub const PLOT_SAMPLES: usize = 64;
 /// settled solution may differ from a re-solved one by rounding near a straight elbow).
 pub const CHOSEN_TOL_RAD: f64 = 1e-6 * std::f64::consts::PI / 180.0;
 /// Most points kept of a hold-to-jog's trace (TCP path and joints): at the cap every other point
-/// is dropped, so a hold of any length keeps its whole history at a coarser spacing.
-pub const MAX_HOLD_PATH_POINTS: usize = 2000;
+/// is dropped, so a hold of any length keeps its whole history at a coarser spacing. The bound
+/// keeps a frame's cost constant however long a hold runs: the snapshot copies the trace, the
+/// scene draws it and `state()` sends it every frame (256 rows ≈ 25 KB of JSON; the plot is a few
+/// hundred pixels wide).
+pub const MAX_HOLD_PATH_POINTS: usize = 256;
 /// A hold records one trace point per this many control periods (at most).
 pub const HOLD_TRACE_EVERY: usize = 2;
 /// Most simulated time one [`Teachbox::step`] catches up on for a hold (a stalled tab must not
@@ -337,7 +340,7 @@ impl Command {
 /// The document part of the pendant (what a file holds), kept for undo.
 #[derive(Debug, Clone, PartialEq)]
 struct DocState {
-    positions: Vec<StoredPosition>,
+    positions: Arc<Vec<StoredPosition>>,
     program: Arc<Program>,
     tool_mm: f64,
 }
@@ -727,8 +730,10 @@ pub struct Teachbox {
     status: Option<Status>,
     /// Counts every status set: a successful command that set none clears the old one.
     status_serial: u64,
-    /// Sorted by number, numbers unique.
-    positions: Vec<StoredPosition>,
+    /// Sorted by number, numbers unique. Shared with snapshots and the undo history (a snapshot
+    /// per frame copies a pointer, not 629 positions); changed through `Arc::make_mut`, so a
+    /// changed list is a new allocation ([`Snapshot::positions`] tells a change by `Arc::ptr_eq`).
+    positions: Arc<Vec<StoredPosition>>,
     /// The program and where its run is.
     runner: Runner,
     /// Document states before the last changes, and the undone ones.
@@ -764,7 +769,7 @@ impl Teachbox {
             last_ik: None,
             status: None,
             status_serial: 0,
-            positions: Vec::new(),
+            positions: Arc::new(Vec::new()),
             runner: Runner::default(),
             undo: Vec::new(),
             redo: Vec::new(),
@@ -1077,7 +1082,7 @@ impl Teachbox {
                     program,
                 } = *document;
                 self.set_tool(tool_mm);
-                self.positions = positions;
+                self.positions = Arc::new(positions);
                 self.set_program_unchecked(Arc::new(program));
             }
             Command::RunProgram | Command::StepLine
@@ -1208,7 +1213,7 @@ impl Teachbox {
     pub fn document(&self) -> Document {
         Document {
             tool_mm: self.config.robot.geometry.tool_mm,
-            positions: self.positions.clone(),
+            positions: (*self.positions).clone(),
             program: (*self.runner.program).clone(),
         }
     }
@@ -1622,8 +1627,9 @@ pub struct Snapshot {
     /// The IK result of the running or last move's target (every move has one).
     pub ik: Option<IkResult>,
     pub status: Option<Status>,
-    /// The stored positions, by number.
-    pub positions: Vec<StoredPosition>,
+    /// The stored positions, by number (shared with the teachbox: a new `Arc` whenever they
+    /// changed, so `Arc::ptr_eq` with an earlier snapshot's says "unchanged").
+    pub positions: Arc<Vec<StoredPosition>>,
     /// The program and its run.
     pub program: ProgramView,
     /// What the gripper was told (`GO`/`GC`, the pendant's buttons).

@@ -10,6 +10,7 @@ use crate::runner::{
     ExecutedLine, MAX_EXECUTED_LINES, MAX_LINES_PER_STEP, Next, ProgramStatus, Wait, WhereReport,
 };
 use glam::DVec3;
+use std::sync::Arc;
 
 /// The override of `SP n`: SP 9 = 100 %, SP n = 10·(n + 1) %.
 pub fn speed_percent(level: u8) -> f64 {
@@ -209,7 +210,7 @@ impl Teachbox {
             }
             Instruction::ClearPosition { position } => {
                 if let Ok(i) = self.positions.binary_search_by_key(position, |p| p.number) {
-                    self.positions.remove(i);
+                    Arc::make_mut(&mut self.positions).remove(i);
                 }
                 None
             }

@@ -5,6 +5,7 @@ use super::{DocState, HOME_NAME, MAX_HISTORY, MAX_NAME_CHARS, Status, Teachbox};
 use crate::kinematics::Joints;
 use crate::movemaster::{MAX_POSITION, MIN_POSITION, StoredPosition};
 use crate::refusal::{Quantity, Refusal};
+use std::sync::Arc;
 
 /// A stored position named by the caller: a number ("12") or a name ("pick").
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,7 +106,7 @@ impl Teachbox {
     /// The lowest number not in use.
     fn free_number(&self) -> Result<u16, Refusal> {
         let mut expected = MIN_POSITION;
-        for p in &self.positions {
+        for p in self.positions.iter() {
             if p.number != expected {
                 break;
             }
@@ -167,7 +168,7 @@ impl Teachbox {
         self.remember();
         match self.positions.binary_search_by_key(&number, |p| p.number) {
             Ok(i) => {
-                let slot = &mut self.positions[i];
+                let slot = &mut Arc::make_mut(&mut self.positions)[i];
                 let previous = slot.clone();
                 slot.joints = joints;
                 if set_name {
@@ -176,7 +177,7 @@ impl Teachbox {
                 Ok(Some(previous))
             }
             Err(i) => {
-                self.positions.insert(
+                Arc::make_mut(&mut self.positions).insert(
                     i,
                     StoredPosition {
                         number,
@@ -205,7 +206,7 @@ impl Teachbox {
             .positions
             .binary_search_by_key(&number, |p| p.number)
             .map_err(|_| unknown(&reference))?;
-        Ok(self.positions.remove(i))
+        Ok(Arc::make_mut(&mut self.positions).remove(i))
     }
 
     /// Names position `number` (`None` removes its name).
