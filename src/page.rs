@@ -61,6 +61,23 @@ pub struct PageState {
     pub time_scale: f64,
 }
 
+/// `frameState()`: what the page reads every frame — `state()`, except that the two large parts
+/// that rarely change are sent only when they changed since the previous `frameState()` call
+/// (the first call sends them): `positions` (up to 629, each with its Movemaster pose) and
+/// `program.lines`. When a flag is false its list is empty and the page keeps the one it has. So
+/// a frame's cost does not grow with the stored positions or the program's length.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct FrameState {
+    #[serde(flatten)]
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(flatten))]
+    pub page: PageState,
+    /// `positions` is the present list (else empty: unchanged).
+    pub positions_changed: bool,
+    /// `program.lines` is the present program (else empty: unchanged).
+    pub program_changed: bool,
+}
+
 /// One entry of `situations()`: a teaching situation's script name and its titles.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
@@ -187,9 +204,12 @@ impl PageConfig {
     }
 }
 
-/// `frameStats()`: CPU time per `frame()` over the last 600 frames, milliseconds: the whole
-/// call, its core share (`update_*`: step, snapshot, scene input) and its GPU share (`draw_*`:
-/// instances, encode, submit, present).
+/// `frameStats()`: CPU time per frame over the last 600 frames, milliseconds: the whole `frame()`
+/// call (`median_ms`, `p99_ms`, `max_ms`), its core share (`update_*`: step, snapshot, scene
+/// input) and its GPU share (`draw_*`: instances, encode, submit, present); the handle's time in
+/// `state()`/`frameState()` (`state_*`: building, serialising and parsing the object); and what
+/// the page reports of its whole frame callback with `recordPageFrame(ms)` (`page_*`: `frame()`,
+/// the state read and every readout redraw — everything the page does per frame).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
 #[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
 pub struct FrameStatsReport {
@@ -203,6 +223,14 @@ pub struct FrameStatsReport {
     pub update_p99_ms: f64,
     pub draw_median_ms: f64,
     pub draw_p99_ms: f64,
+    pub state_median_ms: f64,
+    pub state_p99_ms: f64,
+    /// Page frames reported with `recordPageFrame` (0: the page reports none).
+    #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(type = "number"))]
+    pub page_frames: u64,
+    pub page_median_ms: f64,
+    pub page_p99_ms: f64,
+    pub page_max_ms: f64,
     /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
     #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(type = "number"))]
     pub skipped_frames: u64,
@@ -231,6 +259,7 @@ mod typescript {
         let cfg = Config::new();
         let decls = [
             PageState::decl(&cfg),
+            FrameState::decl(&cfg),
             UiState::decl(&cfg),
             Overlay::decl(&cfg),
             Backend::decl(&cfg),

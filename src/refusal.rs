@@ -128,6 +128,26 @@ pub enum Choice {
     Comparison,
 }
 
+/// Longest echo of a caller's text in a message, in characters: a huge input (a name of a
+/// million characters, an array of 10⁷ entries) is cut, with its length said.
+pub const MAX_ECHO_CHARS: usize = 60;
+
+/// `text` as a message in `lang` echoes it: whole when short, else its first [`MAX_ECHO_CHARS`]
+/// characters and "… (N characters)" / "… (N Zeichen)".
+pub fn excerpt(text: &str, lang: Lang) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(MAX_ECHO_CHARS) {
+        None => std::borrow::Cow::Borrowed(text),
+        Some((cut, _)) => {
+            let count = text.chars().count();
+            let unit = match lang {
+                Lang::De => "Zeichen",
+                Lang::En => "characters",
+            };
+            std::borrow::Cow::Owned(format!("{}… ({count} {unit})", &text[..cut]))
+        }
+    }
+}
+
 /// What a text was given for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -633,6 +653,7 @@ impl Refusal {
                 }
             }
             Self::ReservedName { name } => {
+                let name = excerpt(name, lang);
                 if de {
                     format!("Abgelehnt: „{name}“ ist die Grundstellung; sie lässt sich anfahren, aber nicht neu speichern oder löschen")
                 } else {
@@ -640,6 +661,7 @@ impl Refusal {
                 }
             }
             Self::UnknownPosition { name } => {
+                let name = excerpt(name, lang);
                 if de {
                     format!("Abgelehnt: keine gespeicherte Position „{name}“")
                 } else {
@@ -647,6 +669,7 @@ impl Refusal {
                 }
             }
             Self::InvalidName { name } => {
+                let name = excerpt(name, lang);
                 if de {
                     format!("Abgelehnt: „{name}“ ist kein gültiger Name (1–{MAX_NAME_CHARS} Zeichen, nicht nur Leerzeichen)")
                 } else {
@@ -686,6 +709,7 @@ impl Refusal {
                 }
             },
             Self::UnknownChoice { what, given } => {
+                let given = excerpt(given, lang);
                 let list = choice_list(*what, lang);
                 let noun = match (what, lang) {
                     (Choice::Mode, Lang::En) => "unknown mode",
@@ -712,6 +736,7 @@ impl Refusal {
                 }
             }
             Self::NotANumber { what, given } => {
+                let given = excerpt(given, lang);
                 let name = what.name(lang);
                 if de {
                     format!("{DE_LEAD}{name} muss eine Zahl sein, erhalten: {given}")
@@ -720,6 +745,7 @@ impl Refusal {
                 }
             }
             Self::NotJointAngles { what, given } => {
+                let given = excerpt(given, lang);
                 let n = crate::kinematics::JOINT_COUNT;
                 match (what, lang) {
                     (JointAnglesFor::Target, Lang::En) => format!("{EN_LEAD}the target needs an array of {n} numbers (joint angles in degrees), got {given}"),
@@ -729,19 +755,24 @@ impl Refusal {
                 }
             }
             Self::NameNotText { given } => {
+                let given = excerpt(given, lang);
                 if de {
                     format!("{DE_LEAD}ein Positionsname muss ein Text sein, erhalten: {given}")
                 } else {
                     format!("{EN_LEAD}a position name must be a text (string), got {given}")
                 }
             }
-            Self::NotText { what, given } => match (what, lang) {
+            Self::NotText { what, given } => {
+                let given = excerpt(given, lang);
+                match (what, lang) {
                 (TextFor::Program, Lang::En) => format!("{EN_LEAD}program lines must be a text or an array of texts, got {given}"),
                 (TextFor::Program, Lang::De) => format!("{DE_LEAD}Programmzeilen müssen ein Text oder ein Feld aus Texten sein, erhalten: {given}"),
                 (TextFor::Document, Lang::En) => format!("{EN_LEAD}a document must be a text (JSON or a Movemaster listing), got {given}"),
                 (TextFor::Document, Lang::De) => format!("{DE_LEAD}eine Datei muss ein Text sein (JSON oder Movemaster-Listing), erhalten: {given}"),
-            },
+                }
+            }
             Self::NameIsNumber { name } => {
+                let name = excerpt(name, lang);
                 if de {
                     format!("{DE_LEAD}„{name}“ besteht nur aus Ziffern und wäre eine Positionsnummer; ein Name braucht mindestens einen Buchstaben oder ein Zeichen")
                 } else {
@@ -749,6 +780,7 @@ impl Refusal {
                 }
             }
             Self::NameTaken { name, number } => {
+                let name = excerpt(name, lang);
                 if de {
                     format!("{DE_LEAD}der Name „{name}“ gehört schon Position {number}")
                 } else {

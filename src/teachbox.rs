@@ -150,6 +150,9 @@ pub const MAX_NAME_CHARS: usize = 32;
 pub const MAX_POSITIONS: usize = crate::movemaster::MAX_POSITION as usize;
 /// Program edits and position changes that can be undone.
 pub const MAX_HISTORY: usize = 100;
+/// Most `WH` reports a snapshot (and `state().program.output`) carries: the last ones of the run.
+/// A runaway loop reports up to 10 000; a frame must not copy them all.
+pub const MAX_SHOWN_OUTPUT: usize = 100;
 /// Points sampled along a planned move's TCP path (for drawing).
 pub const PATH_SAMPLES: usize = 48;
 /// Points per planned move in the UI's joint-angle plot.
@@ -1589,6 +1592,24 @@ fn checked_key(key: JogKey) -> Result<(), Refusal> {
     }
 }
 
+/// Which of the large parts of a [`UiState`] that rarely change it carries
+/// ([`Snapshot::ui_state_with`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UiParts {
+    /// `positions` (629 at most, each with its Movemaster pose).
+    pub positions: bool,
+    /// `program.lines`.
+    pub program_lines: bool,
+}
+
+impl UiParts {
+    /// Everything (`state()`).
+    pub const ALL: Self = Self {
+        positions: true,
+        program_lines: true,
+    };
+}
+
 /// One frame's view of the pendant: the web layer renders this and never reaches inside.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
@@ -1655,7 +1676,11 @@ pub struct ProgramView {
     /// Seconds left of a `TI` wait.
     pub timer_left_secs: Option<f64>,
     pub executed: u32,
+    /// The last [`MAX_SHOWN_OUTPUT`] `WH` reports of the run (all of them:
+    /// [`Teachbox::program`]`.output`).
     pub output: Vec<WhereReport>,
+    /// How many `WH` reports the run has made.
+    pub output_total: usize,
     /// The line that stopped the program, and why.
     pub error: Option<(u32, Refusal)>,
 }
@@ -1672,7 +1697,8 @@ impl ProgramView {
                 _ => None,
             },
             executed: runner.executed,
-            output: runner.output.clone(),
+            output: runner.output[runner.output.len().saturating_sub(MAX_SHOWN_OUTPUT)..].to_vec(),
+            output_total: runner.output.len(),
             error: runner.error.clone(),
         }
     }
@@ -1742,17 +1768,25 @@ impl Snapshot {
 
     /// The program at the UI edge, its texts in the snapshot's language.
     pub fn program_report(&self) -> ProgramReport {
+        self.program_report_with(true)
+    }
+
+    /// [`Snapshot::program_report`], with the lines only when `lines` (else empty).
+    fn program_report_with(&self, lines: bool) -> ProgramReport {
         let view = &self.program;
         ProgramReport {
-            lines: view
-                .program
-                .lines
-                .iter()
-                .map(|l| ProgramLineReport {
-                    line: l.number,
-                    text: l.text.clone(),
-                })
-                .collect(),
+            lines: if lines {
+                view.program
+                    .lines
+                    .iter()
+                    .map(|l| ProgramLineReport {
+                        line: l.number,
+                        text: l.text.clone(),
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            },
             current_line: view.current_line,
             status: view.status,
             error: view.error.as_ref().map(|(line, refusal)| {
@@ -1764,6 +1798,7 @@ impl Snapshot {
             }),
             error_line: view.error.as_ref().map(|(line, _)| *line),
             output: view.output.clone(),
+            output_total: view.output_total,
             loops: view
                 .loops
                 .iter()
@@ -1780,6 +1815,12 @@ impl Snapshot {
     /// The state at the UI edge: degrees, public names (the page's `state()` object), every
     /// text in the snapshot's language.
     pub fn ui_state(&self) -> UiState {
+        self.ui_state_with(UiParts::ALL)
+    }
+
+    /// [`Snapshot::ui_state`] with only the large parts `parts` names (the others empty): the
+    /// page's per-frame read leaves out what did not change (`frameState()`).
+    pub fn ui_state_with(&self, parts: UiParts) -> UiState {
         let error = self
             .status
             .as_ref()
@@ -1844,12 +1885,15 @@ impl Snapshot {
             plan: self.motion.as_ref().map(PlanReport::from),
             error,
             message,
-            positions: self
-                .positions
-                .iter()
-                .map(|p| PositionReport::new(p, &self.robot))
-                .collect(),
-            program: self.program_report(),
+            positions: if parts.positions {
+                self.positions
+                    .iter()
+                    .map(|p| PositionReport::new(p, &self.robot))
+                    .collect()
+            } else {
+                Vec::new()
+            },
+            program: self.program_report_with(parts.program_lines),
             gripper: self.gripper,
             gripper_opening: self.gripper_opening,
             undo_depth: self.undo_depth,
@@ -2104,8 +2148,10 @@ pub struct ProgramReport {
     /// Why the program stopped at `error_line`, in the state's language.
     pub error: Option<String>,
     pub error_line: Option<u32>,
-    /// What `WH` reported.
+    /// What `WH` reported: the last 100 reports of the run (`output_total` counts them all).
     pub output: Vec<WhereReport>,
+    /// How many `WH` reports the run has made.
+    pub output_total: usize,
     pub loops: Vec<LoopReport>,
     /// Seconds left of a `TI` wait.
     pub timer_secs: Option<f64>,

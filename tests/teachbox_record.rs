@@ -29,7 +29,7 @@ use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::refusal::Lang;
 use rm501_teachbox::teachbox::{
     Command, HOME, JogKey, MAX_POSITIONS, MAX_STEP, MAX_TOOL_MM, Mode, MotionPhase, STEP_CHOICES,
-    Teachbox,
+    Snapshot, Teachbox,
 };
 
 /// Scripts in the record; script `i` is generated from seed `SEED_BASE + i`.
@@ -772,4 +772,166 @@ fn teachbox_scripts_match_the_record() {
         ));
     }
     panic!("{report}");
+}
+
+/// Scripts of the invariant check (`RM501_FUZZ_SCRIPTS` for a longer run); their seeds are
+/// not the record's.
+const FUZZ_SCRIPTS: u64 = 200;
+const FUZZ_SEED_BASE: u64 = 0xF022_5EED_0000_0000;
+
+/// What a refused command must leave as it was: everything of the robot and the document (the
+/// status line says why; a refused XYZ jog also shows its would-be correction).
+fn unchanged_by_a_refusal(before: &Snapshot, after: &Snapshot) -> Result<(), String> {
+    let checks: [(&str, bool); 14] = [
+        ("joints", before.joints == after.joints),
+        ("motion phase", before.motion_phase == after.motion_phase),
+        ("motion", before.motion == after.motion),
+        ("positions", before.positions == after.positions),
+        ("program", before.program.program == after.program.program),
+        (
+            "program status",
+            before.program.status == after.program.status,
+        ),
+        ("mode", before.mode == after.mode),
+        ("step", before.step.to_bits() == after.step.to_bits()),
+        (
+            "override",
+            before.override_percent.to_bits() == after.override_percent.to_bits(),
+        ),
+        ("robot", before.robot == after.robot),
+        ("gripper", before.gripper == after.gripper),
+        (
+            "correction policy",
+            before.correction_policy == after.correction_policy,
+        ),
+        (
+            "table",
+            before.table_clearance_mm.to_bits() == after.table_clearance_mm.to_bits(),
+        ),
+        (
+            "undo",
+            (before.undo_depth, before.redo_depth) == (after.undo_depth, after.redo_depth),
+        ),
+    ];
+    match checks.iter().find(|(_, same)| !same) {
+        Some((what, _)) => Err(format!("a refused command changed the {what}")),
+        None => Ok(()),
+    }
+}
+
+/// After every command and step: the joints within their limits (a settled bound is on it), the
+/// pose finite, the gripper opening in [0, 1]; and when `deep` (after a command), every number of
+/// the page's state finite.
+fn invariants(tb: &Teachbox, deep: bool) -> Result<(), String> {
+    let snapshot = tb.snapshot();
+    let limits = &snapshot.robot.limits;
+    for (i, q) in snapshot.joints.rad().into_iter().enumerate() {
+        if !q.is_finite() || q < limits.min_rad[i] - 1e-9 || q > limits.max_rad[i] + 1e-9 {
+            return Err(format!("J{} = {q} rad is outside its limits", i + 1));
+        }
+    }
+    if !snapshot.base_from_tool.is_finite() {
+        return Err("the pose is not finite".into());
+    }
+    if !(0.0..=1.0).contains(&snapshot.gripper_opening) {
+        return Err(format!("gripper opening {}", snapshot.gripper_opening));
+    }
+    if !deep {
+        return Ok(());
+    }
+    // Every number the page reads. serde_json would write a non-finite f64 as `null`, so look
+    // at the typed state's Debug text instead, with its quoted strings (messages may say "NaN"
+    // of an input) taken out: a non-finite number prints as `NaN`, `inf` or `-inf` there.
+    let text = format!("{:?}", snapshot.ui_state());
+    if has_non_finite(&text) {
+        return Err(format!(
+            "a non-finite number in the page's state: {text:.300}"
+        ));
+    }
+    Ok(())
+}
+
+/// A Debug text shows a non-finite number (outside its quoted strings).
+fn has_non_finite(debug_text: &str) -> bool {
+    unquoted(debug_text)
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .any(|token| token == "NaN" || token == "inf")
+}
+
+/// `text` without its quoted strings (Debug output: `"…"` with `\"` escapes).
+fn unquoted(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let (mut quoted, mut escaped) = (false, false);
+    for c in text.chars() {
+        match (quoted, escaped, c) {
+            (true, true, _) => escaped = false,
+            (true, false, '\\') => escaped = true,
+            (true, false, '"') => quoted = false,
+            (true, false, _) => {}
+            (false, _, '"') => quoted = true,
+            (false, _, c) => out.push(c),
+        }
+    }
+    out
+}
+
+/// Property of the state machine (issue 10 §4): arbitrary command scripts — every command kind,
+/// good and hostile values (NaN, ±∞, out of range, unknown names, programs that fail), holds,
+/// emergency stops, steps of 0 … 0.5 s — keep the invariants after every command and step, and a
+/// refused command changes nothing of the robot or the document.
+#[test]
+fn arbitrary_command_scripts_keep_the_invariants() {
+    let scripts: u64 = std::env::var("RM501_FUZZ_SCRIPTS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(FUZZ_SCRIPTS);
+    let (mut commands, mut refused) = (0usize, 0usize);
+    for script in 0..scripts {
+        let seed = FUZZ_SEED_BASE + script;
+        let mut r = Rng(seed);
+        let mut tb = Teachbox::default();
+        let mut memory = Memory::default();
+        for index in 0..COMMANDS {
+            let command = command(&mut r, &mut memory);
+            let before = tb.snapshot();
+            let outcome = tb.handle(command.clone());
+            commands += 1;
+            let place =
+                || format!("script {script} (seed {seed:#x}), command {index}: {command:?}");
+            if outcome.is_err() {
+                refused += 1;
+                if let Err(e) = unchanged_by_a_refusal(&before, &tb.snapshot()) {
+                    panic!("{}: {e}", place());
+                }
+            }
+            if let Err(e) = invariants(&tb, true) {
+                panic!("{}: {e}", place());
+            }
+            for _ in 0..steps(&mut r) {
+                let dt = dt(&mut r);
+                tb.step(dt);
+                if let Err(e) = invariants(&tb, false) {
+                    panic!("{} then a step of {dt} s: {e}", place());
+                }
+            }
+        }
+    }
+    println!("{scripts} scripts, {commands} commands, {refused} refused: every invariant held");
+    assert!(
+        refused > commands / 20,
+        "only {refused} of {commands} commands were refused"
+    );
+}
+
+/// The non-finite check sees NaN and ±∞ in numbers and not in quoted texts.
+#[test]
+fn the_non_finite_check_sees_numbers_not_texts() {
+    let tokens = |text: String| has_non_finite(&text);
+    assert!(tokens(format!("{:?}", (1.0, f64::NAN))));
+    assert!(tokens(format!("{:?}", [0.5, f64::NEG_INFINITY])));
+    assert!(tokens(format!("{:?}", Some(f64::INFINITY))));
+    assert!(!tokens(format!(
+        "{:?}",
+        (1.0, "step NaN is not \"inf\" finite", -0.0)
+    )));
 }

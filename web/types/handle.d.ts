@@ -8,7 +8,7 @@
 // throws. After a Rust panic (`hasPanicked()`) every method is a no-op that returns the panic
 // sentence, `state()` and `config()` included: check `hasPanicked()` before reading them.
 
-import type { Backend, ComputationReport, CorrectionPolicy, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, SituationInfo, SituationName, View } from './teachbox';
+import type { Backend, ComputationReport, CorrectionPolicy, FrameState, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, SituationInfo, SituationName, View } from './teachbox';
 
 /** `null`: done; a string: refused (the robot stays where it was), or why nothing was done. */
 export type Refusal = string | null;
@@ -112,7 +112,14 @@ export interface TeachboxHandle {
   config(): PageConfig;
   /** The whole pendant state, a fresh plain object on every call. */
   state(): PageState;
-  /** CPU time per `frame()` over the last 600 frames. */
+  /**
+   * What the page reads every frame: `state()`, but `positions` and `program.lines` only when
+   * they changed since the last call (`positions_changed`, `program_changed`; else empty).
+   */
+  frameState(): FrameState;
+  /** The page's whole frame callback took `ms` milliseconds (counted as `frameStats().page_*`). */
+  recordPageFrame(ms: number): Refusal;
+  /** CPU time per frame over the last 600 frames: `frame()`, the state reads, the page's callback. */
   frameStats(): FrameStatsReport;
   /** Forgets the recorded frame times. */
   resetFrameStats(): Refusal;

@@ -69,6 +69,82 @@ gripper_opening: number,
  */
 undo_depth: number, redo_depth: number, };
 
+export type FrameState = { 
+/**
+ * `positions` is the present list (else empty: unchanged).
+ */
+positions_changed: boolean, 
+/**
+ * `program.lines` is the present program (else empty: unchanged).
+ */
+program_changed: boolean, backend: Backend, overlay: Overlay, 
+/**
+ * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
+ */
+time_scale: number, mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
+/**
+ * The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
+ */
+frame: [[number, number, number, number], [number, number, number, number], [number, number, number, number]], degeneracy_residual_mm: number, moving: boolean, 
+/**
+ * A hold-to-jog key is held (after the release the arm brakes with `moving` still set).
+ */
+holding: boolean, 
+/**
+ * A command waits behind the running move or the braking hold.
+ */
+waiting: boolean, 
+/**
+ * Where the motion state machine is.
+ */
+motion_phase: MotionPhase, step: number, step_unit: StepUnit, override_percent: number, lang: Lang, tool_mm: number, 
+/**
+ * Joint ranges, [min, max] in degrees per joint.
+ */
+limits_deg: [[number, number], [number, number], [number, number], [number, number], [number, number]], 
+/**
+ * The Δ correction of the last XYZ jog (kept after later moves: see `correction_current`),
+ * or the would-be one of a refused XYZ jog (`refused: true`).
+ */
+correction: CorrectionState | null, 
+/**
+ * Which Δ XYZ step jogs apply (`setCorrection`).
+ */
+correction_policy: CorrectionPolicy, 
+/**
+ * The second arm of the literal ↔ corrected comparison (`setComparison(true)`).
+ */
+comparison: ComparisonReport | null, 
+/**
+ * The teaching situation set up last, with its armed jog (`jog(state().situation.jog)`).
+ */
+situation: SituationReport | null, 
+/**
+ * The table clearance, mm: the TCP and the wrist keep z ≥ this in every move.
+ */
+table_clearance_mm: number, 
+/**
+ * `correction` belongs to the running or last move (an XYZ jog or hold): the Δ overlay is
+ * drawn; otherwise it is the last XYZ jog's, shown as such.
+ */
+correction_current: boolean, ik: IkReport | null, plan: PlanReport | null, 
+/**
+ * The status message when it is a refusal.
+ */
+error: string | null, 
+/**
+ * The status message (a refusal, a note, or the end of a move).
+ */
+message: string | null, positions: Array<PositionReport>, program: ProgramReport, gripper: Gripper, 
+/**
+ * 1 = open … 0 = closed (animated).
+ */
+gripper_opening: number, 
+/**
+ * Program edits and position changes that can be undone, and redone.
+ */
+undo_depth: number, redo_depth: number, };
+
 export type UiState = { mode: Mode, joints_deg: [number, number, number, number, number], tcp_mm: [number, number, number], 
 /**
  * The pose as 3×4 rows `[[nx,ox,ax,px],[ny,oy,ay,py],[nz,oz,az,pz]]`.
@@ -202,7 +278,11 @@ export type FrameStatsReport = {
 /**
  * Frames measured since the handle was created (or the last reset).
  */
-frames: number, median_ms: number, p99_ms: number, max_ms: number, update_median_ms: number, update_p99_ms: number, draw_median_ms: number, draw_p99_ms: number, 
+frames: number, median_ms: number, p99_ms: number, max_ms: number, update_median_ms: number, update_p99_ms: number, draw_median_ms: number, draw_p99_ms: number, state_median_ms: number, state_p99_ms: number, 
+/**
+ * Page frames reported with `recordPageFrame` (0: the page reports none).
+ */
+page_frames: number, page_median_ms: number, page_p99_ms: number, page_max_ms: number, 
 /**
  * Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
  */
@@ -311,9 +391,13 @@ current_line: number | null, status: ProgramStatus,
  */
 error: string | null, error_line: number | null, 
 /**
- * What `WH` reported.
+ * What `WH` reported: the last 100 reports of the run (`output_total` counts them all).
  */
-output: Array<WhereReport>, loops: Array<LoopReport>, 
+output: Array<WhereReport>, 
+/**
+ * How many `WH` reports the run has made.
+ */
+output_total: number, loops: Array<LoopReport>, 
 /**
  * Seconds left of a `TI` wait.
  */

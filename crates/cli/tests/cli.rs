@@ -2540,7 +2540,12 @@ fn jog_literal_policy_and_the_table() {
 fn output_that_cannot_be_written_is_exit_4() {
     let cases: [&[&str]; 3] = [
         &["fk", "--joints=0,60,-60,-60,0"],
-        &["jog", "--from=0,60,-60,-60,0", "--axis=x", "--delta-mm=5000"],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,0",
+            "--axis=x",
+            "--delta-mm=5000",
+        ],
         &["--help"],
     ];
     for args in cases {

@@ -77,8 +77,8 @@ pub use renderer::{
     DEFAULT_SAMPLE_COUNT, DEPTH_FORMAT, OFFSCREEN_FORMAT, Renderer, render_offscreen_rgba,
 };
 pub use scene::{
-    A0_ARROW_MM_PER_UNIT, GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, finger_tips_mm,
-    gripper_gap_mm, palette,
+    A0_ARROW_MM_PER_UNIT, GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, SceneInstances,
+    finger_tips_mm, gripper_gap_mm, palette,
 };
 pub use snapshot::{comparison, correction_overlay, gripper_opening, scene_input};
 

@@ -24,7 +24,7 @@ pub const TABLE_HALF_MM: f32 = 500.0;
 /// Grid cell, mm.
 pub const GRID_CELL_MM: f32 = 50.0;
 /// At most this many TCP-path segments are drawn (longer paths are subsampled).
-pub const MAX_PATH_SEGMENTS: usize = 1024;
+pub const MAX_PATH_SEGMENTS: usize = 256;
 
 /// Gap between the finger tips of the closed gripper (opening 0), mm: the fingers nearly touch.
 pub const GRIPPER_CLOSED_GAP_MM: f32 = 4.0;

@@ -30,18 +30,19 @@ use rm501_render::{ViewPreset, correction_overlay, scene_input};
 use rm501_teachbox::correction::CorrectionPolicy;
 use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::JOINT_COUNT;
+use rm501_teachbox::movemaster::StoredPosition;
 use rm501_teachbox::movemaster::{Gripper, MAX_POSITION, MIN_POSITION};
 use rm501_teachbox::page::{
-    MIN_TIME_SCALE, Overlay, PageConfig, PageState, SituationInfo, View as ViewName,
+    FrameState, MIN_TIME_SCALE, Overlay, PageConfig, PageState, SituationInfo, View as ViewName,
 };
-use rm501_teachbox::program::parse_line;
+use rm501_teachbox::program::{Program, parse_line};
 use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal, TextFor};
 use rm501_teachbox::situations::SituationName;
-use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox};
+use rm501_teachbox::teachbox::{Command, JogKey, Mode, Snapshot, Teachbox, UiParts};
 use std::cell::RefCell;
 use std::rc::Rc;
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
@@ -103,6 +104,16 @@ struct Inner {
     stats: FrameStatsSet,
     /// Slow motion: simulated seconds per real second (`setTimeScale`).
     time_scale: f64,
+    /// What the last `frameState()` sent of the large parts (kept to tell a change by
+    /// `Arc::ptr_eq`: holding them, no later list can reuse their address).
+    sent: SentParts,
+}
+
+/// The large parts of the state as the last `frameState()` sent them.
+#[derive(Default)]
+struct SentParts {
+    positions: Option<Arc<Vec<StoredPosition>>>,
+    program: Option<Arc<Program>>,
 }
 
 /// `performance.now()` and the time of the last frame.
@@ -188,15 +199,56 @@ impl Inner {
         outcome.start_recovery
     }
 
-    /// `state()`: the snapshot's [`UiState`](rm501_teachbox::teachbox::UiState) with the
-    /// adapter's error, the backend and the overlay positions — one typed [`PageState`],
-    /// serialised once.
+    /// `state()`: the whole [`PageState`], serialised once.
     fn state(&mut self) -> Result<JsValue, String> {
+        let start_ms = self.clock.now_ms();
+        let state = self.page_state(UiParts::ALL);
+        let result = to_js(&state);
+        self.stats.state.push(self.clock.now_ms() - start_ms);
+        result
+    }
+
+    /// `frameState()`: the [`PageState`] with the positions and the program lines only when
+    /// they changed since the last call ([`FrameState`]).
+    fn frame_state(&mut self) -> Result<JsValue, String> {
+        let start_ms = self.clock.now_ms();
+        let snapshot = self.snapshot();
+        let positions = snapshot.positions.clone();
+        let program = snapshot.program.program.clone();
+        let parts = UiParts {
+            positions: !self
+                .sent
+                .positions
+                .as_ref()
+                .is_some_and(|sent| Arc::ptr_eq(sent, &positions)),
+            program_lines: !self
+                .sent
+                .program
+                .as_ref()
+                .is_some_and(|sent| Arc::ptr_eq(sent, &program)),
+        };
+        let page = self.page_state(parts);
+        self.sent = SentParts {
+            positions: Some(positions),
+            program: Some(program),
+        };
+        let result = to_js(&FrameState {
+            page,
+            positions_changed: parts.positions,
+            program_changed: parts.program_lines,
+        });
+        self.stats.state.push(self.clock.now_ms() - start_ms);
+        result
+    }
+
+    /// The snapshot's [`UiState`](rm501_teachbox::teachbox::UiState) (with `parts`) plus the
+    /// adapter's error, the backend and the overlay positions.
+    fn page_state(&mut self, parts: UiParts) -> PageState {
         let size_px = self.gpu.size_px();
         let backend = self.gpu.backend().page();
         let adapter_error = self.adapter_error.clone();
         let snapshot = self.snapshot();
-        let mut ui = snapshot.ui_state();
+        let mut ui = snapshot.ui_state_with(parts);
         let delta_label_mm = correction_overlay(snapshot).map(|o| o.delta_label_mm());
         let tcp_mm = snapshot.base_from_tool.translation;
         if let Some(error) = adapter_error {
@@ -207,12 +259,12 @@ impl Inner {
             delta_label_px: delta_label_mm.and_then(|mm| self.camera.project_px(mm, size_px)),
             tcp_px: self.camera.project_px(tcp_mm, size_px),
         };
-        to_js(&PageState {
+        PageState {
             ui,
             time_scale: self.time_scale,
             backend,
             overlay,
-        })
+        }
     }
 }
 
@@ -248,10 +300,15 @@ fn number_arg(value: &JsValue) -> Option<f64> {
     value.as_f64()
 }
 
-/// A JS value for a message, as JS would write it: `"text"`, `12`, `undefined`, `null`, `[1,2]`.
+/// Most entries of an array a message shows (then "… N entries").
+const MAX_ECHO_ENTRIES: u32 = 6;
+
+/// A JS value for a message, as JS would write it: `"text"`, `12`, `undefined`, `null`, `[1,2]` —
+/// cut to a short excerpt (a 10⁷-entry array, a megabyte of text), and never throwing: an
+/// entry whose getter throws, a proxy, a cycle or a BigInt is described by its type.
 fn describe(value: &JsValue) -> String {
     if let Some(text) = value.as_string() {
-        return format!("\"{text}\"");
+        return format!("\"{}\"", short(&text));
     }
     if let Some(number) = value.as_f64() {
         return format!("{number}");
@@ -259,10 +316,48 @@ fn describe(value: &JsValue) -> String {
     if value.is_undefined() {
         return "undefined".into();
     }
-    js_sys::JSON::stringify(value)
+    if js_sys::Array::is_array(value) {
+        let Some(length) = array_length(value) else {
+            return "an array".into();
+        };
+        let shown: Vec<String> = (0..length.min(MAX_ECHO_ENTRIES))
+            .map(|i| match js_sys::Reflect::get_u32(value, i) {
+                Ok(entry) if js_sys::Array::is_array(&entry) => "[…]".into(),
+                Ok(entry) if entry.is_object() => "{…}".into(),
+                Ok(entry) => describe(&entry),
+                Err(_) => "(unreadable)".into(),
+            })
+            .collect();
+        let rest = if length > MAX_ECHO_ENTRIES {
+            format!(", … {length} entries")
+        } else {
+            String::new()
+        };
+        return short(&format!("[{}{rest}]", shown.join(",")));
+    }
+    let text = js_sys::JSON::stringify(value)
         .ok()
         .and_then(|s| s.as_string())
-        .unwrap_or_else(|| value.js_typeof().as_string().unwrap_or_default())
+        .unwrap_or_else(|| value.js_typeof().as_string().unwrap_or_default());
+    short(&text)
+}
+
+/// Longest description of a caller's value in a message, characters.
+const MAX_DESCRIBE_CHARS: usize = 80;
+
+/// `text` cut to [`MAX_DESCRIBE_CHARS`] characters ("…" marks the cut).
+fn short(text: &str) -> String {
+    match text.char_indices().nth(MAX_DESCRIBE_CHARS) {
+        None => text.to_string(),
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+    }
+}
+
+/// An array's `length`, read so that a throwing getter (a proxy) cannot escape; `None` then.
+fn array_length(value: &JsValue) -> Option<u32> {
+    let length = js_sys::Reflect::get(value, &JsValue::from_str("length")).ok()?;
+    let length = length.as_f64()?;
+    (length.is_finite() && length >= 0.0 && length <= f64::from(u32::MAX)).then_some(length as u32)
 }
 
 #[wasm_bindgen(js_class = Teachbox)]
@@ -815,10 +910,32 @@ impl TeachboxHandle {
         })
     }
 
-    /// CPU time per `frame()` over the last 600 frames: `{frames, median_ms, p99_ms, max_ms,
-    /// update_median_ms, update_p99_ms, draw_median_ms, draw_p99_ms, skipped_frames,
-    /// recoveries}` (`update_*` the core's share: step, snapshot, scene input; `draw_*` the GPU's:
-    /// instances, encode, submit, present).
+    /// What the page reads every frame (`FrameState` in `web/types/teachbox.d.ts`): `state()`,
+    /// but `positions` and `program.lines` only when they changed since the last call
+    /// (`positions_changed`, `program_changed`; else empty — keep the ones you have).
+    #[wasm_bindgen(js_name = frameState)]
+    pub fn frame_state(&self) -> JsValue {
+        with_inner(&self.inner, |inner| match inner.frame_state() {
+            Ok(state) => state,
+            Err(error) => JsValue::from_str(&format!("cannot build the state object: {error}")),
+        })
+    }
+
+    /// The page's whole frame callback took `ms` milliseconds (`frame()`, the state read, every
+    /// redraw): counted in `frameStats()` as `page_*`. A non-finite or negative time counts as 0.
+    #[wasm_bindgen(js_name = recordPageFrame)]
+    pub fn record_page_frame(&self, ms: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            inner.stats.page.push(ms.as_f64().unwrap_or(0.0));
+            JsValue::NULL
+        })
+    }
+
+    /// CPU time per frame over the last 600 frames (`FrameStatsReport`): the `frame()` call
+    /// (`median_ms`, `p99_ms`, `max_ms`), its core share (`update_*`: step, snapshot, scene input)
+    /// and GPU share (`draw_*`: instances, encode, submit, present), the state reads (`state_*`)
+    /// and the page's whole frame callback (`page_*`, from `recordPageFrame`), `skipped_frames`,
+    /// `recoveries`.
     #[wasm_bindgen(js_name = frameStats)]
     pub fn frame_stats(&self) -> JsValue {
         with_inner(&self.inner, |inner| {
@@ -890,6 +1007,7 @@ impl TeachboxHandle {
             },
             stats: FrameStatsSet::default(),
             time_scale: 1.0,
+            sent: SentParts::default(),
         };
         Ok(TeachboxHandle {
             inner: Rc::new(RefCell::new(inner)),
@@ -958,17 +1076,16 @@ fn parse_key(name: &JsValue) -> Option<(JogKey, f64)> {
     JogKey::parse(&name.as_string()?)
 }
 
+/// Five numbers from a JS array. Every read goes through `Reflect` (which returns a thrown
+/// exception as an error): a getter that throws must not unwind through the handle while its
+/// state is borrowed, or every later call would find it "busy".
 fn parse_joints(value: &JsValue) -> Option<[f64; JOINT_COUNT]> {
-    if !js_sys::Array::is_array(value) {
-        return None;
-    }
-    let array: &js_sys::Array = value.unchecked_ref();
-    if array.length() as usize != JOINT_COUNT {
+    if !js_sys::Array::is_array(value) || array_length(value)? as usize != JOINT_COUNT {
         return None;
     }
     let mut deg = [0.0; JOINT_COUNT];
     for (i, slot) in deg.iter_mut().enumerate() {
-        *slot = array.get(i as u32).as_f64()?;
+        *slot = js_sys::Reflect::get_u32(value, i as u32).ok()?.as_f64()?;
     }
     Some(deg)
 }
@@ -1047,8 +1164,9 @@ fn text_lines(value: &JsValue) -> Option<Vec<String>> {
     if !js_sys::Array::is_array(value) {
         return None;
     }
-    let array: &js_sys::Array = value.unchecked_ref();
-    array.iter().map(|v| v.as_string()).collect()
+    (0..array_length(value)?)
+        .map(|i| js_sys::Reflect::get_u32(value, i).ok()?.as_string())
+        .collect()
 }
 
 fn not_a_name(inner: &mut Inner, value: &JsValue) -> JsValue {

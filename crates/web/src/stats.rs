@@ -71,7 +71,8 @@ impl FrameTimes {
 }
 
 /// Everything `frameStats()` counts: the whole `frame()` call, its core share (step, snapshot,
-/// scene input) and its GPU share (instances, encode, submit, present), skipped frames.
+/// scene input) and its GPU share (instances, encode, submit, present), the state reads, the
+/// page's own frame callback, skipped frames.
 #[derive(Debug, Clone, Default)]
 pub struct FrameStatsSet {
     pub total: FrameTimes,
@@ -79,6 +80,10 @@ pub struct FrameStatsSet {
     pub update: FrameTimes,
     /// The GPU share: instance list, encoding, submit and present.
     pub draw: FrameTimes,
+    /// Each `state()` / `frameState()` call: build, serialise, parse.
+    pub state: FrameTimes,
+    /// The page's whole frame callback, as the page reports it (`recordPageFrame`).
+    pub page: FrameTimes,
     /// Frames that drew nothing (surface timeout/outdated, or no GPU during a recovery).
     pub skipped_frames: u64,
 }
@@ -87,6 +92,7 @@ impl FrameStatsSet {
     /// The report, with the GPU re-creations counted elsewhere.
     pub fn report(&self, recoveries: u32) -> FrameStatsReport {
         let (total, update, draw) = (self.total.stats(), self.update.stats(), self.draw.stats());
+        let (state, page) = (self.state.stats(), self.page.stats());
         FrameStatsReport {
             frames: total.frames,
             median_ms: total.median_ms,
@@ -96,6 +102,12 @@ impl FrameStatsSet {
             update_p99_ms: update.p99_ms,
             draw_median_ms: draw.median_ms,
             draw_p99_ms: draw.p99_ms,
+            state_median_ms: state.median_ms,
+            state_p99_ms: state.p99_ms,
+            page_frames: page.frames,
+            page_median_ms: page.median_ms,
+            page_p99_ms: page.p99_ms,
+            page_max_ms: page.max_ms,
             skipped_frames: self.skipped_frames,
             recoveries,
         }
@@ -106,5 +118,7 @@ impl FrameStatsSet {
         self.total = FrameTimes::default();
         self.update = FrameTimes::default();
         self.draw = FrameTimes::default();
+        self.state = FrameTimes::default();
+        self.page = FrameTimes::default();
     }
 }
