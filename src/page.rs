@@ -56,6 +56,9 @@ pub struct PageState {
     #[cfg_attr(all(test, not(target_arch = "wasm32")), ts(flatten))]
     pub ui: UiState,
     pub backend: Backend,
+    /// The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
+    /// drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
+    pub view_lost: bool,
     pub overlay: Overlay,
     /// Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
     pub time_scale: f64,

@@ -52,6 +52,8 @@ pub enum Quantity {
     TableClearance,
     /// The slow-motion time scale of the page.
     TimeScale,
+    /// A camera move or the canvas size given to the 3D view (pixels, a zoom factor).
+    ViewInput,
 }
 
 impl Quantity {
@@ -86,6 +88,10 @@ impl Quantity {
             (Self::TableClearance, Lang::De) => "der Tischabstand (mm)".into(),
             (Self::TimeScale, Lang::En) => "the slow-motion factor".into(),
             (Self::TimeScale, Lang::De) => "der Zeitlupenfaktor".into(),
+            (Self::ViewInput, Lang::En) => "the 3D view's input (pixels or zoom factor)".into(),
+            (Self::ViewInput, Lang::De) => {
+                "die Eingabe der 3D-Ansicht (Pixel oder Zoomfaktor)".into()
+            }
         }
     }
 }

@@ -31,6 +31,7 @@ fn quantities() -> Vec<Quantity> {
         Quantity::SpeedLevel,
         Quantity::TableClearance,
         Quantity::TimeScale,
+        Quantity::ViewInput,
     ];
     // A new quantity must be added above: this match has no wildcard.
     for q in all {
@@ -46,7 +47,8 @@ fn quantities() -> Vec<Quantity> {
             | Quantity::PositionNumber
             | Quantity::SpeedLevel
             | Quantity::TableClearance
-            | Quantity::TimeScale => {}
+            | Quantity::TimeScale
+            | Quantity::ViewInput => {}
         }
     }
     all.to_vec()

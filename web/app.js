@@ -487,6 +487,50 @@ function projectionLine(projection) {
  */
 const MOTION_TEXT = { idle: 'at_rest', moving: 'moving', holding: 'holding', braking: 'braking' };
 
+/** @type {WeakMap<object, number>} */
+const IDENTITIES = new WeakMap();
+let nextIdentity = 0;
+
+/**
+ * A number that names `value` (an object) for as long as it lives: the same list handed again is
+ * the same number, a new list a new one. Signatures of the large parts use it instead of their
+ * JSON, so a frame does not walk 629 positions or a long program.
+ * @param {object} value
+ */
+function identity(value) {
+  let id = IDENTITIES.get(value);
+  if (id === undefined) {
+    id = ++nextIdentity;
+    IDENTITIES.set(value, id);
+  }
+  return id;
+}
+
+/**
+ * The page's per-frame read: `frameState()` with the positions and program lines it left out
+ * (unchanged) put back from the last ones, as the same arrays.
+ */
+class FrameReader {
+  /** @param {TeachboxHandle} handle */
+  constructor(handle) {
+    this.handle = handle;
+    /** @type {PageState['positions']} */
+    this.positions = [];
+    /** @type {PageState['program']['lines']} */
+    this.lines = [];
+  }
+
+  /** @returns {PageState} */
+  read() {
+    const frame = this.handle.frameState();
+    if (frame.positions_changed) this.positions = frame.positions;
+    else frame.positions = this.positions;
+    if (frame.program_changed) this.lines = frame.program.lines;
+    else frame.program.lines = this.lines;
+    return frame;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Readouts: each section redraws only when its signature changed.
 
@@ -866,7 +910,8 @@ class Readouts {
 
   /** @param {PageState} state */
   positions(state) {
-    const signature = JSON.stringify(state.positions);
+    // By identity: frameState() hands the same list while it is unchanged (no per-frame walk).
+    const signature = String(identity(state.positions));
     const homeName = this.config.home_name;
     // Storing needs the arm at rest (during a move it would be an intermediate pose); while a
     // program runs the core refuses position changes and moves.
@@ -1396,7 +1441,10 @@ class ProgramEditor {
   /** @param {PageState} state */
   update(state) {
     const program = state.program;
-    const texts = JSON.stringify(program.lines.map((line) => line.text));
+    // The same list as last frame (frameState() keeps it when unchanged): nothing to compare.
+    const sameLines = program.lines === this.coreLines;
+    this.coreLines = program.lines;
+    const texts = sameLines ? this.coreTexts : JSON.stringify(program.lines.map((line) => line.text));
     if (texts !== this.coreTexts) {
       // The core's program changed by itself (undo, redo, a file, the first frame): take it.
       this.coreTexts = texts;
@@ -2332,14 +2380,28 @@ function wireResize(handle, canvas) {
 
 // ---------------------------------------------------------------------------------------------
 
+/**
+ * Whether a start-up error is a bundle that could not be fetched or compiled (network, server,
+ * cache) rather than a missing GPU.
+ * @param {string} text
+ */
+function isLoadFailure(text) {
+  return /Failed to fetch|NetworkError|Importing a module script failed|dynamically imported module|WebAssembly|wasm|Load failed|HTTP \d{3}/i.test(text)
+    && !/adapter|no GPU|requestAdapter|WebGPU is not|webgl2? context/i.test(text);
+}
+
 /** @param {unknown} error */
 function showFatal(error) {
+  const detail = errorText(error);
+  const load = isLoadFailure(detail);
   $('#gpu-error').hidden = false;
-  $('#gpu-error-detail').textContent = errorText(error);
+  $('#gpu-error-title').textContent = t(lang, load ? 'load_failed_title' : 'no_gpu_title');
+  $('#gpu-error-text').textContent = t(lang, load ? 'load_failed_text' : 'no_gpu_text');
+  $('#gpu-error-detail').textContent = detail;
   $('#backend-badge').textContent = '—';
   const status = $('#status');
   status.classList.add('error');
-  $('#status-text').textContent = t(lang, 'no_gpu_title');
+  $('#status-text').textContent = t(lang, load ? 'load_failed_title' : 'no_gpu_title');
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2666,8 +2728,11 @@ async function main() {
 
   let firstFrame = true;
   let panicShown = false;
+  const reader = new FrameReader(handle);
+  const viewLost = $('#view-lost');
   /** @param {DOMHighResTimeStamp} time */
   const loop = (time) => {
+    const started = performance.now();
     handle.frame(time);
     if (firstFrame) {
       firstFrame = false;
@@ -2682,7 +2747,12 @@ async function main() {
       }
       return;
     }
-    readouts.update(handle.state());
+    const state = reader.read();
+    readouts.update(state);
+    // While the GPU is being re-created nothing is drawn: say so (the arm goes on).
+    if (viewLost.hidden === state.view_lost) viewLost.hidden = !state.view_lost;
+    // Everything the page did this frame, counted in frameStats().page_*.
+    handle.recordPageFrame(performance.now() - started);
     requestAnimationFrame(loop);
   };
   requestAnimationFrame(loop);

@@ -98,6 +98,10 @@ const TEXT = {
     no_gpu_title: 'Keine 3D-Grafik verfügbar',
     no_gpu_text:
       'Dieser Browser bietet weder WebGPU noch WebGL2 (oder beide ließen sich nicht starten). Bitte einen aktuellen Chromium/Chrome/Edge/Firefox verwenden und die Hardwarebeschleunigung einschalten.',
+    load_failed_title: 'Das Programm der Seite konnte nicht geladen werden',
+    load_failed_text:
+      'Die Programmdatei (WebAssembly) kam nicht an. Bitte die Netzwerkverbindung prüfen und die Seite neu laden; hilft das nicht, den Browser-Cache leeren oder die Seite vom Server neu ausliefern lassen (der Ordner pkg/ muss mit index.html zusammen bereitstehen).',
+    view_lost: '3D-Ansicht verloren – wird neu aufgebaut … (der Roboter bewegt sich weiter)',
     backend: 'Grafik',
     origin_jog: 'Schritt',
     origin_hold: 'Dauerfahrt',
@@ -403,6 +407,10 @@ const TEXT = {
     no_gpu_title: 'No 3D graphics available',
     no_gpu_text:
       'This browser offers neither WebGPU nor WebGL2 (or neither could be started). Please use a current Chromium/Chrome/Edge/Firefox with hardware acceleration enabled.',
+    load_failed_title: 'The page\'s program could not be loaded',
+    load_failed_text:
+      'The program file (WebAssembly) did not arrive. Please check the network connection and reload the page; if that does not help, clear the browser cache or have the server deliver the site again (the pkg/ folder must be served together with index.html).',
+    view_lost: '3D view lost – re-creating it … (the robot keeps moving)',
     backend: 'Graphics',
     origin_jog: 'Jog',
     origin_hold: 'Hold-to-jog',

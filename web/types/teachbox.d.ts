@@ -1,7 +1,12 @@
 // Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by
 // `cargo test -p rm501-teachbox --lib typescript` with RM501_BLESS_TYPES=1. Do not edit.
 
-export type PageState = { backend: Backend, overlay: Overlay, 
+export type PageState = { backend: Backend, 
+/**
+ * The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
+ * drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
+ */
+view_lost: boolean, overlay: Overlay, 
 /**
  * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
  */
@@ -77,7 +82,12 @@ positions_changed: boolean,
 /**
  * `program.lines` is the present program (else empty: unchanged).
  */
-program_changed: boolean, backend: Backend, overlay: Overlay, 
+program_changed: boolean, backend: Backend, 
+/**
+ * The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
+ * drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
+ */
+view_lost: boolean, overlay: Overlay, 
 /**
  * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
  */

@@ -326,6 +326,11 @@ impl SceneInstances {
             .sum()
     }
 
+    /// No instance in any list.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// Number of instances in one layer.
     #[cfg(test)]
     pub fn layer_len(&self, layer: Layer) -> usize {

@@ -48,9 +48,14 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 /// Largest time step one `frame()` advances the teachbox by, seconds: slow frames (a busy page, a
-/// software GPU at 4 frames/s) still move the arm in real time; a tab that was hidden for longer
-/// resumes without a leap (the core steps a move analytically and a hold in control periods).
+/// software GPU at 4 frames/s) still move the arm in real time (the core steps a move
+/// analytically and a hold in control periods, so a long step is many small ones).
 pub const MAX_FRAME_DT_SECS: f64 = 0.25;
+
+/// A gap between two frames longer than this, seconds, is a pause, not a slow frame: the tab was
+/// hidden (browsers stop `requestAnimationFrame`) or the machine slept. The arm then resumes
+/// where the core has it, with no catch-up burst: the gap advances nothing.
+pub const RESUME_GAP_SECS: f64 = 1.0;
 
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
@@ -130,11 +135,17 @@ impl Clock {
     }
 
     /// The time step to `time_ms` (a `requestAnimationFrame` timestamp), clamped to
-    /// [`MAX_FRAME_DT_SECS`]; 0 on the first call.
+    /// [`MAX_FRAME_DT_SECS`]; 0 on the first call and after a pause (a gap over
+    /// [`RESUME_GAP_SECS`]: a hidden tab shown again).
     fn advance(&mut self, time_ms: f64) -> f64 {
         let dt_secs = match self.last_time_ms {
             Some(last) if time_ms.is_finite() => {
-                ((time_ms - last) / 1000.0).clamp(0.0, MAX_FRAME_DT_SECS)
+                let gap_secs = (time_ms - last) / 1000.0;
+                if gap_secs > RESUME_GAP_SECS {
+                    0.0
+                } else {
+                    gap_secs.clamp(0.0, MAX_FRAME_DT_SECS)
+                }
             }
             _ => 0.0,
         };
@@ -263,6 +274,7 @@ impl Inner {
             ui,
             time_scale: self.time_scale,
             backend,
+            view_lost: self.gpu.is_lost(),
             overlay,
         }
     }
@@ -369,9 +381,12 @@ impl TeachboxHandle {
             .await
     }
 
-    /// Advances the teachbox by the time since the last call (clamped to 0.1 s, 0 on the first
-    /// call) and draws one frame. `time_ms` is the `requestAnimationFrame` timestamp.
-    pub fn frame(&self, time_ms: f64) -> JsValue {
+    /// Advances the teachbox by the time since the last call (at most 0.25 s; nothing on the
+    /// first call and after a pause of over 1 s, e.g. a hidden tab) and draws one frame.
+    /// `time_ms` is the `requestAnimationFrame` timestamp.
+    pub fn frame(&self, time_ms: JsValue) -> JsValue {
+        // Not a number: a frame that advances nothing (the clock ignores a non-finite time).
+        let time_ms = time_ms.as_f64().unwrap_or(f64::NAN);
         let mut start_recovery = false;
         let result = with_inner(&self.inner, |inner| {
             start_recovery = inner.frame(time_ms);
@@ -385,9 +400,12 @@ impl TeachboxHandle {
 
     /// Sets the drawing-buffer size in physical pixels (CSS size × devicePixelRatio), clamped to
     /// 1…the device's largest texture.
-    pub fn resize(&self, width_px: f64, height_px: f64) -> JsValue {
+    pub fn resize(&self, width_px: JsValue, height_px: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
-            inner.gpu.resize(width_px, height_px);
+            match view_numbers(inner, [&width_px, &height_px]) {
+                Ok([width_px, height_px]) => inner.gpu.resize(width_px, height_px),
+                Err(refused) => return refused,
+            }
             JsValue::NULL
         })
     }
@@ -864,8 +882,12 @@ impl TeachboxHandle {
 
     /// Orbit the camera by a drag of (dx, dy) physical pixels (right turns the scene right,
     /// down looks from higher up).
-    pub fn orbit(&self, dx_px: f64, dy_px: f64) -> JsValue {
+    pub fn orbit(&self, dx_px: JsValue, dy_px: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
+            let [dx_px, dy_px] = match view_numbers(inner, [&dx_px, &dy_px]) {
+                Ok(numbers) => numbers,
+                Err(refused) => return refused,
+            };
             let size_px = inner.gpu.size_px();
             inner.camera.orbit(dx_px, dy_px, size_px);
             JsValue::NULL
@@ -873,8 +895,12 @@ impl TeachboxHandle {
     }
 
     /// Zoom: factor > 1 brings the camera closer.
-    pub fn zoom(&self, factor: f64) -> JsValue {
+    pub fn zoom(&self, factor: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
+            let [factor] = match view_numbers(inner, [&factor]) {
+                Ok(numbers) => numbers,
+                Err(refused) => return refused,
+            };
             // Toward the TCP (it comes to the middle): the construction at the TCP grows.
             let tcp_mm = inner.snapshot().base_from_tool.translation;
             inner.camera.zoom_toward(factor, tcp_mm);
@@ -883,8 +909,12 @@ impl TeachboxHandle {
     }
 
     /// Pan by a drag of (dx, dy) physical pixels: the scene follows the pointer.
-    pub fn pan(&self, dx_px: f64, dy_px: f64) -> JsValue {
+    pub fn pan(&self, dx_px: JsValue, dy_px: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| {
+            let [dx_px, dy_px] = match view_numbers(inner, [&dx_px, &dy_px]) {
+                Ok(numbers) => numbers,
+                Err(refused) => return refused,
+            };
             let size_px = inner.gpu.size_px();
             inner.camera.pan(dx_px, dy_px, size_px);
             JsValue::NULL
@@ -1095,6 +1125,22 @@ fn unknown_key(inner: &mut Inner, name: &JsValue) -> JsValue {
         what: Choice::JogKey,
         given: describe(name),
     })
+}
+
+/// The numbers of a camera move or canvas size: JS numbers only (no coercion: a BigInt or an
+/// object whose `valueOf` throws would throw out of wasm-bindgen's glue); else the refusal.
+fn view_numbers<const N: usize>(
+    inner: &mut Inner,
+    values: [&JsValue; N],
+) -> Result<[f64; N], JsValue> {
+    let mut numbers = [0.0; N];
+    for (slot, value) in numbers.iter_mut().zip(values) {
+        match value.as_f64() {
+            Some(number) => *slot = number,
+            None => return Err(not_a_number(inner, Quantity::ViewInput, value)),
+        }
+    }
+    Ok(numbers)
 }
 
 /// A setting given something other than a number.

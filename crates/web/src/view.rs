@@ -187,6 +187,11 @@ impl GpuView {
         self.view.as_ref()
     }
 
+    /// The device or context is lost and the view not yet re-created.
+    pub fn is_lost(&self) -> bool {
+        self.view.is_none()
+    }
+
     /// Draws `scene` if a view exists; otherwise says whether a recovery is due at `now_ms`.
     pub fn frame(&mut self, scene: &SceneInput, camera: &OrbitCamera, now_ms: f64) -> FrameOutcome {
         let context_lost = self

@@ -1,0 +1,140 @@
+// Faults of the platform against the served page (issue 10 §5): the GPU device (WebGPU) or the
+// WebGL2 context lost many times in a row — each time the page says so while it is gone, the
+// arm goes on moving, and the view comes back; a frozen (hidden) tab resumes the motion where the
+// core has it, without a jump; a wasm bundle that cannot be fetched shows what to try.
+//
+// Environment: RM501_URL (the site); RM501_LOSSES (losses per backend, default 10; with
+// RM501_E2E_QUICK=1, as CI runs it, 10 on WebGPU and 3 on WebGL2).
+// Prints `test result: ok. N passed; M failed` (libtest style) for `cargo xtask test --e2e`.
+
+import { check, launchChromium, runTests, site } from './smoke.mjs';
+import { assertNoProblems, openPage, state, waitIdle } from './lib/harness.mjs';
+
+const { url } = site();
+const QUICK = process.env.RM501_E2E_QUICK === '1';
+const LOSSES = Number(process.env.RM501_LOSSES ?? 10);
+
+/** Loses the GPU `times` times in a row; returns the recovery times, ms. */
+async function loseRepeatedly(page, times) {
+  const recoveries = [];
+  for (let i = 0; i < times; i++) {
+    const before = (await page.evaluate(() => window.teachbox.frameStats())).recoveries;
+    const lost = await page.evaluate(() => window.teachbox.loseDeviceForTest());
+    check(lost === null, `loss ${i + 1}: loseDeviceForTest said ${lost}`);
+    const started = Date.now();
+    // While it is gone: the state says so and the page shows it.
+    await page.waitForFunction(() => window.teachbox.state().view_lost, null, { timeout: 20_000, polling: 10 });
+    const shown = await page.evaluate(() => {
+      const note = document.querySelector('#view-lost');
+      return note instanceof HTMLElement && !note.hidden ? note.textContent ?? '' : '';
+    });
+    check(shown.trim().length > 0, `loss ${i + 1}: the page says nothing while the view is gone`);
+    await page.waitForFunction(
+      (n) => window.teachbox.frameStats().recoveries > n && !window.teachbox.state().view_lost,
+      before,
+      { timeout: 60_000, polling: 20 },
+    );
+    recoveries.push(Date.now() - started);
+    const hidden = await page.evaluate(() => document.querySelector('#view-lost')?.hasAttribute('hidden') ?? true);
+    check(hidden, `loss ${i + 1}: the note stays after the recovery`);
+  }
+  return recoveries;
+}
+
+/** Filters the console lines a loss is expected to log (wgpu's own report of the loss). */
+function expectedLossNoise(page) {
+  page.problems = page.problems.filter((p) => !/device.*lost|context.*lost|CONTEXT_LOST|lost the context|destroyed/i.test(p));
+}
+
+async function main() {
+  const browser = await launchChromium();
+  const tests = [];
+  for (const backend of ['webgpu', 'webgl2']) {
+    const times = QUICK && backend === 'webgl2' ? Math.min(LOSSES, 3) : LOSSES;
+    tests.push([`gpu_lost_${times}_times_on_${backend}_recovers_every_time`, async () => {
+      const page = await openPage(browser, `${url}?lang=en&backend=${backend}`);
+      try {
+        // A long move runs through the losses: the core does not stop for the GPU.
+        await page.evaluate(() => {
+          window.teachbox.setOverride(20);
+          window.teachbox.moveToJoints([40, 60, -60, -60, 90]);
+        });
+        const start = (await state(page)).joints_deg;
+        const times_ms = await loseRepeatedly(page, times);
+        const moved = (await state(page)).joints_deg;
+        check(moved.some((q, i) => Math.abs(q - start[i]) > 1e-3), 'the arm stood still while the view was lost');
+        await waitIdle(page, 120_000);
+        const end = (await state(page)).joints_deg;
+        check(Math.abs(end[0] - 40) < 1e-6 && Math.abs(end[4] - 90) < 1e-6, `the move did not end at its target: ${end}`);
+        const sorted = [...times_ms].sort((a, b) => a - b);
+        console.log(`  ${backend}: ${times} losses, recovered every time; time to recover median ${sorted[Math.floor(sorted.length / 2)]} ms, max ${sorted.at(-1)} ms`);
+        expectedLossNoise(page);
+        assertNoProblems(page);
+      } finally {
+        await page.close();
+      }
+    }]);
+  }
+
+  tests.push(['a_frozen_tab_resumes_where_the_core_is', async () => {
+    const page = await openPage(browser, `${url}?lang=en`);
+    try {
+      await page.evaluate(() => {
+        window.teachbox.setOverride(10);
+        window.teachbox.moveToJoints([60, 60, -60, -60, 0]);
+      });
+      await page.waitForTimeout(500);
+      const cdp = await page.context().newCDPSession(page);
+      const before = (await state(page)).plan.elapsed_secs;
+      await cdp.send('Page.setWebLifecycleState', { state: 'frozen' });
+      await new Promise((resolve) => setTimeout(resolve, 3000));
+      await cdp.send('Page.setWebLifecycleState', { state: 'active' });
+      // The first frames after the pause: the move goes on from where it was, no 3 s leap.
+      await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+      const after = (await state(page)).plan.elapsed_secs;
+      check(after - before < 1.0, `the move leapt ${((after - before)).toFixed(2)} s after a 3 s freeze`);
+      check(after >= before, 'the move went back in time');
+      console.log(`  frozen 3 s: the move's clock went on by ${(after - before).toFixed(3)} s`);
+      await page.evaluate(() => window.teachbox.stop());
+      assertNoProblems(page);
+    } finally {
+      await page.close();
+    }
+  }]);
+
+  tests.push(['a_wasm_bundle_that_cannot_be_fetched_says_what_to_try', async () => {
+    const page = await browser.newPage();
+    const errors = [];
+    page.on('pageerror', (error) => errors.push(error.message));
+    await page.route('**/*.wasm', (route) => route.abort('internetdisconnected'));
+    await page.goto(`${url}?lang=en`, { waitUntil: 'load' });
+    await page.waitForFunction(() => {
+      const box = document.querySelector('#gpu-error');
+      return box instanceof HTMLElement && !box.hidden;
+    }, null, { timeout: 60_000 });
+    const text = await page.evaluate(() => document.querySelector('#gpu-error')?.textContent ?? '');
+    check(/could not be loaded/i.test(text), `the message does not say the program could not be loaded: ${text.slice(0, 300)}`);
+    check(/reload/i.test(text) && /network|connection/i.test(text), `the message does not say what to try: ${text.slice(0, 300)}`);
+    check(!/No 3D graphics/i.test(text), `a fetch failure is reported as a missing GPU: ${text.slice(0, 200)}`);
+    check(errors.length === 0, `page errors: ${errors.join('; ')}`);
+    const de = await browser.newPage();
+    await de.route('**/*.wasm', (route) => route.abort('internetdisconnected'));
+    await de.goto(`${url}?lang=de`, { waitUntil: 'load' });
+    await de.waitForFunction(() => !document.querySelector('#gpu-error')?.hasAttribute('hidden'), null, { timeout: 60_000 });
+    const german = await de.evaluate(() => document.querySelector('#gpu-error')?.textContent ?? '');
+    check(/nicht geladen/i.test(german) && /neu laden/i.test(german), `German: ${german.slice(0, 300)}`);
+    await de.close();
+    await page.close();
+  }]);
+
+  try {
+    await runTests(tests, { timeoutMs: 600_000 });
+  } finally {
+    await browser.close();
+  }
+}
+
+main().catch((error) => {
+  console.error(error);
+  process.exitCode = 1;
+});
