@@ -171,7 +171,7 @@ pub const MAX_HOLD_PATH_POINTS: usize = 256;
 pub const HOLD_TRACE_EVERY: usize = 2;
 /// Most simulated time one [`Teachbox::step`] catches up on for a hold (a stalled tab must not
 /// leap): beyond it the hold falls behind the clock.
-pub const MAX_HOLD_CATCHUP_SECS: f64 = 1.0;
+pub const MAX_HOLD_CATCHUP_SECS: f64 = 2.0;
 /// Time for the gripper's full stroke (open ↔ closed), s.
 pub const GRIPPER_SECS: f64 = 0.3;
 /// Longest tool length accepted, mm.

@@ -2729,6 +2729,12 @@ async function main() {
   let firstFrame = true;
   let panicShown = false;
   const reader = new FrameReader(handle);
+  // A hidden or frozen tab gets no frames: on its return the arm goes on from where the core has
+  // it, not with a burst that catches up on the time away.
+  document.addEventListener('visibilitychange', () => {
+    if (document.hidden) handle.pauseClock();
+  });
+  document.addEventListener('freeze', () => handle.pauseClock());
   const viewLost = $('#view-lost');
   /** @param {DOMHighResTimeStamp} time */
   const loop = (time) => {

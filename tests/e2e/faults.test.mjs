@@ -19,24 +19,33 @@ async function loseRepeatedly(page, times) {
   const recoveries = [];
   for (let i = 0; i < times; i++) {
     const before = (await page.evaluate(() => window.teachbox.frameStats())).recoveries;
-    const lost = await page.evaluate(() => window.teachbox.loseDeviceForTest());
+    // The note on the view is watched from before the loss: a WebGL2 context comes back within a
+    // frame or two, so the note may show for a single frame.
+    const lost = await page.evaluate(() => {
+      const note = document.querySelector('#view-lost');
+      window.rm501NoteShown = '';
+      window.rm501NoteWatch?.disconnect();
+      window.rm501NoteWatch = new MutationObserver(() => {
+        if (note instanceof HTMLElement && !note.hidden) window.rm501NoteShown = note.textContent ?? '';
+      });
+      if (note) window.rm501NoteWatch.observe(note, { attributes: true, attributeFilter: ['hidden'] });
+      return window.teachbox.loseDeviceForTest();
+    });
     check(lost === null, `loss ${i + 1}: loseDeviceForTest said ${lost}`);
     const started = Date.now();
-    // While it is gone: the state says so and the page shows it.
-    await page.waitForFunction(() => window.teachbox.state().view_lost, null, { timeout: 20_000, polling: 10 });
-    const shown = await page.evaluate(() => {
-      const note = document.querySelector('#view-lost');
-      return note instanceof HTMLElement && !note.hidden ? note.textContent ?? '' : '';
-    });
-    check(shown.trim().length > 0, `loss ${i + 1}: the page says nothing while the view is gone`);
+    // (Polling on animation frames: headless Chromium runs the page's frame loop only while
+    // something asks for frames, as a display would.)
     await page.waitForFunction(
-      (n) => window.teachbox.frameStats().recoveries > n && !window.teachbox.state().view_lost,
+      (n) => window.teachbox.frameStats().recoveries > n && !window.teachbox.state().view_lost
+        && (document.querySelector('#view-lost')?.hasAttribute('hidden') ?? true),
       before,
-      { timeout: 60_000, polling: 20 },
-    );
+      { timeout: 60_000, polling: 'raf' },
+    ).catch(() => {
+      throw new Error(`loss ${i + 1}: not recovered (or the note stayed) within 60 s`);
+    });
+    const shown = await page.evaluate(() => window.rm501NoteShown);
+    check(String(shown).trim().length > 0, `loss ${i + 1}: the page said nothing while the view was gone`);
     recoveries.push(Date.now() - started);
-    const hidden = await page.evaluate(() => document.querySelector('#view-lost')?.hasAttribute('hidden') ?? true);
-    check(hidden, `loss ${i + 1}: the note stays after the recovery`);
   }
   return recoveries;
 }

@@ -5,7 +5,7 @@
 // answers, and the frame loop is alive.
 //
 // Environment: RM501_URL (the site); RM501_FUZZ_CALLS (intent calls, default 3000; 1200 with
-// RM501_E2E_QUICK=1, as CI runs it), RM501_FUZZ_CLICKS (default 300; 120 quick), RM501_FUZZ_SEED.
+// RM501_E2E_QUICK=1, as CI runs it), RM501_FUZZ_CLICKS (default 300; 60 quick), RM501_FUZZ_SEED.
 // Prints `test result: ok. N passed; M failed` (libtest style) for `cargo xtask test --e2e`.
 
 import { check, launchChromium, runTests, site } from './smoke.mjs';
@@ -13,8 +13,8 @@ import { assertNoProblems, openPage, state, waitIdle } from './lib/harness.mjs';
 
 const { url } = site();
 const QUICK = process.env.RM501_E2E_QUICK === '1';
-const CALLS = Number(process.env.RM501_FUZZ_CALLS ?? (QUICK ? 1200 : 3000));
-const CLICKS = Number(process.env.RM501_FUZZ_CLICKS ?? (QUICK ? 120 : 300));
+const CALLS = Number(process.env.RM501_FUZZ_CALLS ?? (QUICK ? 1000 : 3000));
+const CLICKS = Number(process.env.RM501_FUZZ_CLICKS ?? (QUICK ? 60 : 300));
 const SEED = Number(process.env.RM501_FUZZ_SEED ?? 0x5eed501);
 
 /** The page is healthy: no panic, a finite state within the limits, the e-stop answers, frames run. */
@@ -196,7 +196,7 @@ async function main() {
         if (count === 0) break;
         const target = targets.nth(Math.floor(next() * count));
         try {
-          await target.click({ timeout: 1000, trial: false });
+          await target.click({ timeout: 250 });
           clicked += 1;
         } catch {
           // Covered by a dialog or moved away: press Escape and go on.

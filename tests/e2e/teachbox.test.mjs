@@ -24,6 +24,8 @@ const HOME_DEG = [0, 60, -60, -60, 0];
 // load, the core's numbers, a refusal); `cargo xtask test` without it runs them all on both paths.
 const QUICK = Boolean(process.env.RM501_E2E_QUICK);
 const QUICK_WEBGL2 = ['_page_loads_without_errors', '_xyz_jogs_match_the_core', '_refused_jog_names_the_joint_and_the_robot_stays'];
+// … and WebGPU leaves out the screenshot-only tests (the full run takes them for people to look at).
+const QUICK_SKIP = ['_xyz_screenshots_mid_move_and_after', '_tablet_layout'];
 // Measured numbers are printed as they come (before the closing `test result:` line).
 const measurements = { push: (line) => console.log(`measure: ${line}`) };
 
@@ -466,7 +468,7 @@ async function main() {
   });
   const tests = [
     ...BACKENDS.flatMap((backend) => backendTests(browser, backend).filter(([name]) => !QUICK
-      || backend.name !== 'webgl2' || QUICK_WEBGL2.some((part) => name.endsWith(part)))),
+      || (backend.name === 'webgl2' ? QUICK_WEBGL2.some((part) => name.endsWith(part)) : !QUICK_SKIP.some((part) => name.endsWith(part))))),
     ['loader_falls_back_to_webgl2_without_webgpu', async () => {
       const page = await openPage(noWebgpu, url, { viewport: LAPTOP });
       const s = await state(page);

@@ -16,6 +16,9 @@ import { assertClose, assertNoProblems, state, waitIdle } from './lib/harness.mj
 
 const { url, outDir } = site();
 const shotsDir = process.env.RM501_SHOTS ?? null;
+// RM501_E2E_QUICK=1 (what .ci/run sets) leaves out the layout screenshots and the WebGL2 repeat
+// (teachbox.test.mjs runs the WebGL2 path's core checks); `cargo xtask test` runs everything.
+const QUICK_SKIP = process.env.RM501_E2E_QUICK ? ['layouts_keep_the_view_and_the_pad_together', 'webgl2_reads_the_comma_and_runs_the_worked_example'] : [];
 const HOME_DEG = [0, 60, -60, -60, 0];
 const WORKED_DEG = [0, 60, -60, -60, 15];
 /** README: `rm501 jog --from=0,60,-60,-60,15 --axis=y --delta-mm=20`. */
@@ -521,7 +524,8 @@ async function main() {
   console.log(`screenshots go to ${outDir}`);
   try {
     const only = process.env.RM501_ONLY;
-    await runTests(teachingTests(browser).filter(([name], i) => !only || i === 0 || name.includes(only)), { timeoutMs: 180_000 });
+    const chosen = teachingTests(browser).filter(([name]) => !QUICK_SKIP.includes(name));
+    await runTests(chosen.filter(([name], i) => !only || i === 0 || name.includes(only)), { timeoutMs: 180_000 });
   } finally {
     await browser.close();
   }

@@ -117,6 +117,8 @@ export interface TeachboxHandle {
    * they changed since the last call (`positions_changed`, `program_changed`; else empty).
    */
   frameState(): FrameState;
+  /** The page is hidden or frozen: the next `frame()` advances nothing (no catch-up burst). */
+  pauseClock(): Refusal;
   /** The page's whole frame callback took `ms` milliseconds (counted as `frameStats().page_*`). */
   recordPageFrame(ms: number): Refusal;
   /** CPU time per frame over the last 600 frames: `frame()`, the state reads, the page's callback. */

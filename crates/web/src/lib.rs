@@ -47,15 +47,13 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-/// Largest time step one `frame()` advances the teachbox by, seconds: slow frames (a busy page, a
-/// software GPU at 4 frames/s) still move the arm in real time (the core steps a move
-/// analytically and a hold in control periods, so a long step is many small ones).
-pub const MAX_FRAME_DT_SECS: f64 = 0.25;
-
 /// A gap between two frames longer than this, seconds, is a pause, not a slow frame: the tab was
-/// hidden (browsers stop `requestAnimationFrame`) or the machine slept. The arm then resumes
-/// where the core has it, with no catch-up burst: the gap advances nothing.
-pub const RESUME_GAP_SECS: f64 = 1.0;
+/// hidden (browsers stop `requestAnimationFrame`; the page also calls `pauseClock()` then) or the
+/// machine slept. The arm then resumes where the core has it, with no catch-up burst: the gap
+/// advances nothing. Any shorter gap is advanced in full — slow frames (a busy page, a software
+/// GPU at 1 frame/s) still move the arm in real time: the core steps a move analytically and a
+/// hold in control periods, so one long step is many small ones.
+pub const RESUME_GAP_SECS: f64 = 2.0;
 
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
@@ -134,9 +132,8 @@ impl Clock {
             .map_or(0.0, web_sys::Performance::now)
     }
 
-    /// The time step to `time_ms` (a `requestAnimationFrame` timestamp), clamped to
-    /// [`MAX_FRAME_DT_SECS`]; 0 on the first call and after a pause (a gap over
-    /// [`RESUME_GAP_SECS`]: a hidden tab shown again).
+    /// The time step to `time_ms` (a `requestAnimationFrame` timestamp); 0 on the first call,
+    /// after [`Clock::pause`] and after a gap over [`RESUME_GAP_SECS`] (a hidden tab shown again).
     fn advance(&mut self, time_ms: f64) -> f64 {
         let dt_secs = match self.last_time_ms {
             Some(last) if time_ms.is_finite() => {
@@ -144,7 +141,7 @@ impl Clock {
                 if gap_secs > RESUME_GAP_SECS {
                     0.0
                 } else {
-                    gap_secs.clamp(0.0, MAX_FRAME_DT_SECS)
+                    gap_secs.max(0.0)
                 }
             }
             _ => 0.0,
@@ -153,6 +150,11 @@ impl Clock {
             self.last_time_ms = Some(time_ms);
         }
         dt_secs
+    }
+
+    /// The next frame advances nothing (the page is hidden or frozen).
+    fn pause(&mut self) {
+        self.last_time_ms = None;
     }
 }
 
@@ -381,8 +383,8 @@ impl TeachboxHandle {
             .await
     }
 
-    /// Advances the teachbox by the time since the last call (at most 0.25 s; nothing on the
-    /// first call and after a pause of over 1 s, e.g. a hidden tab) and draws one frame.
+    /// Advances the teachbox by the time since the last call (nothing on the first call, after
+    /// `pauseClock()` and after a gap of over 2 s, e.g. a hidden tab) and draws one frame.
     /// `time_ms` is the `requestAnimationFrame` timestamp.
     pub fn frame(&self, time_ms: JsValue) -> JsValue {
         // Not a number: a frame that advances nothing (the clock ignores a non-finite time).
@@ -948,6 +950,17 @@ impl TeachboxHandle {
         with_inner(&self.inner, |inner| match inner.frame_state() {
             Ok(state) => state,
             Err(error) => JsValue::from_str(&format!("cannot build the state object: {error}")),
+        })
+    }
+
+    /// The page is hidden or frozen: the next `frame()` advances nothing, so the arm resumes where
+    /// the core has it, without a catch-up burst (the page calls it on `visibilitychange` to
+    /// hidden and on `freeze`).
+    #[wasm_bindgen(js_name = pauseClock)]
+    pub fn pause_clock(&self) -> JsValue {
+        with_inner(&self.inner, |inner| {
+            inner.clock.pause();
+            JsValue::NULL
         })
     }
 
