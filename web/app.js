@@ -29,6 +29,7 @@
 
 import { applyLanguage, fill, isLang, LANGS, t } from './i18n.js';
 import { isPlotMode, JointPlot } from './plot.js';
+import { DocumentStore } from './storage.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
@@ -2405,91 +2406,7 @@ function showFatal(error) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The document survives a reload: the whole document (tool length, positions, program) is kept in
-// localStorage as `documentJson()` under DOCUMENT_KEY and restored with `loadDocument`. Positions
-// saved by the older page (POSITIONS_KEY: `[{name, joints_deg}]`, no numbers) are taken over once,
-// through `definePosition` (numbers assigned by the core), when DOCUMENT_KEY does not exist yet;
-// that key is left in place and not read again. Nothing saved is ever dropped: what the core
-// refuses is kept aside under a second key.
-
-const DOCUMENT_KEY = 'rm501.document.v1';
-/** A saved document the core refused to load (a newer format, …), kept, never overwritten unseen. */
-const DOCUMENT_UNRESTORED_KEY = `${DOCUMENT_KEY}.unrestored`;
-const POSITIONS_KEY = 'rm501.positions.v1';
-/** Saved positions the core refused to restore (out of range, bad name, …), kept, never dropped. */
-const UNRESTORED_KEY = `${POSITIONS_KEY}.unrestored`;
-
-/**
- * A free name for a saved "home" that differs from the built-in one: "home (saved)", "home (saved 2)", …
- * @param {TeachboxHandle} handle
- * @param {string} homeName
- */
-function migratedHomeName(handle, homeName) {
-  const taken = new Set(handle.state().positions.map((p) => p.name));
-  for (let n = 1; ; n += 1) {
-    const name = n === 1 ? `${homeName} (saved)` : `${homeName} (saved ${n})`;
-    if (!taken.has(name)) return name;
-  }
-}
-
-/** @param {readonly unknown[]} entries */
-function keepUnrestored(entries) {
-  if (entries.length === 0) return;
-  try {
-    const before = JSON.parse(localStorage.getItem(UNRESTORED_KEY) ?? '[]');
-    localStorage.setItem(UNRESTORED_KEY, JSON.stringify([...(Array.isArray(before) ? before : []), ...entries]));
-  } catch {
-    // nothing more to do: the warning below names them
-  }
-}
-
-/**
- * Restores the older page's saved positions (`[{name, joints_deg}]`); unreadable data is kept
- * aside under a second key, never dropped.
- * @param {TeachboxHandle} handle
- * @param {string} homeName the built-in home position (`config.home_name`)
- * @param {string} raw the saved text
- * @returns {{ restored: number, refused: number }}
- */
-function restorePositions(handle, homeName, raw) {
-  /** @type {unknown} */
-  let saved = null;
-  try {
-    saved = JSON.parse(raw);
-  } catch {
-    saved = null;
-  }
-  if (!Array.isArray(saved)) {
-    try { localStorage.setItem(`${POSITIONS_KEY}.unreadable`, raw); } catch { /* nothing more to do */ }
-    console.warn(`rm501: stored positions in localStorage["${POSITIONS_KEY}"] are not a JSON array; kept as "${POSITIONS_KEY}.unreadable"`);
-    return { restored: 0, refused: 1 };
-  }
-  /** @type {unknown[]} */
-  const unrestored = [];
-  let restored = 0;
-  for (const p of /** @type {unknown[]} */ (saved)) {
-    // Whatever was saved goes to the core as it is: the core checks the angles (five numbers).
-    const entry = typeof p === 'object' && p !== null ? /** @type {{ name?: unknown, joints_deg?: unknown }} */ (p) : null;
-    const name = typeof entry?.name === 'string' ? entry.name : null;
-    const joints = /** @type {readonly number[]} */ (entry?.joints_deg);
-    let refused = name !== null ? handle.definePosition(name, joints) : 'not a position';
-    // Before "home" was reserved it could be stored over. The built-in one restores as a no-op; a
-    // different saved "home" is kept under another name rather than lost.
-    if (refused !== null && name?.trim() === homeName) {
-      const renamed = migratedHomeName(handle, homeName);
-      refused = handle.definePosition(renamed, joints);
-      if (refused === null) console.info(`rm501: the saved position "${homeName}" differs from the built-in one; restored as "${renamed}"`);
-    }
-    if (refused !== null) {
-      unrestored.push(p);
-      console.warn(`rm501: saved position ${JSON.stringify(p)} not restored (kept in localStorage["${UNRESTORED_KEY}"]): ${refused}`);
-    } else if (name?.trim() !== homeName) {
-      restored += 1;
-    }
-  }
-  keepUnrestored(unrestored);
-  return { restored, refused: unrestored.length };
-}
+// Notes of the page (files; the document's storage is web/storage.js).
 
 /**
  * A page-side note (files, storage) in the teach-in card: `kind` "ok" fades, "error" stays until
@@ -2507,81 +2424,6 @@ function pageNote(text, kind) {
     note.dataset.timer = String(setTimeout(() => {
       if (note.textContent === text) note.hidden = true;
     }, 8000));
-  }
-}
-
-class DocumentStore {
-  /**
-   * @param {TeachboxHandle} handle
-   * @param {string} homeName
-   */
-  constructor(handle, homeName) {
-    this.handle = handle;
-    this.homeName = homeName;
-    /** @type {string | null} the document's signature when it was last saved */
-    this.saved = null;
-    /** Saving failed (full, blocked): said once, tried again on the next change. */
-    this.failing = false;
-    /** A saved document could not be loaded nor kept aside: never overwrite it. */
-    this.readOnly = false;
-  }
-
-  /** Restores the saved document, or takes over the older page's positions once. */
-  restore() {
-    let raw = null;
-    let old = null;
-    try {
-      raw = localStorage.getItem(DOCUMENT_KEY);
-      if (raw === null) old = localStorage.getItem(POSITIONS_KEY);
-    } catch (error) {
-      // Storage blocked (private mode, a policy): the page works, nothing survives a reload.
-      pageNote(tf('storage_failed', { error: errorText(error) }), 'warn');
-      return;
-    }
-    if (raw !== null) {
-      const refused = this.handle.loadDocument(raw);
-      if (refused !== null) {
-        try {
-          localStorage.setItem(DOCUMENT_UNRESTORED_KEY, raw);
-        } catch {
-          this.readOnly = true;
-        }
-        console.warn(`rm501: the saved document in localStorage["${DOCUMENT_KEY}"] was not loaded (kept as "${DOCUMENT_UNRESTORED_KEY}"): ${refused}`);
-        pageNote(tf('storage_restore_failed', { key: DOCUMENT_UNRESTORED_KEY, error: refused }), 'error');
-      }
-      this.handle.clearMessage();
-      return;
-    }
-    if (old === null) return;
-    const { restored, refused } = restorePositions(this.handle, this.homeName, old);
-    this.handle.clearMessage();
-    if (refused > 0) pageNote(tf('storage_migrated_some', { n: restored, m: refused, key: UNRESTORED_KEY }), 'warn');
-    else if (restored > 0) pageNote(tf('storage_migrated', { n: restored }), 'ok');
-  }
-
-  /**
-   * Saves the document when it changed (or always, `force`).
-   * @param {PageState} state
-   * @param {boolean} [force]
-   */
-  save(state, force = false) {
-    if (this.readOnly) return;
-    const signature = JSON.stringify([state.tool_mm, state.positions, state.program.lines]);
-    if (!force && signature === this.saved) return;
-    this.saved = signature;
-    try {
-      localStorage.setItem(DOCUMENT_KEY, this.handle.documentJson());
-      if (this.failing) {
-        this.failing = false;
-        $('#file-note').hidden = true;
-      }
-    } catch (error) {
-      if (!this.failing) {
-        this.failing = true;
-        console.warn(`rm501: could not save the document in localStorage: ${errorText(error)}`);
-        pageNote(tf('storage_failed', { error: errorText(error) }), 'error');
-      }
-    }
   }
 }
 
@@ -2693,7 +2535,9 @@ async function main() {
   $('#backend-badge').textContent = BACKEND_NAMES[backend] ?? String(backend);
   document.body.dataset.backend = backend;
 
-  const store = new DocumentStore(handle, config.home_name);
+  // The document survives a reload, a second tab, a full or blocked storage (web/storage.js); a
+  // merged program waits while the editor holds a draft the core has not taken.
+  const store = new DocumentStore(handle, config.home_name, { note: pageNote, download, draftPending: () => editor.dirty() });
   store.restore();
   // The readouts save on every change; a reload can come before the next frame, so save then too.
   window.addEventListener('pagehide', () => {
