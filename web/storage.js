@@ -435,15 +435,17 @@ function restorePositions(handle, homeName, saved) {
     let refused = name !== null ? handle.definePosition(name, joints) : 'not a position';
     // Before "home" was reserved it could be stored over. The built-in one restores as a no-op; a
     // different saved "home" is kept under another name rather than lost.
+    let renamedHome = false;
     if (refused !== null && name?.trim() === homeName) {
       const renamed = migratedHomeName(handle, homeName);
       refused = handle.definePosition(renamed, joints);
-      if (refused === null) console.info(`rm501: the saved position "${homeName}" differs from the built-in one; restored as "${renamed}"`);
+      renamedHome = refused === null;
+      if (renamedHome) console.info(`rm501: the saved position "${homeName}" differs from the built-in one; restored as "${renamed}"`);
     }
     if (refused !== null) {
       unrestored.push(p);
       console.warn(`rm501: saved position ${JSON.stringify(p)?.slice(0, 200)} not restored: ${refused}`);
-    } else if (name?.trim() !== homeName) {
+    } else if (name?.trim() !== homeName || renamedHome) {
       restored += 1;
     }
   }

@@ -580,6 +580,7 @@ async function main() {
         sessionStorage.setItem('e2e.done', '1');
         localStorage.setItem('rm501.positions.v1', JSON.stringify([
           { name: 'P1', joints_deg: [10, 50, -60, -60, 0] },
+          { name: 'home', joints_deg: [5, 50, -60, -60, 0] },
           { name: 'bad', joints_deg: [0, 0, 10, 0, 0] },
           { name: 'not five', joints_deg: [1, 2] },
         ]));
@@ -587,13 +588,15 @@ async function main() {
       });
       const page = await openTab(context);
       const said = await waitMessage(page, 'storage_migrated_some');
-      check(said.text.includes('rm501.positions.v1.unrestored.2'), `named: ${said.text}`);
+      check(said.text.includes('rm501.positions.v1.unrestored.2') && said.text.startsWith('2 Positionen übernommen, 2 abgelehnt'), `named: ${said.text}`);
       const kept = JSON.parse(await page.evaluate(() => localStorage.getItem('rm501.positions.v1.unrestored.2')));
       check(kept.map((p) => p.name).join() === 'bad,not five', `kept: ${JSON.stringify(kept)}`);
       check(await page.evaluate(() => localStorage.getItem('rm501.positions.v1.unrestored')) === '[{"name":"from an earlier page","joints_deg":[]}]', 'the earlier copy is untouched');
       await waitStored(page, 1);
       await reload(page);
-      check(JSON.stringify(await positionList(page)) === '[[1,"P1"]]', `after a reload: ${JSON.stringify(await positionList(page))}`);
+      const restored = await call(page, (h) => h.state().positions);
+      check(JSON.stringify(restored.map((p) => [p.number, p.name])) === '[[1,"P1"],[2,"home (saved)"]]', `after a reload: ${JSON.stringify(restored.map((p) => [p.number, p.name]))}`);
+      assertClose(restored[1].joints_deg, [5, 50, -60, -60, 0], 'a saved "home" that differs from the built-in one is kept under another name');
       assertNoProblems(page);
       await context.close();
     }],
