@@ -857,8 +857,12 @@ export class DocumentStore {
     if (mine === null) return; // the core writes its own format: never
     if (this.unkept !== null) {
       // Read-only: write nothing until the text that could not be restored is kept aside.
-      if (now !== this.unkept) this.unkept = null; // replaced meanwhile (another tab)
-      else {
+      if (now !== this.unkept) {
+        // Replaced meanwhile (by another tab that kept it): nothing left to protect here.
+        this.unkept = null;
+        this.mode = 'ok';
+        this.showMode(null);
+      } else {
         const key = this.keepUnrestored(now, '');
         if (key === null) return;
         this.say('storage_kept_now', { key }, 'ok');
