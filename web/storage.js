@@ -465,13 +465,34 @@ function idle(state) {
 }
 
 /**
- * What decides whether the document changed (cheaper than the positions' whole reports).
- * @param {PageState} state
+ * What decides whether the document changed: tool length, program lines, positions (not their
+ * poses). A frame that hands the same position and line lists as the last one (the page's frame
+ * reader keeps them while unchanged) is not walked.
  */
-function signatureOf(state) {
-  let s = `${state.tool_mm}|${state.program.lines.map((l) => l.text).join('\n')}|`;
-  for (const p of state.positions) s += `${p.number}:${p.name ?? ''}:${p.joints_deg.join(',')};`;
-  return s;
+class Signature {
+  constructor() {
+    /** @type {unknown} */
+    this.positions = null;
+    /** @type {unknown} */
+    this.lines = null;
+    this.tool = NaN;
+    this.text = '';
+  }
+
+  /**
+   * @param {PageState} state
+   * @returns {string}
+   */
+  of(state) {
+    if (state.positions === this.positions && state.program.lines === this.lines && state.tool_mm === this.tool) return this.text;
+    let s = `${state.tool_mm}|${state.program.lines.map((l) => l.text).join('\n')}|`;
+    for (const p of state.positions) s += `${p.number}:${p.name ?? ''}:${p.joints_deg.join(',')};`;
+    this.positions = state.positions;
+    this.lines = state.program.lines;
+    this.tool = state.tool_mm;
+    this.text = s;
+    return s;
+  }
 }
 
 export class DocumentStore {
@@ -489,6 +510,7 @@ export class DocumentStore {
     this.defaultTool = config.tool_default_mm;
     /** @type {string | null} the signature of the state when it was last synced */
     this.signature = null;
+    this.signer = new Signature();
     /** @type {string | null} the stored text as this tab last read or wrote it */
     this.stored = null;
     /** @type {Map<string, StoredDocument>} versions the handle's document descends from, by hash, oldest first (one line) */
@@ -831,7 +853,7 @@ export class DocumentStore {
    * @param {boolean} [force]
    */
   save(state, force = false) {
-    const signature = signatureOf(state);
+    const signature = this.signer.of(state);
     const loadable = this.pendingLoad && idle(state) && !(this.waitingForDraft && this.page.draftPending?.());
     // A full or blocked storage is tried again at each change (quietly: said once).
     if (force || this.external || signature !== this.signature || loadable) {
@@ -991,7 +1013,7 @@ export class DocumentStore {
       this.pendingLoad = false;
       return;
     }
-    this.signature = signatureOf(this.handle.state());
+    this.signature = this.signer.of(this.handle.state());
     this.pendingLoad = false;
     this.waitingForDraft = false;
     const quiet = this.quietMerge;
