@@ -62,13 +62,18 @@ function cliRun(file) {
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-/** Waits for `predicate(state)` in the page (polled each 20 ms). */
-function waitState(page, predicate, arg, timeout = 10_000) {
-  return page.waitForFunction(
-    ([source, value]) => new Function('s', 'arg', `return (${source})(s, arg);`)(window.teachbox.state(), value),
-    [predicate.toString(), arg],
-    { timeout, polling: 20 },
-  );
+/**
+ * Waits for `predicate(state)` in the page (polled each 20 ms). The page's CSP has no
+ * 'unsafe-eval', so the page cannot compile the predicate's text itself: the DevTools protocol
+ * compiles it once (evaluateHandle) and the poll calls it.
+ */
+async function waitState(page, predicate, arg, timeout = 10_000) {
+  const compiled = await page.evaluateHandle(`(${predicate.toString()})`);
+  try {
+    await page.waitForFunction(([f, value]) => f(window.teachbox.state(), value), [compiled, arg], { timeout, polling: 20 });
+  } finally {
+    await compiled.dispose();
+  }
 }
 
 /** Waits until the page's DOM satisfies `predicate` (a function run in the page). */

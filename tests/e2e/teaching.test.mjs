@@ -91,10 +91,14 @@ async function reset(page) {
   await page.click('[data-action="take-current"]');
 }
 
-/** The status line's text once it satisfies `predicate`. */
+/**
+ * The status line's text once it satisfies `predicate`. The page's CSP has no 'unsafe-eval': the
+ * DevTools protocol compiles the predicate (evaluateHandle), the poll calls it.
+ */
 async function statusText(page, predicate) {
-  await waitDom(page, (source) => new Function('t', `return (${source})(t);`)(document.querySelector('#status-text').textContent),
-    predicate.toString()).catch(() => {});
+  const compiled = await page.evaluateHandle(`(${predicate.toString()})`);
+  await waitDom(page, (f) => f(document.querySelector('#status-text').textContent), compiled).catch(() => {});
+  await compiled.dispose();
   return page.locator('#status-text').innerText();
 }
 
