@@ -14,6 +14,7 @@
 /** @typedef {import('./types/teachbox').PageState} PageState */
 /** @typedef {import('./types/teachbox').PageConfig} PageConfig */
 /** @typedef {import('./types/teachbox').Backend} Backend */
+/** @typedef {import('./types/teachbox').View} View */
 /** @typedef {import('./types/teachbox').Lang} Lang */
 /** @typedef {import('./types/teachbox').JogKey} JogKey */
 /** @typedef {import('./types/teachbox').MoveOrigin} MoveOrigin */
@@ -236,6 +237,17 @@ function initialLanguage() {
 function applyJointNames() {
   const names = t(lang, 'joint_names');
   for (const element of $$('[data-joint-name]')) element.textContent = names[Number(element.dataset.jointName)];
+  // The joint keys show only "−" / "+": their names say the joint ("J2 Schulter minus").
+  for (const button of $$('[data-jog]')) {
+    const joint = /^j(\d)([+-])$/.exec(button.dataset.jog ?? '');
+    if (joint) {
+      button.setAttribute('aria-label', fill(t(lang, 'jog_joint_label'), {
+        joint: `J${joint[1]}`, name: names[Number(joint[1]) - 1] ?? '', sign: t(lang, joint[2] === '+' ? 'jog_plus' : 'jog_minus'),
+      }));
+    }
+    const shortcut = button.getAttribute('title');
+    if (shortcut && /^(Shift\+)?[a-z0-9]$/.test(shortcut)) button.setAttribute('aria-keyshortcuts', shortcut.toUpperCase().replace('SHIFT', 'Shift'));
+  }
   for (const button of $$('[data-lang-set]')) button.setAttribute('aria-pressed', String(button.dataset.langSet === lang));
   // shown while a file is dragged over the page (style.css, body.dropping::after)
   document.body.dataset.dropText = t(lang, 'drop_here');
@@ -1696,9 +1708,13 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
     button.addEventListener('pointercancel', () => jogPress.releaseSource(source, false));
     button.addEventListener('pointerleave', () => jogPress.releaseSource(source, false));
     button.addEventListener('contextmenu', (event) => event.preventDefault());
-    // Keyboard activation (Enter on a focused key) has no pointer events: one step.
+    // A click without a pointer (a screen reader's "activate"): one step. Space and Enter on the
+    // focused key press and hold it (wireKeyboard); the focus leaving it lets go without a step.
     button.addEventListener('click', (event) => {
       if (event.detail === 0) handle.jog(name);
+    });
+    button.addEventListener('blur', () => {
+      if (jogPress.active?.button === button) jogPress.release(false);
     });
   }
   window.addEventListener('blur', () => jogPress.release(false));
@@ -1719,7 +1735,11 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
   for (const button of $$('[data-step]')) button.addEventListener('click', () => handle.setStep(Number(button.dataset.step)));
   for (const button of $$('[data-view]')) {
     const view = button.dataset.view;
-    if (oneOf(config.views, view)) button.addEventListener('click', () => handle.setView(view));
+    if (oneOf(config.views, view)) {
+      button.addEventListener('click', () => {
+        if (handle.setView(view) === null) showView(view);
+      });
+    }
   }
   const slider = $as('#override', HTMLInputElement);
   slider.addEventListener('input', () => handle.setOverride(Number(slider.value)));
@@ -1739,6 +1759,7 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
 
   readouts.extra.push(wireStep(handle, config));
   wireTimeScale(handle, readouts);
+  wireAccessibility(readouts);
 
   $('#store-form').addEventListener('submit', async (event) => {
     event.preventDefault();
@@ -2106,9 +2127,10 @@ function wireTeaching(handle, readouts) {
     box.hidden = armed === null;
     if (!armed) return;
     const info = situations.find((s) => s.name === armed.name);
-    $('#situation-title').textContent = armed.title ?? (info ? (lang === 'de' ? info.title_de : info.title_en) : armed.name);
-    $('#situation-text').textContent = armed.explanation ?? '';
-    $('#situation-key').textContent = jogKeyText(armed.jog);
+    // A live region: written only when its text changes (not when the arm starts or stops).
+    setText($('#situation-title'), armed.title ?? (info ? (lang === 'de' ? info.title_de : info.title_en) : armed.name));
+    setText($('#situation-text'), armed.explanation ?? '');
+    setText($('#situation-key'), jogKeyText(armed.jog));
     run.disabled = state.moving;
     run.title = tf('run_jog_title', { key: jogKeyText(armed.jog) });
   });
@@ -2266,6 +2288,22 @@ function wireKeyboard(handle, jogPress, undoRedo) {
     // An open dialog (the overwrite question) takes the keys: no jogs behind it.
     if (document.querySelector('dialog[open]')) return;
     if (isTyping(event.target)) return;
+    // Space or Enter on a focused jog key works like its mouse button: a short press jogs one
+    // step, a longer one holds (hold-to-jog) until the key is let go. While the arm moves, Space
+    // stays the emergency stop, on a jog key too.
+    const jogKey = event.target instanceof Element ? event.target.closest('[data-jog]') : null;
+    if (jogKey instanceof HTMLButtonElement && (event.key === ' ' || event.key === 'Enter')) {
+      event.preventDefault();
+      if (event.repeat) return;
+      const now = handle.state();
+      if (event.key === ' ' && (now.moving || now.waiting || now.holding)) {
+        handle.stop();
+        jogPress.release(false);
+        return;
+      }
+      if (!jogKey.disabled && jogKey.dataset.jog) jogPress.press(jogKey.dataset.jog, `key:${event.code}`, jogKey);
+      return;
+    }
     if (event.key === ' ' || event.code === 'Space') {
       event.preventDefault();
       handle.stop();
@@ -2286,6 +2324,245 @@ function wireKeyboard(handle, jogPress, undoRedo) {
   document.addEventListener('keyup', (event) => {
     if (event.code === 'Space' && !isTyping(event.target)) event.preventDefault();
     jogPress.releaseSource(`key:${event.code}`, true);
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accessibility (issue 10 §1): what a screen reader hears. The visible readouts change every
+// frame and are no live regions; the announcer speaks only when something happened (a move
+// ended, a refusal or the stop appeared, a program run changed its state), and the 3D view's
+// and the plot's text alternatives are rewritten only when what they say changed.
+
+/**
+ * Writes `text` into `element` only when it differs (a live region would re-announce it).
+ * @param {HTMLElement} element
+ * @param {string} text
+ */
+function setText(element, text) {
+  if (element.textContent !== text) element.textContent = text;
+}
+
+/**
+ * A number for the ear in the page's language: "12,5" in German, "12.5" in English, "−" minus.
+ * @param {number} value
+ * @param {number} digits
+ */
+function spoken(value, digits) {
+  const text = fmt(value, digits);
+  return lang === 'de' ? text.replace('.', ',') : text;
+}
+
+/**
+ * Joint angles for the ear: "0,0°; 60,0°; …" (German: the comma is the decimal separator).
+ * @param {readonly number[]} joints
+ */
+function spokenJoints(joints) {
+  return joints.map((value) => `${spoken(value, 1)}°`).join(lang === 'de' ? '; ' : ', ');
+}
+
+/** The name of the view shown (`#scene` data-view-shown: a preset, or "custom" after a drag or key). */
+function viewName() {
+  const view = $('#scene').dataset.viewShown ?? 'perspective';
+  /** @type {Record<string, 'view_perspective' | 'view_top' | 'view_front' | 'view_side'>} */
+  const keys = { perspective: 'view_perspective', top: 'view_top', front: 'view_front', side: 'view_side' };
+  const key = keys[view];
+  return key ? t(lang, key) : t(lang, 'view_custom');
+}
+
+/**
+ * Records the view shown: a preset (its button pressed) or "custom" (none pressed).
+ * @param {string} view
+ */
+function showView(view) {
+  const canvas = $('#scene');
+  if (canvas.dataset.viewShown === view) return;
+  canvas.dataset.viewShown = view;
+  for (const button of $$('[data-view]')) button.setAttribute('aria-pressed', String(button.dataset.view === view));
+}
+
+/**
+ * The mode's name as its button says it.
+ * @param {string} mode
+ */
+function modeName(mode) {
+  if (mode === 'joint') return t(lang, 'mode_joint');
+  if (mode === 'tool') return t(lang, 'mode_tool');
+  return t(lang, 'mode_xyz');
+}
+
+/**
+ * The visually hidden live region `#announcer`: one sentence per event, never per frame.
+ */
+class Announcer {
+  constructor() {
+    this.box = $('#announcer');
+    this.primed = false;
+    /** @type {string | null} */
+    this.error = null;
+    /** @type {string | null} */
+    this.message = null;
+    this.active = false;
+    this.program = '';
+    /** Alternates a trailing no-break space, so the same sentence twice is announced twice. */
+    this.flip = false;
+  }
+
+  /** @param {PageState} state */
+  update(state) {
+    const active = state.moving || state.waiting || state.holding || state.motion_phase !== 'idle';
+    const program = state.program.status;
+    const running = program === 'running';
+    /** @type {string[]} */
+    const parts = [];
+    if (this.primed) {
+      // A refusal: at once, also during a move (it is why nothing or less happens).
+      if (state.error && state.error !== this.error) parts.push(state.error);
+      const messageNew = state.message !== null && state.message !== this.message && state.message !== state.error;
+      if (this.active && !active && !running) {
+        // The end of a move (or of a hold, after its braking), or the emergency stop.
+        if (state.plan?.stopped) parts.push(messageNew && state.message ? state.message : t(lang, 'stopped'));
+        else {
+          parts.push(tf('announce_move_end', { joints: spokenJoints(state.joints_deg) }));
+          if (messageNew && state.message) parts.push(state.message);
+        }
+      } else if (messageNew && state.message && !active) {
+        // A note at rest (stored, deleted, stopped while standing …).
+        parts.push(state.message);
+      }
+      if (program !== this.program) {
+        const states = t(lang, 'program_states');
+        const status = /** @type {Record<string, string | undefined>} */ (states)[program] ?? program;
+        const failed = program === 'failed' && state.program.error ? ` ${state.program.error}` : '';
+        parts.push(`${tf('announce_program', { status })}${failed}`);
+      }
+    }
+    this.primed = true;
+    this.error = state.error;
+    this.message = state.message;
+    this.active = active;
+    this.program = program;
+    if (parts.length === 0) return;
+    this.flip = !this.flip;
+    this.box.textContent = `${parts.join(' ')}${this.flip ? '\u00a0' : ''}`;
+  }
+}
+
+/**
+ * The 3D view's text alternative (`#scene-desc`, the canvas' aria-describedby): the view, whether
+ * the arm moves, its pose at rest, the mode, the correction case and the gripper. Rewritten when
+ * one of them changes; during a move only when the move starts and ends.
+ * @returns {(state: PageState) => void}
+ */
+function sceneDescription() {
+  const box = $('#scene-desc');
+  let signature = '';
+  return (state) => {
+    const moving = state.moving || state.holding || state.motion_phase !== 'idle';
+    const c = correctionOf(state);
+    const origin = moving && state.plan ? originText(state.plan.origin) : '';
+    const pose = moving ? '' : `${state.joints_deg.map((v) => v.toFixed(1)).join(',')}|${state.tcp_mm.map((v) => v.toFixed(1)).join(',')}`;
+    const now = [lang, $('#scene').dataset.viewShown, state.mode, moving, origin, pose,
+      c ? `${c.case}|${c.delta_deg.toFixed(2)}|${Boolean(c.refused)}` : 'none', state.gripper].join('#');
+    if (now === signature) return;
+    signature = now;
+    const [title] = c ? t(lang, 'cases')[c.case] ?? [c.case] : [''];
+    const caseText = c
+      ? tf('scene_case', { case: title, delta: spoken(c.delta_deg, 2), refused: c.refused ? ` (${t(lang, 'refused_word')})` : '' })
+      : t(lang, 'scene_case_none');
+    const [x, y, z] = state.tcp_mm;
+    setText(box, tf('scene_desc', {
+      view: viewName(),
+      motion: moving ? tf('scene_moving', { origin }) : t(lang, 'scene_at_rest'),
+      pose: moving ? '' : tf('scene_pose', { joints: spokenJoints(state.joints_deg), x: spoken(x, 1), y: spoken(y, 1), z: spoken(z, 1) }),
+      mode: modeName(state.mode),
+      case: caseText,
+      gripper: t(lang, 'gripper_states')[state.gripper] ?? state.gripper,
+    }).replace(/\s+/g, ' '));
+  };
+}
+
+/**
+ * The joint plot's text alternative (its canvas is role="img"): the move it shows.
+ * @returns {(state: PageState) => void}
+ */
+function plotDescription() {
+  const plot = $('#plot');
+  let signature = '';
+  return (state) => {
+    const plan = state.plan;
+    const now = plan ? `${lang}|${plan.start_deg}|${plan.target_deg}|${plan.duration_secs}|${plan.stopped}|${plan.leading_joint}` : `${lang}|none`;
+    if (now === signature) return;
+    signature = now;
+    plot.setAttribute('aria-label', plan
+      ? tf('plot_desc', {
+        origin: originText(plan.origin),
+        T: spoken(plan.duration_secs, 2),
+        leading: plan.leading_joint ? `J${plan.leading_joint}` : '—',
+        stopped: plan.stopped ? ` (${t(lang, 'stopped')})` : '',
+      })
+      : t(lang, 'plot_desc_none'));
+  };
+}
+
+/**
+ * The announcer and the text alternatives, run with the readouts each frame (each writes only
+ * when its signature changed).
+ * @param {Readouts} readouts
+ */
+function wireAccessibility(readouts) {
+  const announcer = new Announcer();
+  readouts.extra.push((state) => announcer.update(state));
+  readouts.extra.push(sceneDescription());
+  readouts.extra.push(plotDescription());
+}
+
+/** Orbit step of an arrow key on the 3D view, degrees. */
+const KEY_ORBIT_DEG = 10;
+/** Pan step of Shift + an arrow key, as a fraction of the canvas height. */
+const KEY_PAN_FRACTION = 0.05;
+/** Zoom factor of + (− zooms back by its inverse). */
+const KEY_ZOOM_FACTOR = 1.2;
+
+/**
+ * The 3D view by keys while it has the focus: arrows orbit, Shift + arrows pan, + and − zoom,
+ * V / Shift+V the next / previous preset view, Home the perspective. The global keys (jogs, Esc,
+ * Space) keep working there.
+ * @param {TeachboxHandle} handle
+ * @param {HTMLCanvasElement} canvas
+ * @param {readonly View[]} views `config().views`, in the buttons' order
+ */
+function wireCameraKeys(handle, canvas, views) {
+  canvas.addEventListener('keydown', (event) => {
+    if (event.ctrlKey || event.metaKey || event.altKey) return;
+    // π rad per canvas height (crates/web camera.rs ORBIT_RAD_PER_CANVAS_HEIGHT)
+    const orbitPx = (canvas.height * KEY_ORBIT_DEG) / 180;
+    const panPx = canvas.height * KEY_PAN_FRACTION;
+    /** @type {Record<string, [number, number] | undefined>} */
+    const arrows = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] };
+    const arrow = arrows[event.key];
+    let custom = true;
+    if (arrow) {
+      if (event.shiftKey) handle.pan(arrow[0] * panPx, -arrow[1] * panPx);
+      else handle.orbit(arrow[0] * orbitPx, arrow[1] * orbitPx);
+    } else if (event.key === '+' || event.key === '=' || event.code === 'NumpadAdd') {
+      handle.zoom(KEY_ZOOM_FACTOR);
+    } else if (event.key === '-' || event.key === '_' || event.key === '−' || event.code === 'NumpadSubtract') {
+      handle.zoom(1 / KEY_ZOOM_FACTOR);
+    } else if ((event.code === 'KeyV' || event.key === 'Home') && views.length > 0) {
+      // From a custom view V goes to the first preset and Shift+V to the last.
+      const at = views.findIndex((v) => v === canvas.dataset.viewShown);
+      const back = event.shiftKey;
+      const next = event.key === 'Home' ? views[0]
+        : at < 0 ? views[back ? views.length - 1 : 0]
+          : views[(at + (back ? views.length - 1 : 1)) % views.length];
+      if (handle.setView(next) === null) showView(next);
+      custom = false;
+    } else {
+      return;
+    }
+    event.preventDefault();
+    if (custom) showView('custom');
+    canvas.dataset.cameraKeys = String(Number(canvas.dataset.cameraKeys ?? 0) + 1);
   });
 }
 
@@ -2323,6 +2600,7 @@ function wireCamera(handle, canvas) {
       if (dx === 0 && dy === 0) return;
       if (panning || event.shiftKey) handle.pan(dx, dy);
       else handle.orbit(dx, dy);
+      showView('custom');
       return;
     }
     const before = centroid();
@@ -2330,6 +2608,7 @@ function wireCamera(handle, canvas) {
     const after = centroid();
     if (after.x !== before.x || after.y !== before.y) handle.pan((after.x - before.x) * dpr(), (after.y - before.y) * dpr());
     if (before.spread > 0 && after.spread > 0 && after.spread !== before.spread) handle.zoom(after.spread / before.spread);
+    showView('custom');
   });
   /** @param {PointerEvent} event */
   const end = (event) => {
@@ -2343,7 +2622,9 @@ function wireCamera(handle, canvas) {
     event.preventDefault();
     const pixels = event.deltaMode === 1 ? event.deltaY * 16 : event.deltaMode === 2 ? event.deltaY * 400 : event.deltaY;
     handle.zoom(Math.exp(-pixels * WHEEL_ZOOM_PER_PX));
+    showView('custom');
   }, { passive: false });
+  wireCameraKeys(handle, canvas, handle.config().views);
 }
 
 /**
