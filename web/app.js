@@ -2532,7 +2532,11 @@ const KEY_ZOOM_FACTOR = 1.2;
  * @param {readonly View[]} views `config().views`, in the buttons' order
  */
 function wireCameraKeys(handle, canvas, views) {
+  // The key hint shown while the view has the focus goes with Esc (which also stops the arm)
+  // and comes back with the next focus (WCAG 1.4.13: dismissible).
+  canvas.addEventListener('blur', () => canvas.parentElement?.classList.remove('keys-hint-dismissed'));
   canvas.addEventListener('keydown', (event) => {
+    if (event.key === 'Escape') canvas.parentElement?.classList.add('keys-hint-dismissed');
     if (event.ctrlKey || event.metaKey || event.altKey) return;
     // π rad per canvas height (crates/web camera.rs ORBIT_RAD_PER_CANVAS_HEIGHT)
     const orbitPx = (canvas.height * KEY_ORBIT_DEG) / 180;
