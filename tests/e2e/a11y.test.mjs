@@ -32,8 +32,16 @@ import { check, launchChromium, runTests, site } from './smoke.mjs';
 import { REPO_ROOT, state, waitIdle } from './lib/harness.mjs';
 
 const require = createRequire(import.meta.url);
-const AXE_SOURCE = readFileSync(require.resolve('axe-core/axe.min.js'), 'utf8');
-const AXE_VERSION = JSON.parse(readFileSync(require.resolve('axe-core/package.json'), 'utf8')).version;
+/** @param {string} file */
+function axeFile(file) {
+  try {
+    return require.resolve(`axe-core/${file}`);
+  } catch {
+    throw new Error('axe-core is not installed in tests/e2e/node_modules: run `npm ci` in tests/e2e (it is pinned in package.json)');
+  }
+}
+const AXE_SOURCE = readFileSync(axeFile('axe.min.js'), 'utf8');
+const AXE_VERSION = JSON.parse(readFileSync(axeFile('package.json'), 'utf8')).version;
 const AXE_TAGS = ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'];
 const QUICK = Boolean(process.env.RM501_E2E_QUICK);
 const { url } = site();
@@ -509,13 +517,25 @@ function lostContent() {
   const width = document.documentElement.clientWidth;
   const lost = [];
   if (document.documentElement.scrollWidth > width + 1) lost.push(`the page scrolls sideways: ${document.documentElement.scrollWidth} > ${width}`);
+  // How each box treats its overflow, and its rectangle, read once per element.
+  const boxes = new Map();
+  const box = (a) => {
+    let b = boxes.get(a);
+    if (!b) {
+      const s = getComputedStyle(a);
+      b = { x: s.overflowX, y: s.overflowY, rect: null };
+      boxes.set(a, b);
+    }
+    return b;
+  };
+  const rectOf = (a) => { const b = box(a); b.rect ??= a.getBoundingClientRect(); return b.rect; };
   for (const e of document.querySelectorAll('main *, header *, .status *')) {
     if (e.closest('.visually-hidden, #delta-label, svg, .gpu-error') || e.tagName === 'CANVAS' || e.tagName === 'OPTION') continue;
     const r = e.getBoundingClientRect();
     if (r.width === 0 || r.height === 0) continue;
     if (!(e.checkVisibility?.({ visibilityProperty: true }) ?? true)) continue;
-    const own = getComputedStyle(e);
-    if (/(hidden|clip)/.test(own.overflowX) && e.scrollWidth > e.clientWidth + 1 && !e.classList.contains('scene-wrap')) {
+    const own = box(e);
+    if (/(hidden|clip)/.test(own.x) && e.scrollWidth > e.clientWidth + 1 && !e.classList.contains('scene-wrap')) {
       lost.push(`${e.tagName.toLowerCase()}#${e.id}.${e.className} "${(e.textContent || e.value || '').trim().slice(0, 30)}" cuts its own content (${e.scrollWidth} > ${e.clientWidth})`);
     }
     if (e.matches('button, summary') && (e.scrollWidth > e.clientWidth + 1 || e.scrollHeight > e.clientHeight + 1)) {
@@ -523,10 +543,10 @@ function lostContent() {
     }
     let inScroller = false;
     for (let a = e.parentElement; a && a !== document.body; a = a.parentElement) {
-      const s = getComputedStyle(a);
-      if (/(auto|scroll)/.test(s.overflowX) || /(auto|scroll)/.test(s.overflowY)) { inScroller = true; break; }
-      if (/(hidden|clip)/.test(s.overflowX) || /(hidden|clip)/.test(s.overflowY)) {
-        const b = a.getBoundingClientRect();
+      const s = box(a);
+      if (/(auto|scroll)/.test(s.x) || /(auto|scroll)/.test(s.y)) { inScroller = true; break; }
+      if (/(hidden|clip)/.test(s.x) || /(hidden|clip)/.test(s.y)) {
+        const b = rectOf(a);
         if (r.left < b.left - 1 || r.right > b.right + 1 || r.top < b.top - 1 || r.bottom > b.bottom + 1) {
           lost.push(`${e.tagName.toLowerCase()}.${e.className} "${(e.textContent ?? '').trim().slice(0, 30)}" cut by ${a.tagName.toLowerCase()}.${a.className}`);
         }
@@ -547,9 +567,9 @@ function lostContent() {
     const r = e.getBoundingClientRect();
     let [left, top, right, bottom] = [r.left, r.top, r.right, r.bottom];
     for (let a = e.parentElement; a && a !== document.body; a = a.parentElement) {
-      const s = getComputedStyle(a);
-      if (s.overflowX === 'visible' && s.overflowY === 'visible') continue;
-      const b = a.getBoundingClientRect();
+      const s = box(a);
+      if (s.x === 'visible' && s.y === 'visible') continue;
+      const b = rectOf(a);
       [left, top, right, bottom] = [Math.max(left, b.left), Math.max(top, b.top), Math.min(right, b.right), Math.min(bottom, b.bottom)];
     }
     return { left, top, right, bottom };
@@ -836,8 +856,11 @@ function a11yTests(browser) {
       const home = await tcp();
       check(home !== null, 'the TCP is on the canvas');
       check((await view()).view === 'perspective', 'the page starts in the perspective view');
-      // The key help shows while the view has the focus.
-      check(await page.evaluate(() => getComputedStyle(document.querySelector('.view-keys-hint')).display !== 'none'), 'the view keys are shown while it has the focus');
+      // The key help shows while the view has the focus; Esc dismisses it (and stops the arm).
+      const hint = () => page.evaluate(() => getComputedStyle(document.querySelector('.view-keys-hint')).display !== 'none');
+      check(await hint(), 'the view keys are shown while it has the focus');
+      await page.keyboard.press('Escape');
+      check(!(await hint()), 'Esc dismisses the key hint');
       const moved = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1]);
       await page.keyboard.press('ArrowLeft');
       const orbited = await tcp();
@@ -1037,7 +1060,7 @@ function a11yTests(browser) {
       const results = [];
       const viewports = [
         [{ width: 320, height: 640 }, ['de', 'en']],
-        [{ width: 640, height: 400 }, ['de', 'en']],
+        [{ width: 640, height: 400 }, QUICK ? ['de'] : ['de', 'en']],
         [{ width: 768, height: 1024 }, ['de']],
         ...(QUICK ? [] : [[{ width: 1024, height: 768 }, ['en']], [LAPTOP, ['de']]]),
       ];
@@ -1053,8 +1076,16 @@ function a11yTests(browser) {
         await page.locator('[data-action="stop"]').scrollIntoViewIfNeeded();
         check(await page.locator('[data-action="stop"]').isVisible(), 'the E-stop is reachable');
       }
+      // Full run: the audit at the phone width too (scrolled boxes, sizes, contrast there).
+      let narrow = [];
+      if (!QUICK) {
+        await page.setViewportSize({ width: 320, height: 640 });
+        await page.evaluate(() => document.querySelector('[data-lang-set="de"]').click());
+        narrow = await audit(page, 'de:320x640-panels-open');
+      }
       await page.setViewportSize(LAPTOP);
       await page.evaluate(() => document.querySelector('[data-lang-set="de"]').click());
+      check(narrow.length === 0, `axe at 320 × 640: ${narrow.map((v) => v.id).join(', ')}`);
       for (const [where, lost] of results) measure(`lost content at ${where}: ${lost.length}${lost.length ? ` (${lost.join('; ')})` : ''}`);
       const failing = results.filter(([, lost]) => lost.length);
       check(failing.length === 0, `content lost:\n${failing.map(([w, l]) => `${w}: ${l.join('\n  ')}`).join('\n')}`);
