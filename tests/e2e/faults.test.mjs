@@ -85,25 +85,46 @@ async function main() {
     }]);
   }
 
-  tests.push(['a_frozen_tab_resumes_where_the_core_is', async () => {
+  tests.push(['a_hidden_or_stalled_tab_resumes_where_the_core_is', async () => {
+    // Headless Chromium never hides a tab, so the test does what a hidden tab amounts to: no
+    // frames for a while (the main thread held), once announced by `visibilitychange` (then the
+    // page calls pauseClock()) and once not (a sleeping laptop: a gap of over 2 s). Either way
+    // the move goes on from where it was, with no leap for the time away.
     const page = await openPage(browser, `${url}?lang=en`);
     try {
       await page.evaluate(() => {
-        window.teachbox.setOverride(10);
-        window.teachbox.moveToJoints([60, 60, -60, -60, 0]);
+        window.teachbox.setOverride(5);
+        window.teachbox.moveToJoints([90, 60, -60, -60, 0]);
       });
-      await page.waitForTimeout(500);
-      const cdp = await page.context().newCDPSession(page);
-      const before = (await state(page)).plan.elapsed_secs;
-      await cdp.send('Page.setWebLifecycleState', { state: 'frozen' });
-      await new Promise((resolve) => setTimeout(resolve, 3000));
-      await cdp.send('Page.setWebLifecycleState', { state: 'active' });
-      // The first frames after the pause: the move goes on from where it was, no 3 s leap.
-      await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
-      const after = (await state(page)).plan.elapsed_secs;
-      check(after - before < 1.0, `the move leapt ${((after - before)).toFixed(2)} s after a 3 s freeze`);
-      check(after >= before, 'the move went back in time');
-      console.log(`  frozen 3 s: the move's clock went on by ${(after - before).toFixed(3)} s`);
+      const frames = () => page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+      await frames();
+      await frames();
+      const hold = (ms, announce) => page.evaluate(({ ms, announce }) => {
+        const setHidden = (hidden) => {
+          Object.defineProperty(document, 'hidden', { value: hidden, configurable: true });
+          Object.defineProperty(document, 'visibilityState', { value: hidden ? 'hidden' : 'visible', configurable: true });
+          document.dispatchEvent(new Event('visibilitychange'));
+        };
+        const before = window.teachbox.state().plan.elapsed_secs;
+        if (announce) setHidden(true);
+        const until = performance.now() + ms;
+        while (performance.now() < until) { /* no frames meanwhile */ }
+        if (announce) setHidden(false);
+        return [before, performance.now()];
+      }, { ms, announce });
+      for (const [what, ms, announce] of [['hidden 1.5 s (visibilitychange)', 1500, true], ['stalled 3 s (no event)', 3000, false]]) {
+        const [before, resumed] = await hold(ms, announce);
+        await frames();
+        const [after, now] = await page.evaluate(() => [window.teachbox.state().plan.elapsed_secs, performance.now()]);
+        // The move may go on by the time since the tab came back (frames are slow on a loaded
+        // machine), never by the time away.
+        const since = (now - resumed) / 1000;
+        check(after >= before, `${what}: the move went back in time`);
+        check(after - before <= since + 0.3, `${what}: the move went on by ${(after - before).toFixed(2)} s in ${since.toFixed(2)} s since the return`);
+        console.log(`  ${what}: the move's clock went on by ${(after - before).toFixed(3)} s in the ${since.toFixed(3)} s since the return`);
+      }
+      const moving = await state(page);
+      check(moving.moving, 'the move ended early');
       await page.evaluate(() => window.teachbox.stop());
       assertNoProblems(page);
     } finally {

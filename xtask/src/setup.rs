@@ -17,7 +17,7 @@ const APT_PACKAGES: [&str; 3] = ["chromium", "chromium-driver", "mesa-vulkan-dri
 /// npm packages pinned in `tests/e2e/package.json`: binaryen (wasm-opt; Debian's binaryen 108
 /// writes modules that fail to load), playwright-core (drives the system Chromium) and
 /// typescript (`tsc`, the type check of the page's JavaScript in the lint suite).
-const NPM_PACKAGES: [&str; 3] = ["binaryen", "playwright-core", "typescript"];
+const NPM_PACKAGES: [&str; 4] = ["axe-core", "binaryen", "playwright-core", "typescript"];
 
 /// Runs every setup step.
 pub fn run() -> Result<()> {

@@ -134,22 +134,27 @@ impl Clock {
 
     /// The time step to `time_ms` (a `requestAnimationFrame` timestamp); 0 on the first call,
     /// after [`Clock::pause`] and after a gap over [`RESUME_GAP_SECS`] (a hidden tab shown again).
-    fn advance(&mut self, time_ms: f64) -> f64 {
-        let dt_secs = match self.last_time_ms {
-            Some(last) if time_ms.is_finite() => {
-                let gap_secs = (time_ms - last) / 1000.0;
-                if gap_secs > RESUME_GAP_SECS {
-                    0.0
-                } else {
-                    gap_secs.max(0.0)
-                }
-            }
-            _ => 0.0,
-        };
-        if time_ms.is_finite() {
-            self.last_time_ms = Some(time_ms);
+    /// `now_ms` is the time the call runs: the first frame after a pause counts from it, not
+    /// from its own timestamp (a frame begun while the page was stalled carries a stale one).
+    fn advance(&mut self, time_ms: f64, now_ms: f64) -> f64 {
+        if !time_ms.is_finite() {
+            return 0.0;
         }
-        dt_secs
+        let Some(last) = self.last_time_ms else {
+            self.last_time_ms = Some(if now_ms.is_finite() {
+                time_ms.max(now_ms)
+            } else {
+                time_ms
+            });
+            return 0.0;
+        };
+        self.last_time_ms = Some(time_ms.max(last));
+        let gap_secs = (time_ms - last) / 1000.0;
+        if gap_secs > RESUME_GAP_SECS {
+            0.0
+        } else {
+            gap_secs.max(0.0)
+        }
     }
 
     /// The next frame advances nothing (the page is hidden or frozen).
@@ -195,7 +200,7 @@ impl Inner {
     /// Advances the teachbox and draws; returns whether a GPU re-creation should start now.
     fn frame(&mut self, time_ms: f64) -> bool {
         let start_ms = self.clock.now_ms();
-        let dt_secs = self.clock.advance(time_ms);
+        let dt_secs = self.clock.advance(time_ms, start_ms);
         self.teachbox.step(dt_secs * self.time_scale);
         self.snapshot = None;
         let scene = scene_input(self.snapshot());
