@@ -15,12 +15,15 @@
 //!   controller's plain text — an optional `TL mm`, one `PD n,x,y,z,p,r` per position (one
 //!   decimal), then the numbered program lines. Unnumbered `TL`/`PD` lines stand before the first
 //!   numbered line. Names are not part of a listing, and a position that `PD` cannot express
-//!   (a reach-over pose on the back waist branch) is refused, never changed.
+//!   (a reach-over pose on the back waist branch, or one whose rounded line would not read back
+//!   as itself) is refused, never changed. A `PD` line whose rounded numbers lie a hair beyond a
+//!   joint bound or the reach (a position taught *on* a bound, with the elbow straight, next to
+//!   the waist axis) is settled onto the bound when it is read (the private `settle` module).
 
 use crate::kinematics::{Geometry, JOINT_COUNT, JointOutOfLimit, Joints, Robot};
 use crate::movemaster::{
-    MAX_POSITION, MIN_POSITION, MovemasterPose, StoredPosition, expressible, joints_from_pose,
-    pose_of,
+    MAX_POSITION, MIN_POSITION, MovemasterPose, ON_AXIS_MM, StoredPosition, expressible,
+    joints_from_pose, pose_of,
 };
 use crate::program::{Instruction, LineError, Program, parse_rows, parse_unnumbered};
 use crate::refusal::{Lang, Refusal, limit_sentence};
@@ -38,6 +41,8 @@ pub const FORMAT_VERSION: u32 = 1;
 pub const MAX_DOCUMENT_ERRORS: usize = 10;
 /// Deepest nesting of arrays and objects read (a document needs 3).
 pub const MAX_JSON_DEPTH: usize = 64;
+/// The listing's resolution: `PD` writes x, y, z in mm and p, r in degrees with one decimal.
+pub const LISTING_RESOLUTION: f64 = 0.1;
 
 /// The fields of a document, in the order written.
 const DOCUMENT_FIELDS: &[&str] = &["format", "version", "tool_mm", "positions", "program"];
@@ -264,7 +269,11 @@ impl DocumentErrors {
 /// Positions a listing cannot hold: `PD x,y,z,p,r` does not lead back to their joints.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 pub struct ListingNotExpressible {
+    /// Every such position, in number order.
     pub numbers: Vec<u16>,
+    /// Of those, the ones whose `PD` line, rounded to [`LISTING_RESOLUTION`], would not read back
+    /// as the same line (the others are reach-over poses: x, y, z, p, r describe another pose).
+    pub rounding: Vec<u16>,
 }
 
 impl Document {
@@ -347,27 +356,40 @@ impl Document {
     /// The listing the Movemaster controller reads: `TL` (when not the default 215 mm), `PD` per
     /// position in number order (one decimal), then the program lines as written.
     ///
+    /// Every `PD` line is read back before it is written (as [`Document::from_listing`] reads
+    /// it, near the position itself): a position is written only when its line leads to joints
+    /// whose own line is the same text, so listing → document → listing is the same text.
+    ///
     /// # Errors
-    /// [`ListingNotExpressible`] naming every position `PD` cannot express.
+    /// [`ListingNotExpressible`] naming every position `PD` cannot express: reach-over poses
+    /// (x, y, z, p, r describe a pose on the front waist branch) and positions whose rounded line
+    /// would not read back as itself.
     pub fn to_listing(&self, robot: &Robot) -> Result<String, ListingNotExpressible> {
         let robot = self.robot(robot);
         let positions = self.sorted_positions();
-        let numbers: Vec<u16> = positions
-            .iter()
-            .filter(|p| !expressible(&robot, &p.joints))
-            .map(|p| p.number)
-            .collect();
+        let mut lines = Vec::with_capacity(positions.len());
+        let (mut numbers, mut rounding) = (Vec::new(), Vec::new());
+        for p in &positions {
+            let texts = pd_texts(&robot, &p.joints);
+            let line = pd_pose(&texts);
+            if !(expressible(&robot, &p.joints) || on_the_axis(&line)) {
+                numbers.push(p.number);
+            } else if !reads_back(&robot, &line, &texts, &p.joints) {
+                numbers.push(p.number);
+                rounding.push(p.number);
+            } else {
+                lines.push(format!("PD {},{}", p.number, texts.join(",")));
+            }
+        }
         if !numbers.is_empty() {
-            return Err(ListingNotExpressible { numbers });
+            return Err(ListingNotExpressible { numbers, rounding });
         }
         let mut out = String::new();
         if self.tool_mm != Geometry::default().tool_mm {
             let _ = writeln!(out, "TL {}", tool_text(self.tool_mm));
         }
-        for p in positions {
-            let pose = pose_of(&robot.geometry, &p.joints).to_array();
-            let numbers: Vec<String> = pose.iter().map(|v| one_decimal(*v)).collect();
-            let _ = writeln!(out, "PD {},{}", p.number, numbers.join(","));
+        for line in lines {
+            let _ = writeln!(out, "{line}");
         }
         for line in &self.program.lines {
             let _ = writeln!(out, "{}", line.text);
@@ -376,7 +398,10 @@ impl Document {
     }
 
     /// Reads a listing: unnumbered `TL` and `PD` lines before the first numbered line define the
-    /// tool and the positions (each solved near `near`), the numbered lines are the program.
+    /// tool and the positions (each solved near `near`, as `MP` solves a pose; a line the rounding
+    /// put a hair beyond a joint bound or the reach is settled onto it: the in-range joints whose
+    /// x, y, z, p, r are within half a step of [`LISTING_RESOLUTION`] of the line's), the numbered
+    /// lines are the program.
     ///
     /// # Errors
     /// [`DocumentErrors`] with every line error and every `PD` that cannot be taught.
@@ -458,6 +483,47 @@ fn json_number(value: f64) -> String {
 fn one_decimal(value: f64) -> String {
     let text = format!("{value:.1}");
     if text == "-0.0" { "0.0".into() } else { text }
+}
+
+/// The five numbers of a `PD` line for `joints`, as written (one decimal each).
+fn pd_texts(robot: &Robot, joints: &Joints) -> [String; 5] {
+    pose_of(&robot.geometry, joints).to_array().map(one_decimal)
+}
+
+/// The pose a `PD` line's numbers say.
+fn pd_pose(texts: &[String; 5]) -> MovemasterPose {
+    MovemasterPose::from_array(texts.clone().map(|t| t.parse::<f64>().unwrap_or(f64::NAN)))
+}
+
+/// x and y say the waist axis: θ1 is not in the line (it is read as `near`'s θ1), and neither is
+/// the waist branch.
+fn on_the_axis(pose: &MovemasterPose) -> bool {
+    pose.x_mm.hypot(pose.y_mm) <= ON_AXIS_MM
+}
+
+/// Whether the `PD` line `line` (its numbers `texts`) reads back, near `near`, as joints whose
+/// own line is `texts` again.
+fn reads_back(robot: &Robot, line: &MovemasterPose, texts: &[String; 5], near: &Joints) -> bool {
+    listing_joints(robot, line, near).is_ok_and(|back| pd_texts(robot, &back) == *texts)
+}
+
+/// The joints for a listing's `PD` pose, solved near `near`.
+///
+/// First as `MP` solves it ([`joints_from_pose`]). When that is refused — a joint range, the reach,
+/// the front waist branch left — the pose may still be one the listing's rounding moved: a
+/// position *on* a bound (or with the elbow straight, or next to the waist axis) is written to
+/// 0.1 mm / 0.1°, and its rounded numbers can lie a hair beyond the bound. Then the in-range
+/// joints whose x, y, z, p, r are nearest to the numbers are taken ("settled onto the bound":
+/// a bounded least-squares fit, the first guess the front-branch, elbow-down solution with every
+/// joint clamped into its range), if every coordinate is within half the resolution of its number
+/// — the line could have been written from that pose — and the pose is one `PD` expresses
+/// ([`expressible`]). Else the first refusal stands.
+fn listing_joints(robot: &Robot, pose: &MovemasterPose, near: &Joints) -> Result<Joints, Refusal> {
+    match joints_from_pose(robot, pose, near) {
+        Ok(joints) => Ok(joints),
+        Err(refusal @ Refusal::NotFinite { .. }) => Err(refusal),
+        Err(refusal) => settle::onto_bounds(robot, pose, near).ok_or(refusal),
+    }
 }
 
 /// A tool length for `TL`: one decimal when that is exact, else the shortest plain decimal.
@@ -1086,7 +1152,7 @@ fn read_listing(text: &str, robot: &Robot, near: &Joints) -> Result<Document, Do
             continue;
         }
         first_place_of.insert(number, at(row, None, column));
-        match joints_from_pose(&robot, &pose, near) {
+        match listing_joints(&robot, &pose, near) {
             Ok(joints) => positions.push(StoredPosition {
                 number,
                 name: None,
@@ -1124,6 +1190,253 @@ fn read_listing(text: &str, robot: &Robot, near: &Joints) -> Result<Document, Do
             });
             Err(DocumentErrors::new(errors))
         }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Listing: a PD pose that rounding moved beyond a bound
+
+mod settle {
+    use super::{LISTING_RESOLUTION, ON_AXIS_MM, expressible, on_the_axis};
+    use crate::kinematics::{Geometry, JOINT_COUNT, Joints, Robot};
+    use crate::math::wrap_pi;
+    use crate::movemaster::{MovemasterPose, pose_of};
+
+    const N: usize = JOINT_COUNT;
+    /// Most damped Gauss–Newton steps of one fit.
+    const MAX_STEPS: usize = 400;
+    /// The bands of the later fits and their smoothing, in half steps.
+    const BANDS: [(f64, f64); 3] = [(0.9, 0.05), (0.97, 0.01), (0.995, 0.002)];
+
+    /// In-range joints whose pose is within half the listing's resolution of `pose` in every
+    /// coordinate, and expressible; `None` when the fit finds none.
+    ///
+    /// First the least-squares fit (the nearest pose). When a coordinate of it is still half a
+    /// step or more off its number, fits from there that only pull the coordinates beyond a band
+    /// back into it ([`BANDS`], narrow to wide: a narrow band leaves room for the coordinates it
+    /// lets drift). The line's box of poses is tiny against the arm, so the problem is as good as
+    /// linear there.
+    pub(super) fn onto_bounds(
+        robot: &Robot,
+        pose: &MovemasterPose,
+        near: &Joints,
+    ) -> Option<Joints> {
+        let target = pose.to_array();
+        let half = LISTING_RESOLUTION / 2.0;
+        let worst = |q: &[f64; N]| {
+            residual(&robot.geometry, q, &target).map_or(f64::INFINITY, |e| {
+                e.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+            })
+        };
+        let nearest = fit(robot, first_guess(robot, pose, near), &target, None);
+        if worst(&nearest) > 10.0 * LISTING_RESOLUTION {
+            // Far beyond what rounding can do.
+            return None;
+        }
+        std::iter::once(nearest)
+            .chain(
+                BANDS.iter().map(|(band, soft)| {
+                    fit(robot, nearest, &target, Some((band * half, soft * half)))
+                }),
+            )
+            .filter(|q| worst(q) < half)
+            .filter_map(|q| Joints::from_rad(q).ok())
+            .find(|joints| {
+                robot.limits.check(joints).is_ok()
+                    && (expressible(robot, joints) || on_the_axis(pose))
+            })
+    }
+
+    /// The front-branch, elbow-down solution of `pose` with the wrist point pulled into the reach,
+    /// every joint clamped into its range (θ1 = atan2(y, x); on the waist axis `near`'s θ1).
+    fn first_guess(robot: &Robot, pose: &MovemasterPose, near: &Joints) -> [f64; N] {
+        let Geometry {
+            base_to_shoulder_mm: d1,
+            upper_arm_mm: a2,
+            forearm_mm: a3,
+            tool_mm: d5,
+            ..
+        } = robot.geometry;
+        let radius = pose.x_mm.hypot(pose.y_mm);
+        let t1 = if radius <= ON_AXIS_MM {
+            near.get(0)
+        } else {
+            pose.y_mm.atan2(pose.x_mm)
+        };
+        let phi = pose.p_deg.to_radians();
+        let (r_w, z_w) = (radius - d5 * phi.cos(), pose.z_mm - d1 - d5 * phi.sin());
+        let reach = r_w.hypot(z_w).clamp((a2 - a3).abs(), a2 + a3);
+        let c3 = ((reach * reach - a2 * a2 - a3 * a3) / (2.0 * a2 * a3)).clamp(-1.0, 1.0);
+        let t3 = -c3.acos();
+        let t2 = wrap_pi(z_w.atan2(r_w) - (a3 * t3.sin()).atan2(a2 + a3 * t3.cos()));
+        let t4 = wrap_pi(phi - t2 - t3);
+        clamp(robot, [t1, t2, t3, t4, pose.r_deg.to_radians()])
+    }
+
+    fn clamp(robot: &Robot, q: [f64; N]) -> [f64; N] {
+        let (lo, hi) = (robot.limits.min_rad, robot.limits.max_rad);
+        std::array::from_fn(|i| q[i].clamp(lo[i], hi[i]))
+    }
+
+    /// x, y, z (mm), p, r (°) of `q` less the target's; p and r as angles (within ±180°).
+    fn residual(geometry: &Geometry, q: &[f64; N], target: &[f64; N]) -> Option<[f64; N]> {
+        let pose = pose_of(geometry, &Joints::from_rad(*q).ok()?).to_array();
+        let angle = |d: f64| wrap_pi(d.to_radians()).to_degrees();
+        Some(std::array::from_fn(|k| {
+            let d = pose[k] - target[k];
+            if k >= 3 { angle(d) } else { d }
+        }))
+    }
+
+    /// ∂(x, y, z, p, r)/∂θ (rows the coordinates, columns the joints; mm or ° per radian).
+    fn jacobian(geometry: &Geometry, q: &[f64; N]) -> [[f64; N]; N] {
+        let Geometry {
+            upper_arm_mm: a2,
+            forearm_mm: a3,
+            tool_mm: d5,
+            ..
+        } = *geometry;
+        let [t1, t2, t3, t4, _] = *q;
+        let (s1, c1) = t1.sin_cos();
+        let (s2, c2) = t2.sin_cos();
+        let (s23, c23) = (t2 + t3).sin_cos();
+        let (sp, cp) = (t2 + t3 + t4).sin_cos();
+        let r = a2 * c2 + a3 * c23 + d5 * cp;
+        // The radial distance and the height by θ2, θ3, θ4.
+        let dr = [-a2 * s2 - a3 * s23 - d5 * sp, -a3 * s23 - d5 * sp, -d5 * sp];
+        let dz = [a2 * c2 + a3 * c23 + d5 * cp, a3 * c23 + d5 * cp, d5 * cp];
+        let deg = 180.0 / std::f64::consts::PI;
+        [
+            [-s1 * r, c1 * dr[0], c1 * dr[1], c1 * dr[2], 0.0],
+            [c1 * r, s1 * dr[0], s1 * dr[1], s1 * dr[2], 0.0],
+            [0.0, dz[0], dz[1], dz[2], 0.0],
+            [0.0, deg, deg, deg, 0.0],
+            [0.0, 0.0, 0.0, 0.0, deg],
+        ]
+    }
+
+    /// Bounded, damped Gauss–Newton (Levenberg–Marquardt with an active set) from `start` (in
+    /// range) on the coordinate errors, or with `band = (b, soft)` on their smoothed excess beyond
+    /// ±b.
+    fn fit(
+        robot: &Robot,
+        start: [f64; N],
+        target: &[f64; N],
+        band: Option<(f64, f64)>,
+    ) -> [f64; N] {
+        let (lo, hi) = (robot.limits.min_rad, robot.limits.max_rad);
+        let geometry = &robot.geometry;
+        // The residuals fitted and their slopes by the coordinate errors: the errors themselves,
+        // or their excess beyond ±band, smoothed over `soft` (a coordinate well inside the band
+        // hardly counts, one at its edge pulls inwards a little already).
+        let fitted = |e: [f64; N]| -> ([f64; N], [f64; N]) {
+            match band {
+                None => (e, [1.0; N]),
+                Some((b, soft)) => {
+                    let out = |v: f64| v.abs() - b;
+                    let root = |v: f64| out(v).hypot(soft);
+                    (
+                        e.map(|v| 0.5 * (out(v) + root(v)) * v.signum()),
+                        e.map(|v| 0.5 * (1.0 + out(v) / root(v))),
+                    )
+                }
+            }
+        };
+        let cost = |r: &[f64; N]| r.iter().map(|v| v * v).sum::<f64>();
+        let mut q = start;
+        let Some(e) = residual(geometry, &q, target) else {
+            return q;
+        };
+        let (mut r, mut slopes) = fitted(e);
+        let mut c = cost(&r);
+        let mut lambda = 1e-4;
+        for _ in 0..MAX_STEPS {
+            if c < 1e-26 {
+                break;
+            }
+            let jac = jacobian(geometry, &q);
+            let row = |k: usize, i: usize| slopes[k] * jac[k][i];
+            let grad: [f64; N] = std::array::from_fn(|i| (0..N).map(|k| row(k, i) * r[k]).sum());
+            // A joint on a bound that the descent would push out stays there this step.
+            let free: [bool; N] = std::array::from_fn(|i| {
+                !((q[i] <= lo[i] && grad[i] > 0.0) || (q[i] >= hi[i] && grad[i] < 0.0))
+            });
+            let mut a = [[0.0; N]; N];
+            let mut b = [0.0; N];
+            for i in 0..N {
+                if !free[i] {
+                    a[i][i] = 1.0;
+                    continue;
+                }
+                b[i] = -grad[i];
+                for j in 0..N {
+                    if free[j] {
+                        a[i][j] = (0..N).map(|k| row(k, i) * row(k, j)).sum();
+                    }
+                }
+            }
+            let scale = (0..N).map(|i| a[i][i]).fold(0.0_f64, f64::max).max(1e-300);
+            for i in 0..N {
+                if free[i] {
+                    a[i][i] += lambda * (a[i][i] + 1e-9 * scale);
+                }
+            }
+            let Some(step) = solve(a, b) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = clamp(robot, std::array::from_fn(|i| q[i] + step[i]));
+            let better = residual(geometry, &trial, target)
+                .map(fitted)
+                .filter(|(rt, _)| cost(rt) < c);
+            match better {
+                Some((rt, ct)) => {
+                    let moved = (0..N).map(|i| (trial[i] - q[i]).abs()).fold(0.0, f64::max);
+                    let before = c;
+                    q = trial;
+                    (r, slopes) = (rt, ct);
+                    c = cost(&r);
+                    lambda = (lambda * 0.3).max(1e-12);
+                    // Converged: the step is below rounding, or the cost no longer falls.
+                    if moved < 1e-15 || before - c <= 1e-12 * before {
+                        break;
+                    }
+                }
+                None => {
+                    lambda *= 10.0;
+                    if lambda > 1e10 {
+                        break;
+                    }
+                }
+            }
+        }
+        q
+    }
+
+    /// `a x = b` by Gaussian elimination with partial pivoting; `None` when singular.
+    fn solve(mut a: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
+        for col in 0..N {
+            let pivot = (col..N).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+            if a[pivot][col].abs() < 1e-300 || !a[pivot][col].is_finite() {
+                return None;
+            }
+            a.swap(col, pivot);
+            b.swap(col, pivot);
+            let pivot_row = a[col];
+            for row in col + 1..N {
+                let f = a[row][col] / pivot_row[col];
+                for (v, p) in a[row].iter_mut().zip(pivot_row).skip(col) {
+                    *v -= f * p;
+                }
+                b[row] -= f * b[col];
+            }
+        }
+        let mut x = [0.0; N];
+        for row in (0..N).rev() {
+            let rest: f64 = (row + 1..N).map(|k| a[row][k] * x[k]).sum();
+            x[row] = (b[row] - rest) / a[row][row];
+        }
+        x.iter().all(|v| v.is_finite()).then_some(x)
     }
 }
 
@@ -2217,28 +2530,64 @@ impl DocumentErrors {
 impl ListingNotExpressible {
     /// Which positions a listing cannot hold, and why.
     pub fn message(&self, lang: Lang) -> String {
-        let list = self
+        let list = |numbers: &[u16]| {
+            numbers
+                .iter()
+                .map(u16::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let reach_over: Vec<u16> = self
             .numbers
             .iter()
-            .map(u16::to_string)
-            .collect::<Vec<_>>()
-            .join(", ");
-        let many = self.numbers.len() != 1;
-        match lang {
-            Lang::En => format!(
-                "{} {list} cannot be written as PD x,y,z,p,r: PD describes a pose on the front waist branch (θ1 = atan2(y, x)) with the elbow the controller chooses, and {} a reach-over pose on the back branch (or the other elbow); save the document as JSON to keep {}",
-                if many { "positions" } else { "position" },
-                if many { "these are" } else { "this is" },
-                if many { "them" } else { "it" },
-            ),
-            Lang::De => format!(
-                "{} {list} {} sich nicht als PD x,y,z,p,r schreiben: PD beschreibt eine Stellung auf dem vorderen Ast der Drehachse (θ1 = atan2(y, x)) mit dem Ellbogen, den die Steuerung wählt, {} überkopf auf dem hinteren Ast (oder mit dem anderen Ellbogen); als JSON gespeichert {} erhalten",
-                if many { "Positionen" } else { "Position" },
-                if many { "lassen" } else { "lässt" },
-                if many { "diese liegen" } else { "diese liegt" },
-                if many { "bleiben sie" } else { "bleibt sie" },
-            ),
+            .copied()
+            .filter(|n| !self.rounding.contains(n))
+            .collect();
+        let mut parts = Vec::new();
+        if !reach_over.is_empty() {
+            let many = reach_over.len() != 1;
+            let list = list(&reach_over);
+            parts.push(match lang {
+                Lang::En => format!(
+                    "{} {list} cannot be written as PD x,y,z,p,r: PD describes a pose on the front waist branch (θ1 = atan2(y, x)) with the elbow the controller chooses, and {} a reach-over pose on the back branch (or the other elbow)",
+                    if many { "positions" } else { "position" },
+                    if many { "these are" } else { "this is" },
+                ),
+                Lang::De => format!(
+                    "{} {list} {} sich nicht als PD x,y,z,p,r schreiben: PD beschreibt eine Stellung auf dem vorderen Ast der Drehachse (θ1 = atan2(y, x)) mit dem Ellbogen, den die Steuerung wählt, {} überkopf auf dem hinteren Ast (oder mit dem anderen Ellbogen)",
+                    if many { "Positionen" } else { "Position" },
+                    if many { "lassen" } else { "lässt" },
+                    if many { "diese liegen" } else { "diese liegt" },
+                ),
+            });
         }
+        if !self.rounding.is_empty() {
+            let many = self.rounding.len() != 1;
+            let list = list(&self.rounding);
+            parts.push(match lang {
+                Lang::En => format!(
+                    "{} {list} cannot be written as PD x,y,z,p,r to 0.1 mm / 0.1°: the rounded numbers would not read back as {} (they lie beyond a joint range or the reach, and reading them back finds no pose within the ranges with the same numbers)",
+                    if many { "positions" } else { "position" },
+                    if many { "these positions" } else { "this position" },
+                ),
+                Lang::De => format!(
+                    "{} {list} {} sich nicht auf 0,1 mm / 0,1° als PD x,y,z,p,r schreiben: die gerundeten Zahlen führen nicht auf {} zurück (sie liegen jenseits eines Gelenkbereichs oder der Reichweite, und beim Zurücklesen findet sich keine Stellung in den Bereichen mit denselben Zahlen)",
+                    if many { "Positionen" } else { "Position" },
+                    if many { "lassen" } else { "lässt" },
+                    if many { "diese Positionen" } else { "diese Position" },
+                ),
+            });
+        }
+        let many = self.numbers.len() != 1;
+        let keep = match (lang, many) {
+            (Lang::En, true) => "; save the document as JSON to keep them",
+            (Lang::En, false) => "; save the document as JSON to keep it",
+            (Lang::De, true) => "; als JSON gespeichert bleiben sie erhalten",
+            (Lang::De, false) => "; als JSON gespeichert bleibt sie erhalten",
+        };
+        let mut text = parts.join("; ");
+        text.push_str(keep);
+        text
     }
 }
 

@@ -1,17 +1,20 @@
-//! The document files: JSON and listing round trips (sampled documents; natively also under
+//! The document files: JSON and listing round trips (sampled documents, positions on and next to
+//! every joint bound, the straight elbow and the waist axis among them; natively also under
 //! proptest), every validation error with its place, a newer version refused by name, a bad file
-//! refused whole, a reach-over position named by `to_listing`, a 629-position document. Runs
-//! natively and as wasm in headless Chromium.
+//! refused whole, a reach-over position and one whose rounded line does not read back named by
+//! `to_listing`, a 629-position document. Runs natively and as wasm in headless Chromium.
 
 #[path = "support/sample.rs"]
 mod sample;
 
 use rm501_teachbox::document::{
     Document, DocumentErrorKind, DocumentErrors, Expected, FORMAT_NAME, FORMAT_VERSION, JsonSyntax,
-    JsonType, MAX_DOCUMENT_ERRORS, NameProblem, Place, Token,
+    JsonType, LISTING_RESOLUTION, MAX_DOCUMENT_ERRORS, NameProblem, Place, Token,
 };
 use rm501_teachbox::kinematics::{Geometry, JOINT_COUNT, Joints, Robot};
-use rm501_teachbox::movemaster::{MAX_POSITION, StoredPosition, expressible, pose_of};
+use rm501_teachbox::movemaster::{
+    MAX_POSITION, MovemasterPose, StoredPosition, expressible, joints_from_pose, pose_of,
+};
 use rm501_teachbox::program::{LineErrorKind, Program};
 use rm501_teachbox::refusal::{Lang, Refusal};
 use rm501_teachbox::teachbox::HOME;
@@ -21,8 +24,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-/// How far a pose coordinate may move through a listing (one decimal), mm or degrees.
-const LISTING_TOL: f64 = 0.05;
+/// How far a pose coordinate may move through a listing, mm or degrees: one step of its one
+/// decimal (half a step from the rounding, and up to half a step more when the line read back lies
+/// a hair beyond a bound and is settled onto it).
+const LISTING_TOL: f64 = LISTING_RESOLUTION;
 
 fn robot() -> Robot {
     Robot::default()
@@ -150,20 +155,74 @@ fn sample_json_document(seed: u64, max_positions: usize) -> Document {
     }
 }
 
-/// Joints that a listing can hold and read back: a few degrees from every bound (J3 at least 8°
-/// from the straight elbow, so that rounding never leaves the reach), the TCP 5 mm or more off
-/// the waist axis, expressible.
+/// Joints with the TCP on the waist axis (x = y = 0): θ2 and the tool's elevation p given, the
+/// elbow solved (the forearm below the horizontal tried first when `lower`); `None` when no elbow
+/// in range puts the TCP there.
+fn on_axis(robot: &Robot, t1: f64, t2: f64, p: f64, t5: f64, lower: bool) -> Option<Joints> {
+    let g = robot.geometry;
+    let (t2r, pr) = (t2.to_radians(), p.to_radians());
+    // ρ = a2·cos θ2 + a3·cos(θ2 + θ3) + d5·cos p = 0.
+    let c23 = -(g.upper_arm_mm * t2r.cos() + g.tool_mm * pr.cos()) / g.forearm_mm;
+    if c23.abs() > 1.0 {
+        return None;
+    }
+    let wrap = |d: f64| (d + 180.0).rem_euclid(360.0) - 180.0;
+    let forearm = c23.acos().to_degrees();
+    let order = if lower {
+        [-forearm, forearm]
+    } else {
+        [forearm, -forearm]
+    };
+    order.into_iter().find_map(|t23| {
+        let j = Joints::from_deg([t1, t2, wrap(t23 - t2), wrap(p - t23), t5]).ok()?;
+        robot.limits.check(&j).is_ok().then_some(j)
+    })
+}
+
+/// Joints that a listing can hold and read back, expressible: uniform inside the ranges (a
+/// quarter), every joint on or within 10⁻⁶° of a bound or at a special value
+/// (`Sampler::joints_on_bounds`: θ3 = 0 is the straight elbow; a half), the elbow within 10⁻⁶° of
+/// straight, and the TCP on the waist axis or within about 0.05 mm of it (an eighth each).
 fn listing_joints(s: &mut Sampler, robot: &Robot) -> Joints {
+    let limits = robot.limits;
+    let uniform = |s: &mut Sampler| -> [f64; JOINT_COUNT] {
+        std::array::from_fn(|i| s.range(limits.min_rad[i], limits.max_rad[i]).to_degrees())
+    };
     loop {
-        let j = deg([
-            s.range(-145.0, 145.0),
-            s.range(-25.0, 95.0),
-            s.range(-85.0, -8.0),
-            s.range(-85.0, 85.0),
-            s.range(-175.0, 175.0),
-        ]);
-        let pose = pose_of(&robot.geometry, &j);
-        if pose.x_mm.hypot(pose.y_mm) >= 5.0 && expressible(robot, &j) {
+        let j = match s.below(8) {
+            0 | 1 => deg(uniform(s)),
+            2 => {
+                let mut d = uniform(s);
+                d[2] = -s.unit() * 1e-6;
+                deg(d)
+            }
+            3 => {
+                let d = uniform(s);
+                let Some(j) = on_axis(
+                    robot,
+                    d[0],
+                    d[1],
+                    s.range(-180.0, 180.0),
+                    d[4],
+                    s.chance(0.5),
+                ) else {
+                    continue;
+                };
+                if s.chance(0.5) {
+                    j
+                } else {
+                    // θ2 turned a hair: the TCP up to ~0.05 mm off the axis, either side.
+                    let mut rad = j.rad();
+                    rad[1] += s.range(-1e-4, 1e-4);
+                    match Joints::from_rad(rad) {
+                        Ok(j) if limits.check(&j).is_ok() => j,
+                        _ => continue,
+                    }
+                }
+            }
+            _ => s.joints_on_bounds(&limits),
+        };
+        if expressible(robot, &j) {
             return j;
         }
     }
@@ -206,11 +265,62 @@ fn json_round_trip(seed: u64) {
     assert_identical(&parsed, &doc);
 }
 
-/// document → listing → document within 0.05 mm / 0.05° per coordinate; listing → document →
-/// listing is the same text.
-fn listing_round_trip(seed: u64) {
-    let doc = sample_listing_document(seed, 12);
+/// The `PD` numbers of `joints` as the listing writes them (one decimal, never `-0.0`).
+fn pd_numbers(geometry: &Geometry, joints: &Joints) -> String {
+    pose_of(geometry, joints)
+        .to_array()
+        .map(|v| {
+            let t = format!("{v:.1}");
+            if t == "-0.0" { "0.0".to_string() } else { t }
+        })
+        .join(",")
+}
+
+/// What `to_listing` reports as not expressible to its resolution is true: the position's own
+/// line is refused when read back, or reads back as joints with another line.
+#[track_caller]
+fn assert_line_does_not_read_back(doc: &Document, number: u16) {
+    let robot = with_tool(doc.tool_mm);
+    let p = doc.positions.iter().find(|p| p.number == number).unwrap();
+    let line = format!("PD {number},{}", pd_numbers(&robot.geometry, &p.joints));
+    let text = format!("TL {}\n{line}\n", doc.tool_mm);
+    match Document::from_listing(&text, &self::robot(), &p.joints) {
+        Err(_) => {}
+        Ok(back) => {
+            let again = pd_numbers(&robot.geometry, &back.positions[0].joints);
+            assert_ne!(
+                format!("PD {number},{again}"),
+                line,
+                "reported, yet it reads back"
+            );
+        }
+    }
+}
+
+/// document → listing → document within one step of the listing's resolution per coordinate
+/// (0.1 mm / 0.1°); listing → document → listing is the same text. A position that `to_listing`
+/// reports as not expressible to its resolution must be one whose line does not read back
+/// ([`assert_line_does_not_read_back`]); the rest goes through. Returns how many were reported.
+fn listing_round_trip(seed: u64) -> usize {
+    let mut doc = sample_listing_document(seed, 12);
     let robot = robot();
+    let reported = match doc.to_listing(&robot) {
+        Ok(_) => Vec::new(),
+        Err(e) => {
+            // The samples are expressible: none is reach-over.
+            assert_eq!(
+                e.rounding,
+                e.numbers,
+                "seed {seed}: {}",
+                e.message(Lang::En)
+            );
+            e.numbers
+        }
+    };
+    for &number in &reported {
+        assert_line_does_not_read_back(&doc, number);
+    }
+    doc.positions.retain(|p| !reported.contains(&p.number));
     let listing = doc
         .to_listing(&robot)
         .unwrap_or_else(|e| panic!("seed {seed}: {}", e.message(Lang::En)));
@@ -223,6 +333,12 @@ fn listing_round_trip(seed: u64) {
     for (a, b) in doc.positions.iter().zip(&back.positions) {
         assert_eq!(a.number, b.number);
         assert_eq!(b.name, None, "names are not in a listing");
+        assert!(
+            robot.limits.check(&b.joints).is_ok(),
+            "seed {seed}: position {} read back out of range: {:?}",
+            a.number,
+            b.joints.deg()
+        );
         let (pa, pb) = (
             pose_of(&geometry, &a.joints).to_array(),
             pose_of(&geometry, &b.joints).to_array(),
@@ -240,6 +356,7 @@ fn listing_round_trip(seed: u64) {
     assert_eq!(back.to_listing(&robot).unwrap(), listing, "seed {seed}");
     // `parse` reads a listing too.
     assert_eq!(Document::parse(&listing, &robot, &HOME).unwrap(), back);
+    reported.len()
 }
 
 #[test]
@@ -251,9 +368,9 @@ fn json_round_trips_from_fixed_seeds() {
 
 #[test]
 fn listing_round_trips_from_fixed_seeds() {
-    for seed in 0..60 {
-        listing_round_trip(seed);
-    }
+    let reported: usize = (0..60).map(listing_round_trip).sum();
+    // About one position in 500 000 sampled on the bounds cannot be written (none in these).
+    assert_eq!(reported, 0);
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -270,7 +387,7 @@ mod properties {
 
         #[test]
         fn listing_round_trip(seed in any::<u64>()) {
-            super::listing_round_trip(seed);
+            let _reported = super::listing_round_trip(seed);
         }
     }
 }
@@ -1193,6 +1310,216 @@ fn a_reach_over_position_is_named_by_to_listing() {
             .unwrap_err()
             .message(Lang::En)
             .starts_with("position 3 cannot")
+    );
+    // JSON keeps it.
+    assert_identical(&Document::from_json(&doc.to_json(), &robot).unwrap(), &doc);
+}
+
+/// Positions on every joint bound, with the elbow straight or within 10⁻⁶° of it, and with the
+/// TCP on or next to the waist axis go through the listing: written, read back in range (settled
+/// onto the bound where the rounded numbers lie a hair beyond it), each coordinate within one step
+/// of the resolution, and written again as the same text.
+#[test]
+fn positions_on_the_bounds_go_through_the_listing() {
+    let robot = robot();
+    let reference = [20.0, 50.0, -40.0, -30.0, 10.0];
+    let mut cases: Vec<(String, Joints)> = Vec::new();
+    for i in 0..JOINT_COUNT {
+        for bound in robot.limits.range_deg(i) {
+            let mut d = reference;
+            d[i] = bound;
+            cases.push((format!("J{} = {bound}°", i + 1), deg(d)));
+        }
+    }
+    for t3 in [0.0, -1e-7, -1e-6] {
+        for t2 in [-30.0, 20.0, 100.0] {
+            // θ4 keeps the TCP in front of the waist axis (not reach-over).
+            let t4 = if t2 > 90.0 { -60.0 } else { 60.0 };
+            cases.push((
+                format!("θ2 = {t2}°, θ3 = {t3}°"),
+                deg([-150.0, t2, t3, t4, 180.0]),
+            ));
+            cases.push((
+                format!("θ2 = {t2}°, θ3 = {t3}°, θ1 150°"),
+                deg([150.0, t2, t3, -90.0, -180.0]),
+            ));
+        }
+    }
+    cases.push(("a corner".into(), deg([150.0, 100.0, 0.0, -90.0, 180.0])));
+    cases.push((
+        "another corner".into(),
+        deg([-150.0, -30.0, 0.0, 90.0, -180.0]),
+    ));
+    // The TCP on the waist axis, the tool vertical and tilted, and about 0.03 mm off it.
+    for (t1, p) in [(40.0, 90.0), (-150.0, 80.0), (150.0, 85.0), (0.0, 100.0)] {
+        let j = on_axis(&robot, t1, 100.0, p, 30.0, true)
+            .unwrap_or_else(|| panic!("no on-axis pose for θ1 {t1}°, p {p}°"));
+        cases.push((format!("on the axis, θ1 = {t1}°, p = {p}°"), j));
+        let mut rad = j.rad();
+        rad[1] -= 5e-5;
+        cases.push((
+            format!("next to the axis, θ1 = {t1}°, p = {p}°"),
+            Joints::from_rad(rad).unwrap(),
+        ));
+    }
+    let mut settled = 0;
+    for (what, joints) in &cases {
+        assert!(
+            robot.limits.check(joints).is_ok(),
+            "{what}: {:?}",
+            joints.deg()
+        );
+        assert!(expressible(&robot, joints), "{what}: {:?}", joints.deg());
+        let mut doc = Document::new(215.0);
+        doc.positions.push(StoredPosition {
+            number: 1,
+            name: None,
+            joints: *joints,
+        });
+        let listing = doc
+            .to_listing(&robot)
+            .unwrap_or_else(|e| panic!("{what}: {}", e.message(Lang::En)));
+        let back = Document::from_listing(&listing, &robot, &HOME)
+            .unwrap_or_else(|e| panic!("{what}: {}\n{listing}", e.message(Lang::En)));
+        let b = back.positions[0].joints;
+        assert!(robot.limits.check(&b).is_ok(), "{what}: {:?}", b.deg());
+        let (pa, pb) = (
+            pose_of(&robot.geometry, joints).to_array(),
+            pose_of(&robot.geometry, &b).to_array(),
+        );
+        for k in 0..5 {
+            assert!(
+                (pa[k] - pb[k]).abs() <= LISTING_TOL,
+                "{what}: coordinate {k}: {} → {}\n{listing}",
+                pa[k],
+                pb[k]
+            );
+        }
+        assert_eq!(back.to_listing(&robot).unwrap(), listing, "{what}");
+        // What `MP` makes of the line: refused when the rounding put it beyond the bound.
+        let numbers: Vec<f64> = listing.trim_end()[5..]
+            .split(',')
+            .map(|t| t.parse().unwrap())
+            .collect();
+        let line = MovemasterPose::from_array(numbers.try_into().unwrap());
+        if joints_from_pose(&robot, &line, &HOME).is_err() {
+            settled += 1;
+            // Settled onto a bound: some joint is on its bound exactly.
+            let on_bound = (0..JOINT_COUNT).any(|i| {
+                b.get(i) == robot.limits.min_rad[i] || b.get(i) == robot.limits.max_rad[i]
+            });
+            assert!(
+                on_bound,
+                "{what}: settled, yet no joint on a bound: {:?}",
+                b.deg()
+            );
+        }
+    }
+    eprintln!(
+        "{} positions on the bounds, {settled} of them settled onto a bound",
+        cases.len()
+    );
+    assert!(
+        settled >= 5,
+        "only {settled} of {} needed settling",
+        cases.len()
+    );
+}
+
+/// Settling is for rounding only: a `PD` line a few tenths beyond a bound or the reach is still
+/// refused with the joint or the reach named.
+#[test]
+fn a_pd_line_beyond_a_bound_by_more_than_the_rounding_is_refused() {
+    let robot = robot();
+    let numbers = |d: [f64; 5]| pd_numbers(&robot.geometry, &deg(d));
+    // θ2 half a degree beyond 100°, the pitch kept.
+    let e = listing_refused(&format!(
+        "PD 3,{}",
+        numbers([20.0, 100.5, -40.0, -30.5, 10.0])
+    ));
+    assert!(
+        matches!(
+            &e.errors[0].kind,
+            DocumentErrorKind::PositionRefused { number: 3, refusal: Refusal::JointOutOfLimit { limit } } if limit.joint == 2
+        ),
+        "{e:?}"
+    );
+    // The straight arm 0.3 mm beyond its reach.
+    let straight = pose_of(&robot.geometry, &deg([0.0, 50.0, 0.0, -50.0, 0.0]));
+    let (c, s) = (50f64.to_radians().cos(), 50f64.to_radians().sin());
+    let e = listing_refused(&format!(
+        "PD 4,{:.1},0.0,{:.1},0.0,0.0",
+        straight.x_mm + 0.3 * c,
+        straight.z_mm + 0.3 * s
+    ));
+    assert!(
+        matches!(
+            &e.errors[0].kind,
+            DocumentErrorKind::PositionRefused {
+                number: 4,
+                refusal: Refusal::Unreachable { .. }
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+/// A position whose rounded line the reader cannot settle is reported at export, never changed:
+/// θ1 = −150°, the elbow straight and θ4 = 90° (three bounds), its z and p each within 10⁻⁴ of
+/// their rounding edge and coupled through θ2 (one of about 500 000 positions sampled on the
+/// bounds). Its line read back would be refused.
+#[test]
+fn a_position_whose_line_does_not_read_back_is_reported_at_export() {
+    let robot = robot();
+    let edge = deg([
+        -150.0,
+        18.95001110231685,
+        0.0,
+        89.99999941050265,
+        57.879250150051696,
+    ]);
+    assert!(expressible(&robot, &edge), "not a reach-over pose");
+    let mut doc = Document::from_json(BASE, &robot).unwrap();
+    doc.positions.push(StoredPosition {
+        number: 4,
+        name: None,
+        joints: edge,
+    });
+    let before = doc.clone();
+    let e = doc.to_listing(&robot).unwrap_err();
+    assert_eq!(e.numbers, [4]);
+    assert_eq!(e.rounding, [4]);
+    assert_eq!(doc, before);
+    assert_line_does_not_read_back(&doc, 4);
+    let en = e.message(Lang::En);
+    assert!(
+        en.starts_with("position 4 cannot be written as PD x,y,z,p,r to 0.1 mm / 0.1°")
+            && en.ends_with("save the document as JSON to keep it")
+            && !en.contains("reach-over"),
+        "{en}"
+    );
+    let de = e.message(Lang::De);
+    assert!(
+        de.starts_with("Position 4 lässt sich nicht auf 0,1 mm / 0,1°"),
+        "{de}"
+    );
+    // With a reach-over position too: both named, each with its reason.
+    doc.positions.push(StoredPosition {
+        number: 9,
+        name: None,
+        joints: deg([-150.0, 100.0, 0.0, 90.0, -180.0]),
+    });
+    let e = doc.to_listing(&robot).unwrap_err();
+    assert_eq!(
+        (e.numbers.as_slice(), e.rounding.as_slice()),
+        (&[4, 9][..], &[4][..])
+    );
+    let en = e.message(Lang::En);
+    assert!(
+        en.starts_with("position 9 cannot be written as PD x,y,z,p,r: PD describes")
+            && en.contains("; position 4 cannot be written as PD x,y,z,p,r to 0.1 mm")
+            && en.ends_with("to keep them"),
+        "{en}"
     );
     // JSON keeps it.
     assert_identical(&Document::from_json(&doc.to_json(), &robot).unwrap(), &doc);
