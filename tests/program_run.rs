@@ -1,6 +1,7 @@
 //! Programs running in the teachbox: motion lines, loops, jumps, the timer, the gripper, `WH`,
-//! errors at a line (the arm stays), the emergency stop, pause / step / resume / stop, commands
-//! refused while a program runs, numbered positions and undo. Runs natively and as wasm.
+//! each line's duration against the time the run takes, errors at a line (the arm stays), the
+//! emergency stop, pause / step / resume / stop, commands refused while a program runs, numbered
+//! positions and undo. Runs natively and as wasm.
 
 mod support;
 
@@ -177,6 +178,80 @@ fn mo_with_a_gripper_flag_moves_then_grips() {
     assert_eq!(tb.joints(), HOME);
     assert_eq!(tb.snapshot().gripper_opening, 0.0);
     assert_eq!(tb.position("7"), Some(HOME));
+}
+
+/// Every executed line's `duration_secs` is the time it takes in the run: stepped at 1 ms, the
+/// next line starts that long after it (to two steps) — `MO n,O|C` the move and then the
+/// gripper's stroke, `GO`/`GC` the stroke or nothing, `TI` the wait.
+#[test]
+fn each_line_lasts_its_duration_the_gripper_stroke_included() {
+    const DT: f64 = 1e-3;
+    let lines = [
+        "10 MO 1,C",
+        "20 GO",
+        "30 GO",
+        "40 MO 2,O",
+        "50 TI 3",
+        "60 MO 1,C",
+        "70 GC",
+        "80 MJ 5,0,0,0,0",
+        "90 MO 2",
+        "100 ED",
+    ];
+    let define = |tb: &mut Teachbox| {
+        for (n, j) in [
+            (1, [20.0, 50.0, -40.0, -30.0, 10.0]),
+            (2, [-30.0, 70.0, -70.0, -20.0, -45.0]),
+        ] {
+            tb.handle(Command::DefineAt {
+                number: n,
+                name: None,
+                joints_deg: j,
+            })
+            .unwrap();
+        }
+    };
+    let mut tb = with_program(&lines);
+    define(&mut tb);
+    tb.handle(Command::RunProgram).unwrap();
+    // When each line started: the time of the step in which it was executed.
+    let (mut t, mut starts) = (0.0, Vec::new());
+    while status(&tb) == ProgramStatus::Running && t < 60.0 {
+        tb.step(DT);
+        t += DT;
+        while starts.len() < tb.program().log.len() {
+            starts.push(t);
+        }
+    }
+    assert_eq!(status(&tb), ProgramStatus::Finished);
+    let log = &tb.program().log;
+    assert_eq!(log.len(), lines.len());
+    for i in 0..log.len() - 1 {
+        let took = starts[i + 1] - starts[i];
+        assert!(
+            (took - log[i].duration_secs).abs() <= 2.0 * DT,
+            "line {}: took {took} s, duration_secs {}",
+            log[i].line,
+            log[i].duration_secs
+        );
+    }
+    let total: f64 = log.iter().map(|l| l.duration_secs).sum();
+    assert!(
+        (starts[starts.len() - 1] - starts[0] - total).abs() <= lines.len() as f64 * 2.0 * DT,
+        "{total}"
+    );
+    // The strokes: GO after MO 1,C opens fully, GO again is nothing, GC after MO 1,C is nothing.
+    let d: Vec<f64> = log.iter().map(|l| l.duration_secs).collect();
+    assert_eq!([d[1], d[2], d[6]], [GRIPPER_SECS, 0.0, 0.0]);
+    assert!((d[4] - 0.3).abs() < 1e-12);
+    // MO 1,C is the same move as MO 1, then the stroke.
+    let mut plain = with_program(&["10 MO 1"]);
+    define(&mut plain);
+    plain.handle(Command::RunProgram).unwrap();
+    run_to_end(&mut plain, 30.0);
+    let move_secs = plain.program().log[0].duration_secs;
+    assert!(move_secs > 0.5);
+    assert!((d[0] - (move_secs + GRIPPER_SECS)).abs() < 1e-12, "{} vs {move_secs}", d[0]);
 }
 
 #[test]
@@ -456,3 +531,4 @@ fn a_program_with_1000_lines_runs_at_a_bounded_cost_per_step() {
     assert_eq!(status(&tb), ProgramStatus::Finished);
     assert_eq!(tb.program().output.len(), 1000);
 }
+

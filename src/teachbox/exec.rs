@@ -1,4 +1,9 @@
 //! Running a Movemaster program: the teachbox executes the runner's lines when the arm is at rest.
+//!
+//! Each executed line's `duration_secs` is the time the line takes here: a move's duration, for
+//! `MO n,O|C` the move and then the gripper's stroke, for `GO`/`GC` the stroke (0 when the
+//! fingers are already there), for `TI n` the wait; every other line takes none. Stepped at `dt`,
+//! the runner ends each wait within a step of that.
 
 use super::{GRIPPER_SECS, Motion, MoveOrigin, PlannedMove, Status, Teachbox};
 use crate::correction::plan_tcp_move;
@@ -15,6 +20,19 @@ use std::sync::Arc;
 /// The override of `SP n`: SP 9 = 100 %, SP n = 10·(n + 1) %.
 pub fn speed_percent(level: u8) -> f64 {
     10.0 * (f64::from(level.min(9)) + 1.0)
+}
+
+/// How far open fingers told `g` end: 1 open, 0 closed.
+fn opening_of(g: Gripper) -> f64 {
+    match g {
+        Gripper::Open => 1.0,
+        Gripper::Closed => 0.0,
+    }
+}
+
+/// The time of the fingers' stroke from `opening` to `to` ([`GRIPPER_SECS`] for the whole one).
+fn stroke_secs(opening: f64, to: Gripper) -> f64 {
+    (opening - opening_of(to)).abs() * GRIPPER_SECS
 }
 
 impl Teachbox {
@@ -83,12 +101,19 @@ impl Teachbox {
 
     /// Whether the fingers have reached what they were told.
     pub(super) fn gripper_at_rest(&self) -> bool {
-        let target = if self.gripper == Gripper::Open {
-            1.0
+        (self.gripper_opening - opening_of(self.gripper)).abs() <= 1e-12
+    }
+
+    /// How far open the fingers are `secs` from now: they go on towards what they were told (the
+    /// full stroke in [`GRIPPER_SECS`]); at rest they are exactly there.
+    fn gripper_opening_after(&self, secs: f64) -> f64 {
+        let target = opening_of(self.gripper);
+        let gap = target - self.gripper_opening;
+        if self.gripper_at_rest() || gap.abs() <= secs / GRIPPER_SECS {
+            target
         } else {
-            0.0
-        };
-        (self.gripper_opening - target).abs() <= 1e-12
+            self.gripper_opening + (secs / GRIPPER_SECS).copysign(gap)
+        }
     }
 
     /// The program stops at `line` with `refusal`; the arm stays where it is.
@@ -162,6 +187,11 @@ impl Teachbox {
                     .ok_or(Refusal::UndefinedPosition { number: *position })?;
                 let planned = self.plan_joint_move(target, origin)?;
                 moved(self, planned, record);
+                // The move, then the gripper's stroke from where the fingers are when it ends.
+                if let Some(g) = gripper {
+                    let opening = self.gripper_opening_after(record.duration_secs);
+                    record.duration_secs += stroke_secs(opening, *g);
+                }
                 Some(Wait::Motion {
                     then_gripper: *gripper,
                 })
@@ -229,9 +259,7 @@ impl Teachbox {
                 } else {
                     Gripper::Closed
                 };
-                let stroke =
-                    (self.gripper_opening - if g == Gripper::Open { 1.0 } else { 0.0 }).abs();
-                record.duration_secs = stroke * GRIPPER_SECS;
+                record.duration_secs = stroke_secs(self.gripper_opening_after(0.0), g);
                 self.gripper = g;
                 Some(Wait::Gripper)
             }

@@ -2424,6 +2424,46 @@ fn run_stops_at_a_line_parse_errors_name_the_place_and_a_runaway_loop_ends() {
     );
 }
 
+/// `duration_secs` is the time a line takes in the runner: `MO n,O|C` is the move and then the
+/// gripper's stroke (0.3 s), `GO`/`GC` the stroke (none when the fingers are there already), `TI`
+/// the wait; `total_secs` is their sum.
+#[test]
+fn run_durations_are_the_moves_and_the_gripper_strokes() {
+    let gripper_secs = 0.3;
+    let pd = "PD 1,300.0,0.0,200.0,-90.0,45.0\n";
+    let plain = ok_json(&["run", &format!("--file={}", temp_file("mo.txt", &format!("{pd}10 MO 1\n")))]);
+    let move_secs = plain["steps"][0]["duration_secs"].as_f64().unwrap();
+    assert!(move_secs > 0.5, "{plain}");
+    let file = temp_file(
+        "grip.txt",
+        &format!("{pd}10 MO 1,C\n20 GO\n30 GO\n40 GC\n50 MO 1,O\n60 TI 5\n70 MO 1,O\n80 ED\n"),
+    );
+    let out = ok_json(&["run", &format!("--file={file}")]);
+    let durations: Vec<f64> = out["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["duration_secs"].as_f64().unwrap())
+        .collect();
+    let expected = [
+        move_secs + gripper_secs, // the move, then closing
+        gripper_secs,             // open
+        0.0,                      // open already
+        gripper_secs,             // close
+        gripper_secs,             // no move (there already), then open
+        0.5,                      // TI 5
+        0.0,                      // there, open already
+        0.0,                      // ED
+    ];
+    assert_eq!(durations.len(), expected.len(), "{out}");
+    for (i, (d, e)) in durations.iter().zip(expected).enumerate() {
+        assert!((d - e).abs() < 1e-12, "step {i}: {d} s, expected {e} s\n{durations:?}");
+    }
+    let total = out["total_secs"].as_f64().unwrap();
+    assert!((total - expected.iter().sum::<f64>()).abs() < 1e-12, "{total}");
+    assert_eq!(out["gripper"], "open");
+}
+
 #[test]
 fn convert_round_trips_between_json_and_the_listing() {
     let listing =
@@ -2540,7 +2580,12 @@ fn jog_literal_policy_and_the_table() {
 fn output_that_cannot_be_written_is_exit_4() {
     let cases: [&[&str]; 3] = [
         &["fk", "--joints=0,60,-60,-60,0"],
-        &["jog", "--from=0,60,-60,-60,0", "--axis=x", "--delta-mm=5000"],
+        &[
+            "jog",
+            "--from=0,60,-60,-60,0",
+            "--axis=x",
+            "--delta-mm=5000",
+        ],
         &["--help"],
     ];
     for args in cases {
