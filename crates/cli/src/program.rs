@@ -5,7 +5,7 @@ use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::JOINT_COUNT;
 use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::refusal::{Lang, Refusal};
-use rm501_teachbox::runner::{ExecutedLine, ProgramStatus, WhereReport};
+use rm501_teachbox::runner::{ExecutedLine, ProgramStatus, Wait, WhereReport};
 use rm501_teachbox::teachbox::{Command, Teachbox};
 use serde::Serialize;
 
@@ -102,15 +102,15 @@ pub fn run(text: &str, dt_secs: f64, pretty: bool) -> Outcome {
     {
         return refused(refusal);
     }
+    // Each step reads only the runner's state (no snapshot: it would copy the positions and the
+    // whole WH output every step, quadratic in a long run).
     while tb.program().status == ProgramStatus::Running {
         // A TI wait with the arm at rest is skipped over in one step (a long timer is no hang).
-        let step = tb
-            .snapshot()
-            .program
-            .timer_left_secs
-            .filter(|_| !tb.is_moving())
-            .map_or(dt_secs, |left| left.max(dt_secs));
-        tb.step(step);
+        let timer_left = match tb.program().wait {
+            Some(Wait::Timer { left_secs }) if !tb.is_moving() => Some(left_secs),
+            _ => None,
+        };
+        tb.step(timer_left.map_or(dt_secs, |left| left.max(dt_secs)));
     }
     let runner = tb.program();
     if let Some((line, refusal)) = &runner.error {
@@ -138,6 +138,8 @@ pub fn run(text: &str, dt_secs: f64, pretty: bool) -> Outcome {
         steps: &runner.log,
         output: &runner.output,
         final_deg: tb.joints().deg(),
+        // Each line's duration is the time it takes in the runner (a move, `MO n,O|C` then the
+        // gripper's stroke, `GO`/`GC` the stroke, `TI` the wait).
         total_secs: runner.log.iter().map(|s| s.duration_secs).sum(),
         gripper: tb.snapshot().gripper,
     };

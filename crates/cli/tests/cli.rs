@@ -2424,6 +2424,40 @@ fn run_stops_at_a_line_parse_errors_name_the_place_and_a_runaway_loop_ends() {
     );
 }
 
+/// A runaway `GT` loop of real, slow moves (`SP 2`: MJ, DW, MO with the gripper, seconds each)
+/// and `WH` ends after 10 000 executed lines with the error, in well under 5 s (debug build):
+/// about 500 000 time steps of 0.02 s with up to 6 429 `WH` reports (0.4 s). The run reads only
+/// the runner's state per step; a snapshot per step copies the whole `WH` output (quadratic:
+/// 17 s here).
+#[test]
+fn run_ends_a_runaway_loop_of_moves_after_10000_lines_in_under_5_s() {
+    let mut text = String::from("PD 1,367.7,0.0,271.8,-60.0,0.0\n10 SP 2\n");
+    for line in (20..=100).step_by(10) {
+        text.push_str(&format!("{line} WH\n"));
+    }
+    text.push_str("110 MJ 100,0,0,0,90\n120 DW 0,0,-5\n130 MO 1,C\n140 GO\n150 GT 20\n");
+    let file = temp_file("moves-loop.txt", &text);
+    let start = std::time::Instant::now();
+    let r = run(&["run", &format!("--file={file}")]);
+    let elapsed = start.elapsed().as_secs_f64();
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let body: Value = serde_json::from_str(&r.stdout).unwrap();
+    let message = body["error"].as_str().unwrap();
+    assert!(message.contains("10000"), "{message}");
+    // SP, then 714 passes of 14 lines (9 996 lines) and three WH more: the next is refused.
+    assert_eq!(body["line"], 50, "{message}");
+    let steps = body["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 10_000);
+    assert_eq!(body["output"].as_array().unwrap().len(), 714 * 9 + 3);
+    let moving = steps.iter().filter(|s| s["target_deg"].is_array()).count();
+    assert_eq!(moving, 714 * 3, "the MJ, DW and MO lines moved");
+    let simulated: f64 = steps.iter().map(|s| s["duration_secs"].as_f64().unwrap()).sum();
+    eprintln!(
+        "a runaway loop of moves: 10 000 lines, {simulated:.0} s simulated, in {elapsed:.2} s"
+    );
+    assert!(elapsed < 5.0, "{elapsed:.2} s");
+}
+
 /// `duration_secs` is the time a line takes in the runner: `MO n,O|C` is the move and then the
 /// gripper's stroke (0.3 s), `GO`/`GC` the stroke (none when the fingers are there already), `TI`
 /// the wait; `total_secs` is their sum.
