@@ -1,13 +1,14 @@
 //! Programs running in the teachbox: motion lines, loops, jumps, the timer, the gripper, `WH`,
-//! each line's duration against the time the run takes, errors at a line (the arm stays), the
-//! emergency stop, pause / step / resume / stop, commands refused while a program runs, numbered
-//! positions and undo. Runs natively and as wasm.
+//! each line's duration against the time the run takes, errors at a line (the arm stays; the
+//! other waist branch only), `MP`/`PD` on the waist axis, the emergency stop, pause / step /
+//! resume / stop, commands refused while a program runs, numbered positions and undo. Runs
+//! natively and as wasm.
 
 mod support;
 
 use rm501_teachbox::correction::{Axis, plan_xyz_jog};
 use rm501_teachbox::kinematics::Joints;
-use rm501_teachbox::movemaster::{Gripper, pose_of};
+use rm501_teachbox::movemaster::{Gripper, MovemasterPose, joints_from_pose, pose_of};
 use rm501_teachbox::program::Program;
 use rm501_teachbox::refusal::{Lang, Refusal};
 use rm501_teachbox::runner::{MAX_EXECUTED_LINES, ProgramStatus};
@@ -252,6 +253,81 @@ fn each_line_lasts_its_duration_the_gripper_stroke_included() {
     let move_secs = plain.program().log[0].duration_secs;
     assert!(move_secs > 0.5);
     assert!((d[0] - (move_secs + GRIPPER_SECS)).abs() < 1e-12, "{} vs {move_secs}", d[0]);
+}
+
+/// A line whose target only the other waist branch reaches stops the program at that line with
+/// the solver's own refusal ("the only in-range solution is on the other branch"), and the arm
+/// stays where the line before left it.
+#[test]
+fn a_line_only_the_other_waist_branch_reaches_stops_there() {
+    // θ1 = −150°, θ2 = 100.6° would be needed on the front branch; the back one has θ1 = 30°.
+    let mp = "MP -85.5,-49.4,762.4,40,0";
+    let mut tb = with_program(&["10 MJ 10,0,0,0,0", &format!("20 {mp}"), "30 NT"]);
+    tb.handle(Command::RunProgram).unwrap();
+    run_to_end(&mut tb, 30.0);
+    assert_eq!(status(&tb), ProgramStatus::Failed);
+    let after_line_10 = deg([10.0, 60.0, -60.0, -60.0, 0.0]);
+    assert_eq!(tb.joints(), after_line_10);
+    let (line, refusal) = tb.program().error.clone().unwrap();
+    assert_eq!(line, 20);
+    let Refusal::OtherWaistBranchOnly {
+        limit,
+        other_waist_deg,
+    } = &refusal
+    else {
+        panic!("{refusal:?}");
+    };
+    assert_eq!(limit.joint, 2);
+    assert!((other_waist_deg - 30.0).abs() < 0.1, "{other_waist_deg}");
+    // The same refusal as the pose solved on its own from there (what MP does).
+    let robot = tb.config().robot;
+    let pose = MovemasterPose::from_array([-85.5, -49.4, 762.4, 40.0, 0.0]);
+    assert_eq!(joints_from_pose(&robot, &pose, &after_line_10), Err(refusal.clone()));
+    let message = tb.snapshot().ui_state().program.error.unwrap();
+    assert!(
+        message.contains("line 20") && message.contains("other branch"),
+        "{message}"
+    );
+    assert_eq!(
+        message,
+        Refusal::AtLine {
+            line: 20,
+            refusal: Box::new(refusal)
+        }
+        .message(Lang::En)
+    );
+}
+
+/// On the waist axis (x = y = 0) θ1 is not in the pose: `MP` and `PD` keep the present θ1 and
+/// solve the rest in that plane.
+#[test]
+fn mp_and_pd_on_the_waist_axis_keep_the_present_waist_angle() {
+    let robot = Teachbox::default().config().robot;
+    let g = robot.geometry;
+    // θ2 = 100°, p = 80°: the forearm put so that the TCP is on the axis.
+    let (t2, p) = (100f64, 80f64);
+    let c23 = -(g.upper_arm_mm * t2.to_radians().cos() + g.tool_mm * p.to_radians().cos())
+        / g.forearm_mm;
+    let t23 = c23.acos().to_degrees();
+    let on_axis = [t2, t23 - t2, p - t23, 30.0];
+    let z = pose_of(&g, &deg([0.0, on_axis[0], on_axis[1], on_axis[2], 30.0])).z_mm;
+    for waist in [40.0, -70.0] {
+        let mut tb = with_program(&[
+            &format!("10 MJ {waist},0,0,0,0"),
+            &format!("20 MP 0,0,{z:.9},{p},30"),
+            &format!("30 PD 5,0,0,{z:.9},{p},30"),
+        ]);
+        tb.handle(Command::RunProgram).unwrap();
+        run_to_end(&mut tb, 30.0);
+        assert_eq!(status(&tb), ProgramStatus::Finished, "{:?}", tb.program().error);
+        let expected = deg([waist, on_axis[0], on_axis[1], on_axis[2], on_axis[3]]);
+        for (what, j) in [("MP", tb.joints()), ("PD 5", tb.position("5").unwrap())] {
+            assert_eq!(j.get(0), expected.get(0), "{what}: θ1 kept at {waist}°");
+            assert!(j.distance_sq(&expected) < 1e-16, "{what}: {:?}", j.deg());
+            let tcp = pose_of(&g, &j);
+            assert!(tcp.x_mm.hypot(tcp.y_mm) < 1e-6, "{what}: {tcp:?}");
+        }
+    }
 }
 
 #[test]
