@@ -2200,6 +2200,8 @@ fn docs_cli_examples_match_the_binary() {
         "$ rm501 fk --help",
         "$ rm501 ik --help",
         "$ rm501 jog --help",
+        "$ rm501 run --help",
+        "$ rm501 convert --help",
     ] {
         assert!(
             lines.contains(&help),
