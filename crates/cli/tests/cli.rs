@@ -2200,6 +2200,8 @@ fn docs_cli_examples_match_the_binary() {
         "$ rm501 fk --help",
         "$ rm501 ik --help",
         "$ rm501 jog --help",
+        "$ rm501 run --help",
+        "$ rm501 convert --help",
     ] {
         assert!(
             lines.contains(&help),
@@ -2422,6 +2424,80 @@ fn run_stops_at_a_line_parse_errors_name_the_place_and_a_runaway_loop_ends() {
         run(&["convert", &format!("--file={file}"), "--to=xml"]).code,
         2
     );
+}
+
+/// A runaway `GT` loop of real, slow moves (`SP 2`: MJ, DW, MO with the gripper, seconds each)
+/// and `WH` ends after 10 000 executed lines with the error, in well under 5 s (debug build):
+/// about 500 000 time steps of 0.02 s with up to 6 429 `WH` reports (0.4 s). The run reads only
+/// the runner's state per step; a snapshot per step copies the whole `WH` output (quadratic:
+/// 17 s here).
+#[test]
+fn run_ends_a_runaway_loop_of_moves_after_10000_lines_in_under_5_s() {
+    let mut text = String::from("PD 1,367.7,0.0,271.8,-60.0,0.0\n10 SP 2\n");
+    for line in (20..=100).step_by(10) {
+        text.push_str(&format!("{line} WH\n"));
+    }
+    text.push_str("110 MJ 100,0,0,0,90\n120 DW 0,0,-5\n130 MO 1,C\n140 GO\n150 GT 20\n");
+    let file = temp_file("moves-loop.txt", &text);
+    let start = std::time::Instant::now();
+    let r = run(&["run", &format!("--file={file}")]);
+    let elapsed = start.elapsed().as_secs_f64();
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let body: Value = serde_json::from_str(&r.stdout).unwrap();
+    let message = body["error"].as_str().unwrap();
+    assert!(message.contains("10000"), "{message}");
+    // SP, then 714 passes of 14 lines (9 996 lines) and three WH more: the next is refused.
+    assert_eq!(body["line"], 50, "{message}");
+    let steps = body["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 10_000);
+    assert_eq!(body["output"].as_array().unwrap().len(), 714 * 9 + 3);
+    let moving = steps.iter().filter(|s| s["target_deg"].is_array()).count();
+    assert_eq!(moving, 714 * 3, "the MJ, DW and MO lines moved");
+    let simulated: f64 = steps.iter().map(|s| s["duration_secs"].as_f64().unwrap()).sum();
+    eprintln!(
+        "a runaway loop of moves: 10 000 lines, {simulated:.0} s simulated, in {elapsed:.2} s"
+    );
+    assert!(elapsed < 5.0, "{elapsed:.2} s");
+}
+
+/// `duration_secs` is the time a line takes in the runner: `MO n,O|C` is the move and then the
+/// gripper's stroke (0.3 s), `GO`/`GC` the stroke (none when the fingers are there already), `TI`
+/// the wait; `total_secs` is their sum.
+#[test]
+fn run_durations_are_the_moves_and_the_gripper_strokes() {
+    let gripper_secs = 0.3;
+    let pd = "PD 1,300.0,0.0,200.0,-90.0,45.0\n";
+    let plain = ok_json(&["run", &format!("--file={}", temp_file("mo.txt", &format!("{pd}10 MO 1\n")))]);
+    let move_secs = plain["steps"][0]["duration_secs"].as_f64().unwrap();
+    assert!(move_secs > 0.5, "{plain}");
+    let file = temp_file(
+        "grip.txt",
+        &format!("{pd}10 MO 1,C\n20 GO\n30 GO\n40 GC\n50 MO 1,O\n60 TI 5\n70 MO 1,O\n80 ED\n"),
+    );
+    let out = ok_json(&["run", &format!("--file={file}")]);
+    let durations: Vec<f64> = out["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["duration_secs"].as_f64().unwrap())
+        .collect();
+    let expected = [
+        move_secs + gripper_secs, // the move, then closing
+        gripper_secs,             // open
+        0.0,                      // open already
+        gripper_secs,             // close
+        gripper_secs,             // no move (there already), then open
+        0.5,                      // TI 5
+        0.0,                      // there, open already
+        0.0,                      // ED
+    ];
+    assert_eq!(durations.len(), expected.len(), "{out}");
+    for (i, (d, e)) in durations.iter().zip(expected).enumerate() {
+        assert!((d - e).abs() < 1e-12, "step {i}: {d} s, expected {e} s\n{durations:?}");
+    }
+    let total = out["total_secs"].as_f64().unwrap();
+    assert!((total - expected.iter().sum::<f64>()).abs() < 1e-12, "{total}");
+    assert_eq!(out["gripper"], "open");
 }
 
 #[test]
