@@ -7,14 +7,15 @@
 // screenshots at 1280×800 and 820×1180 in German and English.
 //
 // Environment: RM501_URL (the site), RM501_OUT (screenshots; default tests/e2e/out), RM501_SHOTS
-// (a second copy of the layout screenshots, e.g. /tmp/shots), CARGO_TARGET_DIR (for `cargo run`).
+// (a second copy of the layout screenshots, e.g. /tmp/shots), RM501_CLI (a built `rm501`; else it
+// is built with `cargo build -p rm501-cli`, CARGO_TARGET_DIR honoured: lib/harness.mjs `cliPath`).
 // Prints `test result: ok. N passed; M failed` (libtest style) for `cargo xtask test --e2e`.
 
 import { execFile } from 'node:child_process';
 import { copyFileSync, mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { check, launchChromium, runTests, site } from './smoke.mjs';
-import { CORE_TOLERANCE, REPO_ROOT, assertClose, assertNoProblems, openPage, state, waitIdle } from './lib/harness.mjs';
+import { CORE_TOLERANCE, assertClose, assertNoProblems, cliPath, openPage, state, waitIdle } from './lib/harness.mjs';
 
 const { url, outDir } = site();
 const shotsDir = process.env.RM501_SHOTS ?? null;
@@ -25,35 +26,35 @@ const LAPTOP_1280 = { width: 1280, height: 800 };
 const TABLET_820 = { width: 820, height: 1180 };
 
 // ---------------------------------------------------------------------------------------------
-// The CLI's run of the same file: started at once (it may have to build), awaited by the test.
+// The CLI's run of the same file: started at once, awaited by the test.
 
 /**
- * `cargo run -q -p rm501-cli -- run --file=<fixture>`: `{ final_deg }`, or `{ skipped }` when the
- * `run` subcommand does not exist (yet) or the CLI does not build; a run that the CLI refuses is
- * `{ error }` (a failure: the page ran the same file).
+ * `rm501 run --file=<file>` with the harness's CLI (`cliPath()`: RM501_CLI, else built with
+ * `cargo build -p rm501-cli`): `{ final_deg, out }`, or `{ error }` — when the CLI cannot be
+ * built or found, refuses the file, or prints no final joints. An error fails the comparison
+ * (the page ran the same file); it is never skipped.
  */
 function cliRun(file) {
-  const args = ['run', '-q', '-p', 'rm501-cli', '--', 'run', `--file=${file}`];
+  let cli;
+  try {
+    cli = cliPath();
+  } catch (error) {
+    return Promise.resolve({ error: `no CLI to compare with: ${error.message}` });
+  }
+  const args = ['run', `--file=${file}`];
   return new Promise((resolve) => {
-    execFile('cargo', args, { cwd: REPO_ROOT, encoding: 'utf8', timeout: 900_000, maxBuffer: 64 << 20 }, (error, stdout, stderr) => {
-      const command = `cargo ${args.join(' ')}`;
-      if (!error) {
-        try {
-          const out = JSON.parse(stdout);
-          if (Array.isArray(out.final_deg) && out.final_deg.length === 5) resolve({ final_deg: out.final_deg, out });
-          else resolve({ error: `${command}: no final_deg of 5 numbers in ${stdout.slice(0, 400)}` });
-        } catch (parse) {
-          resolve({ error: `${command}: output is not JSON (${parse.message}): ${stdout.slice(0, 400)}` });
-        }
+    execFile(cli, args, { encoding: 'utf8', timeout: 120_000, maxBuffer: 64 << 20 }, (error, stdout, stderr) => {
+      const command = `${cli} ${args.join(' ')}`;
+      if (error) {
+        resolve({ error: `${command} failed (exit ${error.code}): ${`${stdout ?? ''}${stderr ?? ''}`.slice(0, 800)}` });
         return;
       }
-      const text = `${stdout ?? ''}${stderr ?? ''}`;
-      if (/unrecognized subcommand|unexpected argument|invalid subcommand|Usage:/i.test(stderr ?? '') && !/^\s*\{/.test(stdout ?? '')) {
-        resolve({ skipped: `rm501 run not available (${(stderr ?? '').split('\n').find((l) => l.trim()) ?? 'usage error'})` });
-      } else if (error.code === 101 || /could not compile|error\[E\d+\]/.test(text)) {
-        resolve({ skipped: `rm501 run not available (the CLI does not build now: ${text.split('\n').find((l) => /error/.test(l)) ?? error.message})` });
-      } else {
-        resolve({ error: `${command} failed (exit ${error.code}): ${text.slice(0, 800)}` });
+      try {
+        const out = JSON.parse(stdout);
+        if (Array.isArray(out.final_deg) && out.final_deg.length === 5) resolve({ final_deg: out.final_deg, out });
+        else resolve({ error: `${command}: no final_deg of 5 numbers in ${stdout.slice(0, 400)}` });
+      } catch (parse) {
+        resolve({ error: `${command}: output is not JSON (${parse.message}): ${stdout.slice(0, 400)}` });
       }
     });
   });
@@ -164,15 +165,14 @@ async function main() {
       // The Movemaster readout beside the pose: x, y, z = TCP, p, r from the joints.
       const readout = await page.locator('#movemaster-table').innerText();
       check(readout.includes(done.tcp_mm[0].toFixed(2).replace('-', '−')), `Movemaster readout x: ${readout}`);
-      // The CLI on the same file.
+      // The CLI on the same file: a CLI that is missing or fails is a failure, not a skip.
       const core = await cli;
-      if (core.skipped) {
-        console.log(`skipped: ${core.skipped} — the comparison of state().joints_deg with final_deg is not made`);
-      } else {
-        check(!core.error, core.error);
-        assertClose(done.joints_deg, core.final_deg, 'final joints: page vs rm501 run', CORE_TOLERANCE);
-        console.log(`compared: page joints ${JSON.stringify(done.joints_deg)} = rm501 run final_deg within ${CORE_TOLERANCE}`);
-      }
+      check(!core.error, core.error);
+      assertClose(done.joints_deg, core.final_deg, 'final joints: page vs rm501 run', CORE_TOLERANCE);
+      check(JSON.stringify(core.out.output.map((w) => w.line)) === JSON.stringify(done.program.output.map((w) => w.line)),
+        `the same WH lines: page ${JSON.stringify(done.program.output.map((w) => w.line))}, CLI ${JSON.stringify(core.out.output.map((w) => w.line))}`);
+      check(core.out.gripper === done.gripper, `the same gripper: page ${done.gripper}, CLI ${core.out.gripper}`);
+      console.log(`compared: page joints ${JSON.stringify(done.joints_deg)} = rm501 run final_deg within ${CORE_TOLERANCE}`);
       assertNoProblems(page);
     }],
 
@@ -376,6 +376,101 @@ async function main() {
       assertClose(moved, 10, 'T+ moves the TCP one step along a', 1e-6);
       await page.click('[data-action="home"]');
       await waitIdle(page);
+      assertNoProblems(page);
+    }],
+
+    ['page_api_loads_steps_pauses_resumes_stops_grips_and_jogs', async () => {
+      /** `window.teachbox[name](...args)` in the page. */
+      const api = (name, ...args) => page.evaluate(([n, a]) => window.teachbox[n](...a), [name, args]);
+      const documentOf = (s) => JSON.stringify({ positions: s.positions, lines: s.program.lines, tool: s.tool_mm, undo: s.undo_depth, redo: s.redo_depth });
+      // From a known state, whatever the tests before left: no run, no edit draft, at home.
+      await api('stopProgram');
+      await page.evaluate(() => document.querySelector('[data-edit="discard"]')?.click());
+      await api('home');
+      await waitIdle(page);
+      const before = await state(page);
+      check(before.program.status !== 'running', `no program runs: ${before.program.status}`);
+      // loadDocument: a bad file, a newer version and a listing that does not parse are refused
+      // with the reason, and change nothing.
+      const badFile = JSON.stringify({ format: 'rm501-teachbox-document', version: 1, tool_mm: 215, positions: [{ number: 0, name: null, joints_deg: HOME_DEG }], program: [] });
+      const bad = await api('loadDocument', badFile);
+      check(typeof bad === 'string' && bad.includes('positions[0].number') && bad.includes('1…629'), `a bad file is refused with its place: ${bad}`);
+      check(documentOf(await state(page)) === documentOf(before), 'a bad file changed the document');
+      const newer = await api('loadDocument', JSON.stringify({ format: 'rm501-teachbox-document', version: 7, tool_mm: 215, positions: [], program: [] }));
+      check(typeof newer === 'string' && newer.includes('version 7') && newer.includes('newer'), `a newer version is refused by name: ${newer}`);
+      check(documentOf(await state(page)) === documentOf(before), 'a newer file changed the document');
+      const garbage = await api('loadDocument', 'PD 1,367.7,0.0,271.8,-60.0,0.0\n10 MOVE 1\n');
+      check(typeof garbage === 'string' && garbage.includes('line 10'), `a listing that does not parse is refused at its line: ${garbage}`);
+      check(documentOf(await state(page)) === documentOf(before), 'a bad listing changed the document');
+      // A listing that reads: slow joint moves to step, pause, resume and stop in.
+      const listing = 'PD 1,367.7,0.0,271.8,-60.0,0.0\n10 SP 3\n20 MJ 20,0,0,0,0\n30 MJ -20,0,0,0,0\n40 MJ 20,0,0,0,0\n50 MO 1\n60 ED\n';
+      check(await api('loadDocument', listing) === null, 'the listing loads');
+      let s = await state(page);
+      check(s.program.lines.map((l) => l.text).join('|') === '10 SP 3|20 MJ 20,0,0,0,0|30 MJ -20,0,0,0,0|40 MJ 20,0,0,0,0|50 MO 1|60 ED', `program: ${s.program.lines.map((l) => l.text)}`);
+      check(s.positions.length === 1 && s.positions[0].number === 1 && s.positions[0].name === null, `positions: ${JSON.stringify(s.positions)}`);
+      // stepLine: one line, then paused (SP takes no time; MJ moves and then pauses).
+      check(await api('stepLine') === null, 'stepLine');
+      s = await waitState(page, (t) => t.program.status === 'paused' && !t.moving).then(() => state(page));
+      check(s.program.current_line === 10, `stepped line 10: ${s.program.current_line}`);
+      check(await api('stepLine') === null, 'stepLine again');
+      await waitState(page, (t) => t.program.status === 'paused' && t.program.current_line === 20 && !t.moving, null, 20_000);
+      s = await state(page);
+      assertClose(s.joints_deg[0], 20, 'after stepping line 20 θ1', 1e-9);
+      check(typeof await api('pause') === 'string', 'pause while paused is refused');
+      // resume, then pause while line 30 moves: it finishes, line 40 does not start.
+      check(await api('resume') === null, 'resume');
+      await waitState(page, (t) => t.program.status === 'running' && t.program.current_line === 30 && t.moving, null, 20_000);
+      check(await api('pause') === null, 'pause');
+      await waitState(page, (t) => t.program.status === 'paused' && !t.moving, null, 20_000);
+      s = await state(page);
+      check(s.program.current_line === 30, `paused after line 30: ${s.program.current_line}`);
+      assertClose(s.joints_deg[0], 0, 'line 30 finished: θ1', 1e-9);
+      // resume, then stopProgram while line 40 moves: the run ends, the move finishes, line 50 never runs.
+      check(await api('resume') === null, 'resume again');
+      await waitState(page, (t) => t.program.current_line === 40 && t.moving, null, 20_000);
+      check(await api('stopProgram') === null, 'stopProgram');
+      check((await state(page)).program.status === 'stopped', 'stopped at once');
+      s = await waitIdle(page);
+      check(s.program.status === 'stopped' && s.program.current_line === 40, `stopped at line 40: ${s.program.status} ${s.program.current_line}`);
+      assertClose(s.joints_deg[0], 20, 'the running move finished: θ1', 1e-9);
+      check(typeof await api('resume') === 'string', 'resume after a stop is refused');
+      // gripper: closed, a bad word refused (nothing changes), open.
+      check(await api('gripper', 'closed') === null, 'gripper("closed")');
+      s = await waitState(page, (t) => t.gripper === 'closed' && t.gripper_opening === 0).then(() => state(page));
+      check(typeof await api('gripper', 'half') === 'string' && (await state(page)).gripper === 'closed', 'gripper("half") is refused');
+      check(await api('gripper', 'open') === null && (await state(page)).gripper === 'open', 'gripper("open")');
+      // jog("p+"): one step of pitch with the TCP held.
+      check(await api('setMode', 'xyz') === null && await api('setStep', 10) === null, 'XYZ mode, step 10');
+      const pitch = (j) => j[1] + j[2] + j[3];
+      const from = await waitIdle(page);
+      check(await api('jog', 'p+') === null, 'jog("p+")');
+      const to = await waitIdle(page);
+      check(to.error === null, `p+ refused: ${to.error}`);
+      assertClose(pitch(to.joints_deg), pitch(from.joints_deg) + 10, 'jog("p+") raises p by the step', 1e-6);
+      assertClose(to.tcp_mm, from.tcp_mm, 'jog("p+") holds the TCP', 1e-6);
+      check(typeof await api('jog', 'q+') === 'string', 'an unknown key is refused');
+      // The page's buttons: Step, Resume, Pause, Stop.
+      check(await api('home') === null, 'home');
+      await waitIdle(page);
+      await page.click('[data-program="step"]');
+      await waitState(page, (t) => t.program.status === 'paused' && t.program.current_line === 10 && !t.moving);
+      check(await page.locator('[data-program="resume"]').isEnabled() && await page.locator('[data-program="pause"]').isDisabled(), 'paused: Resume on, Pause off');
+      await page.click('[data-program="step"]');
+      await waitState(page, (t) => t.program.status === 'paused' && t.program.current_line === 20 && !t.moving, null, 20_000);
+      assertClose((await state(page)).joints_deg[0], 20, 'the Step button ran line 20: θ1', 1e-9);
+      await page.click('[data-program="resume"]');
+      await waitState(page, (t) => t.program.status === 'running' && t.program.current_line === 30 && t.moving, null, 20_000);
+      await waitDom(page, () => !document.querySelector('[data-program="pause"]')?.disabled);
+      await page.click('[data-program="pause"]');
+      await waitState(page, (t) => t.program.status === 'paused' && !t.moving, null, 20_000);
+      check((await state(page)).program.current_line === 30, 'the Pause button paused after line 30');
+      await waitDom(page, () => !document.querySelector('[data-program="stop"]')?.disabled);
+      await page.click('[data-program="stop"]');
+      s = await waitState(page, (t) => t.program.status === 'stopped').then(() => waitIdle(page));
+      check(s.program.current_line === 30, `the Stop button ended the run at line 30: ${s.program.current_line}`);
+      await waitDom(page, () => document.querySelector('[data-program="stop"]')?.disabled && document.querySelector('[data-program="resume"]')?.disabled);
+      await api('setMode', 'joint');
+      await api('clearMessage');
       assertNoProblems(page);
     }],
 

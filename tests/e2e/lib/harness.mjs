@@ -3,7 +3,7 @@
 
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { join, resolve } from 'node:path';
+import { resolve } from 'node:path';
 
 /** Repository root (tests/e2e/lib → ../../..). */
 export const REPO_ROOT = resolve(import.meta.dirname, '..', '..', '..');
@@ -61,14 +61,39 @@ export async function waitIdle(page, timeoutMs = 60_000) {
   return state(page);
 }
 
-/** Path of the CLI: env RM501_CLI, else target/debug/rm501 (built when missing). */
+/** The CLI built by `cliPath()` in this process (built once). */
+let builtCli = null;
+
+/**
+ * Path of the CLI: env RM501_CLI (which must exist), else `cargo build -p rm501-cli --bin rm501`
+ * in the repository, run once per process (a no-op when it is up to date, so the binary is never
+ * stale) and the executable taken from cargo's own report (so `CARGO_TARGET_DIR` is honoured, as
+ * under `cargo xtask test`). Throws with a clear message when there is no CLI: the comparisons
+ * with the core fail then, they are never skipped.
+ */
 export function cliPath() {
-  if (process.env.RM501_CLI) return process.env.RM501_CLI;
-  const path = join(REPO_ROOT, 'target', 'debug', 'rm501');
-  if (!existsSync(path)) {
-    execFileSync('cargo', ['build', '--bin', 'rm501'], { cwd: REPO_ROOT, stdio: ['ignore', 'ignore', 'inherit'] });
+  const given = process.env.RM501_CLI;
+  if (given) {
+    if (!existsSync(given)) throw new Error(`RM501_CLI=${given}: no such file (build it with \`cargo build -p rm501-cli\`, or unset RM501_CLI to build it here)`);
+    return given;
   }
-  return path;
+  if (builtCli) return builtCli;
+  const args = ['build', '-q', '-p', 'rm501-cli', '--bin', 'rm501', '--message-format=json-render-diagnostics'];
+  let report;
+  try {
+    report = execFileSync('cargo', args, { cwd: REPO_ROOT, encoding: 'utf8', stdio: ['ignore', 'pipe', 'inherit'], maxBuffer: 256 << 20 });
+  } catch (error) {
+    throw new Error(`the CLI rm501 is needed to compare the page with the core, and \`cargo ${args.join(' ')}\` in ${REPO_ROOT} failed (${error.status !== undefined && error.status !== null ? `exit ${error.status}` : error.message}; its errors are above). Fix the build, or set RM501_CLI to a built rm501.`);
+  }
+  const executable = report.split('\n')
+    .filter((line) => line.startsWith('{'))
+    .map((line) => JSON.parse(line))
+    .find((message) => message.reason === 'compiler-artifact' && message.target?.name === 'rm501' && message.executable)?.executable;
+  if (!executable || !existsSync(executable)) {
+    throw new Error(`\`cargo ${args.join(' ')}\` reported no rm501 executable (${executable ?? 'none'}): set RM501_CLI to a built rm501`);
+  }
+  builtCli = executable;
+  return executable;
 }
 
 /** `rm501 jog --from=… --axis=… --delta-mm=…` parsed (throws on a refusal). */
