@@ -252,7 +252,11 @@ fn each_line_lasts_its_duration_the_gripper_stroke_included() {
     run_to_end(&mut plain, 30.0);
     let move_secs = plain.program().log[0].duration_secs;
     assert!(move_secs > 0.5);
-    assert!((d[0] - (move_secs + GRIPPER_SECS)).abs() < 1e-12, "{} vs {move_secs}", d[0]);
+    assert!(
+        (d[0] - (move_secs + GRIPPER_SECS)).abs() < 1e-12,
+        "{} vs {move_secs}",
+        d[0]
+    );
 }
 
 /// A line whose target only the other waist branch reaches stops the program at that line with
@@ -282,7 +286,10 @@ fn a_line_only_the_other_waist_branch_reaches_stops_there() {
     // The same refusal as the pose solved on its own from there (what MP does).
     let robot = tb.config().robot;
     let pose = MovemasterPose::from_array([-85.5, -49.4, 762.4, 40.0, 0.0]);
-    assert_eq!(joints_from_pose(&robot, &pose, &after_line_10), Err(refusal.clone()));
+    assert_eq!(
+        joints_from_pose(&robot, &pose, &after_line_10),
+        Err(refusal.clone())
+    );
     let message = tb.snapshot().ui_state().program.error.unwrap();
     assert!(
         message.contains("line 20") && message.contains("other branch"),
@@ -306,8 +313,8 @@ fn mp_and_pd_on_the_waist_axis_keep_the_present_waist_angle() {
     let g = robot.geometry;
     // θ2 = 100°, p = 80°: the forearm put so that the TCP is on the axis.
     let (t2, p) = (100f64, 80f64);
-    let c23 = -(g.upper_arm_mm * t2.to_radians().cos() + g.tool_mm * p.to_radians().cos())
-        / g.forearm_mm;
+    let c23 =
+        -(g.upper_arm_mm * t2.to_radians().cos() + g.tool_mm * p.to_radians().cos()) / g.forearm_mm;
     let t23 = c23.acos().to_degrees();
     let on_axis = [t2, t23 - t2, p - t23, 30.0];
     let z = pose_of(&g, &deg([0.0, on_axis[0], on_axis[1], on_axis[2], 30.0])).z_mm;
@@ -319,7 +326,12 @@ fn mp_and_pd_on_the_waist_axis_keep_the_present_waist_angle() {
         ]);
         tb.handle(Command::RunProgram).unwrap();
         run_to_end(&mut tb, 30.0);
-        assert_eq!(status(&tb), ProgramStatus::Finished, "{:?}", tb.program().error);
+        assert_eq!(
+            status(&tb),
+            ProgramStatus::Finished,
+            "{:?}",
+            tb.program().error
+        );
         let expected = deg([waist, on_axis[0], on_axis[1], on_axis[2], on_axis[3]]);
         for (what, j) in [("MP", tb.joints()), ("PD 5", tb.position("5").unwrap())] {
             assert_eq!(j.get(0), expected.get(0), "{what}: θ1 kept at {waist}°");
@@ -607,4 +619,3 @@ fn a_program_with_1000_lines_runs_at_a_bounded_cost_per_step() {
     assert_eq!(status(&tb), ProgramStatus::Finished);
     assert_eq!(tb.program().output.len(), 1000);
 }
-

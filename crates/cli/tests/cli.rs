@@ -2453,7 +2453,10 @@ fn run_ends_a_runaway_loop_of_moves_after_10000_lines_in_under_5_s() {
     assert_eq!(body["output"].as_array().unwrap().len(), 714 * 9 + 3);
     let moving = steps.iter().filter(|s| s["target_deg"].is_array()).count();
     assert_eq!(moving, 714 * 3, "the MJ, DW and MO lines moved");
-    let simulated: f64 = steps.iter().map(|s| s["duration_secs"].as_f64().unwrap()).sum();
+    let simulated: f64 = steps
+        .iter()
+        .map(|s| s["duration_secs"].as_f64().unwrap())
+        .sum();
     eprintln!(
         "a runaway loop of moves: 10 000 lines, {simulated:.0} s simulated, in {elapsed:.2} s"
     );
@@ -2467,7 +2470,10 @@ fn run_ends_a_runaway_loop_of_moves_after_10000_lines_in_under_5_s() {
 fn run_durations_are_the_moves_and_the_gripper_strokes() {
     let gripper_secs = 0.3;
     let pd = "PD 1,300.0,0.0,200.0,-90.0,45.0\n";
-    let plain = ok_json(&["run", &format!("--file={}", temp_file("mo.txt", &format!("{pd}10 MO 1\n")))]);
+    let plain = ok_json(&[
+        "run",
+        &format!("--file={}", temp_file("mo.txt", &format!("{pd}10 MO 1\n"))),
+    ]);
     let move_secs = plain["steps"][0]["duration_secs"].as_f64().unwrap();
     assert!(move_secs > 0.5, "{plain}");
     let file = temp_file(
@@ -2493,10 +2499,16 @@ fn run_durations_are_the_moves_and_the_gripper_strokes() {
     ];
     assert_eq!(durations.len(), expected.len(), "{out}");
     for (i, (d, e)) in durations.iter().zip(expected).enumerate() {
-        assert!((d - e).abs() < 1e-12, "step {i}: {d} s, expected {e} s\n{durations:?}");
+        assert!(
+            (d - e).abs() < 1e-12,
+            "step {i}: {d} s, expected {e} s\n{durations:?}"
+        );
     }
     let total = out["total_secs"].as_f64().unwrap();
-    assert!((total - expected.iter().sum::<f64>()).abs() < 1e-12, "{total}");
+    assert!(
+        (total - expected.iter().sum::<f64>()).abs() < 1e-12,
+        "{total}"
+    );
     assert_eq!(out["gripper"], "open");
 }
 
