@@ -148,13 +148,19 @@ impl Clock {
             });
             return 0.0;
         };
-        self.last_time_ms = Some(time_ms.max(last));
-        let gap_secs = (time_ms - last) / 1000.0;
-        if gap_secs > RESUME_GAP_SECS {
-            0.0
-        } else {
-            gap_secs.max(0.0)
+        // A pause is told by the time the call runs (a frame begun before the page stalled
+        // carries a timestamp from then); the step itself is the frames' timestamps apart.
+        let pause = now_ms.is_finite() && (now_ms - last) / 1000.0 > RESUME_GAP_SECS;
+        if pause || (time_ms - last) / 1000.0 > RESUME_GAP_SECS {
+            self.last_time_ms = Some(if now_ms.is_finite() {
+                time_ms.max(now_ms)
+            } else {
+                time_ms
+            });
+            return 0.0;
         }
+        self.last_time_ms = Some(time_ms.max(last));
+        ((time_ms - last) / 1000.0).max(0.0)
     }
 
     /// The next frame advances nothing (the page is hidden or frozen).
