@@ -55,6 +55,10 @@ use web_sys::HtmlCanvasElement;
 /// hold in control periods, so one long step is many small ones.
 pub const RESUME_GAP_SECS: f64 = 2.0;
 
+/// How far a frame's timestamp and `performance.now()` may be apart and still be one time base,
+/// milliseconds (a `requestAnimationFrame` timestamp is at most a frame old).
+const NOW_BASE_MS: f64 = 10_000.0;
+
 /// Set by the panic hook; checked first by every method.
 static PANICKED: AtomicBool = AtomicBool::new(false);
 /// The first panic's message, for the error every method then returns.
@@ -140,23 +144,20 @@ impl Clock {
         if !time_ms.is_finite() {
             return 0.0;
         }
+        // `now_ms` counts only when it is in the timestamps' time base (the page's frames are;
+        // a caller's own timestamps may not be).
+        let now_ms =
+            (now_ms.is_finite() && (now_ms - time_ms).abs() < NOW_BASE_MS).then_some(now_ms);
+        let resume_at = now_ms.map_or(time_ms, |now| time_ms.max(now));
         let Some(last) = self.last_time_ms else {
-            self.last_time_ms = Some(if now_ms.is_finite() {
-                time_ms.max(now_ms)
-            } else {
-                time_ms
-            });
+            self.last_time_ms = Some(resume_at);
             return 0.0;
         };
-        // A pause is told by the time the call runs (a frame begun before the page stalled
+        // A pause is told by the time the call runs too (a frame begun before the page stalled
         // carries a timestamp from then); the step itself is the frames' timestamps apart.
-        let pause = now_ms.is_finite() && (now_ms - last) / 1000.0 > RESUME_GAP_SECS;
+        let pause = now_ms.is_some_and(|now| (now - last) / 1000.0 > RESUME_GAP_SECS);
         if pause || (time_ms - last) / 1000.0 > RESUME_GAP_SECS {
-            self.last_time_ms = Some(if now_ms.is_finite() {
-                time_ms.max(now_ms)
-            } else {
-                time_ms
-            });
+            self.last_time_ms = Some(resume_at);
             return 0.0;
         }
         self.last_time_ms = Some(time_ms.max(last));

@@ -159,7 +159,7 @@ async fn handle(backends: wgpu::Backends) -> TeachboxHandle {
 async fn settle(handle: &TeachboxHandle, time_ms: &mut f64) -> JsValue {
     for _ in 0..MAX_FRAMES {
         *time_ms += FRAME_MS;
-        assert_ok(handle.frame(*time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(*time_ms)), "frame");
         if !flag(&handle.state(), "moving") {
             return handle.state();
         }
@@ -250,7 +250,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
 
     // The first frame has dt = 0: nothing moves even at a large timestamp.
     let mut time_ms = 123_456.0;
-    assert_ok(handle.frame(time_ms), "first frame");
+    assert_ok(handle.frame(JsValue::from(time_ms)), "first frame");
 
     // Joint mode: one 10° step of J1 ends exactly on its target.
     assert_ok(handle.jog(JsValue::from_str("j1+")), "jog j1+");
@@ -258,7 +258,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert!(flag(&state, "moving"), "a jog starts moving at once");
     let target = numbers(&get(&get(&state, "plan"), "target_deg"), "plan.target_deg");
     assert_close(&target[..1], &[10.0], DEG_TOL, "J1 target");
-    assert_ok(handle.frame(time_ms + FRAME_MS), "frame");
+    assert_ok(handle.frame(JsValue::from(time_ms + FRAME_MS)), "frame");
     let j1_midway = joints_deg(&handle.state())[0];
     assert!(
         j1_midway > 0.0 && j1_midway < 10.0,
@@ -362,7 +362,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert!(!flag(&state, "moving"));
     for _ in 0..5 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
     assert_eq!(
         joints_deg(&handle.state()),
@@ -418,7 +418,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert_ok(handle.home(), "home");
     for _ in 0..6 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
     assert!(flag(&handle.state(), "moving"));
     assert_ok(handle.stop(), "stop");
@@ -431,7 +431,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     let halted = joints_deg(&stopped);
     for _ in 0..10 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
     assert_eq!(
         joints_deg(&handle.state()),
@@ -449,7 +449,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     assert!(flag(&handle.state(), "holding"));
     for _ in 0..20 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
     assert_ok(handle.hold_stop(), "holdStop");
     let released = joints_deg(&handle.state());
@@ -458,7 +458,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
         "the arm brakes after the release, it does not stop dead"
     );
     time_ms += FRAME_MS;
-    assert_ok(handle.frame(time_ms), "frame");
+    assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     assert_ne!(
         joints_deg(&handle.state()),
         released,
@@ -471,7 +471,7 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     );
     for _ in 0..5 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
     assert_eq!(
         joints_deg(&handle.state()),
@@ -587,21 +587,33 @@ async fn lifecycle(backends: wgpu::Backends, expected: WebBackend) {
     );
     for view in ["top", "front", "side", "perspective"] {
         assert_ok(handle.set_view(JsValue::from_str(view)), view);
-        assert_ok(handle.frame(time_ms), "frame");
+        assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     }
-    assert_ok(handle.orbit(40.0, -10.0), "orbit");
-    assert_ok(handle.zoom(1.5), "zoom");
-    assert_ok(handle.pan(12.0, 5.0), "pan");
-    assert_ok(handle.resize(320.0, 200.0), "resize");
     assert_ok(
-        handle.resize(f64::NAN, -5.0),
+        handle.orbit(JsValue::from(40.0), JsValue::from(-10.0)),
+        "orbit",
+    );
+    assert_ok(handle.zoom(JsValue::from(1.5)), "zoom");
+    assert_ok(handle.pan(JsValue::from(12.0), JsValue::from(5.0)), "pan");
+    assert_ok(
+        handle.resize(JsValue::from(320.0), JsValue::from(200.0)),
+        "resize",
+    );
+    assert_ok(
+        handle.resize(JsValue::from(f64::NAN), JsValue::from(-5.0)),
         "resize to garbage clamps to 1×1",
     );
     assert_ok(
-        handle.resize(f64::from(CANVAS_PX.0), f64::from(CANVAS_PX.1)),
+        handle.resize(
+            JsValue::from(f64::from(CANVAS_PX.0)),
+            JsValue::from(f64::from(CANVAS_PX.1)),
+        ),
         "resize back",
     );
-    assert_ok(handle.frame(time_ms + FRAME_MS), "frame after resizes");
+    assert_ok(
+        handle.frame(JsValue::from(time_ms + FRAME_MS)),
+        "frame after resizes",
+    );
 
     let stats = handle.frame_stats();
     let frames = get(&stats, "frames").as_f64().expect("frames");
@@ -656,14 +668,14 @@ async fn frame_budget(backends: wgpu::Backends, expected: WebBackend) {
     assert_ok(handle.hold_start(JsValue::from_str("y+")), "holdStart y+");
     for _ in 0..120 {
         let t = animation_frame().await;
-        assert_ok(handle.frame(t), "frame");
+        assert_ok(handle.frame(JsValue::from(t)), "frame");
     }
     assert_ok(handle.hold_stop(), "holdStop");
     assert_ok(handle.set_step(JsValue::from_f64(50.0)), "setStep 50");
     assert_ok(handle.jog(JsValue::from_str("x-")), "jog x-");
     for _ in 0..120 {
         let t = animation_frame().await;
-        assert_ok(handle.frame(t), "frame");
+        assert_ok(handle.frame(JsValue::from(t)), "frame");
     }
     let stats = handle.stats().expect("stats");
     console_log!(
@@ -709,12 +721,15 @@ async fn frame_cpu_time_on_webgl2() {
 async fn recovery(backends: wgpu::Backends, expected: WebBackend) {
     let handle = handle(backends).await;
     let mut time_ms = 0.0;
-    assert_ok(handle.frame(time_ms), "frame");
+    assert_ok(handle.frame(JsValue::from(time_ms)), "frame");
     assert_ok(handle.jog(JsValue::from_str("j1+")), "jog j1+");
     assert_ok(handle.lose_device_for_test(), "loseDeviceForTest");
     for _ in 0..600 {
         time_ms += FRAME_MS;
-        assert_ok(handle.frame(time_ms), "frame while recovering");
+        assert_ok(
+            handle.frame(JsValue::from(time_ms)),
+            "frame while recovering",
+        );
         if handle.recoveries() == 1 && handle.has_gpu() {
             break;
         }
