@@ -1016,9 +1016,16 @@ function a11yTests(browser) {
       check(seconds(reduced.button) <= 0.001 && seconds(reduced.jog) <= 0.001, `none with prefers-reduced-motion: ${JSON.stringify(reduced)}`);
       // The arm still moves (its motion is the content).
       await page.emulateMedia({ reducedMotion: 'reduce' });
-      await page.evaluate(() => { window.teachbox.setMode('joint'); window.teachbox.setStep(10); window.teachbox.jog('j1-'); });
-      await page.waitForTimeout(150);
-      check((await state(page)).moving, 'the arm moves with reduced motion');
+      const refused = await page.evaluate(() => {
+        const tb = window.teachbox;
+        tb.setMode('joint');
+        tb.setStep(10);
+        // Away from the nearer bound of J1 (earlier tests may have left it anywhere).
+        return tb.jog(tb.state().joints_deg[0] > 0 ? 'j1-' : 'j1+');
+      });
+      check(refused === null, `the jog was refused: ${refused}`);
+      const moved = await state(page);
+      check(moved.moving || moved.waiting, 'the arm moves with reduced motion');
       await waitIdle(page);
       await page.emulateMedia({ reducedMotion: null });
     }],
