@@ -127,6 +127,8 @@ struct SentParts {
 struct Clock {
     performance: Option<web_sys::Performance>,
     last_time_ms: Option<f64>,
+    /// `pause()` was called since the last frame.
+    paused: bool,
 }
 
 impl Clock {
@@ -144,29 +146,31 @@ impl Clock {
         if !time_ms.is_finite() {
             return 0.0;
         }
-        // `now_ms` counts only when it is in the timestamps' time base (the page's frames are;
-        // a caller's own timestamps may not be).
-        let now_ms =
-            (now_ms.is_finite() && (now_ms - time_ms).abs() < NOW_BASE_MS).then_some(now_ms);
-        let resume_at = now_ms.map_or(time_ms, |now| time_ms.max(now));
         let Some(last) = self.last_time_ms else {
-            self.last_time_ms = Some(resume_at);
+            // After a pause the first frame counts from the time it runs, when that is in the
+            // timestamps' time base (a frame begun before the page stalled carries a stale one).
+            let same_base = now_ms.is_finite() && (now_ms - time_ms).abs() < NOW_BASE_MS;
+            self.last_time_ms = Some(if self.paused && same_base {
+                time_ms.max(now_ms)
+            } else {
+                time_ms
+            });
+            self.paused = false;
             return 0.0;
         };
-        // A pause is told by the time the call runs too (a frame begun before the page stalled
-        // carries a timestamp from then); the step itself is the frames' timestamps apart.
-        let pause = now_ms.is_some_and(|now| (now - last) / 1000.0 > RESUME_GAP_SECS);
-        if pause || (time_ms - last) / 1000.0 > RESUME_GAP_SECS {
-            self.last_time_ms = Some(resume_at);
-            return 0.0;
-        }
         self.last_time_ms = Some(time_ms.max(last));
-        ((time_ms - last) / 1000.0).max(0.0)
+        let gap_secs = (time_ms - last) / 1000.0;
+        if gap_secs > RESUME_GAP_SECS {
+            0.0
+        } else {
+            gap_secs.max(0.0)
+        }
     }
 
     /// The next frame advances nothing (the page is hidden or frozen).
     fn pause(&mut self) {
         self.last_time_ms = None;
+        self.paused = true;
     }
 }
 
@@ -1059,6 +1063,7 @@ impl TeachboxHandle {
             clock: Clock {
                 performance: web_sys::window().and_then(|w| w.performance()),
                 last_time_ms: None,
+                paused: false,
             },
             stats: FrameStatsSet::default(),
             time_scale: 1.0,
