@@ -14,13 +14,19 @@
 //!   enough to stop there.
 //!
 //! A path of jogs is one function of its length u (mm for XYZ and TOOL, radians for P and R): the
-//! jog by u from the present joints. Its joint rates per unit, g = dθ/du, come from a probe
-//! increment; the path limits are then ṡ ≤ v_i/|g_i| and s̈ ≤ a_i/|g_i| (times
-//! [`PATH_ACCEL_MARGIN`], because g changes along the path), and the look-ahead also checks the
-//! speed limit ahead, where g may be larger (near a stretched elbow it grows without bound). XYZ
-//! and TOOL holds run at the TCP speed of [`HoldSettings`]; P and R holds turn the tool at
-//! `joint_speed_fraction` of the slowest joint they move (J2…J4 for P, J5 for R), with that
-//! joint's acceleration.
+//! jog by u from the present joints. Its joint rates per unit, g = dθ/du, and their change along
+//! it, κ = d²θ/du², come from two probe increments; a joint then accelerates at g_i·s̈ + κ_i·ṡ², so
+//! the path limits are ṡ ≤ v_i/|g_i|, s̈ ≤ a_i/|g_i| (times [`PATH_ACCEL_MARGIN`]) and
+//! ṡ² ≤ a_i/|κ_i| (times 1 − `PATH_ACCEL_MARGIN` while braking for a block ahead: the rest is the
+//! braking's), and the look-ahead also checks the speed limit ahead, where g may be larger (near a
+//! stretched elbow it grows without bound). These caps plan the period; its real joint increments
+//! are then checked against both limits and the path increment re-chosen until they obey them.
+//! That check is what holds at and near a straight elbow (θ3 = 0), where θ3 ~ √(distance from the
+//! stretch) and no cap from rates bounds θ3: a hold starting from the stretch creeps out of it
+//! (its first increments far shorter than the ramp plans), and braking may keep the path going
+//! almost as fast as before while θ3 slows down. XYZ and TOOL holds run at the TCP speed of
+//! [`HoldSettings`]; P and R holds turn the tool at `joint_speed_fraction` of the slowest joint
+//! they move (J2…J4 for P, J5 for R), with that joint's acceleration.
 
 use crate::correction::{Axis, Correction, plan_xyz_jog};
 use crate::kinematics::{IkResult, JOINT_COUNT, JointOutOfLimit, Joints, Robot};
@@ -80,6 +86,13 @@ pub enum HoldPath {
 enum Along {
     Axis(Axis),
     Pose(PoseKey),
+}
+
+/// The joint rates of a path of jogs at one point, per unit of path: g_i = |dθ_i/du| and
+/// κ_i = |d²θ_i/du²|.
+struct PathRates {
+    g: [f64; JOINT_COUNT],
+    curvature: [f64; JOINT_COUNT],
 }
 
 /// One jog along a path: the target and, for the readouts, the Δ correction (XYZ) and the IK.
@@ -372,29 +385,56 @@ impl HoldJog {
         let s = self.speed;
         let probe_len = along.probe();
         let (nominal_speed, nominal_accel) = along.nominal(settings);
-        let rates = |from: &Joints| -> Result<(Joints, [f64; JOINT_COUNT]), Refusal> {
+        // The joint rates per unit of path g_i = |dθ_i/du| (over one probe) and their change along
+        // the path κ_i = |d²θ_i/du²| (over two).
+        let rates = |from: &Joints| -> Result<PathRates, Refusal> {
             let probe = along.jog(robot, &settings.table, from, self.sign * probe_len)?;
             let (a, b) = (from.rad(), probe.target.rad());
-            Ok((
-                probe.target,
-                std::array::from_fn(|i| (b[i] - a[i]).abs() / probe_len),
-            ))
+            let first: [f64; JOINT_COUNT] = std::array::from_fn(|i| b[i] - a[i]);
+            // Refused between one probe and two: the look-ahead brakes for that; no curvature.
+            let curvature =
+                match along.jog(robot, &settings.table, from, 2.0 * self.sign * probe_len) {
+                    Ok(second) => {
+                        let c = second.target.rad();
+                        std::array::from_fn(|i| {
+                            ((c[i] - b[i]) - first[i]).abs() / (probe_len * probe_len)
+                        })
+                    }
+                    Err(_) => [0.0; JOINT_COUNT],
+                };
+            Ok(PathRates {
+                g: first.map(|d| d.abs() / probe_len),
+                curvature,
+            })
         };
-        // The path's speed and acceleration caps from every joint's limits and its rate g_i.
-        let caps = |g: &[f64; JOINT_COUNT]| -> (f64, f64) {
+        // The path's speed and acceleration caps from every joint's limits, its rate g_i and its
+        // curvature κ_i: a joint accelerates at g_i·s̈ + κ_i·ṡ², so s̈ ≤ margin·a_i/g_i, and
+        // ṡ² ≤ share·a_i/κ_i. Where a joint's rate grows fast along the path (into a straight
+        // elbow, θ3 ~ √(distance from the stretch)) the curvature cap is what slows the path
+        // down: above ṡ² = a_i/κ_i no path acceleration keeps joint i within its limit.
+        let caps = |r: &PathRates, share: f64| -> (f64, f64) {
             (0..JOINT_COUNT).fold((nominal_speed, nominal_accel), |(v, a), i| {
-                if g[i] <= 0.0 {
+                let (limit_v, limit_a) = (
+                    settings.limits.max_speed_rad_s[i],
+                    settings.limits.max_accel_rad_s2[i],
+                );
+                let v = if r.curvature[i] > 0.0 {
+                    v.min((share * limit_a / r.curvature[i]).sqrt())
+                } else {
+                    v
+                };
+                if r.g[i] <= 0.0 {
                     (v, a)
                 } else {
                     (
-                        v.min(settings.limits.max_speed_rad_s[i] / g[i]),
-                        a.min(PATH_ACCEL_MARGIN * settings.limits.max_accel_rad_s2[i] / g[i]),
+                        v.min(limit_v / r.g[i]),
+                        a.min(PATH_ACCEL_MARGIN * limit_a / r.g[i]),
                     )
                 }
             })
         };
-        let g = match rates(joints) {
-            Ok((_, g)) => g,
+        let here = match rates(joints) {
+            Ok(r) => r,
             Err(refusal) => {
                 // Blocked within the probe's length: stop here (the look-ahead braked for this; a
                 // hold never moves into a refused pose).
@@ -402,7 +442,16 @@ impl HoldJog {
                 return self.end(HoldEnd::Released);
             }
         };
-        let (v_cap, a_cap) = caps(&g);
+        // Running, a joint's curvature may take all of its acceleration (share 1); braking for a
+        // block ahead (seen last period) the path's deceleration needs its margin, so κ_i·ṡ² gets
+        // the rest (1 − PATH_ACCEL_MARGIN) — else a hold into a straightening elbow arrives above
+        // the speed from which its joints can still brake.
+        let share = if self.blocked.is_some() {
+            1.0 - PATH_ACCEL_MARGIN
+        } else {
+            1.0
+        };
+        let (v_cap, a_cap) = caps(&here, share);
         // Look-ahead: the path must be free for this period plus the braking distance, reckoned
         // with a lower deceleration than the one braked with, because the caps shrink where g grows
         // along the path.
@@ -414,8 +463,8 @@ impl HoldJog {
                 // The speed limit ahead (g may grow, e.g. towards a stretched elbow).
                 let room = (reach - probe_len).max(0.0);
                 v_brake = match rates(&ahead.target) {
-                    Ok((_, g_ahead)) => {
-                        let (v_ahead, _) = caps(&g_ahead);
+                    Ok(ahead_rates) => {
+                        let (v_ahead, _) = caps(&ahead_rates, share);
                         (v_ahead * v_ahead + 2.0 * a_cap * room).sqrt()
                     }
                     Err(_) => brake_speed(a_cap, room),
@@ -448,7 +497,9 @@ impl HoldJog {
         // check the real increment: shorten it while a joint exceeds its speed or speeds up too
         // much; if a joint then still breaks its acceleration (it slows down or turns too fast),
         // try speeds between this one and the present one and take the first that obeys every
-        // limit, or the one that breaks them least.
+        // limit. These guesses settle almost every period in a jog or two; where they do not (at
+        // and near a straight elbow), `fit_increment` searches the increments that obey every
+        // limit, and only if there is none the one that breaks them least is taken.
         let mut v = v;
         let mut jog = along.jog(robot, &settings.table, joints, self.sign * v * h);
         for _ in 0..8 {
@@ -501,6 +552,18 @@ impl HoldJog {
                 }
             }
         }
+        if worst > 1.0
+            && let Some((u, fitted)) = fit_increment(
+                |u| along.jog(robot, &settings.table, joints, self.sign * u),
+                joints,
+                &self.last_delta,
+                &settings.limits,
+                v * h,
+                s * h,
+            )
+        {
+            (v, jog) = (u / h, Ok(fitted));
+        }
         match jog {
             Ok(jog) => {
                 self.speed = v;
@@ -523,6 +586,138 @@ impl HoldJog {
 fn brake_speed(accel: f64, free: f64) -> f64 {
     let ah = accel * HOLD_PERIOD_SECS;
     (-ah + (ah * ah + 2.0 * accel * free).sqrt()).max(0.0)
+}
+
+/// Bisection steps of [`fit_increment`] (each halves an interval of the path increment).
+const FIT_STEPS: usize = 48;
+/// Doublings [`fit_increment`] tries for an increment long enough that no joint slows down too much.
+const FIT_DOUBLINGS: usize = 40;
+
+/// Where the joint increments of one period lie against their limits (each joint within its speed,
+/// and within its acceleration of the last period's increment `last`): `short` if a joint must
+/// still move further in the direction it moves (it would slow down too much), `long` if a joint
+/// moves too far (or the jog is refused).
+fn increment_side(
+    jog: &Result<PathJog, Refusal>,
+    joints: &Joints,
+    last: &[f64; JOINT_COUNT],
+    limits: &MotionLimits,
+) -> (bool, bool) {
+    let Ok(planned) = jog else {
+        return (false, true);
+    };
+    let h = HOLD_PERIOD_SECS;
+    let (from, to) = (joints.rad(), planned.target.rad());
+    (0..JOINT_COUNT).fold((false, false), |(short, long), i| {
+        let delta = to[i] - from[i];
+        let (dv, da) = (
+            limits.max_speed_rad_s[i] * h,
+            limits.max_accel_rad_s2[i] * h * h,
+        );
+        let (lo, hi) = ((-dv).max(last[i] - da), dv.min(last[i] + da));
+        // An increment starts at 0 (path increment 0) and moves away from it as the path increment
+        // grows: past the bound on the far side of 0 it went too far, short of a bound on the
+        // same side as 0 not far enough.
+        if delta > hi {
+            if hi >= 0.0 {
+                (short, true)
+            } else {
+                (true, long)
+            }
+        } else if delta < lo {
+            if lo <= 0.0 {
+                (short, true)
+            } else {
+                (true, long)
+            }
+        } else {
+            (short, long)
+        }
+    })
+}
+
+/// The path increment nearest `planned` (mm or radians) whose joint increments obey every joint's
+/// speed and acceleration limit for this period, with its jog; `None` if there is none (the
+/// caller then keeps the increment that breaks them least). `last_step` is the last period's path
+/// increment.
+///
+/// Near a stretched elbow θ3 ~ √(distance from the stretch), so its rate per unit of path changes
+/// by a large factor within one period and no path acceleration computed from rates bounds it:
+/// starting from the stretch the first increments must be far shorter than planned, and when
+/// braking θ3 may need the path to go on almost as fast as before (slowing down the path slows θ3
+/// down much faster). Within one period each joint's increment moves monotonically away from 0 as
+/// the path increment grows, so the increments that obey every limit form one interval: too short
+/// below it, too long above it. It is bracketed (between 0 or a too-short increment and a too-long
+/// one), its inside found by bisection, then its bound nearest `planned`. The result is checked
+/// again, so a joint that reverses within the period (where that order fails) gives `None`.
+fn fit_increment(
+    jog: impl Fn(f64) -> Result<PathJog, Refusal>,
+    joints: &Joints,
+    last: &[f64; JOINT_COUNT],
+    limits: &MotionLimits,
+    planned: f64,
+    last_step: f64,
+) -> Option<(f64, PathJog)> {
+    let side = |u: f64| increment_side(&jog(u), joints, last, limits);
+    // A point inside the interval, by bisection of a bracket (too short or 0, too long).
+    let inside_of = |mut below: f64, mut above: f64| -> Option<f64> {
+        for _ in 0..FIT_STEPS {
+            let mid = 0.5 * (below + above);
+            match side(mid) {
+                (false, false) => return Some(mid),
+                (true, false) => below = mid,
+                (false, true) => above = mid,
+                (true, true) => return None,
+            }
+        }
+        None
+    };
+    let inside = match side(planned) {
+        // Too long: u = 0 is never too long (no joint moves).
+        (false, true) => inside_of(0.0, planned)?,
+        // Too short: double until no joint is short any more.
+        (true, false) => {
+            let (mut short_at, mut u) = (planned, planned.max(last_step));
+            if u <= 0.0 {
+                return None;
+            }
+            let mut found = None;
+            for _ in 0..FIT_DOUBLINGS {
+                match side(u) {
+                    (true, false) => (short_at, u) = (u, 2.0 * u),
+                    (false, false) => {
+                        found = Some(u);
+                        break;
+                    }
+                    (false, true) => {
+                        found = Some(inside_of(short_at, u)?);
+                        break;
+                    }
+                    (true, true) => return None,
+                }
+            }
+            found?
+        }
+        // No increment obeys every limit, or `planned` already does.
+        _ => return None,
+    };
+    // The bound of the interval nearest `planned`: the longest increment that is not too long, or
+    // the shortest that is not too short.
+    let (mut ok, mut bad) = (inside, planned);
+    for _ in 0..FIT_STEPS {
+        let mid = 0.5 * (ok + bad);
+        let (short, long) = side(mid);
+        if (bad > ok && long) || (bad < ok && short) {
+            bad = mid;
+        } else {
+            ok = mid;
+        }
+    }
+    let fitted = jog(ok);
+    match increment_side(&fitted, joints, last, limits) {
+        (false, false) => fitted.ok().map(|f| (ok, f)),
+        _ => None,
+    }
 }
 
 /// How far (mm or radians, up to `reach`) the path of jogs from `joints` is free: the longest jog

@@ -8,6 +8,7 @@ mod support;
 use rm501_teachbox::correction::Axis;
 use rm501_teachbox::hold::HOLD_PERIOD_SECS;
 use rm501_teachbox::kinematics::{JOINT_COUNT, Joints, Robot};
+use rm501_teachbox::pose_jog::PoseKey;
 use rm501_teachbox::teachbox::{Command, JogKey, Status, Teachbox};
 use support::deg;
 #[cfg(target_arch = "wasm32")]
@@ -51,17 +52,23 @@ impl Rng {
     }
 }
 
-/// A start within the ranges: each joint on its minimum or maximum with 10 % each (θ3 = 0 is
-/// the straight elbow), else anywhere in its range — so holds also start on bounds and on the
-/// singular set.
+/// A start within the ranges: each joint exactly on its minimum or maximum with 10 % each, within
+/// 10⁻⁶° inside one of them with 5 %, else anywhere in its range — so holds also start on bounds
+/// and on the singular set: J3's maximum is the straight elbow θ3 = 0, and "inside" it θ3 within
+/// 10⁻⁶° of 0.
 fn random_in_limits(rng: &mut Rng) -> Joints {
     let l = Robot::default().limits;
-    Joints::from_rad(std::array::from_fn(|i| match rng.next() % 10 {
-        0 => l.min_rad[i],
-        // Not the straight elbow (θ3 = 0): there the joint motion is not Lipschitz in the TCP's
-        // (θ3 ~ √(distance from the stretch)), and an XYZ hold can exceed J3's acceleration — a
-        // known limit of the controller, see ARCHITECTURE.md.
-        1 if i != 2 => l.max_rad[i],
+    Joints::from_rad(std::array::from_fn(|i| match rng.next() % 20 {
+        0 | 1 => l.min_rad[i],
+        2 | 3 => l.max_rad[i],
+        4 => {
+            let hair = rng.unit() * 1e-6_f64.to_radians();
+            if rng.next().is_multiple_of(2) {
+                l.min_rad[i] + hair
+            } else {
+                l.max_rad[i] - hair
+            }
+        }
         _ => rng.range(l.min_rad[i], l.max_rad[i]),
     }))
     .unwrap()
@@ -151,6 +158,9 @@ fn a_hold_obeys_every_joint_limit_for_any_key_override_and_release() {
         JogKey::Axis(Axis::X),
         JogKey::Axis(Axis::Y),
         JogKey::Axis(Axis::Z),
+        JogKey::Pose(PoseKey::Pitch),
+        JogKey::Pose(PoseKey::Roll),
+        JogKey::Pose(PoseKey::Tool),
         JogKey::Joint(0),
         JogKey::Joint(1),
         JogKey::Joint(2),
@@ -236,6 +246,99 @@ fn a_hold_into_the_reach_boundary_brakes_and_stops_with_the_message() {
         "stopped more than 1 mm before the edge: {:?}",
         last.deg()
     );
+}
+
+#[test]
+fn a_hold_from_a_straight_elbow_obeys_j3_acceleration() {
+    // Audit of issue 6 item 6: from θ3 = 0 exactly (and a hair below) a hold exceeded J3's
+    // acceleration by up to ~19 %: θ3 ~ √(distance from the stretch), so its rate per millimetre
+    // is unbounded there; starting, the increments must be far shorter than the path's ramp plans,
+    // and braking must keep the path going while θ3 slows down. Every key that moves the wrist
+    // point, both directions, released early (while θ3 is still at its acceleration limit), late
+    // and not at all.
+    let robot = Robot::default();
+    for theta3 in [0.0, -4.776_235_219_026_814e-9, -1e-6] {
+        for (start, key, sign) in [
+            ([0.0, 45.0, theta3, -45.0, 0.0], JogKey::Axis(Axis::X), -1.0),
+            ([0.0, 45.0, theta3, -45.0, 0.0], JogKey::Axis(Axis::Z), -1.0),
+            (
+                [30.0, 10.0, theta3, -80.0, 40.0],
+                JogKey::Axis(Axis::Z),
+                -1.0,
+            ),
+            (
+                [30.0, 10.0, theta3, -80.0, 40.0],
+                JogKey::Pose(PoseKey::Pitch),
+                1.0,
+            ),
+            (
+                [30.0, 10.0, theta3, -80.0, 40.0],
+                JogKey::Pose(PoseKey::Tool),
+                -1.0,
+            ),
+            // The audit's case (θ3 = −4.8·10⁻⁹°, +z at 50 %, released after 0.05 s).
+            (
+                [
+                    27.105_493_086_045_083,
+                    -21.448_724_684_097,
+                    theta3,
+                    -41.044_999_423_051_14,
+                    -118.045_163_483_966_48,
+                ],
+                JogKey::Axis(Axis::Z),
+                1.0,
+            ),
+        ] {
+            for override_percent in [100.0, 50.0] {
+                for hold_secs in [0.05, 0.3, 2.0] {
+                    let what = format!(
+                        "θ3 = {theta3:e}°: from {start:?} {key:?} {sign:+} at {override_percent} % for {hold_secs} s"
+                    );
+                    let trace = run_hold(deg(start), key, sign, override_percent, hold_secs);
+                    check_limits(&trace, override_percent, &what);
+                    // It did come out of the stretch (it does not creep for ever): θ3 turned
+                    // and, for the keys that move the TCP, the TCP left.
+                    if hold_secs >= 2.0 {
+                        let last = trace.joints.last().unwrap();
+                        assert!(last.deg()[2] < -1.0, "{what}: θ3 = {}", last.deg()[2]);
+                        let moved = (robot.forward(last).translation
+                            - robot.forward(&trace.joints[0]).translation)
+                            .length();
+                        let holds_tcp = key == JogKey::Pose(PoseKey::Pitch);
+                        assert!(holds_tcp || moved > 5.0, "{what}: the TCP moved {moved} mm");
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_hold_outwards_from_a_straight_elbow_stops_at_once_with_the_reach() {
+    // Outwards from the stretch (+x, and ±y: sideways the wrist point leaves the reach too) the
+    // path is blocked within the first probe: the arm does not move and the hold ends with the
+    // reach as the reason.
+    let start = deg([0.0, 45.0, 0.0, -45.0, 0.0]);
+    for (axis, sign) in [(Axis::X, 1.0), (Axis::Y, 1.0), (Axis::Y, -1.0)] {
+        let what = format!("{axis:?} {sign:+} from the stretch");
+        let trace = run_hold(start, JogKey::Axis(axis), sign, 100.0, 1.0);
+        check_limits(&trace, 100.0, &what);
+        assert!(
+            trace.joints.iter().all(|j| *j == start),
+            "{what}: moved to {:?}",
+            trace.joints.last().unwrap().deg()
+        );
+        let Some(Status::HoldEnded { refusal }) = &trace.status else {
+            panic!("{what}: {:?}", trace.status)
+        };
+        assert!(
+            matches!(
+                refusal,
+                rm501_teachbox::refusal::Refusal::Unreachable { .. }
+            ),
+            "{what}: {refusal}"
+        );
+    }
 }
 
 #[test]

@@ -794,13 +794,9 @@ fn pose_holds_obey_every_joint_limit_for_any_key_override_and_release() {
     let mut rng = Sampler::new(0x0b01_d501);
     let l = robot().limits;
     for case in 0..hold_samples() {
-        // Starts in range, on bounds too; not on the straight elbow θ3 = 0 (the known limit of
-        // the path controller, ARCHITECTURE.md: θ3 grows as √(distance from the stretch)).
-        let mut start = rng.joints_on_bounds(&l).rad();
-        if start[2] > -1e-3 {
-            start[2] = rng.range(l.min_rad[2], -1e-3);
-        }
-        let start = Joints::from_rad(start).unwrap();
+        // Starts in range, on bounds too: J3's maximum is the straight elbow θ3 = 0 (and within
+        // 10⁻⁶° of it), where θ3 grows as √(distance from the stretch).
+        let start = rng.joints_on_bounds(&l);
         let key = rng.pick(PoseKey::ALL);
         let sign = rng.sign();
         let (any_override, short, long) = (
