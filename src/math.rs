@@ -78,6 +78,13 @@ pub fn sqrt_tol(value: f64, tolerance: f64) -> Result<f64, MathError> {
 
 /// Four-quadrant arc tangent of `numerator / denominator` (the task's `ATAN2`).
 ///
+/// Its NULLUMGEBUNG is a square: undefined when *each* argument is within `tolerance` of 0. The
+/// kinematics and the correction do not call it: they decide whether a vector is zero before
+/// taking its angle, on the vector's length and at the precision that vector is known to — the
+/// Rückwärtsrechnung on the projected frame, where p⁰ and a⁰ are exactly 0 when within their
+/// (relative) precision of 0; the Δ correction with `|p⁰| ≤ P0_ZERO_TOL_MM` and
+/// `|a⁰| ≤ A0_ZERO_TOL` (a disc). ARCHITECTURE.md ("The task's ATAN2") says why.
+///
 /// ```
 /// use rm501_teachbox::math::{atan2_tol, MathError};
 /// assert!((atan2_tol(1.0, 1.0, 1e-9).unwrap() - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
@@ -149,6 +156,20 @@ mod tests {
             atan2_tol(f64::INFINITY, 1.0, 1e-9),
             Err(MathError::NotFinite)
         );
+    }
+
+    #[test]
+    fn the_nullumgebung_is_a_square() {
+        // Both components within the tolerance: undefined, although the vector is longer than it
+        // (|(0.9, 0.9)·10⁻⁹| ≈ 1.27·10⁻⁹). The correction's on-axis and tool-vertical tests are on
+        // the length, so they call this vector defined: the two rules differ at the corners.
+        let (x, y, tol): (f64, f64, f64) = (0.9e-9, 0.9e-9, 1e-9);
+        assert!(x.hypot(y) > tol);
+        assert!(matches!(
+            atan2_tol(y, x, tol),
+            Err(MathError::Atan2Undefined { .. })
+        ));
+        assert!(atan2_tol(0.0, 1.1e-9, tol).is_ok());
     }
 
     #[test]
