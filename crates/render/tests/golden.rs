@@ -1,8 +1,9 @@
 //! Golden-image tests of the 3D renderer (native, wgpu Vulkan backend: lavapipe on CPU).
 //!
-//! Real teachbox snapshots (home, a Δ-corrected jog in mid-move, a close-up of the closed
-//! gripper, mapped by `rm501_render::scene_input` as the page maps them) and fixed poses are
-//! rendered offscreen at 256×192 and compared with `tests/golden/*.png`
+//! Real teachbox snapshots (home, the zero pose typed in, a Δ-corrected jog in mid-move, a
+//! close-up of the closed gripper, the worked example, the antiparallel jog with the comparison
+//! arm — each mapped by `rm501_render::scene_input` as the page maps it) are rendered offscreen
+//! at 256×192 (or the page's and a screen's size) and compared with `tests/golden/*.png`
 //! (mean absolute difference per channel < [`MAX_MEAN_ABS_DIFF`], fewer than
 //! [`MAX_OUTLIER_FRACTION`] of the pixels off by more than [`OUTLIER_THRESHOLD`]). Regenerate
 //! with `RM501_UPDATE_GOLDEN=1 cargo test -p rm501-render --test golden`; on a mismatch the
@@ -12,14 +13,14 @@
 
 #[path = "support/pixels.rs"]
 mod pixels;
-use glam::{DAffine3, DMat3, DVec2, DVec3};
+use glam::{DVec2, DVec3};
 use pixels::{fraction, is_background, is_body, window, window_in};
 use rm501_render::{
     OFFSCREEN_FORMAT, OrbitCamera, Renderer, SceneInput, TopInset, ViewPreset, finger_tips_mm,
     render_offscreen_rgba, scene_input,
 };
-use rm501_teachbox::correction::{Axis, CorrectionCase, plan_tcp_move};
-use rm501_teachbox::kinematics::{Geometry, Joints, Robot, link_frames, nearest_roll};
+use rm501_teachbox::correction::{Axis, CorrectionCase};
+use rm501_teachbox::kinematics::{Joints, link_frames};
 use rm501_teachbox::movemaster::Gripper;
 use rm501_teachbox::situations::{SituationName, situation};
 use rm501_teachbox::teachbox::{Command, JogKey, Mode, Teachbox};
@@ -124,6 +125,35 @@ fn joints(deg: [f64; 5]) -> Joints {
 /// The pendant as it opens: a real teachbox snapshot at home, mapped as the page maps it.
 fn home() -> SceneInput {
     scene_input(&Teachbox::default().snapshot())
+}
+
+/// A fresh teachbox after `commands`, each accepted and run until both the arm and the
+/// comparison arm are at rest.
+fn at_rest_after(commands: impl IntoIterator<Item = Command>) -> Teachbox {
+    let mut teachbox = Teachbox::default();
+    for command in commands {
+        teachbox.handle(command).expect("accepted");
+        for _ in 0..6000 {
+            let snapshot = teachbox.snapshot();
+            if !snapshot.moving && snapshot.comparison.as_ref().is_none_or(|c| !c.moving) {
+                break;
+            }
+            teachbox.step(0.01);
+        }
+        assert!(!teachbox.snapshot().moving, "still moving after 60 s");
+    }
+    teachbox
+}
+
+/// The zero pose typed in on a real teachbox (θ = 0: the arm level and stretched, the tool
+/// horizontal), the move from home finished: its TCP path and straight line stay drawn, as on the
+/// page.
+fn zero_scene() -> SceneInput {
+    let scene = scene_input(&at_rest_after([Command::MoveToDeg([0.0; 5])]).snapshot());
+    assert_eq!(scene.joints, Joints::ZERO);
+    assert!(scene.ghost_joints.is_none() && scene.correction.is_none());
+    assert!(!scene.tcp_path_mm.is_empty(), "the last move's path");
+    scene
 }
 
 /// A +y XYZ jog with the Δ correction (docs/ROBOT.md §5) on a real teachbox, drawn from its
@@ -369,10 +399,7 @@ fn home_pose() {
 
 #[test]
 fn zero_pose() {
-    let (scene, camera) = (
-        SceneInput::new(Geometry::default(), Joints::ZERO),
-        perspective(),
-    );
+    let (scene, camera) = (zero_scene(), perspective());
     let rgba = render(&scene, &camera);
     assert_scene_basics(&rgba, &scene, &camera);
     check_golden("zero", &rgba);
@@ -655,17 +682,7 @@ const SCREEN_PX: (u32, u32) = (1280, 800);
 /// The task's worked example on a real teachbox: from θ = (0, 60, −60, −60, 15)° +20 mm in y
 /// (Δ = 3.0327°), the move finished, mapped as the page maps it.
 fn worked_example_scene() -> SceneInput {
-    let mut teachbox = Teachbox::default();
-    let settle = |teachbox: &mut Teachbox| {
-        for _ in 0..3000 {
-            if !teachbox.snapshot().moving {
-                return;
-            }
-            teachbox.step(0.01);
-        }
-        panic!("still moving after 30 s");
-    };
-    for command in [
+    let teachbox = at_rest_after([
         Command::MoveToDeg([0.0, 60.0, -60.0, -60.0, 15.0]),
         Command::SetMode(Mode::Xyz),
         Command::SetStep(20.0),
@@ -673,10 +690,7 @@ fn worked_example_scene() -> SceneInput {
             key: JogKey::Axis(Axis::Y),
             sign: 1.0,
         },
-    ] {
-        teachbox.handle(command).expect("accepted");
-        settle(&mut teachbox);
-    }
+    ]);
     let scene = scene_input(&teachbox.snapshot());
     let overlay = scene
         .correction
@@ -822,33 +836,33 @@ fn worked_example_perspective_has_the_top_view_inset() {
     check_golden_sized("worked_example_inset", &rgba, size_px);
 }
 
-/// The antiparallel case with the comparison arm: from θ = (−35, 70, −10, 65, 0)° (the tool leans
-/// back towards the waist axis, 32 mm from it) 10 mm in −x. The corrected Δ (−13.6°) keeps the
-/// waist branch; the task's literal Δ (166.4°) turns a⁰ round, and the IK of Rz(Δ_literal)·RS at
-/// p_new is in range only on the other waist branch: θ1 turned by 180° and the arm reaching over
-/// the top (θ2 ≈ 90°), the tool pointing away from the axis.
+/// The antiparallel case with the comparison arm on a real teachbox: from θ = (−35, 70, −10, 65,
+/// 0)° (the tool leans back towards the waist axis, 32 mm from it) 10 mm in −x with the
+/// comparison on, both arms at rest, mapped as the page maps the snapshot. The corrected Δ
+/// (−13.6°) keeps the waist branch; the task's literal Δ (166.4°) turns a⁰ round, and the IK of
+/// Rz(Δ_literal)·RS at p_new is in range only on the other waist branch: the comparison arm has
+/// θ1 turned by 180° and reaches over the top (θ2 ≈ 90°), the tool pointing away from the axis.
 fn antiparallel_scene() -> SceneInput {
-    let robot = Robot::default();
-    let start = joints([-35.0, 70.0, -10.0, 65.0, 0.0]);
-    let step = DVec3::new(-10.0, 0.0, 0.0);
-    let corrected = plan_tcp_move(&robot, &start, step).expect("the corrected jog is in range");
-    let c = corrected.correction;
+    let teachbox = at_rest_after([
+        Command::MoveToDeg([-35.0, 70.0, -10.0, 65.0, 0.0]),
+        Command::SetMode(Mode::Xyz),
+        Command::SetStep(10.0),
+        Command::SetComparison(true),
+        Command::Jog {
+            key: JogKey::Axis(Axis::X),
+            sign: -1.0,
+        },
+    ]);
+    let snapshot = teachbox.snapshot();
+    let c = snapshot.correction.as_ref().expect("the jog's correction");
     assert_eq!(c.case, CorrectionCase::Antiparallel);
-    let literal_rad = c.delta_literal_rad.expect("α and α' are defined");
-    let frame = DAffine3 {
-        matrix3: DMat3::from_rotation_z(literal_rad) * c.frame_from.matrix3,
-        translation: c.frame_target.translation,
-    };
-    let ik = robot
-        .inverse_computed(&frame, Some(&start))
-        .expect("a valid frame");
-    let literal = ik.best().expect("the literal target is reachable").joints;
-    let mut rad = literal.rad();
-    rad[4] = nearest_roll(rad[4], start.get(4), &robot.limits);
-    let literal = Joints::from_rad(rad).expect("finite");
-    robot.limits.check(&literal).expect("in range");
+    assert!((c.delta_rad.to_degrees() + 13.6).abs() < 0.1, "{c:?}");
+    let scene = scene_input(&snapshot);
+    let literal = scene
+        .comparison_joints
+        .expect("the comparison arm stands apart");
     let [t1, t2, ..] = literal.deg();
-    let main_t1 = corrected.target.deg()[0];
+    let main_t1 = scene.joints.deg()[0];
     assert!(
         (t1 - (main_t1 + 180.0)).abs() < 1.0,
         "the other waist branch: θ1 {t1} against {main_t1}"
@@ -856,17 +870,15 @@ fn antiparallel_scene() -> SceneInput {
     // Over the top: the upper arm leans back beyond the vertical; the tool keeps its pitch and
     // roll relative to the arm, the whole arm has turned round.
     assert!(t2 > 88.0, "the literal arm reaches over: θ2 {t2}");
-    let overlay = |delta_rad: f64| rm501_render::CorrectionOverlay {
-        p0_new_mm: c.p0_new_mm,
-        a0_uncorrected: c.a0_uncorrected,
-        a0_corrected: DVec2::from_angle(delta_rad).rotate(c.a0_uncorrected),
-        delta_rad,
-        refused: false,
-    };
-    let mut scene = SceneInput::new(robot.geometry, corrected.target);
-    scene.correction = Some(overlay(c.delta_rad));
-    scene.comparison_joints = Some(literal);
-    scene.comparison_correction = Some(overlay(literal_rad));
+    let (main, other) = (
+        scene.correction.expect("the corrected Δ overlay"),
+        scene.comparison_correction.expect("the literal Δ overlay"),
+    );
+    assert!(
+        (other.delta_rad.to_degrees() - 166.4).abs() < 0.1,
+        "{other:?}"
+    );
+    assert!((main.delta_rad - c.delta_rad).abs() < 1e-12);
     scene
 }
 
@@ -946,29 +958,15 @@ fn antiparallel_comparison_top_view() {
 /// the main arm with the corrected Δ (≈ +5°) and the comparison arm with the task's literal Δ
 /// (≈ −175°), both at rest, mapped as the page maps the snapshot.
 fn antiparallel_situation_scene() -> SceneInput {
-    let mut teachbox = Teachbox::default();
-    let rest = |teachbox: &mut Teachbox| {
-        for _ in 0..6000 {
-            let snapshot = teachbox.snapshot();
-            if !snapshot.moving && snapshot.comparison.as_ref().is_none_or(|c| !c.moving) {
-                return;
-            }
-            teachbox.step(0.01);
-        }
-        panic!("still moving after 60 s");
-    };
     let armed = situation(SituationName::Antiparallel);
-    for command in [
+    let teachbox = at_rest_after([
         Command::Situation(SituationName::Antiparallel),
         Command::SetComparison(true),
         Command::Jog {
             key: JogKey::Axis(armed.axis),
             sign: armed.sign,
         },
-    ] {
-        teachbox.handle(command).expect("accepted");
-        rest(&mut teachbox);
-    }
+    ]);
     let scene = scene_input(&teachbox.snapshot());
     assert!(scene.comparison_arm().is_some(), "the arms stand apart");
     scene
