@@ -35,6 +35,15 @@ const MAX_OUTLIER_FRACTION: f64 = 0.01;
 /// The renderer's CPU budget per frame (the brief: far below 2 ms).
 const CPU_BUDGET_SECS: f64 = 2e-3;
 
+/// The positive twins of the core's `compile_fail` doc tests (`src/lib.rs`): the paths they `use`
+/// resolve here, where the dependency exists, so there they fail only because the core lacks it
+/// (a renamed item would make this file fail to compile, and the twin be fixed with it).
+#[allow(unused_imports)]
+mod layering_paths_resolve_there {
+    use rm501_render::Renderer;
+    use wgpu::Device;
+}
+
 struct Gpu {
     device: wgpu::Device,
     queue: wgpu::Queue,
