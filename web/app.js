@@ -31,6 +31,7 @@
 import { applyLanguage, fill, isLang, LANGS, t } from './i18n.js';
 import { isPlotMode, JointPlot } from './plot.js';
 import { DocumentStore } from './storage.js';
+import { createHandle, errorText } from './loader.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
@@ -75,16 +76,6 @@ const $$ = (selector) => [...document.querySelectorAll(selector)].filter((e) => 
  */
 function oneOf(list, value) {
   return list.some((item) => item === value);
-}
-
-/**
- * A caught value as text (wasm-bindgen rejects with strings, the browser with Errors).
- * @param {unknown} error
- * @returns {string}
- */
-function errorText(error) {
-  if (typeof error === 'object' && error !== null && 'message' in error) return String(error.message);
-  return String(error);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -256,61 +247,9 @@ function applyJointNames() {
 // ---------------------------------------------------------------------------------------------
 // Loading: WebGPU bundle when an adapter exists, else (or when it fails) the WebGL2 bundle.
 
-async function webgpuAdapterAvailable() {
-  if (!navigator.gpu) return false;
-  try {
-    return (await navigator.gpu.requestAdapter()) !== null;
-  } catch {
-    return false;
-  }
-}
-
-/**
- * A canvas that had a context of one kind cannot get another: swap in a fresh one.
- * @param {HTMLCanvasElement} old
- * @returns {HTMLCanvasElement}
- */
-function freshCanvas(old) {
-  const canvas = /** @type {HTMLCanvasElement} */ (old.cloneNode(false));
-  old.replaceWith(canvas);
-  return canvas;
-}
-
-/** @param {HTMLCanvasElement} canvas */
-function sizeCanvas(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  canvas.width = Math.max(1, Math.round(canvas.clientWidth * dpr));
-  canvas.height = Math.max(1, Math.round(canvas.clientHeight * dpr));
-}
-
 /** @returns {Promise<{ handle: TeachboxHandle, canvas: HTMLCanvasElement }>} */
-async function createHandle() {
-  let canvas = $as('#scene', HTMLCanvasElement);
-  sizeCanvas(canvas);
-  const bundles = [];
-  if (forcedBackend === 'webgl2') {
-    // wgpu picks WebGPU whenever navigator.gpu offers an adapter; hide it to force WebGL2.
-    Object.defineProperty(navigator, 'gpu', { value: undefined, configurable: true });
-  } else if (await webgpuAdapterAvailable()) {
-    bundles.push('webgpu');
-  }
-  if (forcedBackend !== 'webgpu') bundles.push('webgl');
-  const errors = [];
-  for (const bundle of bundles) {
-    try {
-      /** @type {TeachboxModule} */
-      const module = await import(`./pkg/${bundle}/rm501_teachbox.js`);
-      await module.default();
-      const handle = await module.Teachbox.create(canvas);
-      return { handle, canvas };
-    } catch (error) {
-      errors.push(`pkg/${bundle}: ${errorText(error)}`);
-      canvas = freshCanvas(canvas);
-      sizeCanvas(canvas);
-    }
-  }
-  if (bundles.length === 0) errors.push(`no bundle fits ?backend=${forcedBackend}`);
-  throw new Error(errors.join('\n'));
+function createPageHandle() {
+  return createHandle($as('#scene', HTMLCanvasElement), forcedBackend);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1136,6 +1075,8 @@ class ProgramEditor {
     this.draft = [];
     /** The core's line texts (JSON) the draft was last taken from or handed to. */
     this.coreTexts = '';
+    /** @type {PageState['program']['lines'] | null} the core's lines last compared (by identity) */
+    this.coreLines = null;
     /** @type {number | null} index of the selected draft line */
     this.selected = null;
     /** @type {Map<number, string>} structure errors of the last refused draft, by line number */
@@ -1210,6 +1151,8 @@ class ProgramEditor {
   /** Forgets the edits not taken: the draft is the core's program again. */
   discard() {
     this.coreTexts = '';
+    // The next frame compares the core's lines again (frameState() hands the same list).
+    this.coreLines = null;
     this.stale = true;
   }
 
@@ -2806,7 +2749,7 @@ const BACKEND_NAMES = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
 async function main() {
   let created;
   try {
-    created = await createHandle();
+    created = await createPageHandle();
   } catch (error) {
     showFatal(error);
     return;

@@ -49,6 +49,9 @@ export function launchChromium() {
 // exit code. Each test gets `timeoutMs`.
 export async function runTests(tests, { timeoutMs = 120_000 } = {}) {
   const started = Date.now();
+  // `RM501_E2E_ONLY=part` runs only the tests whose name contains `part` (for reruns by hand).
+  const only = process.env.RM501_E2E_ONLY;
+  if (only) tests = tests.filter(([name]) => name.includes(only));
   let passed = 0;
   let failed = 0;
   console.log(`\nrunning ${tests.length} tests`);

@@ -218,7 +218,7 @@ impl Inner {
         let updated_ms = self.clock.now_ms();
         self.stats.update.push(updated_ms - start_ms);
         let outcome = self.gpu.frame(&scene, self.camera.camera(), start_ms);
-        if !outcome.drawn {
+        if !outcome.drawn && !outcome.unchanged {
             self.stats.skipped_frames += 1;
         }
         if outcome.had_view {

@@ -19,6 +19,10 @@ pub struct View {
     surface: wgpu::Surface<'static>,
     setup: SurfaceSetup,
     renderer: Renderer,
+    /// The scene and camera of the frame on the canvas; `None` after a (re)configuration. A
+    /// frame with the same ones draws nothing: the canvas keeps its picture, and an arm at rest
+    /// costs no GPU time (the browser's other canvases and tabs share the GPU process).
+    on_canvas: Option<(SceneInput, OrbitCamera)>,
 }
 
 impl View {
@@ -49,6 +53,7 @@ impl View {
             surface,
             setup,
             renderer,
+            on_canvas: None,
         })
     }
 
@@ -61,16 +66,23 @@ impl View {
         self.gpu.device.limits().max_texture_dimension_2d
     }
 
-    /// Draws one frame into the canvas; `false` when the frame was skipped.
-    fn draw(&mut self, scene: &SceneInput, camera: &OrbitCamera) -> bool {
+    /// Draws one frame into the canvas unless it already shows `scene` from `camera`.
+    fn draw(&mut self, scene: &SceneInput, camera: &OrbitCamera) -> Drawn {
         use wgpu::CurrentSurfaceTexture as Current;
+        if self
+            .on_canvas
+            .as_ref()
+            .is_some_and(|(s, c)| s == scene && c == camera)
+        {
+            return Drawn::Unchanged;
+        }
         let (frame, suboptimal) = match self.surface.get_current_texture() {
             Current::Success(frame) => (frame, false),
             Current::Suboptimal(frame) => (frame, true),
-            Current::Timeout | Current::Occluded | Current::Validation => return false,
+            Current::Timeout | Current::Occluded | Current::Validation => return Drawn::Skipped,
             Current::Outdated | Current::Lost => {
-                self.surface.configure(&self.gpu.device, &self.setup.config);
-                return false;
+                self.configure();
+                return Drawn::Skipped;
             }
         };
         let target = frame.texture.create_view(&wgpu::TextureViewDescriptor {
@@ -87,11 +99,29 @@ impl View {
             camera,
         );
         self.gpu.queue.present(frame);
+        self.on_canvas = Some((scene.clone(), *camera));
         if suboptimal {
-            self.surface.configure(&self.gpu.device, &self.setup.config);
+            self.configure();
         }
-        true
+        Drawn::Yes
     }
+
+    /// Configures the surface anew (size, a lost or outdated surface): the next frame draws.
+    fn configure(&mut self) {
+        self.surface.configure(&self.gpu.device, &self.setup.config);
+        self.on_canvas = None;
+    }
+}
+
+/// What [`View::draw`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Drawn {
+    /// A new picture is on the canvas.
+    Yes,
+    /// The scene and camera are those of the picture on the canvas: nothing to draw.
+    Unchanged,
+    /// The surface gave no texture this frame (timeout, occluded, reconfigured).
+    Skipped,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +142,8 @@ pub struct FrameOutcome {
     pub had_view: bool,
     /// A frame was drawn into the canvas.
     pub drawn: bool,
+    /// The canvas already showed this scene and camera: nothing was drawn, nothing skipped.
+    pub unchanged: bool,
     /// A re-creation should start now (the caller spawns [`GpuView::create_view`]).
     pub start_recovery: bool,
 }
@@ -209,9 +241,11 @@ impl GpuView {
             // wgpu-core backends (WebGL2) run callbacks and notice a destroyed device here;
             // on WebGPU this is a no-op.
             let _ = view.gpu.device.poll(wgpu::PollType::Poll);
+            let drawn = view.draw(scene, camera);
             return FrameOutcome {
                 had_view: true,
-                drawn: view.draw(scene, camera),
+                drawn: drawn == Drawn::Yes,
+                unchanged: drawn == Drawn::Unchanged,
                 start_recovery: false,
             };
         }
@@ -233,6 +267,7 @@ impl GpuView {
         FrameOutcome {
             had_view: false,
             drawn: false,
+            unchanged: false,
             start_recovery: due,
         }
     }
@@ -256,7 +291,7 @@ impl GpuView {
         if let Some(view) = &mut self.view {
             let max_px = view.max_texture_px();
             view.setup.resize(size_px, max_px);
-            view.surface.configure(&view.gpu.device, &view.setup.config);
+            view.configure();
         }
     }
 
@@ -315,6 +350,7 @@ impl GpuView {
         self.inset = on.then(TopInset::default);
         if let Some(view) = &mut self.view {
             view.renderer.set_inset(self.inset);
+            view.on_canvas = None;
         }
     }
 
