@@ -110,6 +110,8 @@ pub enum AtRestOnly {
     RunProgram,
     /// Setting up a teaching situation (it moves the arm to its start).
     Situation,
+    /// Setting the arm at joint angles without a move (`placeAt`, a deep link).
+    Place,
 }
 
 /// A named choice of the page's API (the names come from the core's enums).
@@ -712,6 +714,12 @@ impl Refusal {
                 }
                 (AtRestOnly::Situation, Lang::De) => {
                     "Abgelehnt: eine Situation lässt sich nur im Stillstand einrichten, wenn kein Programm läuft".into()
+                }
+                (AtRestOnly::Place, Lang::En) => {
+                    "Refused: the arm can only be set at joint angles while it is at rest and no program runs".into()
+                }
+                (AtRestOnly::Place, Lang::De) => {
+                    "Abgelehnt: der Arm lässt sich nur im Stillstand auf Gelenkwinkel setzen, wenn kein Programm läuft".into()
                 }
             },
             Self::UnknownChoice { what, given } => {

@@ -248,6 +248,10 @@ pub enum Command {
     Home,
     /// Synchronous move to typed joint angles (degrees).
     MoveToDeg([f64; JOINT_COUNT]),
+    /// Set the arm at joint angles (degrees) without a move: a deep link, an embedded element's
+    /// `joints`. At rest only; checked like a position (limits, NaN) and against the table as a
+    /// move from where the arm is.
+    PlaceAtDeg([f64; JOINT_COUNT]),
     /// Store the current position under a name (replaces one of the same name; a new name takes
     /// the lowest free number) or a number ("12": keeps that position's name).
     Store(String),
@@ -1007,6 +1011,21 @@ impl Teachbox {
                 })?;
                 let planned = self.plan_joint_move(target, MoveOrigin::MoveTo)?;
                 self.enqueue(planned);
+            }
+            Command::PlaceAtDeg(deg) => {
+                self.at_rest(AtRestOnly::Place)?;
+                let target = self.checked_position(deg)?;
+                // The table as for a move from here: a pose below it is refused.
+                let geometry = &self.config.robot.geometry;
+                self.config.table.check(geometry, &self.joints, &target)?;
+                self.joints = target;
+                // Nothing of the last move belongs to this pose: no ghost, path, correction or IK.
+                self.motion = Motion::Idle { last: None };
+                self.last_correction = None;
+                self.correction_refusal = None;
+                self.last_ik = None;
+                self.situation = None;
+                self.status = None;
             }
             Command::Store(name) => {
                 self.at_rest(AtRestOnly::Store)?;

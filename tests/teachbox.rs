@@ -698,3 +698,51 @@ fn pose_keys_pitch_roll_and_tool_jog_through_the_pendant() {
     run_until_still(&mut tb);
     assert!(!tb.is_moving());
 }
+
+#[test]
+fn place_at_sets_the_arm_without_a_move_and_refuses_what_a_move_would() {
+    let mut tb = Teachbox::default();
+    let target = [20.0, 70.0, -80.0, -30.0, 45.0];
+    tb.handle(Command::PlaceAtDeg(target)).unwrap();
+    assert!(!tb.is_moving(), "a placement is not a move");
+    assert!(joint_gap(&tb.joints(), &deg(target)) < 1e-12);
+    // On a bound is a valid place; just outside is refused by joint and the arm stays.
+    let j2_max = tb.config().robot.limits.range_deg(1)[1];
+    tb.handle(Command::PlaceAtDeg([0.0, j2_max, -60.0, -60.0, 0.0]))
+        .unwrap();
+    assert!((tb.joints().deg()[1] - j2_max).abs() < 1e-9);
+    let before = tb.joints();
+    let refused = tb
+        .handle(Command::PlaceAtDeg([0.0, j2_max + 0.5, -60.0, -60.0, 0.0]))
+        .unwrap_err();
+    assert!(
+        matches!(refused, Refusal::JointOutOfLimit { ref limit } if limit.joint == 2),
+        "{refused:?}"
+    );
+    assert!(
+        refused.message(Lang::En).contains("J2"),
+        "{}",
+        refused.message(Lang::En)
+    );
+    let nan = tb
+        .handle(Command::PlaceAtDeg([0.0, f64::NAN, 0.0, 0.0, 0.0]))
+        .unwrap_err();
+    assert!(matches!(nan, Refusal::NotFinite { .. }), "{nan:?}");
+    assert_eq!(
+        tb.joints(),
+        before,
+        "a refused placement leaves the arm where it was"
+    );
+    // Not during a move: the move's target is not overtaken.
+    tb.handle(Command::Home).unwrap();
+    tb.step(DT_SECS);
+    let busy = tb.handle(Command::PlaceAtDeg(target)).unwrap_err();
+    assert!(matches!(busy, Refusal::Busy { .. }), "{busy:?}");
+    assert!(
+        busy.message(Lang::De).contains("Stillstand"),
+        "{}",
+        busy.message(Lang::De)
+    );
+    run_until_still(&mut tb);
+    assert!(joint_gap(&tb.joints(), &HOME) < 1e-9);
+}

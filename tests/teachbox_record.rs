@@ -108,7 +108,7 @@ impl Rng {
 
 /// The command variants, for the coverage tally (the match is exhaustive: a new variant has to be
 /// added here, and to [`command`]).
-const VARIANTS: [&str; 33] = [
+const VARIANTS: [&str; 34] = [
     "SetMode",
     "SetStep",
     "SetOverride",
@@ -142,6 +142,7 @@ const VARIANTS: [&str; 33] = [
     "SetComparison",
     "SetTableClearance",
     "Situation",
+    "PlaceAtDeg",
 ];
 
 fn variant(c: &Command) -> usize {
@@ -179,6 +180,7 @@ fn variant(c: &Command) -> usize {
         Command::SetComparison(_) => 30,
         Command::SetTableClearance(_) => 31,
         Command::Situation(_) => 32,
+        Command::PlaceAtDeg(_) => 33,
     }
 }
 
@@ -295,7 +297,8 @@ fn command(r: &mut Rng, m: &mut Memory) -> Command {
         19..=25 => Command::HoldStop,
         26 | 27 => Command::EmergencyStop,
         28 | 29 => Command::Home,
-        30..=33 => Command::MoveToDeg(joints_deg(r)),
+        30..=32 => Command::MoveToDeg(joints_deg(r)),
+        33 => Command::PlaceAtDeg(joints_deg(r)),
         34 | 35 => Command::Store(name(r)),
         36 | 37 => Command::DefinePosition {
             name: name(r),

@@ -14,7 +14,7 @@ import type { Backend, ComputationReport, CorrectionPolicy, FrameState, FrameSta
 export type Refusal = string | null;
 
 export interface TeachboxHandle {
-  /** Advances the teachbox by the time since the last call (clamped to 0.1 s) and draws. */
+  /** Advances the teachbox by the time since the last call (a gap over 2 s, or the first frame after `pauseClock()`, counts as a pause) and draws when the picture changed. */
   frame(timeMs: DOMHighResTimeStamp): Refusal;
   /** The drawing buffer's size in physical pixels (CSS size × devicePixelRatio). */
   resize(widthPx: number, heightPx: number): Refusal;
@@ -40,6 +40,8 @@ export interface TeachboxHandle {
   home(): Refusal;
   /** Synchronous move to five joint angles, degrees (the core refuses anything else). */
   moveToJoints(jointsDeg: readonly number[]): Refusal;
+  /** Sets the arm at five joint angles, degrees, without a move (at rest; limits and table checked). */
+  placeAt(jointsDeg: readonly number[]): Refusal;
 
   /**
    * Stores the present position under `name` (a new name takes the lowest free number 1…629) or

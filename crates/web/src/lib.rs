@@ -536,6 +536,19 @@ impl TeachboxHandle {
         })
     }
 
+    /// Sets the arm at five joint angles in degrees (a JS array) without a move, at rest only
+    /// (a deep link, an embedded element's `joints`).
+    #[wasm_bindgen(js_name = placeAt)]
+    pub fn place_at(&self, joints_deg: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
+            Some(deg) => inner.command(Command::PlaceAtDeg(deg)),
+            None => inner.refuse(Refusal::NotJointAngles {
+                what: JointAnglesFor::Target,
+                given: describe(&joints_deg),
+            }),
+        })
+    }
+
     /// Store the present position under a name (replacing one of the same name).
     pub fn store(&self, name: JsValue) -> JsValue {
         with_inner(&self.inner, |inner| match string_arg(&name) {
