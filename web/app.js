@@ -32,6 +32,7 @@ import { applyLanguage, fill, isLang, LANGS, t } from './i18n.js';
 import { isPlotMode, JointPlot } from './plot.js';
 import { DocumentStore } from './storage.js';
 import { createHandle, errorText } from './loader.js';
+import { compressDocument, decompressDocument, formatFragment, parseFragment } from './link.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
@@ -39,7 +40,12 @@ const HOLD_DELAY_MS = 300;
 const WHEEL_ZOOM_PER_PX = 0.0015;
 
 const params = new URLSearchParams(location.search);
-const forcedBackend = params.get('backend');
+/** The deep link the page was opened with (web/link.js); where it and the query name the same thing, it wins. */
+const openedLink = parseFragment(location.hash);
+const forcedBackend = openedLink.state.backend ?? params.get('backend');
+/** `?embed=1`: the 3D view alone, without the page around it (a slide, an iframe). */
+const embedded = params.get('embed') === '1';
+if (embedded) document.body.classList.add('embed');
 
 /**
  * The one element `selector` names, of type `type` (a missing or different element is a bug of
@@ -214,7 +220,7 @@ applyJointNames();
 
 /** @returns {Lang} */
 function initialLanguage() {
-  const fromUrl = params.get('lang');
+  const fromUrl = openedLink.state.lang ?? params.get('lang');
   if (isLang(fromUrl)) return fromUrl;
   try {
     const stored = localStorage.getItem('rm501.lang');
@@ -2656,6 +2662,197 @@ function pageNote(text, kind) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Deep links (web/link.js): the state in the URL fragment, the copy button, `link()`, and the
+// postMessage bridge for a page that embeds this one in a cross-origin iframe.
+
+/**
+ * The page's state as a link: joints, mode, step, language, view, the situation, the correction
+ * policy and the document (compressed). A `backend` the page was opened with stays in it.
+ * @param {TeachboxHandle} handle
+ * @returns {string} a whole URL
+ */
+function pageLink(handle) {
+  const state = handle.state();
+  const view = $('#scene').dataset.viewShown;
+  /** @type {import('./link.js').LinkState} */
+  const link = {
+    joints: state.joints_deg,
+    mode: state.mode,
+    step: state.step,
+    lang,
+    view: view && view !== 'custom' ? view : undefined,
+    situation: state.situation?.name ?? undefined,
+    correction: state.correction_policy,
+    backend: openedLink.state.backend,
+  };
+  if (state.positions.length > 0 || state.program.lines.length > 0) {
+    const json = handle.documentJson();
+    if (typeof json === 'string') link.doc = compressDocument(json);
+  }
+  const url = new URL(location.href);
+  url.hash = formatFragment(link);
+  return url.href;
+}
+
+/**
+ * Applies a deep link: each part through the handle (so the core checks it like a typed
+ * value); the parts not used are said in #link-note with why. Without joints or a situation the
+ * arm stays where it is (at home on a fresh page).
+ * @param {TeachboxHandle} handle
+ * @param {{ state: import('./link.js').LinkState, ignored: import('./link.js').IgnoredPart[] }} link
+ */
+function applyLink(handle, link) {
+  const { state } = link;
+  /** @type {{ part: string, value: string, reason: string }[]} */
+  const ignored = link.ignored.map((i) => ({ ...i, reason: t(lang, /** @type {'link_unknown'} */ (i.reason)) }));
+  /** @type {(part: string, value: unknown, refusal: string | null) => void} */
+  const took = (part, value, refusal) => {
+    if (refusal !== null) ignored.push({ part, value: String(value), reason: refusal });
+  };
+  if (state.lang !== undefined && state.lang !== lang) $(`[data-lang-set="${state.lang}"]`).click();
+  let docOpened = false;
+  if (state.doc !== undefined) {
+    let text = null;
+    try {
+      text = decompressDocument(state.doc);
+    } catch (error) {
+      ignored.push({ part: 'doc', value: `${state.doc.slice(0, 20)}…`, reason: errorText(error) });
+    }
+    if (text !== null) {
+      const refused = handle.loadDocument(text);
+      took('doc', `${state.doc.slice(0, 20)}…`, refused);
+      docOpened = refused === null;
+    }
+  }
+  if (state.situation !== undefined) {
+    took('situation', state.situation, handle.situation(/** @type {import('./types/teachbox').SituationName} */ (state.situation)));
+    if (state.joints !== undefined) ignored.push({ part: 'joints', value: state.joints.join(','), reason: t(lang, 'link_situation_sets_pose') });
+  } else if (state.joints !== undefined) {
+    took('joints', state.joints.join(','), handle.placeAt(state.joints));
+  }
+  if (state.mode !== undefined) took('mode', state.mode, handle.setMode(/** @type {import('./types/teachbox').Mode} */ (state.mode)));
+  if (state.step !== undefined) took('step', state.step, handle.setStep(state.step));
+  if (state.correction !== undefined && typeof handle.setCorrection === 'function') {
+    took('correction', state.correction, handle.setCorrection(/** @type {import('./types/teachbox').CorrectionPolicy} */ (state.correction)));
+  }
+  if (state.view !== undefined) {
+    const view = /** @type {View} */ (state.view);
+    const refused = handle.setView(view);
+    took('view', view, refused);
+    if (refused === null) showView(view);
+  }
+  // A refused part is a page message, not the core's error of an action the user took.
+  if (ignored.length > 0) handle.clearMessage();
+  const note = $('#link-note');
+  const lines = ignored.map((i) => `${i.part}=${i.value} (${i.reason})`);
+  if (lines.length > 0) showLinkNote(tf('link_ignored', { parts: lines.join('; ') }), 'warn');
+  else if (docOpened) showLinkNote(t(lang, 'link_doc_opened'), 'ok');
+  else note.hidden = true;
+}
+
+/**
+ * Shows `text` in #link-note (an `ok` note goes after 8 s), optionally with the link to copy.
+ * @param {string} text
+ * @param {'ok' | 'warn' | 'error'} kind
+ * @param {string | null} [field] a link to show selected in the field
+ */
+function showLinkNote(text, kind, field = null) {
+  const note = $('#link-note');
+  $('#link-note-text').textContent = text;
+  note.dataset.kind = kind;
+  note.hidden = false;
+  const input = $as('#link-field', HTMLInputElement);
+  input.hidden = field === null;
+  if (field !== null) {
+    input.value = field;
+    input.focus();
+    input.select();
+  }
+  clearTimeout(Number(note.dataset.timer ?? 0));
+  if (kind === 'ok') {
+    note.dataset.timer = String(setTimeout(() => {
+      if ($('#link-note-text').textContent === text) note.hidden = true;
+    }, 8000));
+  }
+}
+
+/** The handle's intent methods a cross-origin embedding page may call through postMessage. */
+const BRIDGE_METHODS = new Set(['setMode', 'setStep', 'setOverride', 'setLanguage', 'setTool', 'jog', 'holdStart', 'holdStop', 'stop',
+  'home', 'moveToJoints', 'placeAt', 'store', 'definePosition', 'goTo', 'delete', 'storeAt', 'renamePosition', 'definePositionAt', 'gripper',
+  'setProgram', 'checkLine', 'loadDocument', 'documentJson', 'listing', 'run', 'stepLine', 'pause', 'resume', 'stopProgram', 'undo', 'redo',
+  'setCorrection', 'setComparison', 'setTableClearance', 'setTimeScale', 'situations', 'situation', 'computation', 'clearMessage', 'setView',
+  'config', 'state', 'link']);
+
+/**
+ * The origins allowed to drive the page through postMessage: its own, and those listed in
+ * `?parent=` (comma-separated, e.g. `?embed=1&parent=https://kurs.example.org`).
+ * @returns {Set<string>}
+ */
+function bridgeOrigins() {
+  const origins = new Set([location.origin]);
+  for (const entry of (params.get('parent') ?? '').split(',')) {
+    try {
+      if (entry.trim() !== '') origins.add(new URL(entry.trim()).origin);
+    } catch {
+      // not a URL: ignored (and so never allowed)
+    }
+  }
+  return origins;
+}
+
+/**
+ * Wires the deep links: applies the one the page was opened with, follows a changed fragment,
+ * the copy button, `handle.link()`, and the postMessage bridge.
+ * @param {TeachboxHandle} handle
+ * @param {ReturnType<typeof parseFragment>} opened
+ */
+function wireLinks(handle, opened) {
+  /** @type {TeachboxHandle & { link?: () => string }} */ (handle).link = () => pageLink(handle);
+  applyLink(handle, opened);
+  window.addEventListener('hashchange', () => {
+    if (location.hash !== '') applyLink(handle, parseFragment(location.hash));
+  });
+  $('#copy-link').addEventListener('click', async () => {
+    const link = pageLink(handle);
+    try {
+      await navigator.clipboard.writeText(link);
+      showLinkNote(tf('link_copied', { chars: String(link.length) }), 'ok');
+    } catch {
+      showLinkNote(t(lang, 'link_copy_failed'), 'warn', link);
+    }
+  });
+  const origins = bridgeOrigins();
+  window.addEventListener('message', (event) => {
+    const data = event.data;
+    if (typeof data !== 'object' || data === null || data.rm501 !== 'call') return;
+    const source = /** @type {Window | null} */ (event.source);
+    if (!source) return;
+    /** @type {(answer: object) => void} */
+    const answer = (body) => source.postMessage({ rm501: 'answer', id: data.id ?? null, ...body }, event.origin === 'null' ? '*' : event.origin);
+    if (!origins.has(event.origin)) {
+      answer({ error: `origin ${event.origin} may not drive this page (the page obeys only the origins listed in its ?parent=)` });
+      return;
+    }
+    const method = data.method;
+    if (typeof method !== 'string' || !BRIDGE_METHODS.has(method)) {
+      answer({ error: `unknown method: ${String(method).slice(0, 40)}` });
+      return;
+    }
+    const args = Array.isArray(data.args) ? data.args : [];
+    const target = /** @type {Record<string, unknown>} */ (/** @type {unknown} */ (handle))[method];
+    if (typeof target !== 'function') {
+      answer({ error: `not in this version: ${method}` });
+      return;
+    }
+    try {
+      answer({ result: target.apply(handle, args) });
+    } catch (error) {
+      answer({ error: errorText(error) });
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
 // Files: open (picker or drop), save the document, export the listing.
 
 /**
@@ -2767,6 +2964,7 @@ async function main() {
   // merged program waits while the editor holds a draft the core has not taken.
   const store = new DocumentStore(handle, config.home_name, { note: pageNote, download, draftPending: () => editor.dirty() });
   store.restore();
+  wireLinks(handle, openedLink);
   // The readouts save on every change; a reload can come before the next frame, so save then too.
   window.addEventListener('pagehide', () => {
     if (!handle.hasPanicked()) store.save(handle.state(), true);
