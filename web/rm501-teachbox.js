@@ -309,6 +309,8 @@ export class Rm501Teachbox extends HTMLElement {
     /** @type {FrameState | null} */
     this.lastFrame = null;
     this.documentRequest = 0;
+    /** Calls of `handle.frame()` by the element's loop (for pages and tests: it stops off screen). */
+    this.frameCount = 0;
 
     this.tick = this.tick.bind(this);
     this.resizeObserver = new ResizeObserver((entries) => this.onResize(entries));
@@ -501,6 +503,7 @@ export class Rm501Teachbox extends HTMLElement {
     const handle = this.handle;
     if (!handle || !this.loopRunning) return;
     handle.frame(time);
+    this.frameCount += 1;
     if (handle.hasPanicked()) {
       this.refuse(String(handle.state()));
       this.loopRunning = false;
@@ -545,11 +548,12 @@ export class Rm501Teachbox extends HTMLElement {
     const signature = plan ? JSON.stringify([plan.origin, plan.start_deg, plan.target_deg, plan.duration_secs]) : '';
     const newPlan = signature !== '' && signature !== this.planSignature;
     this.planSignature = signature;
-    const detail = () => ({ joints_deg: frame.joints_deg, tcp_mm: frame.tcp_mm, mode: frame.mode, motion_phase: frame.motion_phase,
+    /** @param {boolean} start a move-start reports where the move began */
+    const detail = (start) => ({ joints_deg: start && plan ? plan.start_deg : frame.joints_deg, tcp_mm: frame.tcp_mm, mode: frame.mode, motion_phase: frame.motion_phase,
       target_deg: plan?.target_deg ?? null, origin: plan?.origin ?? null, error: frame.error });
     // A move that began and ended between two frames still gets both events.
-    if ((frame.moving && !this.wasMoving) || (newPlan && !frame.moving && !this.wasMoving)) this.fire('rm501-move-start', detail());
-    if (!frame.moving && (this.wasMoving || newPlan)) this.fire('rm501-move-end', detail());
+    if ((frame.moving && !this.wasMoving) || (newPlan && !frame.moving && !this.wasMoving)) this.fire('rm501-move-start', detail(true));
+    if (!frame.moving && (this.wasMoving || newPlan)) this.fire('rm501-move-end', detail(false));
     this.wasMoving = frame.moving;
     if (frame.error === null) {
       this.lastError = null;
