@@ -74,7 +74,7 @@ const TEXTS = {
     joints: 'Gelenke',
     tcp: 'TCP',
     projection_p: 'p⁰ (x, y)',
-    projection_a: 'a⁰ (x, y)',
+    projection_a: 'a⁰ vor → nach Δ',
     delta: 'Δ',
     none: '—',
     plot: 'Gelenkwinkel über der Zeit',
@@ -115,7 +115,7 @@ const TEXTS = {
     joints: 'Joints',
     tcp: 'TCP',
     projection_p: 'p⁰ (x, y)',
-    projection_a: 'a⁰ (x, y)',
+    projection_a: 'a⁰ before → after Δ',
     delta: 'Δ',
     none: '—',
     plot: 'Joint angles over time',
@@ -928,7 +928,7 @@ export class Rm501Teachbox extends HTMLElement {
       [fill(lang, 'joints'), `${joints.join(' | ')} °`],
       [fill(lang, 'tcp'), `${tcp.join(' | ')} mm`],
       [fill(lang, 'projection_p'), c ? `${pair(c.p0_new_mm)} mm` : fill(lang, 'none')],
-      [fill(lang, 'projection_a'), c ? unit(frame.correction_policy === 'literal' ? c.a0_uncorrected : c.a0_corrected) : fill(lang, 'none')],
+      [fill(lang, 'projection_a'), c ? `${unit(c.a0_uncorrected)} → ${unit(c.a0_corrected)}` : fill(lang, 'none')],
       [fill(lang, 'delta'), c ? `${fmt(lang, c.delta_deg, 4)}°` : fill(lang, 'none')],
     ];
     if (!this.changed('readouts', JSON.stringify(rows))) return;

@@ -154,22 +154,20 @@ const tests = [
     await waitIdle(page, 'corrected');
     const literal = await stateOf(page, 'literal');
     const corrected = await stateOf(page, 'corrected');
-    for (const s of [literal, corrected]) {
-      close(s.joints_deg, [0, 60, -60, -60, 15], 'start joints');
-      check(s.mode === 'xyz' && s.step === 20, `mode ${s.mode}, step ${s.step}`);
-    }
+    close(literal.joints_deg, corrected.joints_deg, 'both arms set up alike');
+    for (const s of [literal, corrected]) check(s.situation?.name === 'antiparallel' && s.mode === 'xyz', `situation ${JSON.stringify(s.situation)}, mode ${s.mode}`);
     check(literal.correction_policy === 'literal' && corrected.correction_policy === 'corrected',
       `policies ${literal.correction_policy}, ${corrected.correction_policy}`);
     const wasm = await page.evaluate(() => performance.getEntriesByType('resource').filter((e) => e.name.includes('_bg')).map((e) => e.name));
     check(wasm.length === 1, `the page fetched ${wasm.length} wasm modules: ${wasm.join(', ')}`);
-    // The page's Y+ key jogs both: the same target position, different Δ.
+    // The page's "armed step" jogs both: the literal Δ flips the wrist, the corrected one does not.
     await takeEvents(page);
-    await page.click('[data-jog="y+"]');
+    await page.click('#armed');
     await waitIdle(page, 'literal');
     await waitIdle(page, 'corrected');
     const [a, b] = [await stateOf(page, 'literal'), await stateOf(page, 'corrected')];
-    close(a.tcp_mm, b.tcp_mm, 'both TCPs after Y+', 1e-3);
     check(a.correction && b.correction && a.correction.policy === 'literal' && b.correction.policy === 'corrected', 'the correction policies of the jog');
+    check(Math.abs(a.correction.delta_deg - b.correction.delta_deg) > 90, `Δ literal ${a.correction.delta_deg}, corrected ${b.correction.delta_deg}`);
     for (const id of ['literal', 'corrected']) {
       const types = (await takeEvents(page, id)).map((e) => e.type);
       check(types.join() === 'rm501-move-start,rm501-move-end', `#${id} fired ${types.join()}`);
@@ -177,15 +175,19 @@ const tests = [
     const delta = await page.evaluate(() => document.getElementById('corrected').shadowRoot.querySelector('[data-readout="delta"]').textContent);
     check(delta === `${b.correction.delta_deg.toFixed(4)}°`, `Δ readout ${delta} vs ${b.correction.delta_deg}`);
     // One element alone: the other stays.
-    check(await page.evaluate(() => document.getElementById('literal').jog('z+')) === null, 'z+ refused');
+    const jogJ1 = (id) => page.evaluate((id) => {
+      const e = document.getElementById(id);
+      return e.setMode('joint') ?? e.setStep(10) ?? e.jog('j1-');
+    }, id);
+    check(await jogJ1('literal') === null, 'j1- refused');
     await waitIdle(page, 'literal');
     close((await stateOf(page, 'corrected')).joints_deg, b.joints_deg, 'the other arm after a jog of one');
-    check((await stateOf(page, 'literal')).tcp_mm[2] > a.tcp_mm[2] + 19, 'z+ did not raise the literal arm');
+    close((await stateOf(page, 'literal')).joints_deg, [a.joints_deg[0] - 10, ...a.joints_deg.slice(1)], 'the literal arm after J1 −');
     // Removing one leaves the other working.
     await page.evaluate(() => document.getElementById('literal').remove());
-    check(await page.evaluate(() => document.getElementById('corrected').jog('z+')) === null, 'z+ refused after the removal');
+    check(await jogJ1('corrected') === null, 'j1- refused after the removal');
     await waitIdle(page, 'corrected');
-    check((await stateOf(page, 'corrected')).tcp_mm[2] > b.tcp_mm[2] + 19, 'the remaining arm did not move');
+    close((await stateOf(page, 'corrected')).joints_deg, [b.joints_deg[0] - 10, ...b.joints_deg.slice(1)], 'the remaining arm after J1 −');
     assertNoProblems(page);
     await page.closeAll();
   }],
