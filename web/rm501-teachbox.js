@@ -275,6 +275,8 @@ export class Rm501Teachbox extends HTMLElement {
     /** @type {PageConfig | null} */
     this.pageConfig = null;
     this.starting = false;
+    /** Whether the canvas was handed to `createHandle` (a new start then takes a fresh one). */
+    this.canvasUsed = false;
     this.canvas = el('canvas', { role: 'img', tabindex: '0', part: 'canvas' });
     this.status = el('p', { class: 'status', role: 'status', 'aria-live': 'polite' });
     this.viewPanel = el('div', { class: 'view', part: 'view' }, [this.canvas, this.status]);
@@ -377,6 +379,9 @@ export class Rm501Teachbox extends HTMLElement {
     const generation = ++this.generation;
     this.starting = true;
     this.showStatus(fill(this.language, 'loading'), false);
+    // A canvas given to an earlier creation (one still running, failed, or released) may hold its context.
+    if (this.canvasUsed) this.useCanvas(freshCanvas(this.canvas));
+    this.canvasUsed = true;
     try {
       const { handle, canvas } = await createHandle(this.canvas, this.getAttribute('backend'));
       if (generation !== this.generation) {
@@ -402,6 +407,9 @@ export class Rm501Teachbox extends HTMLElement {
       const s = handle.state();
       this.fire('rm501-ready', { backend: s.backend, joints_deg: s.joints_deg, tcp_mm: s.tcp_mm, mode: s.mode, step: s.step, lang: s.lang });
     } catch (error) {
+      // The loader swapped in a fresh canvas after each failed bundle: keep the one in the view.
+      const shown = this.viewPanel.querySelector('canvas');
+      if (shown) this.useCanvas(shown);
       if (generation !== this.generation) return;
       this.starting = false;
       this.refuse(fill(this.language, 'failed', { reason: errorText(error) }));
@@ -421,6 +429,7 @@ export class Rm501Teachbox extends HTMLElement {
     handle.free();
     this.releaseCanvas(this.canvas, backend);
     this.useCanvas(freshCanvas(this.canvas));
+    this.canvasUsed = false;
   }
 
   /**

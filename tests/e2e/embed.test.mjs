@@ -2,8 +2,10 @@
 // the served `dist/`: the example pages load without a console error; the attributes do what they
 // say (before and after the element is ready); the handle's methods and state() work on the
 // element; the four rm501-* events fire with their detail; two elements move independently from
-// one wasm module; an element off screen does not render; 20 WebGL2 elements created and removed
-// one after another all get ready and free their contexts (no "Too many active WebGL contexts").
+// one wasm module; an element off screen does not render; 20 WebGL2 elements (17 with
+// RM501_E2E_QUICK=1) created and removed one after another all get ready and free their contexts
+// (no "Too many active WebGL contexts"), and an element removed before it was ready, put back,
+// gets ready on a fresh canvas.
 //
 // The tests that build their own elements run on a bare page (`examples/__embed-test.html`,
 // served by the test with the example pages' CSP) that loads only the element's module.
@@ -24,7 +26,8 @@ const BARE_HTML = `<!doctype html><html lang="en"><head><meta charset="utf-8">
 const DOCUMENT_URL = `${url}examples/__pick-place.json`;
 const DOCUMENT_TEXT = readFileSync(join(import.meta.dirname, 'fixtures', 'pick-place.json'), 'utf8');
 const EVENTS = ['rm501-ready', 'rm501-move-start', 'rm501-move-end', 'rm501-refused'];
-const CYCLES = 20;
+// More than Chromium's 16 live WebGL contexts; RM501_E2E_QUICK=1 (CI) runs just past that limit.
+const CYCLES = process.env.RM501_E2E_QUICK ? 17 : 20;
 
 const browser = await launchChromium();
 
@@ -378,6 +381,19 @@ const tests = [
       check(result.backend === 'webgl2' && result.frames > 0, `cycle ${i}: ${JSON.stringify(result)}`);
       check(result.lost === true && !result.ready && result.fresh, `cycle ${i}: the context was not released: ${JSON.stringify(result)}`);
     }
+    // Removed before it was ready and put back: it gets ready on a fresh canvas.
+    const back = await page.evaluate(() => new Promise((resolve, reject) => {
+      const e = document.createElement('rm501-teachbox');
+      e.setAttribute('backend', 'webgl2');
+      document.body.append(e);
+      e.remove();
+      e.addEventListener('rm501-ready', () => resolve({ ready: e.ready, jog: e.jog('j1-') }), { once: true });
+      setTimeout(() => {
+        document.body.append(e);
+        setTimeout(() => reject(new Error(`not ready again: ${e.shadowRoot.querySelector('.status').textContent}`)), 30_000);
+      }, 1500);
+    }));
+    check(back.ready && back.jog === null, `put back: ${JSON.stringify(back)}`);
     // A move within the DOM keeps the handle.
     await addElement(page, 'kept', { backend: 'webgl2', panels: 'view' });
     const kept = await page.evaluate(async () => {
