@@ -12,7 +12,7 @@
 // releases its GPU context.
 
 import { createHandle, errorText, freshCanvas } from './loader.js';
-import { JOINT_COLORS, JointPlot } from './plot.js';
+import { JointPlot } from './plot.js';
 
 /** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
 /** @typedef {import('./types/handle').Refusal} Refusal */
@@ -203,8 +203,8 @@ SHEET.replaceSync(`
 :host([hidden]) { display: none; }
 [hidden] { display: none !important; }
 .box { display: grid; gap: 10px; grid-template-columns: minmax(0, 1fr); }
-@container (min-width: 720px) {
-  .box.has-side { grid-template-columns: minmax(0, 1fr) minmax(260px, 34%); }
+@container (min-width: 900px) {
+  .box.has-side { grid-template-columns: minmax(0, 1fr) minmax(300px, 34%); }
   .box.has-side .view { grid-row: span 4; }
 }
 .view { position: relative; aspect-ratio: var(--rm501-view-aspect, 4 / 3); min-height: 160px; background: #eef1f4;
@@ -231,13 +231,11 @@ button.pressed { background: #d3e3f5; }
 .stop:hover { background: #a91f1f; }
 dl { display: grid; grid-template-columns: auto 1fr; gap: 2px 10px; margin: 0; font-variant-numeric: tabular-nums; }
 dt { color: #47515c; }
-dd { margin: 0; }
+dd { margin: 0; white-space: pre-wrap; }
 .plot canvas { display: block; width: 100%; height: 160px; }
-.legend { display: flex; gap: 10px; font-size: 13px; font-weight: 600; }
-${JOINT_COLORS.map((color, i) => `.j${i + 1} { color: ${color}; }`).join('\n')}
-.computation ol { margin: 0; padding-left: 1.3em; font-size: 13px; max-height: 240px; overflow: auto; }
+.computation ol { margin: 0; padding-left: 0; list-style: none; font-size: 13px; max-height: 240px; overflow: auto; }
 .computation li b { display: block; }
-.computation .lines { font-family: ui-monospace, monospace; white-space: pre-wrap; }
+.computation .lines { display: block; font-family: ui-monospace, monospace; white-space: pre; overflow-x: auto; }
 `);
 
 /**
@@ -744,8 +742,7 @@ export class Rm501Teachbox extends HTMLElement {
     this.readoutsPanel.replaceChildren(el('h2', { text: fill(lang, 'readouts') }), el('dl'));
     this.readoutsPanel.setAttribute('aria-label', fill(lang, 'readouts'));
     this.plotCanvas.setAttribute('aria-label', fill(lang, 'plot'));
-    this.plotPanel.replaceChildren(el('h2', { text: fill(lang, 'plot') }), this.plotCanvas,
-      el('div', { class: 'legend', 'aria-hidden': 'true' }, JOINT_COLORS.map((_, i) => el('span', { class: `j${i + 1}`, text: `J${i + 1}` }))));
+    this.plotPanel.replaceChildren(el('h2', { text: fill(lang, 'plot') }), this.plotCanvas);
     this.computationPanel.replaceChildren(el('h2', { text: fill(lang, 'computation') }), el('ol'));
     this.shown = {};
     this.render();
@@ -934,7 +931,7 @@ export class Rm501Teachbox extends HTMLElement {
     const pair = (/** @type {[number, number]} */ v) => `${fmt(lang, v[0], 1)}; ${fmt(lang, v[1], 1)}`;
     const unit = (/** @type {[number, number]} */ v) => `${fmt(lang, v[0], 4)}; ${fmt(lang, v[1], 4)}`;
     const rows = [
-      [fill(lang, 'joints'), `${joints.join(' | ')} °`],
+      [fill(lang, 'joints'), joints.map((v) => `${v}°`).join('  ')],
       [fill(lang, 'tcp'), `${tcp.join(' | ')} mm`],
       [fill(lang, 'projection_p'), c ? `${pair(c.p0_new_mm)} mm` : fill(lang, 'none')],
       [fill(lang, 'projection_a'), c ? `${unit(c.a0_uncorrected)} → ${unit(c.a0_corrected)}` : fill(lang, 'none')],
