@@ -5,7 +5,7 @@
 // one wasm module; an element off screen does not render; 20 WebGL2 elements (17 with
 // RM501_E2E_QUICK=1) created and removed one after another all get ready and free their contexts
 // (no "Too many active WebGL contexts"), and an element removed before it was ready, put back,
-// gets ready on a fresh canvas.
+// gets ready on a fresh canvas. Each example page passes axe (WCAG 2.1 A/AA).
 //
 // The tests that build their own elements run on a bare page (`examples/__embed-test.html`,
 // served by the test with the example pages' CSP) that loads only the element's module.
@@ -14,6 +14,7 @@
 // `test result: ok. N passed; M failed` (libtest style).
 
 import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { join } from 'node:path';
 import { check, launchChromium, runTests, site } from './smoke.mjs';
 
@@ -21,12 +22,14 @@ const { url, outDir } = site();
 const CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'; img-src 'self' data: blob:; connect-src 'self'; object-src 'none'; base-uri 'self'; form-action 'self'";
 const BARE_PAGE = `${url}examples/__embed-test.html`;
 const BARE_HTML = `<!doctype html><html lang="en"><head><meta charset="utf-8">
-<meta http-equiv="Content-Security-Policy" content="${CSP}">
+<meta http-equiv="Content-Security-Policy" content="${CSP}"><title>rm501-teachbox test</title>
 <script type="module" src="../rm501-teachbox.js"></script></head><body></body></html>`;
 const DOCUMENT_URL = `${url}examples/__pick-place.json`;
 const DOCUMENT_TEXT = readFileSync(join(import.meta.dirname, 'fixtures', 'pick-place.json'), 'utf8');
 const EVENTS = ['rm501-ready', 'rm501-move-start', 'rm501-move-end', 'rm501-refused'];
 // More than Chromium's 16 live WebGL contexts; RM501_E2E_QUICK=1 (CI) runs just past that limit.
+const AXE_SOURCE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+const AXE_TAGS = ['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa'];
 const CYCLES = process.env.RM501_E2E_QUICK ? 17 : 20;
 
 const browser = await launchChromium();
@@ -123,6 +126,17 @@ function shownPanels(page, id) {
   }, id);
 }
 
+/**
+ * Throws when axe (WCAG 2.1 A/AA; it looks into the elements' shadow roots) finds a violation.
+ * The CSP refuses inline scripts, so axe is injected with `page.evaluate(source)`.
+ */
+async function assertAccessible(page, what) {
+  await page.evaluate(AXE_SOURCE);
+  const violations = await page.evaluate((tags) => window.axe.run(document, { runOnly: { type: 'tag', values: tags }, resultTypes: ['violations'] })
+    .then((r) => r.violations.map((v) => `${v.id}: ${v.help} (${v.nodes.slice(0, 4).map((n) => n.target.join(' ')).join('; ')})`)), AXE_TAGS);
+  check(violations.length === 0, `${what}: axe found\n${violations.join('\n')}`);
+}
+
 /** Throws unless |a − b| ≤ tolerance element-wise. */
 function close(actual, expected, what, tolerance = 1e-6) {
   check(actual.length === expected.length && actual.every((v, i) => Math.abs(v - expected[i]) <= tolerance),
@@ -146,6 +160,7 @@ const tests = [
     const label = await page.evaluate(() => document.querySelector('rm501-teachbox').shadowRoot.querySelector('canvas').getAttribute('aria-label'));
     check(/^Roboterarm RM-501, Gelenkbetrieb: J1 /.test(label ?? ''), `canvas aria-label ${label}`);
     await page.screenshot({ path: join(outDir, 'embed-slide.png') });
+    await assertAccessible(page, 'slide.html');
     assertNoProblems(page);
     await page.closeAll();
   }],
@@ -191,6 +206,7 @@ const tests = [
     check(await jogJ1('corrected') === null, 'j1- refused after the removal');
     await waitIdle(page, 'corrected');
     close((await stateOf(page, 'corrected')).joints_deg, [b.joints_deg[0] - 10, ...b.joints_deg.slice(1)], 'the remaining arm after J1 −');
+    await assertAccessible(page, 'compare.html');
     assertNoProblems(page);
     await page.closeAll();
   }],
@@ -205,6 +221,7 @@ const tests = [
       const s = e.state();
       return s.situation && s.situation.name === e.getAttribute('situation') && !s.moving;
     }), null, { timeout: 60_000, polling: 100 });
+    await assertAccessible(page, 'situations.html');
     assertNoProblems(page);
     await page.closeAll();
   }],
@@ -243,6 +260,7 @@ const tests = [
     check(names.some((b) => b.name === 'J1 plus') && names.some((b) => b.name === 'Emergency stop'), `accessible names ${JSON.stringify(names.map((b) => b.name))}`);
     const small = names.filter((b) => b.w < 44 || b.h < 44);
     check(small.length === 0, `buttons under 44×44 px: ${JSON.stringify(small)}`);
+    await assertAccessible(page, 'every panel');
     // situation and document.
     await page.evaluate(() => document.getElementById('a').setAttribute('situation', 'worked-example'));
     await waitIdle(page, 'a');
@@ -359,6 +377,17 @@ const tests = [
     check(still === away, `off screen it rendered ${still - away} frames`);
     await page.evaluate(() => window.scrollTo(0, 0));
     await moreFrames(5, 'it did not render again on return');
+    // A hidden tab stops it too (headless Chromium never hides the page: the state is faked).
+    const setHidden = (hidden) => page.evaluate((hidden) => {
+      Object.defineProperty(document, 'hidden', { value: hidden, configurable: true });
+      document.dispatchEvent(new Event('visibilitychange'));
+    }, hidden);
+    await setHidden(true);
+    const hidden = await frames();
+    await page.waitForTimeout(800);
+    check(await frames() === hidden, 'a hidden tab went on rendering');
+    await setHidden(false);
+    await moreFrames(5, 'it did not render again when the tab showed');
     assertNoProblems(page);
     await page.closeAll();
   }],

@@ -18,8 +18,12 @@ export function initialLang() {
 export function setPageLang(lang) {
   document.documentElement.lang = lang;
   for (const element of document.querySelectorAll('rm501-teachbox')) element.setAttribute('lang', lang);
+  // The switch names the other language, in that language.
   const toggle = document.querySelector('#lang-toggle');
-  toggle?.setAttribute('aria-label', lang === 'de' ? 'Switch to English' : 'Auf Deutsch umschalten');
+  if (toggle) {
+    toggle.textContent = lang === 'de' ? 'English' : 'Deutsch';
+    toggle.setAttribute('lang', lang === 'de' ? 'en' : 'de');
+  }
 }
 
 /** Applies the initial language and wires the `#lang-toggle` button. */
