@@ -46,7 +46,7 @@ async function open(target, { viewport = { width: 1280, height: 800 }, locale = 
     window.rm501Events = [];
     for (const type of types) {
       document.addEventListener(type, (event) => {
-        window.rm501Events.push({ type, id: event.target.id, detail: JSON.parse(JSON.stringify(event.detail)) });
+        window.rm501Events.push({ type, id: event.target.id, t: performance.now(), detail: JSON.parse(JSON.stringify(event.detail)) });
       });
     }
   }, EVENTS);
@@ -155,6 +155,7 @@ const tests = [
     await page.waitForFunction(() => window.rm501Events.filter((e) => e.type === 'rm501-move-end').length >= 2, null, { timeout: 30_000 });
     const events = await takeEvents(page);
     check(events[0].type === 'rm501-ready', `first event ${events[0].type}`);
+    console.log(`    figure: slide.html (one element, ${events[0].detail.backend}) ready ${events[0].t.toFixed(0)} ms after navigation`);
     const starts = events.filter((e) => e.type === 'rm501-move-start').length;
     check(starts >= 2, `only ${starts} move starts`);
     const label = await page.evaluate(() => document.querySelector('rm501-teachbox').shadowRoot.querySelector('canvas').getAttribute('aria-label'));
@@ -215,6 +216,8 @@ const tests = [
     const page = await open(`${url}examples/situations.html?lang=en`, { viewport: { width: 1280, height: 2400 } });
     await page.waitForFunction(() => document.querySelectorAll('rm501-teachbox').length >= 7, null, { timeout: 60_000 });
     await waitReady(page);
+    const readyAt = (await takeEvents(page)).filter((e) => e.type === 'rm501-ready').map((e) => e.t);
+    console.log(`    figure: situations.html: the first element ready at ${readyAt[0].toFixed(0)} ms, all ${readyAt.length} at ${Math.max(...readyAt).toFixed(0)} ms after navigation`);
     const names = await page.evaluate(() => [...document.querySelectorAll('rm501-teachbox')].map((e) => e.situations().length));
     check(names.length === names[0] && names.length === 7, `${names.length} elements for ${names[0]} situations`);
     await page.waitForFunction(() => [...document.querySelectorAll('rm501-teachbox')].every((e) => {
@@ -352,6 +355,18 @@ const tests = [
     await page.keyboard.press('Enter');
     await waitIdle(page, 'm');
     check(Math.abs((await stateOf(page, 'm')).joints_deg[1] - j2) < 1e-6, 'Enter on J2 + did not jog back');
+    // Press and hold: the arm moves while the key is held (holdStart), then brakes (holdStop).
+    const j1 = (await stateOf(page, 'm')).joints_deg[0];
+    await page.locator('#m').locator('[data-jog="j1-"]').hover();
+    await page.mouse.down();
+    await page.waitForFunction(() => document.getElementById('m').state().holding, null, { timeout: 5000, polling: 20 });
+    await page.waitForTimeout(600);
+    await page.mouse.up();
+    const released = await stateOf(page, 'm');
+    check(!released.holding, 'still holding after the release');
+    await waitIdle(page, 'm');
+    const held = (await stateOf(page, 'm')).joints_deg[0];
+    check(held < j1 - 0.5 && Math.abs(held - (j1 - 10)) > 1e-6, `a hold moved J1 from ${j1} to ${held}`);
     assertNoProblems(page);
     await page.closeAll();
   }],
