@@ -28,7 +28,6 @@ import { JointPlot } from './plot.js';
 /** @typedef {import('./types/teachbox').SituationInfo} SituationInfo */
 /** @typedef {import('./types/teachbox').ComputationReport} ComputationReport */
 /** @typedef {import('./types/teachbox').FrameStatsReport} FrameStatsReport */
-/** @typedef {import('./types/teachbox').PlanReport} PlanReport */
 /**
  * The handle with `placeAt` where the core has it (sets the arm at joints without a move).
  * @typedef {TeachboxHandle & { placeAt?: (jointsDeg: readonly number[]) => Refusal }} Handle
@@ -260,10 +259,12 @@ function el(tag, props = {}, children = []) {
 const ATTRIBUTES = ['joints', 'mode', 'step', 'lang', 'correction', 'panels', 'situation', 'document', 'backend'];
 
 export class Rm501Teachbox extends HTMLElement {
+  /** The attributes whose changes `attributeChangedCallback` applies. */
   static get observedAttributes() {
     return ATTRIBUTES;
   }
 
+  /** Builds the shadow root and its panels; the handle comes when the element is connected. */
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });
@@ -323,6 +324,7 @@ export class Rm501Teachbox extends HTMLElement {
     this.applyPanels();
   }
 
+  /** Starts the handle (first time, or after a removal) and the loop. */
   connectedCallback() {
     document.addEventListener('visibilitychange', this.onVisibility);
     this.intersectionObserver.observe(this);
@@ -331,6 +333,7 @@ export class Rm501Teachbox extends HTMLElement {
     this.updateLoop();
   }
 
+  /** Stops the loop; frees the handle unless the element is back after a microtask. */
   disconnectedCallback() {
     document.removeEventListener('visibilitychange', this.onVisibility);
     this.intersectionObserver.disconnect();
@@ -996,6 +999,7 @@ export class Rm501Teachbox extends HTMLElement {
     return this.query((h) => h.frameStats(), null);
   }
 
+  /** Whether the core panicked (every method is then a no-op); `false` before ready. */
   hasPanicked() {
     return this.query((h) => h.hasPanicked(), false);
   }
@@ -1019,8 +1023,11 @@ export class Rm501Teachbox extends HTMLElement {
   jog(key) { return this.intent('jog', (h) => h.jog(key)); }
   /** @param {string} key */
   holdStart(key) { return this.intent('holdStart', (h) => h.holdStart(key)); }
+  /** Releases the held jog key. */
   holdStop() { return this.intent('holdStop', (h) => h.holdStop()); }
+  /** Emergency stop. */
   stop() { return this.intent('stop', (h) => h.stop()); }
+  /** Synchronous move to `config().home_deg`. */
   home() { return this.intent('home', (h) => h.home()); }
   /** @param {readonly number[]} jointsDeg */
   moveToJoints(jointsDeg) { return this.intent('moveToJoints', (h) => h.moveToJoints(jointsDeg)); }
@@ -1054,13 +1061,21 @@ export class Rm501Teachbox extends HTMLElement {
   checkLine(text) { return this.query((h) => h.checkLine(text), fill(this.language, 'not_ready')); }
   /** @param {string} text */
   loadDocument(text) { return this.intent('loadDocument', (h) => h.loadDocument(text)); }
+  /** Runs the program (or goes on when paused). */
   run() { return this.intent('run', (h) => h.run()); }
+  /** Executes one program line, then pauses. */
   stepLine() { return this.intent('stepLine', (h) => h.stepLine()); }
+  /** Pauses the program after the present line. */
   pause() { return this.intent('pause', (h) => h.pause()); }
+  /** Resumes the paused program. */
   resume() { return this.intent('resume', (h) => h.resume()); }
+  /** Ends the program run. */
   stopProgram() { return this.intent('stopProgram', (h) => h.stopProgram()); }
+  /** Undoes the last program edit or position change. */
   undo() { return this.intent('undo', (h) => h.undo()); }
+  /** Redoes what `undo` undid. */
   redo() { return this.intent('redo', (h) => h.redo()); }
+  /** Clears the status message (and the error). */
   clearMessage() {
     const refusal = this.intent('clearMessage', (h) => h.clearMessage());
     if (refusal === null) this.shown.status = '';
@@ -1084,7 +1099,9 @@ export class Rm501Teachbox extends HTMLElement {
   zoom(factor) { return this.intent('zoom', (h) => h.zoom(factor)); }
   /** @param {number} dxPx @param {number} dyPx */
   pan(dxPx, dyPx) { return this.intent('pan', (h) => h.pan(dxPx, dyPx)); }
+  /** Forgets the recorded frame times. */
   resetFrameStats() { return this.intent('resetFrameStats', (h) => h.resetFrameStats()); }
+  /** Loses the GPU as a browser would (tests of the recovery). */
   loseDeviceForTest() { return this.intent('loseDeviceForTest', (h) => h.loseDeviceForTest()); }
 }
 
