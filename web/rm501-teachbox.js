@@ -512,6 +512,7 @@ export class Rm501Teachbox extends HTMLElement {
     this.rafId = 0;
     const handle = this.handle;
     if (!handle || !this.loopRunning) return;
+    const started = performance.now();
     handle.frame(time);
     this.frameCount += 1;
     if (handle.hasPanicked()) {
@@ -523,6 +524,8 @@ export class Rm501Teachbox extends HTMLElement {
     this.lastFrame = frame;
     this.watch(frame);
     this.render();
+    // The element's whole frame (frame(), the state read, the panels): frameStats().page_*.
+    handle.recordPageFrame(performance.now() - started);
     this.rafId = requestAnimationFrame(this.tick);
   }
 

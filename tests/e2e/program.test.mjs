@@ -535,8 +535,10 @@ async function main() {
     }],
 
     ['layout_screenshots_with_a_program', async () => {
-      for (const [viewport, size] of [[LAPTOP_1280, '1280x800'], [TABLET_820, '820x1180']]) {
-        for (const language of ['de', 'en']) {
+      // RM501_E2E_QUICK=1 (CI): the tablet in German only (the narrowest layout, the longer words).
+      const quick = Boolean(process.env.RM501_E2E_QUICK);
+      for (const [viewport, size] of quick ? [[TABLET_820, '820x1180']] : [[LAPTOP_1280, '1280x800'], [TABLET_820, '820x1180']]) {
+        for (const language of quick ? ['de'] : ['de', 'en']) {
           const view = await openPage(browser, `${url}?lang=${language}`, { viewport });
           await view.setInputFiles('#file-input', FIXTURE);
           await waitState(view, (s, n) => s.program.lines.length === n, FIXTURE_DOC.program.length);
