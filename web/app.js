@@ -2724,11 +2724,16 @@ function applyLink(handle, link) {
       docOpened = refused === null;
     }
   }
+  // A situation sets the pose (it moves there); the joints apply when there is none, or it was refused.
+  let situated = false;
   if (state.situation !== undefined) {
-    took('situation', state.situation, handle.situation(/** @type {import('./types/teachbox').SituationName} */ (state.situation)));
-    if (state.joints !== undefined) ignored.push({ part: 'joints', value: state.joints.join(','), reason: t(lang, 'link_situation_sets_pose') });
-  } else if (state.joints !== undefined) {
-    took('joints', state.joints.join(','), handle.placeAt(state.joints));
+    const refused = handle.situation(/** @type {import('./types/teachbox').SituationName} */ (state.situation));
+    took('situation', state.situation, refused);
+    situated = refused === null;
+  }
+  if (state.joints !== undefined) {
+    if (situated) ignored.push({ part: 'joints', value: state.joints.join(','), reason: t(lang, 'link_situation_sets_pose') });
+    else took('joints', state.joints.join(','), handle.placeAt(state.joints));
   }
   if (state.mode !== undefined) took('mode', state.mode, handle.setMode(/** @type {import('./types/teachbox').Mode} */ (state.mode)));
   if (state.step !== undefined) took('step', state.step, handle.setStep(state.step));

@@ -44,9 +44,10 @@ try {
       check(note.includes('joints=0,200,0,0,0') && note.includes('J2'), `the out-of-range joint is named: ${note}`);
       check(note.includes('mode=fly') && note.includes('unreadable'), `the bad mode: ${note}`);
       check(note.includes('colour=red') && note.includes('unknown'), `the unknown part: ${note}`);
-      const situated = await openPage(browser, `${url}#situation=nowhere&lang=de`);
+      const situated = await openPage(browser, `${url}#situation=nowhere&joints=5,60,-60,-60,0&lang=de`);
       const text = await situated.locator('#link-note').innerText();
-      check(text.includes('situation=nowhere'), `an unknown situation is named by the core: ${text}`);
+      check(text.includes('situation=nowhere') && text.includes('worked-example'), `an unknown situation is named by the core, with the choices: ${text}`);
+      assertClose((await state(situated)).joints_deg, [5, 60, -60, -60, 0], 'the joints apply when the situation was refused');
       assertNoProblems(page);
       await situated.close();
       await page.close();
