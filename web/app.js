@@ -32,6 +32,7 @@ import { applyLanguage, fill, isLang, LANGS, t } from './i18n.js';
 import { isPlotMode, JointPlot } from './plot.js';
 import { DocumentStore } from './storage.js';
 import { createHandle, errorText } from './loader.js';
+import { registerOffline } from './offline.js';
 
 /** Press longer than this and a jog key jogs continuously (hold-to-jog). */
 const HOLD_DELAY_MS = 300;
@@ -2747,6 +2748,7 @@ function wireFiles(handle) {
 const BACKEND_NAMES = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
 
 async function main() {
+  registerOffline();
   let created;
   try {
     created = await createPageHandle();

@@ -97,6 +97,9 @@ async function main() {
     return page;
   };
 
+  // The bundles' content-hashed file names (below the site), from dist/sizes.json.
+  const bundleFiles = async () => (await fetch(`${url}sizes.json`)).json();
+
   const tests = [
     ['index_html_is_served', async () => {
       const response = await fetch(url);
@@ -105,13 +108,14 @@ async function main() {
       check(type.startsWith('text/html'), `GET / has Content-Type ${type}`);
     }],
     ['bundles_are_served_with_their_mime_types', async () => {
+      const sizes = await bundleFiles();
       for (const bundle of BUNDLES) {
-        for (const [file, type] of [['rm501_teachbox_bg.wasm', 'application/wasm'], ['rm501_teachbox.js', 'text/javascript']]) {
-          const response = await fetch(`${url}pkg/${bundle}/${file}`, { method: 'HEAD' });
-          check(response.status === 200, `HEAD pkg/${bundle}/${file} gave ${response.status}`);
+        for (const [file, type] of [[sizes[bundle].wasm_file, 'application/wasm'], [sizes[bundle].js_file, 'text/javascript']]) {
+          const response = await fetch(`${url}${file}`, { method: 'HEAD' });
+          check(response.status === 200, `HEAD ${file} gave ${response.status}`);
           const got = response.headers.get('content-type') ?? '';
-          check(got.startsWith(type), `pkg/${bundle}/${file} has Content-Type ${got}, wanted ${type}`);
-          check(Number(response.headers.get('content-length')) > 0, `pkg/${bundle}/${file} is empty`);
+          check(got.startsWith(type), `${file} has Content-Type ${got}, wanted ${type}`);
+          check(Number(response.headers.get('content-length')) > 0, `${file} is empty`);
         }
       }
     }],
@@ -123,6 +127,8 @@ async function main() {
       const sizes = await (await fetch(`${url}sizes.json`)).json();
       for (const bundle of BUNDLES) {
         check(sizes[bundle]?.wasm_gzip_bytes > 0, `sizes.json has no ${bundle} entry: ${JSON.stringify(sizes)}`);
+        check(/-[0-9a-f]{8,}\.wasm$/.test(sizes[bundle].wasm_file) && /-[0-9a-f]{8,}\.js$/.test(sizes[bundle].js_file),
+          `sizes.json names no content-hashed files for ${bundle}: ${JSON.stringify(sizes[bundle])}`);
       }
     }],
     ['chromium_offers_a_webgpu_adapter', async () => {
@@ -142,6 +148,7 @@ async function main() {
       check(ok, 'no WebGL2 context');
     }],
     ...BUNDLES.map((bundle) => [`${bundle}_bundle_instantiates`, async () => {
+      const moduleFile = (await bundleFiles())[bundle].js_file;
       const page = await newPage();
       const result = await page.evaluate(async (moduleUrl) => {
         try {
@@ -151,9 +158,9 @@ async function main() {
         } catch (error) {
           return String(error?.stack ?? error);
         }
-      }, `${url}pkg/${bundle}/rm501_teachbox.js`);
+      }, `${url}${moduleFile}`);
       await page.close();
-      check(result === 'ok', `pkg/${bundle} failed to load: ${result}`);
+      check(result === 'ok', `${moduleFile} failed to load: ${result}`);
     }]),
     ['page_opens_without_errors', async () => {
       const page = await browser.newPage({ viewport: { width: 1024, height: 768 } });

@@ -5,12 +5,17 @@
 //! - `dist/pkg/webgpu/` — no features (WebGPU only, small);
 //! - `dist/pkg/webgl/`  — feature `webgl` (WebGPU + wgpu's WebGL2 fallback, large).
 //!
-//! Both are named `rm501_teachbox.js` / `rm501_teachbox_bg.wasm`; the page's loader picks one.
-//! `web/*` is copied to `dist/`, and the raw and gzip -9 sizes go to `dist/sizes.json`.
+//! wasm-bindgen names both `rm501_teachbox.js` / `rm501_teachbox_bg.wasm`; the page's loader
+//! picks one. `web/*` is copied to `dist/`; then (see `assets.rs` and docs/DEPLOY.md) every
+//! script, style sheet and wasm gets a content-hashed name, leaves first, with the references to
+//! it rewritten; `sw.js` gets the precache list and the deploy's version; every text and wasm
+//! asset gets `.gz` and `.br` copies beside it. The bundles' file names and raw and gzip -9
+//! sizes, and the whole site's raw / gzip / brotli bytes, go to `dist/sizes.json`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use crate::assets::{self, Files};
 use crate::process;
 use crate::setup::{self, WASM_TARGET};
 use crate::{Result, repo_root};
@@ -59,8 +64,12 @@ pub const VARIANTS: [Variant; 2] = [
 ];
 
 /// Byte sizes of one bundle.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct BundleSizes {
+    /// The wasm's path below `dist/`, with its content hash (`pkg/webgpu/rm501_teachbox_bg-….wasm`).
+    pub wasm_file: String,
+    /// The glue's path below `dist/`, with its content hash.
+    pub js_file: String,
     /// `rm501_teachbox_bg.wasm` after wasm-opt.
     pub wasm_bytes: u64,
     /// The same, gzip -9.
@@ -93,11 +102,9 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
         .join(PROFILE)
         .join(format!("{LIB_NAME}.wasm"));
 
-    let mut sizes = Vec::new();
     for variant in VARIANTS {
         let out_dir = dist.join("pkg").join(variant.name);
         build_variant(variant, &wasm_bindgen, &wasm_opt, &wasm, &out_dir)?;
-        sizes.push((variant, measure(&out_dir)?));
     }
 
     let web = root.join("web");
@@ -106,10 +113,160 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
     } else {
         println!("dist: no web/ folder yet, only the bundles are in dist/");
     }
-    let json = serde_json::to_string_pretty(&sizes_json(&sizes))?;
+
+    let renamed = hash_and_precache(&dist)?;
+    let mut sizes = Vec::new();
+    for variant in VARIANTS {
+        let name = |file: &str| {
+            let path = format!("pkg/{}/{file}", variant.name);
+            renamed.get(&path).cloned().unwrap_or(path)
+        };
+        let wasm_file = name(&format!("{OUT_NAME}_bg.wasm"));
+        let js_file = name(&format!("{OUT_NAME}.js"));
+        sizes.push((variant, measure(&dist, wasm_file, js_file)?));
+    }
+    let site = compress_site(&dist)?;
+    let json = serde_json::to_string_pretty(&sizes_json(&sizes, &site))?;
     std::fs::write(dist.join("sizes.json"), json + "\n")?;
-    print_sizes(&sizes);
+    write_compressed(&dist, "sizes.json")?;
+    print_sizes(&sizes, &site);
     Ok(sizes)
+}
+
+/// Every file below `dir`, by its `/`-separated path below `dir`.
+fn read_site(dir: &Path) -> Result<Files> {
+    fn walk(dir: &Path, prefix: &str, files: &mut Files) -> Result<()> {
+        for entry in std::fs::read_dir(dir)? {
+            let entry = entry?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let path = format!("{prefix}{name}");
+            if entry.file_type()?.is_dir() {
+                walk(&entry.path(), &format!("{path}/"), files)?;
+            } else {
+                files.insert(path, std::fs::read(entry.path())?);
+            }
+        }
+        Ok(())
+    }
+    let mut files = Files::new();
+    walk(dir, "", &mut files)?;
+    Ok(files)
+}
+
+/// Renames `dist/`'s assets to their content-hashed names (rewriting the references), fills in
+/// `sw.js`, and returns each renamed file's old path → new path.
+fn hash_and_precache(dist: &Path) -> Result<std::collections::BTreeMap<String, String>> {
+    let files = read_site(dist)?;
+    let hashed = assets::hash_site(&files)?;
+    println!("dist: hashed, leaves first: {}", hashed.order.join(", "));
+    let mut out = hashed.files;
+    if let Some(worker) = out.get(assets::SERVICE_WORKER) {
+        let (urls, version) = assets::precache(&out);
+        let source = String::from_utf8_lossy(worker).into_owned();
+        let filled = assets::fill_service_worker(&source, &version, &urls)?;
+        out.insert(assets::SERVICE_WORKER.to_owned(), filled.into_bytes());
+        println!(
+            "dist: {} files hashed, sw.js precaches {} URLs, version {version}",
+            hashed.renamed.len(),
+            urls.len()
+        );
+    } else {
+        println!("dist: no sw.js, {} files hashed", hashed.renamed.len());
+    }
+    for old in hashed.renamed.keys() {
+        std::fs::remove_file(dist.join(old))?;
+    }
+    for (path, content) in &out {
+        if files.get(path) != Some(content) {
+            std::fs::write(dist.join(path), content)?;
+        }
+    }
+    Ok(hashed.renamed)
+}
+
+/// Bytes of the whole site: the served files as they are and as their `.gz` / `.br` copies.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SiteSizes {
+    /// Files served (the precompressed copies not counted).
+    pub files: u64,
+    /// Their bytes.
+    pub bytes: u64,
+    /// Their bytes, each file as its `.gz` where it has one.
+    pub gzip_bytes: u64,
+    /// Their bytes, each file as its `.br` where it has one.
+    pub brotli_bytes: u64,
+}
+
+/// Writes `path.gz` and `path.br` beside `dist/path`, checks both decompress to its bytes, and
+/// returns their lengths.
+fn write_compressed(dist: &Path, path: &str) -> Result<(u64, u64)> {
+    let file = dist.join(path);
+    let bytes = std::fs::read(&file)?;
+    let gz = assets::gzip(&bytes)?;
+    let br = assets::brotli(&bytes)?;
+    if assets::gunzip(&gz)? != bytes || assets::unbrotli(&br)? != bytes {
+        return Err(format!("{path}: a compressed copy does not decompress to the file").into());
+    }
+    std::fs::write(dist.join(format!("{path}.gz")), &gz)?;
+    std::fs::write(dist.join(format!("{path}.br")), &br)?;
+    Ok((gz.len() as u64, br.len() as u64))
+}
+
+/// A file's path and the lengths of its `.gz` and `.br` copies.
+type Compressed = (String, u64, u64);
+
+/// Writes the `.gz` and `.br` copies of every asset of `dist/` (two threads: brotli at quality
+/// 11 takes seconds on the WebGL2 wasm) and sums the site's sizes.
+fn compress_site(dist: &Path) -> Result<SiteSizes> {
+    let files = read_site(dist)?;
+    let wanted: Vec<&String> = files
+        .keys()
+        .filter(|path| assets::is_compressed(path) && path.as_str() != "sizes.json")
+        .collect();
+    let halves: Vec<Vec<&String>> = (0..2)
+        .map(|half| wanted.iter().copied().skip(half).step_by(2).collect())
+        .collect();
+    let compressed: Vec<Result<Vec<Compressed>, String>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = halves
+            .iter()
+            .map(|paths| {
+                scope.spawn(move || {
+                    paths
+                        .iter()
+                        .map(|path| {
+                            write_compressed(dist, path)
+                                .map(|(gz, br)| ((*path).clone(), gz, br))
+                                .map_err(|error| error.to_string())
+                        })
+                        .collect()
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .map(|worker| {
+                worker
+                    .join()
+                    .unwrap_or_else(|_| Err("a compressing thread panicked".to_owned()))
+            })
+            .collect()
+    });
+    let mut lengths = std::collections::BTreeMap::new();
+    for part in compressed {
+        for (path, gz, br) in part? {
+            lengths.insert(path, (gz, br));
+        }
+    }
+    let mut site = SiteSizes::default();
+    for (path, content) in &files {
+        let raw = content.len() as u64;
+        let (gz, br) = lengths.get(path).copied().unwrap_or((raw, raw));
+        site.files += 1;
+        site.bytes += raw;
+        site.gzip_bytes += gz;
+        site.brotli_bytes += br;
+    }
+    Ok(site)
 }
 
 /// `cargo rustc` → `wasm-bindgen` → `wasm-opt` for one bundle; `wasm` is what cargo writes.
@@ -203,10 +360,12 @@ fn gzip_len(path: &Path) -> Result<u64> {
     Ok(output.stdout.len() as u64)
 }
 
-fn measure(out_dir: &Path) -> Result<BundleSizes> {
-    let wasm = out_dir.join(format!("{OUT_NAME}_bg.wasm"));
-    let js = out_dir.join(format!("{OUT_NAME}.js"));
+fn measure(dist: &Path, wasm_file: String, js_file: String) -> Result<BundleSizes> {
+    let wasm = dist.join(&wasm_file);
+    let js = dist.join(&js_file);
     Ok(BundleSizes {
+        wasm_file,
+        js_file,
         wasm_bytes: std::fs::metadata(&wasm)?.len(),
         wasm_gzip_bytes: gzip_len(&wasm)?,
         js_bytes: std::fs::metadata(&js)?.len(),
@@ -214,10 +373,12 @@ fn measure(out_dir: &Path) -> Result<BundleSizes> {
     })
 }
 
-fn sizes_json(sizes: &[(Variant, BundleSizes)]) -> serde_json::Value {
+fn sizes_json(sizes: &[(Variant, BundleSizes)], site: &SiteSizes) -> serde_json::Value {
     let entries = sizes.iter().map(|(variant, size)| {
         let entry = serde_json::json!({
             "features": variant.features,
+            "wasm_file": size.wasm_file,
+            "js_file": size.js_file,
             "wasm_bytes": size.wasm_bytes,
             "wasm_gzip_bytes": size.wasm_gzip_bytes,
             "js_bytes": size.js_bytes,
@@ -226,14 +387,24 @@ fn sizes_json(sizes: &[(Variant, BundleSizes)]) -> serde_json::Value {
         });
         (variant.name.to_owned(), entry)
     });
-    serde_json::Value::Object(entries.collect())
+    let mut json: serde_json::Map<String, serde_json::Value> = entries.collect();
+    json.insert(
+        "site".to_owned(),
+        serde_json::json!({
+            "files": site.files,
+            "bytes": site.bytes,
+            "gzip_bytes": site.gzip_bytes,
+            "brotli_bytes": site.brotli_bytes,
+        }),
+    );
+    serde_json::Value::Object(json)
 }
 
 fn kib(bytes: u64) -> String {
     format!("{:.1} KiB", bytes as f64 / 1024.0)
 }
 
-fn print_sizes(sizes: &[(Variant, BundleSizes)]) {
+fn print_sizes(sizes: &[(Variant, BundleSizes)], site: &SiteSizes) {
     println!("dist: sizes (raw / gzip -9), also in dist/sizes.json");
     for (variant, size) in sizes {
         println!(
@@ -246,6 +417,13 @@ fn print_sizes(sizes: &[(Variant, BundleSizes)]) {
             kib(size.wasm_gzip_bytes + size.js_gzip_bytes)
         );
     }
+    println!(
+        "  site    {} files: {} raw, {} as .gz, {} as .br (sizes.json and the .gz/.br not counted)",
+        site.files,
+        kib(site.bytes),
+        kib(site.gzip_bytes),
+        kib(site.brotli_bytes)
+    );
 }
 
 fn copy_dir(from: &Path, to: &Path) -> Result<()> {
@@ -270,15 +448,76 @@ mod tests {
     #[test]
     fn sizes_json_lists_both_variants_with_totals() {
         let size = BundleSizes {
+            wasm_file: "pkg/webgpu/rm501_teachbox_bg-0123456789.wasm".to_owned(),
+            js_file: "pkg/webgpu/rm501_teachbox-0123456789.js".to_owned(),
             wasm_bytes: 100,
             wasm_gzip_bytes: 40,
             js_bytes: 20,
             js_gzip_bytes: 5,
         };
-        let json = sizes_json(&[(VARIANTS[0], size), (VARIANTS[1], size)]);
+        let site = SiteSizes {
+            files: 3,
+            bytes: 300,
+            gzip_bytes: 100,
+            brotli_bytes: 80,
+        };
+        let json = sizes_json(&[(VARIANTS[0], size.clone()), (VARIANTS[1], size)], &site);
         assert_eq!(json["webgpu"]["features"], serde_json::json!([]));
         assert_eq!(json["webgpu"]["wasm_bytes"], 100);
         assert_eq!(json["webgl"]["features"], serde_json::json!(["webgl"]));
         assert_eq!(json["webgl"]["total_gzip_bytes"], 45);
+        assert_eq!(
+            json["webgpu"]["wasm_file"],
+            "pkg/webgpu/rm501_teachbox_bg-0123456789.wasm"
+        );
+        assert_eq!(json["site"]["brotli_bytes"], 80);
+    }
+
+    #[test]
+    fn hashes_fills_the_worker_and_compresses_a_site_folder() {
+        let dist = std::env::temp_dir().join(format!("xtask-dist-test-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dist);
+        std::fs::create_dir_all(dist.join("pkg/webgpu")).expect("mkdir");
+        let write = |path: &str, text: &str| std::fs::write(dist.join(path), text).expect("write");
+        write(
+            "index.html",
+            r#"<script type="module" src="app.js"></script>"#,
+        );
+        write("app.js", "import { a } from './loader.js';");
+        write(
+            "loader.js",
+            "new URL('./pkg/webgpu/rm501_teachbox.js', import.meta.url);",
+        );
+        write(
+            "pkg/webgpu/rm501_teachbox.js",
+            "new URL('rm501_teachbox_bg.wasm', import.meta.url);",
+        );
+        write("pkg/webgpu/rm501_teachbox_bg.wasm", "\0asm");
+        write(
+            "sw.js",
+            "const VERSION = 'dev'; // __RM501_VERSION__\nconst PRECACHE = []; // __RM501_PRECACHE__\n",
+        );
+
+        let renamed = hash_and_precache(&dist).expect("hash");
+        let site = compress_site(&dist).expect("compress");
+        let files = read_site(&dist).expect("read");
+        assert!(!files.contains_key("app.js") && files.contains_key(&renamed["app.js"]));
+        let worker = String::from_utf8(files["sw.js"].clone()).expect("utf-8");
+        let wasm = &renamed["pkg/webgpu/rm501_teachbox_bg.wasm"];
+        assert!(worker.contains(&format!("\"./{wasm}\"")), "{worker}");
+        assert!(!worker.contains("'dev'"), "{worker}");
+        for path in [
+            "index.html",
+            "sw.js",
+            wasm.as_str(),
+            renamed["app.js"].as_str(),
+        ] {
+            let gz = assets::gunzip(&files[&format!("{path}.gz")]).expect("gunzip");
+            let br = assets::unbrotli(&files[&format!("{path}.br")]).expect("unbrotli");
+            assert_eq!(gz, files[path], "{path}.gz");
+            assert_eq!(br, files[path], "{path}.br");
+        }
+        assert_eq!(site.files, 6);
+        let _ = std::fs::remove_dir_all(&dist);
     }
 }

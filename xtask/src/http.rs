@@ -1,6 +1,8 @@
 //! The static file server for `dist/` (used by `serve` and by the e2e suite of `test`):
-//! tiny_http, a few worker threads, GET and HEAD, correct MIME types, no caching, nothing
-//! outside the root.
+//! tiny_http, a few worker threads, GET and HEAD, correct MIME types, nothing outside the root.
+//! Content-hashed files are cached forever (`public, max-age=31536000, immutable`), everything
+//! else is revalidated (`no-cache`); a `.br` or `.gz` copy beside a file is sent with its
+//! `Content-Encoding` when the request accepts it (docs/DEPLOY.md).
 
 use std::fs::File;
 use std::net::{SocketAddr, ToSocketAddrs};
@@ -11,6 +13,7 @@ use percent_encoding::percent_decode_str;
 use tiny_http::{Header, Method, Request, Response, Server, StatusCode};
 
 use crate::Result;
+use crate::assets::has_content_hash;
 
 /// Threads answering requests (the page loads a handful of files at once).
 const WORKERS: usize = 4;
@@ -94,6 +97,7 @@ pub fn mime_type(path: &Path) -> &'static str {
         Some("webp") => "image/webp",
         Some("txt" | "md" | "ts") => "text/plain; charset=utf-8",
         Some("woff2") => "font/woff2",
+        Some("gz") => "application/gzip",
         _ => "application/octet-stream",
     }
 }
@@ -120,6 +124,43 @@ pub fn resolve(root: &Path, target: &str) -> Option<PathBuf> {
     Some(file)
 }
 
+/// `Cache-Control` for a file: forever for a content-hashed name (a new content is a new
+/// name), else revalidate on every use (`index.html`, `sw.js`, `rm501-teachbox.js`, …).
+pub fn cache_control(path: &Path) -> &'static str {
+    let name = path.to_string_lossy();
+    if has_content_hash(&name) && !name.ends_with(".html") {
+        "public, max-age=31536000, immutable"
+    } else {
+        "no-cache"
+    }
+}
+
+/// The precompressed copy of `path` to send for an `Accept-Encoding` header value, and its
+/// `Content-Encoding`: `.br` before `.gz`, only when the request accepts it and the file exists.
+pub fn precompressed(path: &Path, accept_encoding: &str) -> Option<(PathBuf, &'static str)> {
+    let accepts = |coding: &str| {
+        accept_encoding.split(',').any(|part| {
+            let mut fields = part.split(';');
+            let name = fields.next().unwrap_or("").trim();
+            let refused = fields.any(|field| {
+                field
+                    .trim()
+                    .strip_prefix("q=")
+                    .is_some_and(|q| q.trim().parse::<f32>() == Ok(0.0))
+            });
+            name.eq_ignore_ascii_case(coding) && !refused
+        })
+    };
+    [("br", "br"), ("gz", "gzip")]
+        .into_iter()
+        .find_map(|(suffix, coding)| {
+            let mut file = path.as_os_str().to_owned();
+            file.push(format!(".{suffix}"));
+            let file = PathBuf::from(file);
+            (accepts(coding) && file.is_file()).then_some((file, coding))
+        })
+}
+
 fn header(name: &str, value: &str) -> Header {
     Header::from_bytes(name, value).expect("an ASCII header")
 }
@@ -134,19 +175,34 @@ fn answer(request: Request, root: &Path) {
         let _ = request.respond(text(400));
         return;
     };
-    let file = File::open(&path)
-        .ok()
-        .filter(|file| file.metadata().is_ok_and(|metadata| metadata.is_file()));
-    let Some(file) = file else {
+    if !path.is_file() {
+        let _ = request.respond(text(404));
+        return;
+    }
+    let accept_encoding = request
+        .headers()
+        .iter()
+        .find(|field| field.field.equiv("Accept-Encoding"))
+        .map(|field| field.value.as_str().to_owned())
+        .unwrap_or_default();
+    let (sent, encoding) = match precompressed(&path, &accept_encoding) {
+        Some((file, encoding)) => (file, Some(encoding)),
+        None => (path.clone(), None),
+    };
+    let Some(file) = File::open(&sent).ok() else {
         let _ = request.respond(text(404));
         return;
     };
     // HEAD: tiny_http sends the head only. A Content-Length always (no chunked encoding).
-    let response = Response::from_file(file)
+    let mut response = Response::from_file(file)
         .with_header(header("Content-Type", mime_type(&path)))
-        .with_header(header("Cache-Control", "no-cache"))
+        .with_header(header("Cache-Control", cache_control(&path)))
         .with_header(header("X-Content-Type-Options", "nosniff"))
+        .with_header(header("Vary", "Accept-Encoding"))
         .with_chunked_threshold(usize::MAX);
+    if let Some(encoding) = encoding {
+        response = response.with_header(header("Content-Encoding", encoding));
+    }
     let _ = request.respond(response);
 }
 
@@ -173,12 +229,99 @@ mod tests {
         response
     }
 
-    fn temp_site() -> PathBuf {
-        let root = std::env::temp_dir().join(format!("xtask-http-test-{}", std::process::id()));
+    fn temp_site(test: &str) -> PathBuf {
+        let root = std::env::temp_dir().join(format!("xtask-http-{test}-{}", std::process::id()));
         std::fs::create_dir_all(root.join("pkg")).expect("mkdir");
         std::fs::write(root.join("index.html"), "<!doctype html><p>hi</p>").expect("write");
         std::fs::write(root.join("pkg/a.wasm"), b"\0asm\x01\0\0\0").expect("write");
+        std::fs::write(root.join("app-0123456789.js"), "export {};").expect("write");
+        std::fs::write(root.join("app-0123456789.js.gz"), "GZ").expect("write");
+        std::fs::write(root.join("app-0123456789.js.br"), "BR").expect("write");
         root
+    }
+
+    #[test]
+    fn hashed_names_are_immutable_the_rest_revalidates() {
+        let immutable = "public, max-age=31536000, immutable";
+        assert_eq!(
+            cache_control(Path::new("/d/pkg/webgl/rm501_teachbox_bg-3f9a1c2e0a.wasm")),
+            immutable
+        );
+        assert_eq!(cache_control(Path::new("/d/app-1a2b3c4d5e.js")), immutable);
+        assert_eq!(
+            cache_control(Path::new("/d/style-1a2b3c4d5e.css")),
+            immutable
+        );
+        for kept in [
+            "/d/index.html",
+            "/d/sw.js",
+            "/d/rm501-teachbox.js",
+            "/d/examples/two-arms.html",
+            "/d/favicon.svg",
+        ] {
+            assert_eq!(cache_control(Path::new(kept)), "no-cache", "{kept}");
+        }
+    }
+
+    #[test]
+    fn precompressed_copies_follow_accept_encoding() {
+        let root = temp_site("encoding");
+        let js = root.join("app-0123456789.js");
+        let pick = |accept: &str| {
+            precompressed(&js, accept).map(|(file, coding)| {
+                (
+                    file.extension().map(|e| e.to_string_lossy().into_owned()),
+                    coding,
+                )
+            })
+        };
+        assert_eq!(
+            pick("gzip, deflate, br, zstd"),
+            Some((Some("br".to_owned()), "br"))
+        );
+        assert_eq!(pick("gzip"), Some((Some("gz".to_owned()), "gzip")));
+        assert_eq!(
+            pick("br;q=0, gzip;q=0.5"),
+            Some((Some("gz".to_owned()), "gzip"))
+        );
+        assert_eq!(pick(""), None);
+        assert_eq!(pick("identity"), None);
+        assert_eq!(
+            precompressed(&root.join("index.html"), "br, gzip"),
+            None,
+            "no copy, no encoding"
+        );
+
+        let address = spawn(root.clone()).expect("spawn server");
+        let br = request(
+            address,
+            "GET /app-0123456789.js HTTP/1.1\r\nAccept-Encoding: gzip, br\r\nConnection: close\r\n\r\n",
+        );
+        assert!(br.contains("Content-Encoding: br\r\n"), "{br}");
+        assert!(
+            br.contains("Content-Type: text/javascript; charset=utf-8\r\n"),
+            "{br}"
+        );
+        assert!(
+            br.contains("Cache-Control: public, max-age=31536000, immutable\r\n"),
+            "{br}"
+        );
+        assert!(br.ends_with("\r\n\r\nBR"), "{br}");
+        let plain = request(
+            address,
+            "GET /app-0123456789.js HTTP/1.1\r\nConnection: close\r\n\r\n",
+        );
+        assert!(!plain.contains("Content-Encoding"), "{plain}");
+        assert!(plain.ends_with("export {};"), "{plain}");
+        let index = request(
+            address,
+            "GET / HTTP/1.1\r\nAccept-Encoding: br\r\nConnection: close\r\n\r\n",
+        );
+        assert!(
+            index.contains("Cache-Control: no-cache\r\n") && !index.contains("Content-Encoding"),
+            "{index}"
+        );
+        let _ = std::fs::remove_dir_all(root);
     }
 
     #[test]
@@ -210,7 +353,7 @@ mod tests {
 
     #[test]
     fn serves_get_head_and_404() {
-        let root = temp_site();
+        let root = temp_site("serve");
         let address = spawn(root.clone()).expect("spawn server");
 
         let index = request(address, "GET / HTTP/1.1\r\nConnection: close\r\n\r\n");

@@ -10,8 +10,10 @@
 //!
 //! A few small crates do the generic parts (clap: arguments; cargo_metadata: the locked
 //! wasm-bindgen version and the target directory; serde_json: package.json and sizes.json;
-//! tiny_http: the static server); processes are std's.
+//! tiny_http: the static server; sha2, flate2, brotli: the content-hashed names and the
+//! precompressed copies of `dist/`); processes are std's.
 
+mod assets;
 mod dist;
 mod http;
 mod process;
