@@ -134,13 +134,16 @@ pub fn gets_hashed_name(path: &str) -> bool {
         && extension(path).is_some_and(|extension| HASHED_EXTENSIONS.contains(&extension.as_str()))
 }
 
-/// Whether a file name carries a content hash as [`hashed_name`] writes it
-/// (`name-<≥ 8 hex digits>.ext`).
+/// Whether a file name carries a content hash as [`hashed_name`] writes it for a hashed file
+/// type (`name-<≥ 8 lower-case hex digits>.js|mjs|wasm|css`).
 pub fn has_content_hash(path: &str) -> bool {
     let name = path.rsplit('/').next().unwrap_or(path);
-    let Some((stem, _)) = name.rsplit_once('.') else {
+    let Some((stem, extension)) = name.rsplit_once('.') else {
         return false;
     };
+    if !HASHED_EXTENSIONS.contains(&extension) {
+        return false;
+    }
     let Some((_, hash)) = stem.rsplit_once('-') else {
         return false;
     };
@@ -851,6 +854,14 @@ mod tests {
             "seven digits are too few"
         );
         assert!(!has_content_hash("rm501-teachbox.js"));
+        assert!(
+            !has_content_hash("logo-1a2b3c4d5e.svg"),
+            "only hashed file types"
+        );
+        assert!(
+            !has_content_hash("app-1a2b3c4d5e.js.br"),
+            "a compressed copy is no asset"
+        );
         assert!(!has_content_hash("app-1A2B3C4D5E.js"), "lower case only");
         assert!(keeps_name("examples/slides.js") && !gets_hashed_name("examples/slides.js"));
         assert!(!gets_hashed_name("favicon.svg") && gets_hashed_name("pkg/x.wasm"));

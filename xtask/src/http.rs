@@ -127,8 +127,7 @@ pub fn resolve(root: &Path, target: &str) -> Option<PathBuf> {
 /// `Cache-Control` for a file: forever for a content-hashed name (a new content is a new
 /// name), else revalidate on every use (`index.html`, `sw.js`, `rm501-teachbox.js`, …).
 pub fn cache_control(path: &Path) -> &'static str {
-    let name = path.to_string_lossy();
-    if has_content_hash(&name) && !name.ends_with(".html") {
+    if has_content_hash(&path.to_string_lossy()) {
         "public, max-age=31536000, immutable"
     } else {
         "no-cache"
