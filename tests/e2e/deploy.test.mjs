@@ -2,7 +2,8 @@
 // loads with every request inside the sub-path; every script, style sheet and wasm it loads has
 // a content-hashed name (except the names that are kept); each `.gz` / `.br` decompresses to
 // its asset; after one visit the service worker serves the page with the network gone; a new
-// deploy (one asset and the worker's version changed) arrives on the next visit.
+// deploy (one asset and the worker's version changed) arrives on the next visit. When dist/ has
+// the element's demo pages (examples/), one of them loads offline as well.
 //
 // Serves dist/ itself (RM501_DIST, default the repository's dist/) with node's http module
 // under SUB_PATH on a free port, so it ignores RM501_URL. Run after `cargo xtask dist`:
@@ -22,6 +23,10 @@ const SUB_PATH = '/kurs/robotik/rm501/';
 const HASHED = /-[0-9a-f]{8,}\.(?:js|mjs|wasm|css)$/;
 /** Files that keep their names (relative to the site). */
 const KEPT = (path) => ['rm501-teachbox.js', 'sw.js'].includes(path) || path.startsWith('examples/');
+/** A demo page of the element, when dist/ has them (the first in name order). */
+const EXAMPLE = existsSync(join(DIST, 'examples'))
+  ? readdirSync(join(DIST, 'examples')).filter((name) => name.endsWith('.html')).sort().map((name) => `examples/${name}`)[0]
+  : undefined;
 const COMPRESSED = new Set(['.js', '.mjs', '.wasm', '.css', '.html', '.svg', '.json']);
 const TYPES = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -167,6 +172,26 @@ async function main() {
         }
         console.log(`measure: offline reload, ${site.log.length - served} connection attempts reached the (dropped) server`);
       }],
+      // With the embeddable element's demo pages in dist/ (issue 11 §1): one loads offline too.
+      ...(EXAMPLE ? [['an_element_page_loads_offline', async () => {
+        await context.setOffline(true);
+        site.down = true;
+        const example = await context.newPage();
+        const errors = [];
+        example.on('pageerror', (error) => errors.push(`pageerror: ${error.message}`));
+        try {
+          await example.goto(`${url}${EXAMPLE}`, { waitUntil: 'load' });
+          await example.waitForFunction(() => {
+            const elements = [...document.querySelectorAll('rm501-teachbox')];
+            return elements.length > 0 && elements.every((element) => /** @type {any} */ (element).ready === true);
+          }, null, { timeout: 60_000 });
+        } finally {
+          await example.close();
+          await context.setOffline(false);
+          site.down = false;
+        }
+        check(errors.length === 0, errors.join('\n'));
+      }]] : []),
       ['a_new_deploy_arrives_on_the_next_visit', async () => {
         const { next, version } = nextDeploy(DIST);
         cleanups.push(() => rmSync(next, { recursive: true, force: true }));
