@@ -13,6 +13,7 @@
 
 import { createHandle, errorText, freshCanvas } from './loader.js';
 import { JointPlot } from './plot.js';
+import { registerOffline } from './offline.js';
 
 /** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
 /** @typedef {import('./types/handle').Refusal} Refusal */
@@ -1108,5 +1109,9 @@ export class Rm501Teachbox extends HTMLElement {
   loseDeviceForTest() { return this.intent('loseDeviceForTest', (h) => h.loseDeviceForTest()); }
 }
 
-if (!customElements.get('rm501-teachbox')) customElements.define('rm501-teachbox', Rm501Teachbox);
+if (!customElements.get('rm501-teachbox')) {
+  customElements.define('rm501-teachbox', Rm501Teachbox);
+  // A page on the site's own origin works offline once visited (a no-op for a page elsewhere).
+  registerOffline();
+}
 
