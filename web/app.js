@@ -2691,6 +2691,9 @@ function pageLink(handle) {
     if (typeof json === 'string') link.doc = compressDocument(json);
   }
   const url = new URL(location.href);
+  // The fragment carries the language and the backend: the query's copies would only repeat them.
+  url.searchParams.delete('lang');
+  url.searchParams.delete('backend');
   url.hash = formatFragment(link);
   return url.href;
 }
@@ -2822,7 +2825,7 @@ function wireLinks(handle, opened) {
     const link = pageLink(handle);
     try {
       await navigator.clipboard.writeText(link);
-      showLinkNote(tf('link_copied', { chars: String(link.length) }), 'ok');
+      showLinkNote(t(lang, 'link_copied'), 'ok');
     } catch {
       showLinkNote(t(lang, 'link_copy_failed'), 'warn', link);
     }

@@ -42,7 +42,7 @@ try {
       check(s.error === null, `no core error left over: ${s.error}`);
       const note = await page.locator('#link-note').innerText();
       check(note.includes('joints=0,200,0,0,0') && note.includes('J2'), `the out-of-range joint is named: ${note}`);
-      check(note.includes('mode=fly') && note.includes('unreadable'), `the bad mode: ${note}`);
+      check(note.includes('mode=fly') && note.includes('not a valid value'), `the bad mode: ${note}`);
       check(note.includes('colour=red') && note.includes('unknown'), `the unknown part: ${note}`);
       const situated = await openPage(browser, `${url}#situation=nowhere&joints=5,60,-60,-60,0&lang=de`);
       const text = await situated.locator('#link-note').innerText();
