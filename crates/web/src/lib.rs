@@ -527,26 +527,14 @@ impl TeachboxHandle {
     /// Synchronous move to five joint angles in degrees (a JS array).
     #[wasm_bindgen(js_name = moveToJoints)]
     pub fn move_to_joints(&self, joints_deg: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
-            Some(deg) => inner.command(Command::MoveToDeg(deg)),
-            None => inner.refuse(Refusal::NotJointAngles {
-                what: JointAnglesFor::Target,
-                given: describe(&joints_deg),
-            }),
-        })
+        self.target_command(&joints_deg, Command::MoveToDeg)
     }
 
     /// Sets the arm at five joint angles in degrees (a JS array) without a move, at rest only
     /// (a deep link, an embedded element's `joints`).
     #[wasm_bindgen(js_name = placeAt)]
     pub fn place_at(&self, joints_deg: JsValue) -> JsValue {
-        with_inner(&self.inner, |inner| match parse_joints(&joints_deg) {
-            Some(deg) => inner.command(Command::PlaceAtDeg(deg)),
-            None => inner.refuse(Refusal::NotJointAngles {
-                what: JointAnglesFor::Target,
-                given: describe(&joints_deg),
-            }),
-        })
+        self.target_command(&joints_deg, Command::PlaceAtDeg)
     }
 
     /// Store the present position under a name (replacing one of the same name).
@@ -1050,6 +1038,22 @@ impl TeachboxHandle {
 }
 
 impl TeachboxHandle {
+    /// `command(deg)` for five joint angles in degrees read from `joints_deg` (a JS array), or
+    /// the refusal that names what was given instead (`moveToJoints`, `placeAt`).
+    fn target_command(
+        &self,
+        joints_deg: &JsValue,
+        command: fn([f64; JOINT_COUNT]) -> Command,
+    ) -> JsValue {
+        with_inner(&self.inner, |inner| match parse_joints(joints_deg) {
+            Some(deg) => inner.command(command(deg)),
+            None => inner.refuse(Refusal::NotJointAngles {
+                what: JointAnglesFor::Target,
+                given: describe(joints_deg),
+            }),
+        })
+    }
+
     /// [`TeachboxHandle::create`] limited to some backends (tests force WebGPU or WebGL2).
     ///
     /// # Errors
