@@ -1604,10 +1604,16 @@ class JogPress {
     this.release(false);
     /** @type {Press} */
     const press = { name, source, button, holding: false, timer: null };
+    // The hold starts at the next frame after the delay, not in the timer itself: on a slow
+    // machine a long frame can queue the key's release behind the timer, and input is handled
+    // before a frame's callbacks, so a click that was short stays a click (one step).
     press.timer = setTimeout(() => {
-      press.timer = null;
-      press.holding = true;
-      this.handle.holdStart(name);
+      requestAnimationFrame(() => {
+        if (this.active !== press || press.timer === null) return;
+        press.timer = null;
+        press.holding = true;
+        this.handle.holdStart(name);
+      });
     }, HOLD_DELAY_MS);
     button?.classList.add('pressed');
     this.active = press;

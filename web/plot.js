@@ -25,6 +25,24 @@ export function isPlotMode(value) {
 export const JOINT_COLORS = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e'];
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 24 };
+/**
+ * Rows drawn at most: a long hold's trace (up to 256 rows) is thinned evenly to this, so a frame
+ * of the plot costs the same after 5 s and after minutes of holding (issue 10 §2).
+ */
+const MAX_PLOT_ROWS = 49; // a move's own plot has PATH_SAMPLES + 1 = 49 rows: drawn as it is
+
+/**
+ * `rows` thinned evenly to at most `max` rows, the first and the last kept.
+ * @template T
+ * @param {readonly T[]} rows
+ * @param {number} max
+ * @returns {readonly T[]}
+ */
+function thinned(rows, max) {
+  if (rows.length <= max) return rows;
+  const step = (rows.length - 1) / (max - 1);
+  return Array.from({ length: max }, (_, k) => rows[Math.round(k * step)]);
+}
 
 // Draws into a 2D canvas, resizing its backing store to CSS size × devicePixelRatio.
 export class JointPlot {
@@ -77,7 +95,7 @@ export class JointPlot {
       g.fillText(texts.empty, PAD.left, h / 2);
       return;
     }
-    const samples = plan.samples;
+    const samples = thinned(plan.samples, MAX_PLOT_ROWS);
     const start = samples[0];
     const end = samples[samples.length - 1];
     const spans = [1, 2, 3, 4, 5].map((i) => end[i] - start[i]);

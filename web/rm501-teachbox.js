@@ -207,10 +207,10 @@ SHEET.replaceSync(`
   .box.has-side { grid-template-columns: minmax(0, 1fr) minmax(300px, 34%); }
   .box.has-side .view { grid-row: span 4; }
 }
-.view { position: relative; aspect-ratio: var(--rm501-view-aspect, 4 / 3); min-height: 160px; background: #eef1f4;
+.view { position: relative; aspect-ratio: var(--rm501-view-aspect, 4 / 3); min-height: 160px; background: #1c2129;
   border-radius: 6px; overflow: hidden; }
 .view canvas { display: block; width: 100%; height: 100%; touch-action: none; outline-offset: -3px; }
-.view canvas:focus-visible { outline: 3px solid var(--rm501-accent); }
+.view canvas:focus-visible { outline: 3px solid #fff; }
 .status { position: absolute; left: 8px; right: 8px; bottom: 8px; margin: 0; padding: 6px 10px; border-radius: 5px;
   background: rgb(255 255 255 / 0.92); font-size: 14px; }
 .status:empty { display: none; }

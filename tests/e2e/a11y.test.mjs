@@ -977,19 +977,34 @@ function a11yTests(browser) {
       const low = overlays.filter((o) => o.ratio < 4.5);
       check(low.length === 0, `overlay text below 4.5:1 over the 3D picture: ${JSON.stringify(low)}`);
       measure(`view overlays, worst case over black or white: ${overlays.map((o) => `${o.s} ${o.ratio}`).join(', ')}`);
-      // The 3D view's own colours (Rust, crates/render palette): measured against the scene's
-      // background and the table they are drawn on, and reported (the page cannot change them).
+      // The 3D view's own colours (Rust, crates/render palette): each overlay ≥ 3:1 against the
+      // scene's background, the table it is drawn on and the top-view inset (WCAG 1.4.11). A translucent one is
+      // measured as blended in sRGB and in linear light (the surface blends in one of them), the
+      // lower ratio counts.
       const palette = renderPalette();
-      const grounds = { background: palette.BACKGROUND, table: palette.TABLE };
+      const grounds = { background: palette.BACKGROUND, table: palette.TABLE, inset: palette.INSET_BACKGROUND };
       const overlayNames = ['AXIS_X', 'AXIS_Y', 'AXIS_Z', 'P0', 'A0', 'A0_CORRECTED', 'A0_UNCORRECTED', 'DELTA_ARC', 'DELTA_WEDGE',
         'COMPARISON', 'COMPARISON_A0', 'REFUSED', 'DROP_LINE', 'TCP_PATH', 'STRAIGHT_LINE', 'GHOST'];
-      const rows = overlayNames.filter((n) => palette[n]).map((name) => {
+      check(overlayNames.every((n) => palette[n]), `palette lacks ${overlayNames.filter((n) => !palette[n])}`);
+      const lin = (v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4);
+      const enc = (l) => (l <= 0.0031308 ? 12.92 * l : 1.055 * l ** (1 / 2.4) - 0.055);
+      const low3d = [];
+      const rows = overlayNames.map((name) => {
         const c = palette[name];
-        const on = (g) => (c.length === 4 ? c.slice(0, 3).map((v, i) => v * c[3] + g[i] * (1 - c[3])) : c);
-        const [bg, table] = [contrast(on(grounds.background), grounds.background), contrast(on(grounds.table), grounds.table)];
-        return `${name} ${hex(c)}${c.length === 4 ? ` α${c[3]}` : ''}: ${bg.toFixed(2)} on the background ${hex(grounds.background)}, ${table.toFixed(2)} on the table ${hex(grounds.table)}${bg < 3 || table < 3 ? ' (< 3:1)' : ''}`;
+        const on = (g) => {
+          if (c.length !== 4) return contrast(c, g);
+          const a = c[3];
+          const srgb = g.map((v, i) => c[i] * a + v * (1 - a));
+          const linear = g.map((v, i) => enc(lin(c[i]) * a + lin(v) * (1 - a)));
+          return Math.min(contrast(srgb, g), contrast(linear, g));
+        };
+        const [bg, table, inset] = [on(grounds.background), on(grounds.table), on(grounds.inset)];
+        const low = Math.min(bg, table, inset) < 3;
+        if (low) low3d.push(name);
+        return `${name} ${hex(c)}${c.length === 4 ? ` α${c[3]}` : ''}: ${bg.toFixed(2)} on the background ${hex(grounds.background)}, ${table.toFixed(2)} on the table ${hex(grounds.table)}, ${inset.toFixed(2)} in the top-view inset ${hex(grounds.inset)}${low ? ' (< 3:1)' : ''}`;
       });
-      measure(`3D overlay colours (crates/render/src/scene.rs palette, not changeable from the page):\n    ${rows.join('\n    ')}`);
+      measure(`3D overlay colours (crates/render/src/scene.rs palette):\n    ${rows.join('\n    ')}`);
+      check(low3d.length === 0, `3D overlay colours below 3:1 against the background or the table: ${low3d.join(', ')}`);
       // The legend shows the palette's colours (a changed palette needs the legend changed too).
       const legendOf = { 'sw-x': 'AXIS_X', 'sw-y': 'AXIS_Y', 'sw-z': 'AXIS_Z', 'sw-p0': 'P0', 'sw-a0': 'A0', 'sw-a0-uncorrected': 'A0_UNCORRECTED',
         'sw-a0-corrected': 'A0_CORRECTED', 'sw-delta': 'DELTA_ARC', 'sw-refused': 'REFUSED', 'sw-path': 'TCP_PATH', 'sw-straight': 'STRAIGHT_LINE', 'sw-tcp': 'DELTA_ARC' };

@@ -45,6 +45,9 @@ const openContexts = [];
 async function newContext(browser, init = null, arg = null) {
   const context = await browser.newContext({ viewport: LAPTOP, acceptDownloads: true });
   openContexts.push(context);
+  // A tab of an origin whose storage holds megabytes opens slowly on a busy 2-core CI machine
+  // (one such load took over 30 s, Playwright's default).
+  context.setDefaultNavigationTimeout(90_000);
   if (init) await context.addInitScript(init, arg);
   return context;
 }

@@ -53,13 +53,29 @@ async function moveToTyped(page, joints) {
   assertClose(s.joints_deg, joints, 'typed joint target reached');
 }
 
+/**
+ * Runs `act` (a real click or release) and returns `state()` as it was in the task of the page's
+ * `type` event, read by a window listener after the page's own handlers: "right after" the
+ * event, without a race against the next frame (on a slow machine one frame can carry a short
+ * move or a braking to its end before a later `state()` call arrives).
+ */
+async function stateAtEvent(page, type, act) {
+  await page.evaluate((t) => {
+    window.e2eStateAtEvent = null;
+    window.addEventListener(t, () => { window.e2eStateAtEvent = window.teachbox.state(); }, { once: true });
+  }, type);
+  await act();
+  const at = await page.evaluate(() => window.e2eStateAtEvent);
+  check(at !== null, `no ${type} event reached the page`);
+  return at;
+}
+
 // One XYZ jog by a real click, checked against `rm501 jog` from the same start.
 async function clickXyzJogAndCompare(page, jog, expectedCase) {
   const before = await state(page);
   check(!before.moving, 'the robot should be at rest before the jog');
-  await page.click(`[data-jog="${jog}"]`);
-  const right = await state(page);
-  check(right.moving || right.error !== null, `right after clicking ${jog}: neither moving nor an error`);
+  const right = await stateAtEvent(page, 'click', () => page.click(`[data-jog="${jog}"]`));
+  check(right.moving || right.error !== null, `right after clicking ${jog}: neither moving nor an error (${right.motion_phase})`);
   check(right.error === null, `jog ${jog} refused: ${right.error}`);
   const after = await waitIdle(page);
   const axis = jog[0];
@@ -114,8 +130,7 @@ function backendTests(browser, backend) {
       await page.click('[data-step="10"]');
       for (const [jog, joint, sign] of [['j1+', 0, 1], ['j5-', 4, -1], ['j4+', 3, 1]]) {
         const before = await state(page);
-        await page.click(`[data-jog="${jog}"]`);
-        const right = await state(page);
+        const right = await stateAtEvent(page, 'click', () => page.click(`[data-jog="${jog}"]`));
         check(right.moving, `right after clicking ${jog}: not moving (${right.error})`);
         check(right.plan && !right.plan.finished, 'plan should be running');
         const after = await waitIdle(page);
@@ -216,8 +231,8 @@ function backendTests(browser, backend) {
       await page.mouse.down();
       await page.waitForTimeout(1000);
       const during = await state(page);
-      await page.mouse.up(); // pointerup → holdStop: the arm brakes within its joint limits
-      const released = await state(page);
+      // pointerup → holdStop: the arm brakes within its joint limits
+      const released = await stateAtEvent(page, 'pointerup', () => page.mouse.up());
       check(during.holding && during.moving, `holding should be active after 1 s (${during.error})`);
       check(released.moving, 'right after the release the arm still brakes (no dead stop)');
       await page.waitForFunction(() => !window.teachbox.state().moving, null, { timeout: 3000, polling: 20 });

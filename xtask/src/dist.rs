@@ -102,9 +102,21 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
         .join(PROFILE)
         .join(format!("{LIB_NAME}.wasm"));
 
+    // wasm-opt of one bundle runs while cargo compiles the next: both are mostly one core long
+    // (lto, codegen-units 1), and CI has two.
+    let mut optimising = Vec::new();
     for variant in VARIANTS {
         let out_dir = dist.join("pkg").join(variant.name);
-        build_variant(variant, &wasm_bindgen, &wasm_opt, &wasm, &out_dir)?;
+        let bg_wasm = build_variant(variant, &wasm_bindgen, &wasm, &out_dir)?;
+        let wasm_opt = wasm_opt.clone();
+        optimising.push(std::thread::spawn(move || {
+            optimise(&wasm_opt, &bg_wasm).map_err(|error| error.to_string())
+        }));
+    }
+    for thread in optimising {
+        thread
+            .join()
+            .map_err(|_| "dist: the wasm-opt thread panicked".to_owned())??;
     }
 
     let web = root.join("web");
@@ -269,14 +281,14 @@ fn compress_site(dist: &Path) -> Result<SiteSizes> {
     Ok(site)
 }
 
-/// `cargo rustc` → `wasm-bindgen` → `wasm-opt` for one bundle; `wasm` is what cargo writes.
+/// `cargo rustc` → `wasm-bindgen` for one bundle; `wasm` is what cargo writes. Returns the
+/// bindgen'd module, for [`optimise`].
 fn build_variant(
     variant: Variant,
     wasm_bindgen: &Path,
-    wasm_opt: &Path,
     wasm: &Path,
     out_dir: &Path,
-) -> Result<()> {
+) -> Result<PathBuf> {
     let features = variant.features.join(",");
     let described = if features.is_empty() {
         "no features".to_owned()
@@ -316,16 +328,20 @@ fn build_variant(
             .arg(out_dir)
             .arg(wasm),
     )?;
-    let bg_wasm = out_dir.join(format!("{OUT_NAME}_bg.wasm"));
+    Ok(out_dir.join(format!("{OUT_NAME}_bg.wasm")))
+}
+
+/// `wasm-opt -Oz` of a bundle in place, then [`validate`].
+fn optimise(wasm_opt: &Path, bg_wasm: &Path) -> Result<()> {
     process::run(
         Command::new(wasm_opt)
             .arg("-Oz")
             .args(WASM_OPT_FEATURES)
-            .arg(&bg_wasm)
+            .arg(bg_wasm)
             .arg("-o")
-            .arg(&bg_wasm),
+            .arg(bg_wasm),
     )?;
-    validate(&bg_wasm)
+    validate(bg_wasm)
 }
 
 /// Checks the optimised module with V8 (node), when node is there, so a wasm-opt feature

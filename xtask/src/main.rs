@@ -54,7 +54,7 @@ enum Task {
         #[arg(long)]
         no_build: bool,
     },
-    /// `cargo bench --bench kinematics`; ARGS go to the benchmark (criterion).
+    /// `cargo bench -p rm501-bench --bench kinematics`; ARGS go to the benchmark (criterion).
     Bench {
         /// Arguments for the benchmark, e.g. a filter (`cargo xtask bench -- inverse`).
         #[arg(
@@ -141,14 +141,18 @@ fn serve(port: u16, no_build: bool) -> Result<()> {
 }
 
 fn bench(args: &[String]) -> Result<()> {
-    let mut command = cargo();
-    command.args([
-        "bench",
+    // `cargo xtask test` leaves the benchmarks' package out of its clippy run: lint it here.
+    process::run(cargo().args([
+        "clippy",
         "--package",
-        "rm501-teachbox",
-        "--bench",
-        "kinematics",
-    ]);
+        "rm501-bench",
+        "--all-targets",
+        "--",
+        "-D",
+        "warnings",
+    ]))?;
+    let mut command = cargo();
+    command.args(["bench", "--package", "rm501-bench", "--bench", "kinematics"]);
     if !args.is_empty() {
         command.arg("--").args(args);
     }

@@ -188,12 +188,23 @@ fn judge(label: &str, counted: &Counted, notes: &mut Vec<String>) -> Tally {
 
 fn native() -> (Tally, Vec<String>) {
     let mut command = crate::cargo();
-    command.args(["test", "--workspace", "--no-fail-fast"]);
+    // Not the benchmarks' package (criterion, k, nalgebra): `cargo xtask bench` builds it.
+    command.args([
+        "test",
+        "--workspace",
+        "--exclude",
+        BENCH_PACKAGE,
+        "--no-fail-fast",
+    ]);
     let counted = process::run_counted(&mut command, None, None);
     let mut notes = Vec::new();
     let tally = judge("cargo test", &counted, &mut notes);
     (tally, notes)
 }
+
+/// The benchmarks' package, left out of the test and lint builds (its dependencies cost minutes of
+/// a cold build and test nothing); `cargo xtask bench` builds, runs and so checks it.
+const BENCH_PACKAGE: &str = "rm501-bench";
 
 /// `cargo` arguments of the wasm32 packages with tests, and the feature that adds wgpu's WebGL2
 /// backend to them.
@@ -223,6 +234,8 @@ fn lint() -> (Tally, Vec<String>) {
             process::run(crate::cargo().args([
                 "clippy",
                 "--workspace",
+                "--exclude",
+                BENCH_PACKAGE,
                 "--all-targets",
                 "--",
                 "-D",

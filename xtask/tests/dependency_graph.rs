@@ -198,3 +198,23 @@ fn the_cli_depends_on_the_core_and_not_on_the_renderer_or_the_browser() {
     forbidden.extend(GPU_AND_BROWSER);
     assert_none_of(&graph, CLI, &forbidden);
 }
+
+#[test]
+fn the_benchmarks_sit_on_the_core_alone_and_nothing_depends_on_them() {
+    const BENCH: &str = "rm501-bench";
+    let graph = Graph::load();
+    let mut forbidden = vec![RENDER, WEB, CLI];
+    forbidden.extend(GPU_AND_BROWSER);
+    assert_none_of(&graph, BENCH, &forbidden);
+    for package in [CORE, RENDER, WEB, CLI] {
+        for kind in [DependencyKind::Normal, DependencyKind::Development] {
+            let direct = graph.direct(package, kind);
+            for heavy in [BENCH, "criterion", "k"] {
+                assert!(
+                    !direct.contains(heavy),
+                    "{package} depends on {heavy} ({kind:?}): every test build would compile it"
+                );
+            }
+        }
+    }
+}

@@ -26,10 +26,6 @@ pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unor
 pub const DEFAULT_SAMPLE_COUNT: u32 = 4;
 /// Direction towards the key light, world (front-right, high).
 const LIGHT_DIR: [f32; 3] = [0.36, -0.48, 0.80];
-/// sRGB colour of the inset's frame line.
-const INSET_BORDER_RGB: [f32; 3] = [0.20, 0.22, 0.26];
-/// The inset's background: a shade lighter than the main view's, so it reads as a panel.
-const INSET_BACKGROUND_RGB: [f32; 3] = [0.90, 0.92, 0.95];
 /// Depth bias of the comparison arm (towards the eye, in depth units and per unit of slope): it
 /// wins a tie with a main-arm surface it lies on instead of flickering.
 const COMPARISON_DEPTH_BIAS: wgpu::DepthBiasState = wgpu::DepthBiasState {
@@ -679,7 +675,7 @@ fn inset_backdrop_vertices() -> Vec<LineVertex> {
         (1.0, 1.0),
         (-1.0, 1.0),
     ];
-    [INSET_BORDER_RGB, INSET_BACKGROUND_RGB]
+    [palette::INSET_BORDER, palette::INSET_BACKGROUND]
         .iter()
         .flat_map(|rgb| {
             quad.iter().map(move |&(x, y)| LineVertex {

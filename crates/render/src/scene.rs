@@ -78,61 +78,70 @@ fn finger_end_mm(geometry: &Geometry) -> f32 {
 }
 
 /// sRGB colours of the scene (alpha 1 unless stated).
+///
+/// The ground is dark (background and table) and every overlay colour light, so that each
+/// overlay is ≥ 3:1 against both grounds (WCAG 2.1 1.4.11; a11y.test.mjs computes every ratio
+/// from this block and fails below 3:1). The page's legend shows the swatches on the same ground.
 pub mod palette {
     /// Background (clear colour).
-    pub const BACKGROUND: [f32; 3] = [0.83, 0.86, 0.90];
+    pub const BACKGROUND: [f32; 3] = [0.11, 0.13, 0.16];
     /// The table top.
-    pub const TABLE: [f32; 3] = [0.52, 0.55, 0.58];
+    pub const TABLE: [f32; 3] = [0.20, 0.22, 0.25];
+    /// The top-view inset's background: a shade lighter than the main view's, so it reads as a
+    /// panel, and as dark as the table, so the construction keeps its contrast there.
+    pub const INSET_BACKGROUND: [f32; 3] = [0.16, 0.18, 0.22];
+    /// The inset's frame line.
+    pub const INSET_BORDER: [f32; 3] = [0.62, 0.65, 0.70];
     /// Grid lines on the table.
-    pub const GRID: [f32; 3] = [0.68, 0.70, 0.73];
+    pub const GRID: [f32; 3] = [0.29, 0.31, 0.35];
     /// Grid lines through the origin (x = 0, y = 0).
-    pub const GRID_AXIS: [f32; 3] = [0.36, 0.38, 0.41];
+    pub const GRID_AXIS: [f32; 3] = [0.50, 0.53, 0.57];
     /// Light cream body (housings, upper arm, forearm), like the real robot.
     pub const BODY: [f32; 3] = [0.93, 0.90, 0.80];
-    /// Dark joints, motors and the base plate.
-    pub const JOINT: [f32; 3] = [0.20, 0.21, 0.23];
+    /// Dark grey joints, motors and the base plate (lighter than the table, so the base shows).
+    pub const JOINT: [f32; 3] = [0.36, 0.38, 0.42];
     /// Orange accent stripes.
     pub const ACCENT: [f32; 3] = [0.95, 0.45, 0.08];
     /// Blue accent (wrist roll housing).
     pub const ACCENT_BLUE: [f32; 3] = [0.12, 0.32, 0.78];
-    /// Gripper jaws (bright metal: they stand out against the grey table).
+    /// Gripper jaws (bright metal: they stand out against the dark table).
     pub const FINGER: [f32; 3] = [0.84, 0.86, 0.90];
     /// BKS / tool-frame x = n: red.
-    pub const AXIS_X: [f32; 3] = [0.90, 0.10, 0.08];
+    pub const AXIS_X: [f32; 3] = [1.00, 0.29, 0.24];
     /// BKS / tool-frame y = o: green.
-    pub const AXIS_Y: [f32; 3] = [0.10, 0.70, 0.15];
+    pub const AXIS_Y: [f32; 3] = [0.24, 0.81, 0.31];
     /// BKS / tool-frame z = a: blue.
-    pub const AXIS_Z: [f32; 3] = [0.12, 0.28, 0.95];
+    pub const AXIS_Z: [f32; 3] = [0.36, 0.55, 1.00];
     /// p⁰ (origin → TCP floor point) and the floor-point marker: magenta.
-    pub const P0: [f32; 3] = [0.85, 0.15, 0.75];
+    pub const P0: [f32; 3] = [0.94, 0.35, 0.88];
     /// a⁰ of the current pose: blue like a.
-    pub const A0: [f32; 3] = [0.15, 0.40, 1.00];
+    pub const A0: [f32; 3] = [0.44, 0.63, 1.00];
     /// Corrected a⁰ of the jog: bright cyan.
     pub const A0_CORRECTED: [f32; 3] = [0.00, 0.92, 1.00];
-    /// Uncorrected a⁰ of the jog (before the correction): dark navy, dashed — it stands out on
-    /// the grey table and beside the cyan a⁰ after the correction.
-    pub const A0_UNCORRECTED: [f32; 3] = [0.08, 0.10, 0.30];
+    /// Uncorrected a⁰ of the jog (before the correction): pale lavender, dashed — it stands out
+    /// on the dark table and beside the cyan a⁰ after the correction.
+    pub const A0_UNCORRECTED: [f32; 3] = [0.82, 0.80, 1.00];
     /// The Δ arc: yellow.
     pub const DELTA_ARC: [f32; 3] = [1.00, 0.85, 0.00];
     /// The wedge between a⁰ before and after a small correction: yellow, translucent (the
     /// alpha here is the one of a 22.5° wedge; a smaller one is stronger, a larger fainter).
     pub const DELTA_WEDGE: [f32; 4] = [1.00, 0.82, 0.00, 0.60];
     /// The comparison arm (the same jog under the other Δ policy): translucent orange, and a
-    /// darker orange for its joints and roll housing.
-    pub const COMPARISON: [f32; 4] = [1.00, 0.42, 0.00, 0.72];
-    pub const COMPARISON_DARK: [f32; 4] = [0.62, 0.22, 0.00, 0.78];
+    /// deeper orange for its joints and roll housing.
+    pub const COMPARISON: [f32; 4] = [1.00, 0.55, 0.10, 0.72];
+    pub const COMPARISON_DARK: [f32; 4] = [0.80, 0.36, 0.05, 0.80];
     /// The comparison's a⁰ after its correction and its Δ arc: deep orange.
-    pub const COMPARISON_A0: [f32; 3] = [0.95, 0.36, 0.00];
+    pub const COMPARISON_A0: [f32; 3] = [1.00, 0.48, 0.10];
     /// The would-be a⁰ after and Δ arc of a refused jog: red, dashed.
-    pub const REFUSED: [f32; 3] = [0.86, 0.08, 0.14];
-    /// Drop line TCP → floor.
-    pub const DROP_LINE: [f32; 3] = [0.15, 0.15, 0.17];
+    pub const REFUSED: [f32; 3] = [1.00, 0.30, 0.36];
+    /// Drop line TCP → floor: light grey.
+    pub const DROP_LINE: [f32; 3] = [0.78, 0.80, 0.84];
     /// TCP path of the last move (joint-interpolated, curved): orange.
     pub const TCP_PATH: [f32; 3] = [1.00, 0.50, 0.05];
     /// Straight start → target line for comparison: teal.
-    pub const STRAIGHT_LINE: [f32; 3] = [0.00, 0.55, 0.50];
+    pub const STRAIGHT_LINE: [f32; 3] = [0.15, 0.80, 0.72];
     /// The translucent ghost robot.
-    pub const GHOST: [f32; 4] = [0.55, 0.78, 1.00, 0.38];
+    pub const GHOST: [f32; 4] = [0.70, 0.85, 1.00, 0.55];
 }
 
 /// One instance of a unit mesh: `world_from_mesh` columns and an sRGB colour with alpha.

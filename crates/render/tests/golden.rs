@@ -713,15 +713,17 @@ fn is_arc_yellow([r, g, b]: [u8; 3]) -> bool {
 }
 
 fn is_cyan([r, g, b]: [u8; 3]) -> bool {
-    r < 110 && g > 150 && b > 170
+    r < 80 && g > 190 && b > 200
 }
 
-fn is_navy([r, g, b]: [u8; 3]) -> bool {
-    r < 60 && g < 60 && b > 45 && b < 140 && b > r + 15
+/// The pale lavender of a⁰ before the correction (not the cream body, the metal fingers or the
+/// blue a⁰ of now).
+fn is_lavender([r, g, b]: [u8; 3]) -> bool {
+    r > 170 && g > 165 && b > 235 && b > r + 30
 }
 
 fn is_magenta([r, g, b]: [u8; 3]) -> bool {
-    r > 150 && g < 90 && b > 120
+    r > 180 && g < 130 && b > 160
 }
 
 /// The comparison's orange, opaque (its a⁰ and arc) or translucent over the scene (its arm).
@@ -750,7 +752,7 @@ fn count_near(
         .count()
 }
 
-/// The top view of the worked example at screenshot size: p⁰, a⁰ before (navy, dashed) and
+/// The top view of the worked example at screenshot size: p⁰, a⁰ before (lavender, dashed) and
 /// after (cyan) the 3° correction and the yellow Δ arc are drawn on top of the arm (none of them
 /// is hidden under the gripper or the tool-frame arrows) and the 3° opens visibly: the arc is more
 /// than 10 px long and the two rays stand more than 10 px apart where they cross it.
@@ -773,7 +775,7 @@ fn worked_example_top_view_shows_the_3_degree_arc() {
         yellow >= 20,
         "{yellow} yellow pixels at the middle of the Δ arc"
     );
-    // Along both a⁰ (to scale, from p⁰_new): before navy, after cyan; the TCP stands right
+    // Along both a⁰ (to scale, from p⁰_new): before lavender, after cyan; the TCP stands right
     // above p⁰_new, so the gripper and the tool frame would cover them if drawn in the scene.
     let scale = f64::from(rm501_render::A0_ARROW_MM_PER_UNIT);
     let along = |a0: DVec2, t: f64| (overlay.p0_new_mm + a0 * scale * t).extend(6.0);
@@ -791,7 +793,7 @@ fn worked_example_top_view_shows_the_3_degree_arc() {
             "no cyan a⁰ after the correction at {t} of its length"
         );
     }
-    let navy = (1..10)
+    let lavender = (1..10)
         .map(|k| {
             let t = 0.08 * f64::from(k);
             count_near(
@@ -800,13 +802,13 @@ fn worked_example_top_view_shows_the_3_degree_arc() {
                 &camera,
                 along(overlay.a0_uncorrected, t),
                 3,
-                is_navy,
+                is_lavender,
             )
         })
         .sum::<usize>();
     assert!(
-        navy >= 20,
-        "{navy} navy pixels along the a⁰ before the correction"
+        lavender >= 20,
+        "{lavender} lavender pixels along the a⁰ before the correction"
     );
     let p0_mid = (overlay.p0_new_mm * 0.6).extend(6.0);
     let magenta = count_near(&rgba, SCREEN_PX, &camera, p0_mid, 3, is_magenta);

@@ -1,6 +1,6 @@
 //! A timing check of the XYZ jog in WebAssembly (headless Chromium): N Δ-corrected jog steps
 //! (`plan_xyz_jog` + `JointMove::plan`), printed as ns/step, with a loose bound so a pathological
-//! slowdown fails the run. The native numbers come from `cargo bench --bench kinematics`.
+//! slowdown fails the run. The native numbers come from `cargo xtask bench` (crates/bench).
 //!
 //! Run: `cargo test --target wasm32-unknown-unknown --features webgl --test wasm_bench` with
 //! `CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner`,

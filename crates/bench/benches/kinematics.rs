@@ -5,7 +5,7 @@
 //! the same RM-501 chain. Before the timings a setup phase prints how often `k` fails on a set of
 //! jogs (random in-limit starts × the six axis directions × 10 mm) and a rough ns-per-solve ratio.
 //!
-//! Run: `cargo bench --bench kinematics` (criterion's own filters work: `-- ik_jog_target`).
+//! Run: `cargo xtask bench` (= `cargo bench -p rm501-bench --bench kinematics`) (criterion's own filters work: `-- ik_jog_target`).
 //!
 //! The `k` chain mirrors `kinematics::link_frames`: J1 about z; J2…J4 about −y (the "positive up"
 //! pitch Ry(−θ)), 250 mm up, then 220 mm and 160 mm along x; J5 at the TCP, d5 = 215 mm along x,
