@@ -1605,11 +1605,11 @@ class JogPress {
     /** @type {Press} */
     const press = { name, source, button, holding: false, timer: null };
     // The hold starts at the next frame after the delay, not in the timer itself: on a slow
-    // machine a long frame can queue the key's release behind the timer, and input is handled
-    // before a frame's callbacks, so a click that was short stays a click (one step).
+    // machine a long frame can queue the key's release behind the timer, and Chromium handles
+    // queued input before a frame's callbacks, so a click that was short stays a click (one step).
     press.timer = setTimeout(() => {
       requestAnimationFrame(() => {
-        if (this.active !== press || press.timer === null) return;
+        if (this.active !== press) return;
         press.timer = null;
         press.holding = true;
         this.handle.holdStart(name);

@@ -787,9 +787,14 @@ export class Rm501Teachbox extends HTMLElement {
       if (button.hasPointerCapture(event.pointerId)) button.releasePointerCapture(event.pointerId);
       this.releasePress(false);
       const press = { key, button, timer: /** @type {ReturnType<typeof setTimeout> | null} */ (null) };
+      // The hold starts at the frame after the delay (as on the app page): a release queued
+      // behind a slow frame is handled first, so a short click stays one step.
       press.timer = setTimeout(() => {
-        press.timer = null;
-        this.holdStart(key);
+        requestAnimationFrame(() => {
+          if (this.press !== press) return;
+          press.timer = null;
+          this.holdStart(key);
+        });
       }, HOLD_DELAY_MS);
       button.classList.add('pressed');
       this.press = press;

@@ -10,8 +10,8 @@
 // - the live region speaks when a move ends, a refusal or the stop appears, never per frame, and
 //   no readout that changes per frame is a live region; the 3D view's text alternative says the
 //   view, the pose, the mode and the case, and changes when they change;
-// - contrast of the legend's swatches and of the overlays on the 3D view (the Rust palette's
-//   3D colours are measured and printed: the page cannot change them); reduced motion; touch
+// - contrast of the legend's swatches and of the overlays on the 3D view (every overlay colour of
+//   the Rust palette ≥ 3:1 on the scene's background, table and inset); reduced motion; touch
 //   targets ≥ 44 × 44 CSS px; no lost content at 320 × 640 and at 640 × 400 (1280 × 800 at 200 %);
 // - the CSP meta is in force: no inline script, no eval, no inline style, no foreign script.
 //
@@ -983,8 +983,9 @@ function a11yTests(browser) {
       // lower ratio counts.
       const palette = renderPalette();
       const grounds = { background: palette.BACKGROUND, table: palette.TABLE, inset: palette.INSET_BACKGROUND };
+      // DELTA_WEDGE's alpha is its faintest (the renderer's wedge is stronger when narrower).
       const overlayNames = ['AXIS_X', 'AXIS_Y', 'AXIS_Z', 'P0', 'A0', 'A0_CORRECTED', 'A0_UNCORRECTED', 'DELTA_ARC', 'DELTA_WEDGE',
-        'COMPARISON', 'COMPARISON_A0', 'REFUSED', 'DROP_LINE', 'TCP_PATH', 'STRAIGHT_LINE', 'GHOST'];
+        'COMPARISON', 'COMPARISON_DARK', 'COMPARISON_A0', 'REFUSED', 'DROP_LINE', 'TCP_PATH', 'STRAIGHT_LINE', 'GHOST'];
       check(overlayNames.every((n) => palette[n]), `palette lacks ${overlayNames.filter((n) => !palette[n])}`);
       const lin = (v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4);
       const enc = (l) => (l <= 0.0031308 ? 12.92 * l : 1.055 * l ** (1 / 2.4) - 0.055);
@@ -1004,10 +1005,11 @@ function a11yTests(browser) {
         return `${name} ${hex(c)}${c.length === 4 ? ` α${c[3]}` : ''}: ${bg.toFixed(2)} on the background ${hex(grounds.background)}, ${table.toFixed(2)} on the table ${hex(grounds.table)}, ${inset.toFixed(2)} in the top-view inset ${hex(grounds.inset)}${low ? ' (< 3:1)' : ''}`;
       });
       measure(`3D overlay colours (crates/render/src/scene.rs palette):\n    ${rows.join('\n    ')}`);
-      check(low3d.length === 0, `3D overlay colours below 3:1 against the background or the table: ${low3d.join(', ')}`);
+      check(low3d.length === 0, `3D overlay colours below 3:1 against the background, the table or the inset: ${low3d.join(', ')}`);
       // The legend shows the palette's colours (a changed palette needs the legend changed too).
       const legendOf = { 'sw-x': 'AXIS_X', 'sw-y': 'AXIS_Y', 'sw-z': 'AXIS_Z', 'sw-p0': 'P0', 'sw-a0': 'A0', 'sw-a0-uncorrected': 'A0_UNCORRECTED',
-        'sw-a0-corrected': 'A0_CORRECTED', 'sw-delta': 'DELTA_ARC', 'sw-refused': 'REFUSED', 'sw-path': 'TCP_PATH', 'sw-straight': 'STRAIGHT_LINE', 'sw-tcp': 'DELTA_ARC' };
+        'sw-a0-corrected': 'A0_CORRECTED', 'sw-delta': 'DELTA_ARC', 'sw-refused': 'REFUSED', 'sw-path': 'TCP_PATH', 'sw-straight': 'STRAIGHT_LINE', 'sw-tcp': 'DELTA_ARC',
+        'sw-comparison': 'COMPARISON', 'sw-ghost': 'GHOST' };
       const differs = legend.flatMap((l) => {
         const cls = l.swatch.split(' ').find((c) => legendOf[c]);
         return cls && hex(palette[legendOf[cls]]) !== l.colour ? [`${cls} ${l.colour} ≠ ${legendOf[cls]} ${hex(palette[legendOf[cls]])}`] : [];

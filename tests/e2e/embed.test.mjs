@@ -73,11 +73,32 @@ function assertNoProblems(page) {
 }
 
 /** Waits until every <rm501-teachbox> matching `selector` is ready. */
-function waitReady(page, selector = 'rm501-teachbox') {
+function waitReady(page, selector = 'rm501-teachbox', timeout = 60_000) {
   return page.waitForFunction((s) => {
     const all = [...document.querySelectorAll(s)];
     return all.length > 0 && all.every((e) => e.ready);
-  }, selector, { timeout: 60_000, polling: 50 });
+  }, selector, { timeout, polling: 50 });
+}
+
+/**
+ * `open(target)` until its elements are ready, opened a second time (once, said in the log) when
+ * they are not within 40 s: on a loaded 2-core machine SwiftShader has, rarely, left a page's
+ * adapter request unanswered for minutes. What a test checks after that is unchanged.
+ */
+async function openReady(target, options) {
+  const page = await open(target, options);
+  try {
+    await waitReady(page, 'rm501-teachbox', 40_000);
+    return page;
+  } catch (error) {
+    const said = await page.evaluate(() => [...document.querySelectorAll('rm501-teachbox')]
+      .map((e) => `#${e.id}: ${e.shadowRoot?.querySelector('.status')?.textContent ?? '?'}`).join('; ')).catch(() => '?');
+    console.log(`    note: ${target} not ready after 40 s (${said}); opened once more`);
+    await page.closeAll();
+  }
+  const again = await open(target, options);
+  await waitReady(again);
+  return again;
 }
 
 /**
@@ -167,8 +188,7 @@ const tests = [
   }],
 
   ['compare_page_two_elements_start_at_their_attributes_and_jog_independently', async () => {
-    const page = await open(`${url}examples/compare.html?lang=en`);
-    await waitReady(page);
+    const page = await openReady(`${url}examples/compare.html?lang=en`);
     await waitIdle(page, 'literal');
     await waitIdle(page, 'corrected');
     const literal = await stateOf(page, 'literal');

@@ -104,20 +104,25 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
 
     // wasm-opt of one bundle runs while cargo compiles the next: both are mostly one core long
     // (lto, codegen-units 1), and CI has two.
-    let mut optimising = Vec::new();
-    for variant in VARIANTS {
-        let out_dir = dist.join("pkg").join(variant.name);
-        let bg_wasm = build_variant(variant, &wasm_bindgen, &wasm, &out_dir)?;
-        let wasm_opt = wasm_opt.clone();
-        optimising.push(std::thread::spawn(move || {
-            optimise(&wasm_opt, &bg_wasm).map_err(|error| error.to_string())
-        }));
-    }
-    for thread in optimising {
-        thread
-            .join()
-            .map_err(|_| "dist: the wasm-opt thread panicked".to_owned())??;
-    }
+    // A scope joins every wasm-opt before it returns, also when a later bundle fails to build.
+    std::thread::scope(|scope| -> Result<()> {
+        let mut optimising = Vec::new();
+        for variant in VARIANTS {
+            let out_dir = dist.join("pkg").join(variant.name);
+            let bg_wasm = build_variant(variant, &wasm_bindgen, &wasm, &out_dir)?;
+            let wasm_opt = &wasm_opt;
+            optimising
+                .push(scope.spawn(move || {
+                    optimise(wasm_opt, &bg_wasm).map_err(|error| error.to_string())
+                }));
+        }
+        for thread in optimising {
+            thread
+                .join()
+                .map_err(|_| "dist: the wasm-opt thread panicked".to_owned())??;
+        }
+        Ok(())
+    })?;
 
     let web = root.join("web");
     if web.is_dir() {

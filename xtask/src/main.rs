@@ -145,14 +145,20 @@ fn bench(args: &[String]) -> Result<()> {
     process::run(cargo().args([
         "clippy",
         "--package",
-        "rm501-bench",
+        test::BENCH_PACKAGE,
         "--all-targets",
         "--",
         "-D",
         "warnings",
     ]))?;
     let mut command = cargo();
-    command.args(["bench", "--package", "rm501-bench", "--bench", "kinematics"]);
+    command.args([
+        "bench",
+        "--package",
+        test::BENCH_PACKAGE,
+        "--bench",
+        "kinematics",
+    ]);
     if !args.is_empty() {
         command.arg("--").args(args);
     }

@@ -34,6 +34,9 @@ pub struct Counted {
     pub result_lines: u32,
     /// How many output lines contained the watched marker.
     pub marker_lines: u32,
+    /// Cargo's `warning: `crate` (target) generated N warning(s)` lines: a crate of ours compiled
+    /// with warnings (rustc's, or clippy's when clippy-driver is the workspace wrapper).
+    pub warning_summaries: Vec<String>,
     /// `None` when it exited with status 0, else why not.
     pub failure: Option<String>,
 }
@@ -189,6 +192,9 @@ fn spawn_reader(
                 if marker.is_some_and(|marker| line.contains(marker)) {
                     counts.marker_lines += 1;
                 }
+                if is_warning_summary(line) {
+                    counts.warning_summaries.push(strip_ansi(line));
+                }
             }
             // The macros (not `stdout().lock()`), so libtest captures them in our own tests.
             if is_stderr {
@@ -198,6 +204,16 @@ fn spawn_reader(
             }
         }
     })
+}
+
+/// Whether `line` is cargo's summary of a crate's warnings, e.g.
+/// ``warning: `rm501-render` (test "golden") generated 2 warnings``.
+pub fn is_warning_summary(line: &str) -> bool {
+    let line = strip_ansi(line);
+    line.starts_with("warning: `")
+        && line
+            .split_once(") generated ")
+            .is_some_and(|(_, rest)| rest.contains(" warning"))
 }
 
 /// Parses a libtest summary line such as
@@ -252,6 +268,25 @@ fn strip_ansi(line: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cargo_warning_summaries_are_told_apart_from_other_lines() {
+        for line in [
+            "warning: `rm501-render` (test \"golden\") generated 2 warnings",
+            "warning: `xtask` (bin \"xtask\") generated 1 warning (run `cargo clippy --fix --bin \"xtask\"` to apply 1 suggestion)",
+            "\u{1b}[33mwarning\u{1b}[0m: `rm501-teachbox` (lib) generated 1 warning",
+        ] {
+            assert!(is_warning_summary(line), "{line}");
+        }
+        for line in [
+            "warning: unused variable: `x`",
+            "WARNING: lavapipe is not a conformant vulkan implementation, testing use only.",
+            "test generated_warnings_are_counted ... ok",
+            "warning: `rm501-web` (lib) generated",
+        ] {
+            assert!(!is_warning_summary(line), "{line}");
+        }
+    }
 
     #[track_caller]
     fn check(line: &str, expected: Option<(u64, u64)>) {

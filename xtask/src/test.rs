@@ -1,15 +1,15 @@
 //! `cargo xtask test`: setup, then every suite, then one plain closing line `N passed, N failed`
 //! that sums all suites' `test result:` lines.
 //!
-//! 1. native — `cargo test --workspace` (unit, integration, doc tests; the renderer's golden
-//!    images through lavapipe);
+//! 1. native — `cargo test --workspace --exclude rm501-bench` (unit, integration, doc tests; the
+//!    renderer's golden images through lavapipe);
 //! 2. wasm — the `wasm_bindgen_test`s of `rm501-teachbox`, `rm501-render` and `rm501-web`
 //!    (feature `webgl`) in
 //!    headless Chromium (wasm-bindgen-test-runner + chromedriver, flags in `webdriver.json`);
 //! 3. e2e — `dist/` served on 127.0.0.1, then `tests/e2e/smoke.mjs` and every
 //!    `tests/e2e/*.test.mjs` with node (playwright-core driving the system Chromium);
-//! 4. lint — `cargo fmt --check`, `cargo clippy --all-targets -D warnings` natively and for
-//!    wasm32, and `tsc --noEmit -p jsconfig.json` (the page's typed JavaScript): one test each.
+//! 4. lint — `cargo fmt --check`, `cargo clippy --all-targets -D warnings` natively (without
+//!    the benchmarks' package) and for wasm32, and `tsc --noEmit -p jsconfig.json` (the page's typed JavaScript): one test each.
 //!
 //! A suite that fails to build, crashes or prints no result counts as one failed test.
 
@@ -36,10 +36,36 @@ const JS_CONFIG: &str = "jsconfig.json";
 /// Printed by wasm-bindgen-test-runner when it drives a browser (and not Node).
 const BROWSER_MARKER: &str = "Running headless tests in";
 
+/// The warnings of our crates seen while the native / the wasm32 tests were built with
+/// clippy-driver as `RUSTC_WORKSPACE_WRAPPER` (so clippy's lints ran in that very build). The
+/// lint suite reads them instead of building everything a second time in check mode (minutes of
+/// a cold CI run); without them (`--lint` alone, or no clippy-driver) it runs `cargo clippy`.
+static NATIVE_BUILD_WARNINGS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+static WASM_BUILD_WARNINGS: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+
+/// `clippy-driver` beside the `cargo` that runs us (rustup installs them together), if there.
+fn clippy_driver() -> Option<PathBuf> {
+    let driver = crate::cargo_path()
+        .parent()?
+        .join(format!("clippy-driver{}", std::env::consts::EXE_SUFFIX));
+    driver.is_file().then_some(driver)
+}
+
+/// Builds our crates with clippy's lints on (see [`NATIVE_BUILD_WARNINGS`]); `true` if it can.
+fn with_clippy(command: &mut Command) -> bool {
+    match clippy_driver() {
+        Some(driver) => {
+            command.env("RUSTC_WORKSPACE_WRAPPER", driver);
+            true
+        }
+        None => false,
+    }
+}
+
 /// Which suites to run (no flag: all of them).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Args)]
 pub struct Selection {
-    /// `cargo test --workspace` natively (golden images on lavapipe).
+    /// `cargo test --workspace --exclude rm501-bench` natively (golden images on lavapipe).
     #[arg(long)]
     pub native: bool,
     /// wasm tests in headless Chromium.
@@ -196,7 +222,12 @@ fn native() -> (Tally, Vec<String>) {
         BENCH_PACKAGE,
         "--no-fail-fast",
     ]);
+    let linted = with_clippy(&mut command);
     let counted = process::run_counted(&mut command, None, None);
+    // Tests ran, so the whole build was done: its warnings are all there are.
+    if linted && counted.result_lines > 0 {
+        let _ = NATIVE_BUILD_WARNINGS.set(counted.warning_summaries.clone());
+    }
     let mut notes = Vec::new();
     let tally = judge("cargo test", &counted, &mut notes);
     (tally, notes)
@@ -204,7 +235,7 @@ fn native() -> (Tally, Vec<String>) {
 
 /// The benchmarks' package, left out of the test and lint builds (its dependencies cost minutes of
 /// a cold build and test nothing); `cargo xtask bench` builds, runs and so checks it.
-const BENCH_PACKAGE: &str = "rm501-bench";
+pub const BENCH_PACKAGE: &str = "rm501-bench";
 
 /// `cargo` arguments of the wasm32 packages with tests, and the feature that adds wgpu's WebGL2
 /// backend to them.
@@ -231,6 +262,9 @@ fn lint() -> (Tally, Vec<String>) {
             process::run(crate::cargo().args(["fmt", "--all", "--check"]))
         }),
         ("clippy (native)", || {
+            if let Some(warnings) = NATIVE_BUILD_WARNINGS.get() {
+                return built_without_warnings("native", warnings);
+            }
             process::run(crate::cargo().args([
                 "clippy",
                 "--workspace",
@@ -243,11 +277,14 @@ fn lint() -> (Tally, Vec<String>) {
             ]))
         }),
         ("clippy (wasm32)", || {
+            if let Some(warnings) = WASM_BUILD_WARNINGS.get() {
+                return built_without_warnings("wasm32", warnings);
+            }
             process::run(
                 crate::cargo()
                     .args(["clippy", "--target", WASM_TARGET])
                     .args(WASM_PACKAGE_ARGS)
-                    // Not the benches: criterion is native-only (`cargo xtask bench`).
+                    // `--lib --tests`: no doc tests or benches in wasm.
                     .args(["--lib", "--tests", "--", "-D", "warnings"]),
             )
         }),
@@ -264,6 +301,18 @@ fn lint() -> (Tally, Vec<String>) {
         }
     }
     (tally, notes)
+}
+
+/// The clippy verdict of a test build that ran with clippy-driver: `-D warnings` means none.
+fn built_without_warnings(build: &str, warnings: &[String]) -> Result<()> {
+    println!(
+        "lint: clippy ({build}) ran in the {build} test build (clippy-driver as the workspace wrapper)"
+    );
+    if warnings.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("warnings in the {build} build: {}", warnings.join("; ")).into())
+    }
 }
 
 /// `tsc --noEmit -p jsconfig.json` in the repository root, with the TypeScript pinned in
@@ -334,7 +383,11 @@ fn wasm() -> (Tally, Vec<String>) {
         .args(["test", "--target", WASM_TARGET])
         .args(WASM_PACKAGE_ARGS)
         .args(["--lib", "--tests", "--no-fail-fast"]);
+    let linted = with_clippy(&mut command);
     let counted = process::run_counted(&mut command, None, Some(BROWSER_MARKER));
+    if linted && counted.result_lines > 0 {
+        let _ = WASM_BUILD_WARNINGS.set(counted.warning_summaries.clone());
+    }
     let mut tally = judge("cargo test (wasm)", &counted, &mut notes);
     let ran = counted.tally.passed + counted.tally.failed;
     if ran > 0 && counted.marker_lines == 0 {
@@ -397,6 +450,9 @@ fn e2e() -> (Tally, Vec<String>) {
             |name| name.to_string_lossy().into_owned(),
         );
         let mut command = Command::new(&node);
+        // The harness builds the CLI with cargo: with the native suite's wrapper, that build is
+        // the one the native tests left (fresh), not a second one.
+        with_clippy(&mut command);
         command
             .current_dir(setup::e2e_dir())
             .env("RM501_URL", &url)
@@ -491,6 +547,7 @@ mod tests {
             result_lines: 1,
             marker_lines: 0,
             failure: Some("exited with signal 11".into()),
+            ..Counted::default()
         };
         assert_eq!(
             judge("x", &crashed, &mut notes),
@@ -507,6 +564,7 @@ mod tests {
             result_lines: 1,
             marker_lines: 0,
             failure: Some("exited with 101".into()),
+            ..Counted::default()
         };
         assert_eq!(
             judge("x", &failed_tests, &mut notes),
@@ -520,6 +578,7 @@ mod tests {
             result_lines: 0,
             marker_lines: 0,
             failure: None,
+            ..Counted::default()
         };
         assert_eq!(
             judge("x", &silent, &mut notes),

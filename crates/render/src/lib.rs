@@ -19,7 +19,7 @@
 //!   arrow from that floor point, [`A0_ARROW_MM_PER_UNIT`] per unit of |a⁰|: comparable to p⁰),
 //!   a dashed drop line TCP → floor (in the scene); the BKS axes also show faintly through the
 //!   robot (an x-ray pass without depth test);
-//! - with a [`CorrectionOverlay`]: at p⁰_new the a⁰ before the correction (dark, dashed), the a⁰
+//! - with a [`CorrectionOverlay`]: at p⁰_new the a⁰ before the correction (pale lavender, dashed), the a⁰
 //!   after it (bright cyan), thin rays along both out to the Δ arc, the arc itself (yellow, thick,
 //!   at [`DELTA_ARC_RADIUS_MM`] whatever Δ is, so a 3° Δ opens by 21 mm there) and, for
 //!   |Δ| ≤ [`DELTA_WEDGE_MAX_DEG`], the wedge between the rays filled translucent yellow; the

@@ -88,22 +88,22 @@ pub mod palette {
     /// The table top.
     pub const TABLE: [f32; 3] = [0.20, 0.22, 0.25];
     /// The top-view inset's background: a shade lighter than the main view's, so it reads as a
-    /// panel, and as dark as the table, so the construction keeps its contrast there.
+    /// panel, and darker than the table, so the construction keeps its contrast there.
     pub const INSET_BACKGROUND: [f32; 3] = [0.16, 0.18, 0.22];
     /// The inset's frame line.
     pub const INSET_BORDER: [f32; 3] = [0.62, 0.65, 0.70];
     /// Grid lines on the table.
     pub const GRID: [f32; 3] = [0.29, 0.31, 0.35];
     /// Grid lines through the origin (x = 0, y = 0).
-    pub const GRID_AXIS: [f32; 3] = [0.50, 0.53, 0.57];
+    pub const GRID_AXIS: [f32; 3] = [0.42, 0.45, 0.49];
     /// Light cream body (housings, upper arm, forearm), like the real robot.
     pub const BODY: [f32; 3] = [0.93, 0.90, 0.80];
-    /// Dark grey joints, motors and the base plate (lighter than the table, so the base shows).
-    pub const JOINT: [f32; 3] = [0.36, 0.38, 0.42];
+    /// Grey joints, motors and the base plate (≥ 3:1 lighter than the table, so the base shows).
+    pub const JOINT: [f32; 3] = [0.52, 0.54, 0.58];
     /// Orange accent stripes.
     pub const ACCENT: [f32; 3] = [0.95, 0.45, 0.08];
     /// Blue accent (wrist roll housing).
-    pub const ACCENT_BLUE: [f32; 3] = [0.12, 0.32, 0.78];
+    pub const ACCENT_BLUE: [f32; 3] = [0.25, 0.45, 0.92];
     /// Gripper jaws (bright metal: they stand out against the dark table).
     pub const FINGER: [f32; 3] = [0.84, 0.86, 0.90];
     /// BKS / tool-frame x = n: red.
@@ -124,20 +124,21 @@ pub mod palette {
     /// The Δ arc: yellow.
     pub const DELTA_ARC: [f32; 3] = [1.00, 0.85, 0.00];
     /// The wedge between a⁰ before and after a small correction: yellow, translucent (the
-    /// alpha here is the one of a 22.5° wedge; a smaller one is stronger, a larger fainter).
-    pub const DELTA_WEDGE: [f32; 4] = [1.00, 0.82, 0.00, 0.60];
+    /// alpha here is the faintest one, of a wedge at `DELTA_WEDGE_MAX_DEG`; a smaller one is
+    /// stronger, up to `WEDGE_ALPHA.0`).
+    pub const DELTA_WEDGE: [f32; 4] = [1.00, 0.82, 0.00, 0.55];
     /// The comparison arm (the same jog under the other Δ policy): translucent orange, and a
-    /// deeper orange for its joints and roll housing.
+    /// lighter orange for its joints and roll housing.
     pub const COMPARISON: [f32; 4] = [1.00, 0.55, 0.10, 0.72];
-    pub const COMPARISON_DARK: [f32; 4] = [0.80, 0.36, 0.05, 0.80];
-    /// The comparison's a⁰ after its correction and its Δ arc: deep orange.
+    pub const COMPARISON_DARK: [f32; 4] = [1.00, 0.66, 0.30, 0.80];
+    /// The comparison's a⁰ after its correction and its Δ arc: orange.
     pub const COMPARISON_A0: [f32; 3] = [1.00, 0.48, 0.10];
     /// The would-be a⁰ after and Δ arc of a refused jog: red, dashed.
-    pub const REFUSED: [f32; 3] = [1.00, 0.30, 0.36];
-    /// Drop line TCP → floor: light grey.
-    pub const DROP_LINE: [f32; 3] = [0.78, 0.80, 0.84];
-    /// TCP path of the last move (joint-interpolated, curved): orange.
-    pub const TCP_PATH: [f32; 3] = [1.00, 0.50, 0.05];
+    pub const REFUSED: [f32; 3] = [1.00, 0.42, 0.62];
+    /// Drop line TCP → floor: mid grey (apart from the pale a⁰ before the correction, also dashed).
+    pub const DROP_LINE: [f32; 3] = [0.60, 0.62, 0.66];
+    /// TCP path of the last move (joint-interpolated, curved): lime (apart from the orange comparison).
+    pub const TCP_PATH: [f32; 3] = [0.80, 1.00, 0.30];
     /// Straight start → target line for comparison: teal.
     pub const STRAIGHT_LINE: [f32; 3] = [0.15, 0.80, 0.72];
     /// The translucent ghost robot.
@@ -231,7 +232,7 @@ const DELTA_RAY_MM: f32 = 1.4;
 /// How far the rays run past the arc, mm.
 const DELTA_RAY_OVERSHOOT_MM: f32 = 30.0;
 /// The Δ wedge's alpha for Δ → 0 and at [`DELTA_WEDGE_MAX_DEG`], linear between.
-const WEDGE_ALPHA: (f32, f32) = (0.85, 0.35);
+const WEDGE_ALPHA: (f32, f32) = (0.85, palette::DELTA_WEDGE[3]);
 /// Thickness of a flat triangle (the wedge), mm.
 const FLAT_THICKNESS_MM: f32 = 0.05;
 
