@@ -294,7 +294,7 @@ impl Document {
     /// The positions in number order.
     fn sorted_positions(&self) -> Vec<&StoredPosition> {
         let mut sorted: Vec<&StoredPosition> = self.positions.iter().collect();
-        sorted.sort_by_key(|p| p.number);
+        crate::sorting::sort_by_key_stable(&mut sorted, |p| u64::from(p.number));
         sorted
     }
 
@@ -705,7 +705,7 @@ impl JsonReader<'_, '_> {
     }
 
     fn finish<T>(mut self, value: Option<T>) -> Result<T, DocumentErrors> {
-        self.errors.sort_by_key(|(at, _)| *at);
+        crate::sorting::sort_by_key_stable(&mut self.errors, |(at, _)| *at as u64);
         match value {
             Some(v) if self.errors.is_empty() => Ok(v),
             _ => Err(DocumentErrors::new(
@@ -832,7 +832,7 @@ impl JsonReader<'_, '_> {
                 None => all_good = false,
             }
         }
-        positions.sort_by_key(|p| p.number);
+        crate::sorting::sort_by_key_stable(&mut positions, |p| u64::from(p.number));
         all_good.then_some(positions)
     }
 
@@ -1176,7 +1176,7 @@ fn read_listing(text: &str, robot: &Robot, near: &Joints) -> Result<Document, Do
     };
     match program {
         Some(program) if errors.is_empty() => {
-            positions.sort_by_key(|p| p.number);
+            crate::sorting::sort_by_key_stable(&mut positions, |p| u64::from(p.number));
             Ok(Document {
                 tool_mm,
                 positions,
@@ -1184,9 +1184,9 @@ fn read_listing(text: &str, robot: &Robot, near: &Joints) -> Result<Document, Do
             })
         }
         _ => {
-            errors.sort_by_key(|e| match e.place {
-                Place::Listing { row, column, .. } => (row, column),
-                Place::Json { line, column, .. } => (line, column),
+            crate::sorting::sort_by_key_stable(&mut errors, |e| match e.place {
+                Place::Listing { row, column, .. } => crate::sorting::pair_key(row, column),
+                Place::Json { line, column, .. } => crate::sorting::pair_key(line, column),
             });
             Err(DocumentErrors::new(errors))
         }

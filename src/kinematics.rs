@@ -1258,7 +1258,7 @@ pub fn inverse_with_precision(
     }
 
     let reference = current.copied().unwrap_or(Joints::ZERO);
-    solutions.sort_by(|x, y| x.rank(y, &reference));
+    crate::sorting::sort_small_by(&mut solutions, |x, y| x.rank(y, &reference));
     let in_limits = solutions.iter().filter(|s| s.within_limits()).count();
     let (kind, reason) = match (in_limits, solutions.first()) {
         (0, None) => (

@@ -55,6 +55,7 @@ pub mod program;
 pub mod refusal;
 pub mod runner;
 pub mod situations;
+pub mod sorting;
 pub mod teachbox;
 pub mod workspace;
 

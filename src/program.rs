@@ -947,7 +947,7 @@ pub(crate) fn parse_rows<'a>(
             lines: parsed.into_iter().map(|(_, p)| p.line).collect(),
         });
     }
-    errors.sort_by_key(|e| e.row);
+    crate::sorting::sort_by_key_stable(&mut errors, |e| e.row as u64);
     errors.truncate(max_errors);
     Err(errors)
 }

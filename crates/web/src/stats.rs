@@ -53,7 +53,9 @@ impl FrameTimes {
     /// Median, 99th percentile (nearest rank) and maximum of the recorded frames; zeros when empty.
     pub fn stats(&self) -> FrameStats {
         let mut sorted: Vec<f64> = self.ring_ms[..self.len].to_vec();
-        sorted.sort_by(f64::total_cmp);
+        rm501_teachbox::sorting::sort_by_key_stable(&mut sorted, |ms| {
+            rm501_teachbox::sorting::total_order_key(*ms)
+        });
         let rank = |q: f64| -> f64 {
             if sorted.is_empty() {
                 return 0.0;
