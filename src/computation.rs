@@ -8,7 +8,7 @@
 use crate::correction::{CHANGED_ELEMENTS, CorrectionPolicy, choose_nearest, choose_on_branch};
 use crate::kinematics::{JOINT_COUNT, Joints, frame_rows};
 use crate::motion::{JointMove, min_time_secs};
-use crate::refusal::{Lang, case_sentence, typographic_minus};
+use crate::refusal::{Lang, case_sentence, number_notation};
 use crate::teachbox::Snapshot;
 use serde::Serialize;
 
@@ -435,9 +435,9 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
     }
 
     for step in &mut steps {
-        step.title = typographic_minus(&step.title);
+        step.title = number_notation(&step.title, snapshot.lang);
         for line in &mut step.lines {
-            *line = typographic_minus(line);
+            *line = number_notation(line, snapshot.lang);
         }
     }
     let mut markdown = String::from(if de {

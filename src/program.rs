@@ -1216,12 +1216,26 @@ impl LineErrorKind {
             } => {
                 let count = argument_count(*min, *max, lang);
                 let usage = usage(command);
+                // A German "DW 1,5,0,0" is the likeliest cause where the arguments are decimals.
+                let decimals = matches!(*command, "MJ" | "DW" | "MP" | "PD" | "TL");
                 if de {
+                    let hint = if decimals {
+                        " — Dezimalzahlen mit Punkt: „1.5“, nicht „1,5“"
+                    } else {
+                        ""
+                    };
                     format!(
-                        "zu viele Argumente: {command} nimmt {count} ({usage}), gefunden {found}"
+                        "zu viele Argumente: {command} nimmt {count} ({usage}), gefunden {found}{hint}"
                     )
                 } else {
-                    format!("too many arguments: {command} takes {count} ({usage}), found {found}")
+                    let hint = if decimals {
+                        " — decimals take a point: “1.5”, not “1,5”"
+                    } else {
+                        ""
+                    };
+                    format!(
+                        "too many arguments: {command} takes {count} ({usage}), found {found}{hint}"
+                    )
                 }
             }
             Self::BadGripperFlag { found } => {

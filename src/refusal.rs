@@ -569,10 +569,10 @@ fn given_text(value: f64) -> String {
 }
 
 impl Refusal {
-    /// The message in the given language; the robot did not move. Negative numbers carry the
-    /// readouts' minus sign "−" ([`typographic_minus`]).
+    /// The message in the given language; the robot did not move. Numbers are written as the
+    /// readouts write them ([`number_notation`]: "−", and in German the decimal comma).
     pub fn message(&self, lang: Lang) -> String {
-        typographic_minus(&self.message_ascii(lang))
+        number_notation(&self.message_ascii(lang), lang)
     }
 
     fn message_ascii(&self, lang: Lang) -> String {
@@ -963,7 +963,57 @@ pub fn case_sentence(c: &crate::correction::Correction, lang: Lang) -> String {
             (false, true) => format!("Target on the waist axis, computed literally: α = ATAN2(0, 0) is taken as 0, Δ = −α' = {delta}."),
         },
     };
-    typographic_minus(&text)
+    number_notation(&text, lang)
+}
+
+/// Numbers of a text as the page's readouts write them in `lang`: the typographic minus
+/// ([`typographic_minus`]) and, in German, the decimal comma ([`german_decimals`]).
+pub fn number_notation(text: &str, lang: Lang) -> String {
+    let minus = typographic_minus(text);
+    match lang {
+        Lang::De => german_decimals(&minus),
+        Lang::En => minus,
+    }
+}
+
+/// German number notation for a text the core wrote with English decimals: "12.5" → "12,5",
+/// and a list of numbers "(1,5, 2,0)" would be ambiguous, so its separator ", " between numbers
+/// becomes "; " ("(1,5; 2,0)", as German calculators and spreadsheets write argument lists).
+/// Text in quotation marks („…“, “…”) is left as it is: it quotes the user's own input (a
+/// listing line, a program's number) in the notation it was written in.
+pub fn german_decimals(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len() + 4);
+    let mut quoted = false;
+    for (i, &c) in chars.iter().enumerate() {
+        match c {
+            '„' | '“' if !quoted => quoted = true,
+            '“' | '”' if quoted => quoted = false,
+            _ => {}
+        }
+        let before = i.checked_sub(1).map(|k| chars[k]);
+        let after = chars.get(i + 1).copied();
+        let number_before = before.is_some_and(|b| b.is_ascii_digit() || b == '°');
+        if !quoted
+            && c == '.'
+            && before.is_some_and(|b| b.is_ascii_digit())
+            && after.is_some_and(|a| a.is_ascii_digit())
+        {
+            out.push(',');
+        } else if !quoted
+            && c == ','
+            && number_before
+            && after == Some(' ')
+            && chars
+                .get(i + 2)
+                .is_some_and(|a| a.is_ascii_digit() || matches!(a, '−' | '-'))
+        {
+            out.push(';');
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// "−" (U+2212, as the readouts print it) for the ASCII minus of a negative number: a "-" before a
@@ -984,9 +1034,9 @@ pub fn typographic_minus(text: &str) -> String {
 }
 
 impl Status {
-    /// The status text in a language (negative numbers with "−", as the readouts print them).
+    /// The status text in a language (numbers as the readouts print them: [`number_notation`]).
     pub fn message(&self, lang: Lang) -> String {
-        typographic_minus(&self.message_ascii(lang))
+        number_notation(&self.message_ascii(lang), lang)
     }
 
     fn message_ascii(&self, lang: Lang) -> String {
@@ -1101,3 +1151,70 @@ impl fmt::Display for Refusal {
 }
 
 impl std::error::Error for Refusal {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn german_decimals_use_the_comma_and_separate_lists_with_semicolons() {
+        let cases = [
+            (
+                "J2 steht auf 150.0° (Bereich -30.0° … 100.0°)",
+                "J2 steht auf 150,0° (Bereich −30,0° … 100,0°)",
+            ),
+            ("(367.7, 133.8, -271.8)", "(367,7; 133,8; −271,8)"),
+            ("(10.0°, -20.5°)", "(10,0°; −20,5°)"),
+            ("ATAN2(0, 0) = 0", "ATAN2(0; 0) = 0"),
+            ("Zeile 20, Spalte 5", "Zeile 20, Spalte 5"),
+            ("(θ1, θ2)", "(θ1, θ2)"),
+            ("z. B. 1.5e-5 mm", "z. B. 1,5e-5 mm"),
+            ("10. Synchrone Bewegung", "10. Synchrone Bewegung"),
+            ("ATAN2(p_y,new, p_x,new)", "ATAN2(p_y,new, p_x,new)"),
+            ("gefunden „12.5.3“ statt 1.0", "gefunden „12.5.3“ statt 1,0"),
+            (
+                "nach “PD 1,367.7, 2” kommt 2.5",
+                "nach “PD 1,367.7, 2” kommt 2,5",
+            ),
+            ("", ""),
+            ("1.", "1."),
+            (".5", ".5"),
+        ];
+        for (english, german) in cases {
+            assert_eq!(number_notation(english, Lang::De), german, "from {english}");
+        }
+        assert_eq!(
+            number_notation("(367.7, -1.5)", Lang::En),
+            "(367.7, −1.5)",
+            "English keeps the point and the comma"
+        );
+    }
+
+    #[test]
+    fn german_decimals_is_idempotent_on_its_own_output() {
+        for text in ["(367,7; 133,8)", "Δ = 12,5°, gefunden 3", "−30,0° … 100,0°"] {
+            assert_eq!(german_decimals(text), text);
+        }
+    }
+
+    #[test]
+    fn a_german_refusal_writes_its_numbers_with_the_decimal_comma() {
+        let refusal = Refusal::Unreachable {
+            wrist_distance_mm: 512.25,
+            min_reach_mm: 40.5,
+            max_reach_mm: 470.0,
+        };
+        let de = refusal.message(Lang::De);
+        let en = refusal.message(Lang::En);
+        assert!(
+            de.contains("512,2500 mm") && de.contains("40,5 … 470,0 mm"),
+            "{de}"
+        );
+        assert!(
+            en.contains("512.2500 mm") && en.contains("40.5 … 470.0 mm"),
+            "{en}"
+        );
+    }
+}

@@ -608,6 +608,23 @@ fn the_messages_say_where_what_was_expected_and_what_was_found() {
         "{}",
         e.message(Lang::De)
     );
+    // A German decimal comma makes one argument two: the message says how decimals are written.
+    let e = parse_line("10 DW 1,5,0,0").unwrap_err();
+    assert_eq!(
+        e.message(Lang::De),
+        "Zeile 10, Spalte 13: zu viele Argumente: DW nimmt 3 Argumente (DW dx,dy,dz), gefunden 4 — Dezimalzahlen mit Punkt: „1.5“, nicht „1,5“"
+    );
+    assert!(
+        e.message(Lang::En)
+            .ends_with("found 4 — decimals take a point: “1.5”, not “1,5”"),
+        "{}",
+        e.message(Lang::En)
+    );
+    let e = parse_line("10 NT 1").unwrap_err();
+    assert!(
+        !e.message(Lang::En).contains("decimals"),
+        "NT takes no decimals"
+    );
     let e = parse_line("10 MJ 1,2,x,4,5").unwrap_err();
     assert!(e.message(Lang::En).contains("d3"));
     let e = parse_line("10 MO 1,X").unwrap_err();

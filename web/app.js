@@ -34,9 +34,8 @@ import { DocumentStore } from './storage.js';
 import { createHandle, errorText } from './loader.js';
 import { compressDocument, decompressDocument, formatFragment, parseFragment } from './link.js';
 import { registerOffline } from './offline.js';
+import { JogPress } from './jog_press.js';
 
-/** Press longer than this and a jog key jogs continuously (hold-to-jog). */
-const HOLD_DELAY_MS = 300;
 /** Wheel zoom per pixel of wheel delta. */
 const WHEEL_ZOOM_PER_PX = 0.0015;
 
@@ -263,6 +262,8 @@ function createPageHandle() {
 // Formatting
 
 /**
+ * `value` with `digits` decimals in the page's language: "12,5" in German, "12.5" in English, a
+ * typographic minus; "—" for no value. Shown and spoken alike.
  * @param {number | null | undefined} value
  * @param {number} digits
  * @returns {string}
@@ -270,7 +271,33 @@ function createPageHandle() {
 function fmt(value, digits) {
   if (value === null || value === undefined || Number.isNaN(value)) return '—';
   const rounded = Math.abs(value) < 0.5 * 10 ** -digits ? 0 : value;
-  return rounded.toFixed(digits).replace('-', '−');
+  const text = rounded.toFixed(digits).replace('-', '−');
+  return lang === 'de' ? text.replace('.', ',') : text;
+}
+
+/**
+ * A refusal without its lead ("Abgelehnt: ", "Refused: ") where a heading already says it.
+ * @param {string} text
+ */
+function withoutRefusedLead(text) {
+  return text.replace(/^(Abgelehnt|Refused): /, '');
+}
+
+/**
+ * A program's error for its panel: "Fehler in Zeile 10: …" unless the message names its line
+ * itself (a stop while running: "Programm in Zeile 10 gestoppt: …").
+ * @param {import('./types/teachbox').ProgramReport} program
+ */
+function programErrorText(program) {
+  const line = program.error_line;
+  const text = withoutRefusedLead(program.error ?? '');
+  if (line === null || new RegExp(`(Zeile|line) ${line}\\b`).test(text)) return text;
+  return `${tf('error_at', { n: line })}: ${text}`;
+}
+
+/** The separator of a list of numbers: "; " in German, where the comma is the decimal separator. */
+function listSeparator() {
+  return lang === 'de' ? '; ' : ', ';
 }
 
 /** @type {Record<string, string | undefined>} */
@@ -287,7 +314,8 @@ function fmtExp(value) {
   if (Math.abs(value) >= 0.01) return fmt(value, 4);
   const [mantissa, exponent] = value.toExponential(1).split('e');
   const power = String(Number(exponent)).replace(/./g, (c) => SUPERSCRIPT[c] ?? c);
-  return `${mantissa.replace('-', '−')}·10${power}`;
+  const digits = lang === 'de' ? mantissa.replace('.', ',') : mantissa;
+  return `${digits.replace('-', '−')}·10${power}`;
 }
 
 /**
@@ -700,7 +728,7 @@ class Readouts {
       : '';
     const refusedBand = $('#correction-refused');
     refusedBand.hidden = !refused;
-    refusedBand.replaceChildren(...(refused ? [el('b', { text: t(lang, 'refused_band') }), ' ', c?.refusal ?? state.error ?? ''] : []));
+    refusedBand.replaceChildren(...(refused ? [el('b', { text: t(lang, 'refused_band') }), ' ', withoutRefusedLead(c?.refusal ?? state.error ?? '')] : []));
     const failure = $('#correction-ik-failure');
     failure.hidden = !refused || !ik;
     if (refused && ik) {
@@ -769,8 +797,12 @@ class Readouts {
       const [title] = t(lang, 'cases')[c.case] ?? [c.case];
       this.deltaLabel.textContent = `Δ = ${fmt(c.delta_deg, 3)}° · ${title}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
       this.deltaLabel.classList.toggle('refused', refused);
-      this.deltaLabel.style.left = `${x}px`;
-      this.deltaLabel.style.top = `${y}px`;
+      // Kept inside the view: centred over the wedge where it fits, pushed in at the edges.
+      const margin = 4;
+      const half = this.deltaLabel.offsetWidth / 2;
+      const right = Math.max(half + margin, this.canvas.clientWidth - half - margin);
+      this.deltaLabel.style.left = `${Math.round(Math.min(Math.max(x, half + margin), right))}px`;
+      this.deltaLabel.style.top = `${Math.round(Math.max(y, this.deltaLabel.offsetHeight * 1.3 + margin))}px`;
     }
   }
 
@@ -802,7 +834,7 @@ class Readouts {
       }));
       const hidden = !inLimits && violation && excess < 0.005;
       return el('li', { class: settled ? 'settled' : '' },
-        `(${solution.map((v) => fmt(v, 2)).join(', ')})° `,
+        `(${solution.map((v) => fmt(v, 2)).join(listSeparator())})° `,
         el('span', inLimits
           ? { class: 'ok', text: `✓ ${t(lang, 'in_limits')}` }
           : { class: 'bad', text: `✗ ${t(lang, 'out_of_limits')}${joint ? ` (${joint})` : ''}`, title: violation ?? '' }),
@@ -861,6 +893,7 @@ class Readouts {
       mode,
       // 1-based, as the plot's columns θ1…θ5 of `plan.samples` rows [t_secs, θ1…θ5].
       leadingJoint: plan?.leading_joint ?? null,
+      decimal: lang === 'de' ? ',' : '.',
       texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved'), stopped: t(lang, 'plot_stopped') },
     });
     const st = $('#plot-st');
@@ -1487,12 +1520,12 @@ class ProgramEditor {
     if (program.current_line !== null && status !== 'idle') info.push(tf('current_line', { n: program.current_line }));
     for (const loop of program.loops) info.push(`RC ${loop.line}: ${tf('loop_remaining', { n: loop.remaining })}`);
     if (program.timer_secs !== null && active) info.push(tf('timer_left', { s: fmt(program.timer_secs, 1) }));
-    if (status !== 'idle') info.push(tf('executed', { n: program.executed }));
+    if (status !== 'idle') info.push(tf(program.executed === 1 ? 'executed_one' : 'executed', { n: program.executed }));
     const infoBox = $('#program-info');
     infoBox.replaceChildren(
       ...(info.length ? [el('span', { text: info.join(' · ') })] : []),
       ...(status === 'failed' && program.error
-        ? [el('div', { class: 'program-error', text: `${program.error_line !== null ? `${tf('error_at', { n: program.error_line })}: ` : ''}${program.error}` })]
+        ? [el('div', { class: 'program-error', text: programErrorText(program) })]
         : []));
     /** @type {(name: string, enabled: boolean, title?: string) => void} */
     const enable = (name, enabled, title) => {
@@ -1582,67 +1615,6 @@ function applyConfig(config) {
 // Input: jog keys (click = one step, hold = continuous), pendant buttons, keyboard, camera.
 
 /**
- * A jog key pressed: a short press jogs one step, a long one holds.
- * @typedef {{ name: string, source: string, button: HTMLElement | null, holding: boolean,
- *   timer: ReturnType<typeof setTimeout> | null }} Press
- */
-
-class JogPress {
-  /** @param {TeachboxHandle} handle */
-  constructor(handle) {
-    this.handle = handle;
-    /** @type {Press | null} */
-    this.active = null;
-  }
-
-  /**
-   * @param {string} name a jog key, one of `config().jog_keys`
-   * @param {string} source what pressed it (a button or a keyboard key), to release it again
-   * @param {HTMLElement | null} [button]
-   */
-  press(name, source, button = null) {
-    this.release(false);
-    /** @type {Press} */
-    const press = { name, source, button, holding: false, timer: null };
-    // The hold starts at the next frame after the delay, not in the timer itself: on a slow
-    // machine a long frame can queue the key's release behind the timer, and Chromium handles
-    // queued input before a frame's callbacks, so a click that was short stays a click (one step).
-    press.timer = setTimeout(() => {
-      requestAnimationFrame(() => {
-        if (this.active !== press) return;
-        press.timer = null;
-        press.holding = true;
-        this.handle.holdStart(name);
-      });
-    }, HOLD_DELAY_MS);
-    button?.classList.add('pressed');
-    this.active = press;
-  }
-
-  /** @param {boolean} [commit] a short press jogs one step; false (pointer left, blur) cancels it */
-  release(commit = true) {
-    const press = this.active;
-    if (!press) return;
-    this.active = null;
-    press.button?.classList.remove('pressed');
-    if (press.timer !== null) {
-      clearTimeout(press.timer);
-      if (commit) this.handle.jog(press.name);
-    } else if (press.holding) {
-      this.handle.holdStop();
-    }
-  }
-
-  /**
-   * @param {string} source
-   * @param {boolean} [commit]
-   */
-  releaseSource(source, commit = true) {
-    if (this.active?.source === source) this.release(commit);
-  }
-}
-
-/**
  * @param {TeachboxHandle} handle
  * @param {PageConfig} config
  * @param {Readouts} readouts
@@ -1651,24 +1623,9 @@ class JogPress {
  */
 function wirePendant(handle, config, readouts, jogPress, undoRedo) {
   for (const button of $$('[data-jog]')) {
-    const name = button.dataset.jog ?? '';
-    const source = `button:${name}`;
-    button.addEventListener('pointerdown', (event) => {
-      if (event.button !== 0) return;
-      event.preventDefault();
-      // Touch captures the pointer implicitly; release it so sliding off the key stops the jog.
-      if (button.hasPointerCapture?.(event.pointerId)) button.releasePointerCapture(event.pointerId);
-      jogPress.press(name, source, button);
-    });
-    button.addEventListener('pointerup', () => jogPress.releaseSource(source, true));
-    button.addEventListener('pointercancel', () => jogPress.releaseSource(source, false));
-    button.addEventListener('pointerleave', () => jogPress.releaseSource(source, false));
-    button.addEventListener('contextmenu', (event) => event.preventDefault());
-    // A click without a pointer (a screen reader's "activate"): one step. Space and Enter on the
-    // focused key press and hold it (wireKeyboard); the focus leaving it lets go without a step.
-    button.addEventListener('click', (event) => {
-      if (event.detail === 0) handle.jog(name);
-    });
+    // Space and Enter on the focused key press and hold it (wireKeyboard); the focus leaving it
+    // lets go without a step.
+    jogPress.wireButton(button, button.dataset.jog ?? '');
     button.addEventListener('blur', () => {
       if (jogPress.active?.button === button) jogPress.release(false);
     });
@@ -2299,21 +2256,11 @@ function setText(element, text) {
 }
 
 /**
- * A number for the ear in the page's language: "12,5" in German, "12.5" in English, "−" minus.
- * @param {number} value
- * @param {number} digits
- */
-function spoken(value, digits) {
-  const text = fmt(value, digits);
-  return lang === 'de' ? text.replace('.', ',') : text;
-}
-
-/**
  * Joint angles for the ear: "0,0°; 60,0°; …" (German: the comma is the decimal separator).
  * @param {readonly number[]} joints
  */
 function spokenJoints(joints) {
-  return joints.map((value) => `${spoken(value, 1)}°`).join(lang === 'de' ? '; ' : ', ');
+  return joints.map((value) => `${fmt(value, 1)}°`).join(listSeparator());
 }
 
 /** The name of the view shown (`#scene` data-view-shown: a preset, or "custom" after a drag or key). */
@@ -2423,13 +2370,13 @@ function sceneDescription() {
     signature = now;
     const [title] = c ? t(lang, 'cases')[c.case] ?? [c.case] : [''];
     const caseText = c
-      ? tf('scene_case', { case: title, delta: spoken(c.delta_deg, 2), refused: c.refused ? ` (${t(lang, 'refused_word')})` : '' })
+      ? tf('scene_case', { case: title, delta: fmt(c.delta_deg, 2), refused: c.refused ? ` (${t(lang, 'refused_word')})` : '' })
       : t(lang, 'scene_case_none');
     const [x, y, z] = state.tcp_mm;
     setText(box, tf('scene_desc', {
       view: viewName(),
       motion: moving ? tf('scene_moving', { origin }) : t(lang, 'scene_at_rest'),
-      pose: moving ? '' : tf('scene_pose', { joints: spokenJoints(state.joints_deg), x: spoken(x, 1), y: spoken(y, 1), z: spoken(z, 1) }),
+      pose: moving ? '' : tf('scene_pose', { joints: spokenJoints(state.joints_deg), x: fmt(x, 1), y: fmt(y, 1), z: fmt(z, 1) }),
       mode: modeName(state.mode),
       case: caseText,
       gripper: t(lang, 'gripper_states')[state.gripper] ?? state.gripper,
@@ -2452,7 +2399,7 @@ function plotDescription() {
     plot.setAttribute('aria-label', plan
       ? tf('plot_desc', {
         origin: originText(plan.origin),
-        T: spoken(plan.duration_secs, 2),
+        T: fmt(plan.duration_secs, 2),
         leading: plan.leading_joint ? `J${plan.leading_joint}` : '—',
         stopped: plan.stopped ? ` (${t(lang, 'stopped')})` : '',
       })

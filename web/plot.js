@@ -76,12 +76,13 @@ export class JointPlot {
    * Draws `plan.samples`: rows `[t_secs, θ1, θ2, θ3, θ4, θ5]` (degrees), so column `i` (1…5) is
    * joint `i` — the same 1-based numbering as `leadingJoint` (`plan.leading_joint`).
    * @param {PlanReport | null} plan `state().plan`
-   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string, stopped?: string }, leadingJoint: number | null }} options
+   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string, stopped?: string }, leadingJoint: number | null,
+   *   decimal?: string }} options `decimal`: the tick labels' decimal separator ("," in German)
    *   `leadingJoint`: 1-based joint number (`plan.leading_joint`), drawn thicker and starred. After an
    *   emergency stop (`plan.stopped`) the time after the stop is greyed and crossed out, and any
    *   planned part of a curve beyond it is drawn grey: it will not happen.
    */
-  draw(plan, { mode, texts, leadingJoint }) {
+  draw(plan, { mode, texts, leadingJoint, decimal = '.' }) {
     const normalised = mode === 'normalised';
     const change = mode === 'change';
     this.fit();
@@ -140,11 +141,12 @@ export class JointPlot {
       g.moveTo(PAD.left, y(v));
       g.lineTo(w - PAD.right, y(v));
       g.stroke();
-      g.fillText(normalised ? v.toFixed(1) : `${change && v > 0 ? '+' : ''}${formatTick(v)}°`, PAD.left - 4, y(v) + 3);
+      const label = normalised ? v.toFixed(1) : `${change && v > 0 ? '+' : ''}${formatTick(v)}°`;
+      g.fillText(label.replace('.', decimal), PAD.left - 4, y(v) + 3);
     }
     g.textAlign = 'center';
     for (const v of niceTicks(t0, t1, 6)) {
-      g.fillText(`${formatTick(v)} s`, x(v), h - PAD.bottom + 14);
+      g.fillText(`${formatTick(v).replace('.', decimal)} s`, x(v), h - PAD.bottom + 14);
     }
     g.strokeStyle = '#8a939d';
     g.strokeRect(PAD.left, PAD.top, w - PAD.left - PAD.right, h - PAD.top - PAD.bottom);

@@ -14,6 +14,7 @@
 import { createHandle, errorText, freshCanvas } from './loader.js';
 import { JointPlot } from './plot.js';
 import { registerOffline } from './offline.js';
+import { JogPress } from './jog_press.js';
 
 /** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
 /** @typedef {import('./types/handle').Refusal} Refusal */
@@ -39,8 +40,6 @@ import { registerOffline } from './offline.js';
 export const PANELS = /** @type {const} */ (['view', 'pendant', 'readouts', 'plot', 'computation']);
 /** The panels shown without a `panels` attribute. */
 export const DEFAULT_PANELS = /** @type {readonly Panel[]} */ (['view', 'pendant', 'readouts']);
-/** A jog key pressed this long holds (`holdStart`); a shorter press jogs one step (as web/app.js). */
-const HOLD_DELAY_MS = 300;
 
 /** The element's texts; `{name}` is filled in by `fill`. */
 const TEXTS = {
@@ -306,8 +305,12 @@ export class Rm501Teachbox extends HTMLElement {
     this.planSignature = '';
     /** @type {Record<string, string>} what each part last showed, to update only what changed */
     this.shown = {};
-    /** @type {{ key: string, button: HTMLElement, timer: ReturnType<typeof setTimeout> | null } | null} */
-    this.press = null;
+    /** The jog key held down (web/jog_press.js, as on the app page); through the element's own calls. */
+    this.jogPress = new JogPress({
+      jog: (key) => this.jog(key),
+      holdStart: (key) => this.holdStart(key),
+      holdStop: () => this.holdStop(),
+    });
     /** @type {FrameState | null} */
     this.lastFrame = null;
     this.documentRequest = 0;
@@ -339,7 +342,7 @@ export class Rm501Teachbox extends HTMLElement {
     document.removeEventListener('visibilitychange', this.onVisibility);
     this.intersectionObserver.disconnect();
     this.resizeObserver.disconnect();
-    this.releasePress(false);
+    this.jogPress.release(false);
     this.updateLoop();
     // A move within the DOM disconnects and connects again in one task: keep the handle then.
     queueMicrotask(() => {
@@ -774,57 +777,16 @@ export class Rm501Teachbox extends HTMLElement {
   }
 
   /**
-   * A jog key: a click jogs one step, a press held longer than HOLD_DELAY_MS moves until released.
+   * A jog key: a click jogs one step, a press held longer than HOLD_DELAY_MS (web/jog_press.js)
+   * moves until released; Enter, Space or a screen reader's activation is one step.
    * @param {string} key as `jog()` takes it
    * @param {string} text
    * @param {string} name the accessible name
    */
   jogButton(key, text, name) {
     const button = el('button', { type: 'button', 'data-jog': key, 'aria-label': name, text });
-    button.addEventListener('pointerdown', (event) => {
-      if (event.button !== 0) return;
-      event.preventDefault();
-      if (button.hasPointerCapture(event.pointerId)) button.releasePointerCapture(event.pointerId);
-      this.releasePress(false);
-      const press = { key, button, timer: /** @type {ReturnType<typeof setTimeout> | null} */ (null) };
-      // The hold starts at the frame after the delay (as on the app page): a release queued
-      // behind a slow frame is handled first, so a short click stays one step.
-      press.timer = setTimeout(() => {
-        requestAnimationFrame(() => {
-          if (this.press !== press) return;
-          press.timer = null;
-          this.holdStart(key);
-        });
-      }, HOLD_DELAY_MS);
-      button.classList.add('pressed');
-      this.press = press;
-    });
-    button.addEventListener('pointerup', () => this.releasePress(true));
-    button.addEventListener('pointercancel', () => this.releasePress(false));
-    button.addEventListener('pointerleave', () => this.releasePress(false));
-    button.addEventListener('contextmenu', (event) => event.preventDefault());
-    // Enter, Space or a screen reader's activation: one step.
-    button.addEventListener('click', (event) => {
-      if (event.detail === 0) this.jog(key);
-    });
+    this.jogPress.wireButton(button, key);
     return button;
-  }
-
-  /**
-   * Lets go of the pressed jog key: a short press jogs one step (when `commit`), a hold stops.
-   * @param {boolean} commit
-   */
-  releasePress(commit) {
-    const press = this.press;
-    if (!press) return;
-    this.press = null;
-    press.button.classList.remove('pressed');
-    if (press.timer !== null) {
-      clearTimeout(press.timer);
-      if (commit) this.jog(press.key);
-    } else {
-      this.holdStop();
-    }
   }
 
   /** The view's camera: drag to orbit, wheel to zoom, arrow keys orbit when the view has the focus. */
@@ -923,7 +885,7 @@ export class Rm501Teachbox extends HTMLElement {
       const plan = frame.plan;
       const signature = `${lang}|${this.planSignature}|${plan?.elapsed_secs ?? ''}|${plan?.stopped ?? ''}|${this.plotCanvas.clientWidth}`;
       if (this.changed('plot', signature)) {
-        this.plot.draw(plan, { mode: 'change', leadingJoint: plan?.leading_joint ?? null,
+        this.plot.draw(plan, { mode: 'change', leadingJoint: plan?.leading_joint ?? null, decimal: lang === 'de' ? ',' : '.',
           texts: { empty: fill(lang, 'plot_empty'), unmoved: fill(lang, 'plot_unmoved'), stopped: fill(lang, 'plot_stopped') } });
       }
     }
