@@ -976,31 +976,40 @@ pub fn number_notation(text: &str, lang: Lang) -> String {
     }
 }
 
-/// German number notation for a text the core wrote with English decimals: "12.5" → "12,5",
-/// and a list of numbers "(1,5, 2,0)" would be ambiguous, so its separator ", " between numbers
-/// becomes "; " ("(1,5; 2,0)", as German calculators and spreadsheets write argument lists).
-/// Text in quotation marks („…“, “…”) is left as it is: it quotes the user's own input (a
-/// listing line, a program's number) in the notation it was written in.
+/// German number notation for a text the core wrote with English decimals: "12.5" → "12,5";
+/// in brackets a list of numbers "(1,5, 2,0)" would be ambiguous, so its separator ", " between
+/// numbers becomes "; " ("(1,5; 2,0)", as German calculators and spreadsheets write argument
+/// lists). Left as they are: text in quotation marks („…“, “…”, "…") and in square or curly
+/// brackets, which quote the user's own input (a listing line, a program's number, the value a
+/// page script passed) in the notation it was written in.
 pub fn german_decimals(text: &str) -> String {
     let chars: Vec<char> = text.chars().collect();
     let mut out = String::with_capacity(text.len() + 4);
-    let mut quoted = false;
+    let (mut quoted, mut ascii_quoted, mut verbatim, mut round) = (false, false, 0usize, 0usize);
     for (i, &c) in chars.iter().enumerate() {
         match c {
-            '„' | '“' if !quoted => quoted = true,
-            '“' | '”' if quoted => quoted = false,
+            '„' => quoted = true,
+            '“' => quoted = !quoted,
+            '”' => quoted = false,
+            '"' => ascii_quoted = !ascii_quoted,
+            '[' | '{' => verbatim += 1,
+            ']' | '}' => verbatim = verbatim.saturating_sub(1),
+            '(' => round += 1,
+            ')' => round = round.saturating_sub(1),
             _ => {}
         }
+        let as_written = quoted || ascii_quoted || verbatim > 0;
         let before = i.checked_sub(1).map(|k| chars[k]);
         let after = chars.get(i + 1).copied();
         let number_before = before.is_some_and(|b| b.is_ascii_digit() || b == '°');
-        if !quoted
+        if !as_written
             && c == '.'
             && before.is_some_and(|b| b.is_ascii_digit())
             && after.is_some_and(|a| a.is_ascii_digit())
         {
             out.push(',');
-        } else if !quoted
+        } else if !as_written
+            && round > 0
             && c == ','
             && number_before
             && after == Some(' ')
@@ -1173,6 +1182,13 @@ mod tests {
             ("z. B. 1.5e-5 mm", "z. B. 1,5e-5 mm"),
             ("10. Synchrone Bewegung", "10. Synchrone Bewegung"),
             ("ATAN2(p_y,new, p_x,new)", "ATAN2(p_y,new, p_x,new)"),
+            ("auf 150.000°, 50.000° über", "auf 150,000°, 50,000° über"),
+            ("erhalten: [0.5,60,-60]", "erhalten: [0.5,60,−60]"),
+            (
+                "erhalten: \"2.5\" und {\"a\":1.5}",
+                "erhalten: \"2.5\" und {\"a\":1.5}",
+            ),
+            ("„a“ (1.5, 2.5)", "„a“ (1,5; 2,5)"),
             ("gefunden „12.5.3“ statt 1.0", "gefunden „12.5.3“ statt 1,0"),
             (
                 "nach “PD 1,367.7, 2” kommt 2.5",

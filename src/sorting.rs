@@ -117,7 +117,7 @@ mod tests {
             let mut ours = items.clone();
             sort_small_by(&mut ours, |x, y| x.0.cmp(&y.0));
             let mut std_sorted = items;
-            std_sorted.sort_by(|x, y| x.0.cmp(&y.0));
+            std_sorted.sort_by_key(|x| x.0);
             assert_eq!(ours, std_sorted);
         }
     }

@@ -2034,13 +2034,20 @@ impl IkReport {
                 .solutions
                 .iter()
                 .map(|s| {
-                    s.violation
-                        .map(|v| crate::refusal::limit_sentence(&v, lang))
+                    s.violation.map(|v| {
+                        crate::refusal::number_notation(
+                            &crate::refusal::limit_sentence(&v, lang),
+                            lang,
+                        )
+                    })
                 })
                 .collect(),
-            reason: ik
-                .reason
-                .map(|r| crate::refusal::no_solution_sentence(&r, lang)),
+            reason: ik.reason.map(|r| {
+                crate::refusal::number_notation(
+                    &crate::refusal::no_solution_sentence(&r, lang),
+                    lang,
+                )
+            }),
             projection: ProjectionReport::from(&ik.projection),
             chosen: None,
         }

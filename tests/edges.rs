@@ -1230,6 +1230,8 @@ fn item7_no_message_says_zero_excess() {
                             "0.000° below",
                             "0.000° über",
                             "0.000° unter",
+                            "0,000° über",
+                            "0,000° unter",
                         ] {
                             assert!(!m.contains(zero), "{value}: {m}");
                         }
@@ -1252,7 +1254,13 @@ fn item7_no_message_says_zero_excess() {
     );
     for lang in [Lang::En, Lang::De] {
         let m = r.message(lang);
-        assert!(!m.contains("0.000° ") && !m.contains("100.000°"), "{m}");
+        assert!(
+            !m.contains("0.000° ")
+                && !m.contains("100.000°")
+                && !m.contains("0,000° ")
+                && !m.contains("100,000°"),
+            "{m}"
+        );
     }
     tb.handle(Command::MoveToDeg([0.0, 100.0 + 1e-10, -60.0, -60.0, 0.0]))
         .expect("within the limit slack");

@@ -397,7 +397,10 @@ fn check(text: &str, lang: Lang, what: &str, failures: &mut Vec<String>) {
             "{what} [{lang}] lacks the lead {expected_lead:?}: {text}"
         ));
     }
-    if text.contains(" 0.000° above") || text.contains(" 0.000° über") {
+    if text.contains(" 0.000° above")
+        || text.contains(" 0,000° über")
+        || text.contains(" 0.000° über")
+    {
         failures.push(format!("{what} [{lang}] reports a zero excess: {text}"));
     }
 }

@@ -295,6 +295,14 @@ function programErrorText(program) {
   return `${tf('error_at', { n: line })}: ${text}`;
 }
 
+/** The step buttons' numbers in the page's language ("0,1" in German); `data-step` stays as JS writes it. */
+function labelStepButtons() {
+  for (const button of $$('#step-choices [data-step]')) {
+    const text = button.dataset.step ?? '';
+    button.textContent = lang === 'de' ? text.replace('.', ',') : text;
+  }
+}
+
 /** The separator of a list of numbers: "; " in German, where the comma is the decimal separator. */
 function listSeparator() {
   return lang === 'de' ? '; ' : ', ';
@@ -802,7 +810,10 @@ class Readouts {
       const half = this.deltaLabel.offsetWidth / 2;
       const right = Math.max(half + margin, this.canvas.clientWidth - half - margin);
       this.deltaLabel.style.left = `${Math.round(Math.min(Math.max(x, half + margin), right))}px`;
-      this.deltaLabel.style.top = `${Math.round(Math.max(y, this.deltaLabel.offsetHeight * 1.3 + margin))}px`;
+      // The label sits above its anchor (CSS translate −130 %): keep its top and bottom in view.
+      const height = this.deltaLabel.offsetHeight;
+      const bottom = Math.max(height * 1.3 + margin, this.canvas.clientHeight + height * 0.3 - margin);
+      this.deltaLabel.style.top = `${Math.round(Math.min(Math.max(y, height * 1.3 + margin), bottom))}px`;
     }
   }
 
@@ -1590,6 +1601,7 @@ function applyConfig(config) {
   $('#step-choices').replaceChildren(
     ...config.step_choices.map((step) => el('button', { type: 'button', 'data-step': String(step), text: String(step) })),
   );
+  labelStepButtons();
 
   /** @type {(what: string, page: readonly (string | undefined)[], core: readonly string[]) => void} */
   const same = (what, page, core) => {
@@ -1764,6 +1776,7 @@ function wirePendant(handle, config, readouts, jogPress, undoRedo) {
       }
       applyLanguage(document, lang);
       applyJointNames();
+      labelStepButtons();
       handle.setLanguage(lang);
       readouts.invalidate();
     });

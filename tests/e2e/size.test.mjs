@@ -5,6 +5,7 @@
 // issue 8's 205 702 bytes). Issue 8's own budget was +10 % over 953fd13's
 // 149 362 bytes; it came out at +37.7 % (the document reader, the program parser and their
 // texts) and is NOT met: the growth over 953fd13 is printed on every run until it is cut back.
+// Stop 18 cut 6.7 KB (one shared stable sort instead of twenty copies of std's): 231 646 bytes.
 // The WebGL2 bundle is reported only.
 
 import { check, runTests, site } from './smoke.mjs';
