@@ -32,7 +32,7 @@ const OUT_NAME: &str = "rm501_teachbox";
 
 /// wasm features rustc 1.95 enables by default for wasm32-unknown-unknown; wasm-opt must accept
 /// all that the module uses, or it refuses it / writes a module that fails to load.
-const WASM_OPT_FEATURES: [&str; 6] = [
+pub(crate) const WASM_OPT_FEATURES: [&str; 6] = [
     "--enable-bulk-memory",
     "--enable-nontrapping-float-to-int",
     "--enable-sign-ext",
@@ -97,10 +97,7 @@ pub fn build() -> Result<Vec<(Variant, BundleSizes)>> {
     }
     let wasm_bindgen = setup::wasm_bindgen()?;
     let wasm_opt = setup::wasm_opt()?;
-    let wasm = PathBuf::from(setup::metadata()?.target_directory)
-        .join(WASM_TARGET)
-        .join(PROFILE)
-        .join(format!("{LIB_NAME}.wasm"));
+    let wasm = cargo_output(&PathBuf::from(setup::metadata()?.target_directory));
 
     // wasm-opt of one bundle runs while cargo compiles the next: both are mostly one core long
     // (lto, codegen-units 1), and CI has two.
@@ -286,9 +283,17 @@ fn compress_site(dist: &Path) -> Result<SiteSizes> {
     Ok(site)
 }
 
+/// The module `cargo rustc` writes for a bundle, below the target directory.
+pub(crate) fn cargo_output(target_directory: &Path) -> PathBuf {
+    target_directory
+        .join(WASM_TARGET)
+        .join(PROFILE)
+        .join(format!("{LIB_NAME}.wasm"))
+}
+
 /// `cargo rustc` → `wasm-bindgen` for one bundle; `wasm` is what cargo writes. Returns the
-/// bindgen'd module, for [`optimise`].
-fn build_variant(
+/// bindgen'd module, for [`optimise`] (and `cargo xtask size`).
+pub(crate) fn build_variant(
     variant: Variant,
     wasm_bindgen: &Path,
     wasm: &Path,

@@ -7,6 +7,7 @@
 //! - `dist`   builds the browser site into `dist/` (a WebGPU-only and a WebGPU + WebGL2 bundle).
 //! - `serve`  builds `dist/` and serves it on 127.0.0.1.
 //! - `bench`  runs the kinematics benchmark.
+//! - `size`   shows where the WebGPU bundle's bytes are (by crate, the largest functions).
 //!
 //! A few small crates do the generic parts (clap: arguments; cargo_metadata: the locked
 //! wasm-bindgen version and the target directory; serde_json: package.json and sizes.json;
@@ -18,6 +19,7 @@ mod dist;
 mod http;
 mod process;
 mod setup;
+mod size;
 mod test;
 
 use std::path::{Path, PathBuf};
@@ -64,6 +66,13 @@ enum Task {
         )]
         args: Vec<String>,
     },
+    /// Build the WebGPU bundle with its function names and print where its bytes are: code by
+    /// crate, the largest functions, the data section (issue 8's size budget).
+    Size {
+        /// How many groups and functions to list.
+        #[arg(long, default_value_t = 25)]
+        top: usize,
+    },
 }
 
 fn main() -> ExitCode {
@@ -73,6 +82,7 @@ fn main() -> ExitCode {
         Task::Dist => dist::run().map(|_sizes| ()),
         Task::Serve { port, no_build } => serve(port, no_build),
         Task::Bench { args } => bench(&args),
+        Task::Size { top } => size::run(top),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
