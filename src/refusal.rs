@@ -979,9 +979,10 @@ pub fn number_notation(text: &str, lang: Lang) -> String {
 /// German number notation for a text the core wrote with English decimals: "12.5" → "12,5";
 /// in brackets a list of numbers "(1,5, 2,0)" would be ambiguous, so its separator ", " between
 /// numbers becomes "; " ("(1,5; 2,0)", as German calculators and spreadsheets write argument
-/// lists). Left as they are: text in quotation marks („…“, “…”, "…") and in square or curly
-/// brackets, which quote the user's own input (a listing line, a program's number, the value a
-/// page script passed) in the notation it was written in.
+/// lists). Left as they are: text in quotation marks („…“, “…”, "…"), in curly brackets and in
+/// square brackets that open without a space ("[0.5,60]"), which quote the user's own input (a
+/// listing line, a program's number, the value a page script passed) in the notation it was
+/// written in. A matrix row "[ 0.8365 −0.2241 … ]" opens with a space and is converted.
 pub fn german_decimals(text: &str) -> String {
     let chars: Vec<char> = text.chars().collect();
     let mut out = String::with_capacity(text.len() + 4);
@@ -992,7 +993,8 @@ pub fn german_decimals(text: &str) -> String {
             '“' => quoted = !quoted,
             '”' => quoted = false,
             '"' => ascii_quoted = !ascii_quoted,
-            '[' | '{' => verbatim += 1,
+            '{' => verbatim += 1,
+            '[' if chars.get(i + 1) != Some(&' ') => verbatim += 1,
             ']' | '}' => verbatim = verbatim.saturating_sub(1),
             '(' => round += 1,
             ')' => round = round.saturating_sub(1),
@@ -1184,6 +1186,8 @@ mod tests {
             ("ATAN2(p_y,new, p_x,new)", "ATAN2(p_y,new, p_x,new)"),
             ("auf 150.000°, 50.000° über", "auf 150,000°, 50,000° über"),
             ("erhalten: [0.5,60,-60]", "erhalten: [0.5,60,−60]"),
+            ("S = [   0.8365   -0.2241 ]", "S = [   0,8365   −0,2241 ]"),
+            ("[ 0.5 ] und [0.5]", "[ 0,5 ] und [0.5]"),
             (
                 "erhalten: \"2.5\" und {\"a\":1.5}",
                 "erhalten: \"2.5\" und {\"a\":1.5}",
