@@ -546,6 +546,8 @@ class Readouts {
     this.plot = new JointPlot($as('#plot', HTMLCanvasElement));
     this.plotMode = $as('#plot-mode', HTMLSelectElement);
     this.deltaLabel = $('#delta-label');
+    /** @type {{ width: number, height: number } | null} the label's size for its text (deltaOverlay) */
+    this.deltaLabelSize = null;
     /** @type {string | null} the stopped plan whose stop message is shown */
     this.stopKey = null;
     /** @type {string | null | undefined} the status message the emergency stop left */
@@ -803,15 +805,21 @@ class Readouts {
     this.deltaLabel.hidden = !show;
     if (show) {
       const [title] = t(lang, 'cases')[c.case] ?? [c.case];
-      this.deltaLabel.textContent = `Δ = ${fmt(c.delta_deg, 3)}° · ${title}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
-      this.deltaLabel.classList.toggle('refused', refused);
+      const text = `Δ = ${fmt(c.delta_deg, 3)}° · ${title}${refused ? ` · ${t(lang, 'refused_word')}` : ''}`;
+      // Measured only when the text changes: while the wedge moves with the arm, only the
+      // position is written each frame, so a frame forces no layout of its own.
+      if (this.deltaLabel.textContent !== text || this.deltaLabelSize === null) {
+        this.deltaLabel.textContent = text;
+        this.deltaLabel.classList.toggle('refused', refused);
+        this.deltaLabelSize = { width: this.deltaLabel.offsetWidth, height: this.deltaLabel.offsetHeight };
+      }
       // Kept inside the view: centred over the wedge where it fits, pushed in at the edges.
       const margin = 4;
-      const half = this.deltaLabel.offsetWidth / 2;
+      const half = this.deltaLabelSize.width / 2;
       const right = Math.max(half + margin, this.canvas.clientWidth - half - margin);
       this.deltaLabel.style.left = `${Math.round(Math.min(Math.max(x, half + margin), right))}px`;
       // The label sits above its anchor (CSS translate −130 %): keep its top and bottom in view.
-      const height = this.deltaLabel.offsetHeight;
+      const height = this.deltaLabelSize.height;
       const bottom = Math.max(height * 1.3 + margin, this.canvas.clientHeight + height * 0.3 - margin);
       this.deltaLabel.style.top = `${Math.round(Math.min(Math.max(y, height * 1.3 + margin), bottom))}px`;
     }
