@@ -1998,9 +1998,30 @@ function confirmDialog(title, text) {
   const dialog = $as('#confirm-dialog', HTMLDialogElement);
   $('#confirm-title').textContent = title;
   $('#confirm-text').textContent = text;
+  const form = dialog.querySelector('form');
   return new Promise((resolve) => {
+    // The answer is taken when it is given: the button's submit (a click or Enter) and Esc's
+    // `cancel` come at once, while `close` is a task that a busy page may run much later, when
+    // a question asked since would already have reset `returnValue` (and an "Overwrite" would
+    // store a pose the arm had moved on from). `close` stays the answer for any other way out.
+    let answered = false;
+    /** @param {boolean} ok */
+    const answer = (ok) => {
+      if (answered) return;
+      answered = true;
+      form?.removeEventListener('submit', onSubmit);
+      dialog.removeEventListener('cancel', onCancel);
+      dialog.removeEventListener('close', onClose);
+      resolve(ok);
+    };
+    /** @param {SubmitEvent} event */
+    const onSubmit = (event) => answer(event.submitter instanceof HTMLButtonElement && event.submitter.value === 'ok');
+    const onCancel = () => answer(false);
+    const onClose = () => answer(dialog.returnValue === 'ok');
     dialog.returnValue = '';
-    dialog.addEventListener('close', () => resolve(dialog.returnValue === 'ok'), { once: true });
+    form?.addEventListener('submit', onSubmit);
+    dialog.addEventListener('cancel', onCancel);
+    dialog.addEventListener('close', onClose);
     dialog.showModal();
     $('#confirm-cancel').focus();
   });

@@ -56,7 +56,10 @@ function expectedLossNoise(page) {
 }
 
 async function main() {
-  const browser = await launchChromium();
+  // A browser of its own for each test: a GPU process that one test's faults leave wedged must
+  // not take the next test down with it.
+  /** @type {import('playwright-core').Browser} */
+  let browser;
   const tests = [];
   for (const backend of ['webgpu', 'webgl2']) {
     const times = QUICK && backend === 'webgl2' ? Math.min(LOSSES, 3) : LOSSES;
@@ -159,11 +162,15 @@ async function main() {
     await page.close();
   }]);
 
-  try {
-    await runTests(tests, { timeoutMs: 600_000 });
-  } finally {
-    await browser.close();
-  }
+  const isolated = tests.map(([name, body]) => [name, async () => {
+    browser = await launchChromium();
+    try {
+      await body();
+    } finally {
+      await browser.close();
+    }
+  }]);
+  await runTests(isolated, { timeoutMs: 600_000 });
 }
 
 main().catch((error) => {

@@ -285,11 +285,8 @@ function teachingTests(browser) {
       check(await page.evaluate(() => document.activeElement?.id) === 'confirm-ok', 'Tab reaches Overwrite');
       await page.keyboard.press('Enter');
       await waitDom(page, () => !document.querySelector('#confirm-dialog').open);
-      // The dialog's close event (and so the store) comes a task after it closed.
-      await page.waitForFunction(() => {
-        const s = window.teachbox.state();
-        return s.positions.find((p) => p.name === 'pick').joints_deg[0] === s.joints_deg[0];
-      }, null, { timeout: 5000 }).catch(() => {});
+      // The answer is taken when it is given (the form's submit), not when the dialog's late
+      // `close` task runs: the store is done by the time the dialog is seen closed.
       const s = await state(page);
       assertClose(s.positions.find((p) => p.name === 'pick').joints_deg, s.joints_deg, 'overwritten with the present pose');
       check(s.positions.filter((p) => p.name === 'pick').length === 1, 'still one "pick"');

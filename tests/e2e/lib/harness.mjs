@@ -31,13 +31,33 @@ export async function openPage(browser, url, { viewport = LAPTOP } = {}) {
   page.on('response', (response) => {
     if (response.status() >= 400) problems.push(`HTTP ${response.status()}: ${response.url()}`);
   });
-  const response = await page.goto(url, { waitUntil: 'load' });
+  // Requests still open when the page fails to come up are named in the error (a stalled
+  // request and a stalled page thread look alike from outside).
+  const pending = new Set();
+  const track = (request) => pending.add(request.url());
+  const untrack = (request) => pending.delete(request.url());
+  page.on('request', track);
+  page.on('requestfinished', untrack);
+  page.on('requestfailed', untrack);
+  const stalled = () => (pending.size === 0 ? 'no request open' : `requests still open: ${[...pending].join(', ')}`);
+  // The tests need the handle and a first frame, which come after DOMContentLoaded; waiting for
+  // `load` as well would only add the favicon and such to what can hold a test up.
+  let response;
+  try {
+    response = await page.goto(url, { waitUntil: 'domcontentloaded', timeout: 60_000 });
+  } catch (error) {
+    throw new Error(`GET ${url} did not load: ${error.message}\n${stalled()}\n${problems.join('\n')}`);
+  }
   if (response?.status() !== 200) throw new Error(`GET ${url} gave ${response?.status()}`);
   try {
     await page.waitForFunction(() => window.teachbox && typeof window.rm501FirstFrameMs === 'number', null, { timeout: 60_000 });
   } catch (error) {
     const shown = await page.evaluate(() => document.querySelector('#gpu-error-detail')?.textContent ?? '').catch(() => '');
-    throw new Error(`window.teachbox did not appear: ${error.message}\n${shown}\n${problems.join('\n')}`);
+    throw new Error(`window.teachbox did not appear: ${error.message}\n${shown}\n${stalled()}\n${problems.join('\n')}`);
+  } finally {
+    page.off('request', track);
+    page.off('requestfinished', untrack);
+    page.off('requestfailed', untrack);
   }
   return page;
 }
