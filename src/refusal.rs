@@ -1120,6 +1120,38 @@ impl Status {
                 j[0], j[1], j[2], j[3], j[4]
             ),
             (
+                Self::Stored {
+                    number,
+                    name,
+                    joints_deg: j,
+                },
+                Lang::En,
+            ) => format!(
+                "Stored as position {number}{}: θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                name.as_ref().map(|n| format!(" “{n}”")).unwrap_or_default(),
+                j[0],
+                j[1],
+                j[2],
+                j[3],
+                j[4]
+            ),
+            (
+                Self::Stored {
+                    number,
+                    name,
+                    joints_deg: j,
+                },
+                Lang::De,
+            ) => format!(
+                "Als Position {number}{} gespeichert: θ = ({:.2}, {:.2}, {:.2}, {:.2}, {:.2})°",
+                name.as_ref().map(|n| format!(" „{n}“")).unwrap_or_default(),
+                j[0],
+                j[1],
+                j[2],
+                j[3],
+                j[4]
+            ),
+            (
                 Self::Overwritten {
                     number,
                     name,

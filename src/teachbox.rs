@@ -59,7 +59,7 @@ use teaching::{ArmedSituation, Comparison};
 pub use teaching::{ComparisonView, LARGE_TURN_MIN_DEG, LARGE_TURN_MM_PER_RAD, SituationView};
 
 pub use exec::speed_percent;
-use positions::{PositionRef, overwritten};
+use positions::PositionRef;
 
 named_enum! {
     /// Jog mode of the pendant.
@@ -697,6 +697,12 @@ pub enum Status {
         turn_deg: f64,
         step_mm: f64,
     },
+    /// `Store` made a new position: where it went (its number, its name) and what it holds.
+    Stored {
+        number: u16,
+        name: Option<String>,
+        joints_deg: [f64; JOINT_COUNT],
+    },
     /// `Store` replaced a stored position of that name; its old angles, so nothing is lost unseen.
     Overwritten {
         number: u16,
@@ -1032,17 +1038,16 @@ impl Teachbox {
                 let reference = PositionRef::parse(&name)?;
                 let previous = self.put_by_ref(&reference, self.joints)?;
                 // Overwriting is what a pendant's store key does; say so, with the old angles.
-                if let Some(status) = overwritten(previous) {
-                    self.set_status(status);
-                }
+                // A new position says where it went.
+                let status = self.stored_status(&reference, previous);
+                self.set_status(status);
             }
             Command::StoreAt { number, name } => {
                 self.at_rest(AtRestOnly::Store)?;
                 let set_name = name.is_some();
                 let previous = self.put_position(number, name, set_name, self.joints)?;
-                if let Some(status) = overwritten(previous) {
-                    self.set_status(status);
-                }
+                let status = self.stored_status(&PositionRef::Number(number), previous);
+                self.set_status(status);
             }
             Command::DefinePosition { name, joints_deg } => {
                 let joints = self.checked_position(joints_deg)?;

@@ -556,7 +556,29 @@ fn position_names_are_trimmed_everywhere() {
 fn storing_over_a_name_says_so_with_the_old_angles() {
     let mut tb = Teachbox::default();
     tb.handle(Command::Store("P1".into())).unwrap();
-    assert_eq!(tb.snapshot().status, None, "a new name stores silently");
+    let stored = tb.snapshot().ui_state();
+    let message = stored.message.unwrap();
+    assert_eq!(
+        message, "Stored as position 1 “P1”: θ = (0.00, 60.00, −60.00, −60.00, 0.00)°",
+        "a new name says where it went"
+    );
+    assert!(stored.error.is_none(), "a note, not a refusal");
+    tb.handle(Command::StoreAt {
+        number: 7,
+        name: None,
+    })
+    .unwrap();
+    let message = tb.snapshot().ui_state().message.unwrap();
+    assert!(message.starts_with("Stored as position 7: θ"), "{message}");
+    tb.handle(Command::SetLanguage(rm501_teachbox::refusal::Lang::De))
+        .unwrap();
+    let message = tb.snapshot().ui_state().message.unwrap();
+    assert_eq!(
+        message, "Als Position 7 gespeichert: θ = (0,00; 60,00; −60,00; −60,00; 0,00)°",
+        "German, with its decimal commas"
+    );
+    tb.handle(Command::SetLanguage(rm501_teachbox::refusal::Lang::En))
+        .unwrap();
     tb.handle(Command::Jog {
         key: JogKey::Joint(0),
         sign: 1.0,

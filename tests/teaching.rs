@@ -144,9 +144,9 @@ fn no_stale_refusal_after_a_success() {
         assert!(tb.handle(Command::GoTo("nowhere".into())).is_err());
         assert!(tb.snapshot().status.as_ref().is_some_and(Status::is_error));
         tb.handle(ok.clone()).unwrap();
-        assert_eq!(
-            tb.snapshot().status,
-            None,
+        // (A store says where the position went: a note, not the old refusal.)
+        assert!(
+            !tb.snapshot().status.as_ref().is_some_and(Status::is_error),
             "{ok:?} left the refusal on screen"
         );
     }

@@ -270,6 +270,16 @@ fn statuses() -> Vec<Status> {
     all.push(Status::Stopped {
         joints_deg: [0.0, 60.0, -60.0, -60.0, 0.0],
     });
+    all.push(Status::Stored {
+        number: 2,
+        name: None,
+        joints_deg: [0.0, 60.0, -60.0, -60.0, 0.0],
+    });
+    all.push(Status::Stored {
+        number: 5,
+        name: Some("Greifen".into()),
+        joints_deg: [-12.5, 70.0, -80.0, 10.0, 90.0],
+    });
     all.push(Status::Overwritten {
         number: 3,
         name: None,
@@ -291,6 +301,7 @@ fn statuses() -> Vec<Status> {
             | Status::Stopped { .. }
             | Status::HoldEnded { .. }
             | Status::HoldAtLimit { .. }
+            | Status::Stored { .. }
             | Status::Overwritten { .. }
             | Status::LargeTurn { .. } => {}
         }

@@ -276,11 +276,28 @@ fn unknown(reference: &PositionRef) -> Refusal {
     }
 }
 
-/// The status after storing over a position: what it was, so nothing is lost unseen.
-pub(super) fn overwritten(previous: Option<StoredPosition>) -> Option<Status> {
-    previous.map(|p| Status::Overwritten {
-        number: p.number,
-        name: p.name,
-        previous_deg: p.joints.deg(),
-    })
+impl Teachbox {
+    /// The status after a store: storing over a position says what it was (so nothing is lost
+    /// unseen), a new one says where it went and what it holds.
+    pub(super) fn stored_status(
+        &self,
+        reference: &PositionRef,
+        previous: Option<StoredPosition>,
+    ) -> Status {
+        if let Some(p) = previous {
+            return Status::Overwritten {
+                number: p.number,
+                name: p.name,
+                previous_deg: p.joints.deg(),
+            };
+        }
+        let stored = self
+            .resolve(reference)
+            .and_then(|number| self.positions.iter().find(|p| p.number == number));
+        Status::Stored {
+            number: stored.map_or(0, |p| p.number),
+            name: stored.and_then(|p| p.name.clone()),
+            joints_deg: self.joints.deg(),
+        }
+    }
 }
