@@ -46,6 +46,8 @@ named_enum! {
 pub struct Overlay {
     pub delta_label_px: Option<[f64; 2]>,
     pub tcp_px: Option<[f64; 2]>,
+    /// The top-view inset (x, y, width, height; `None` when there is none), for its caption.
+    pub inset_px: Option<[f64; 4]>,
 }
 
 /// `state()`: the pendant state plus what only the adapter knows.

@@ -445,9 +445,9 @@ pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
             },
         ) => {
             let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
+            let (distance, gap) = reach_texts(*wrist_distance_mm, gap_mm);
             format!(
-                "unreachable: the wrist point is {wrist_distance_mm:.4} mm from the shoulder, {} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
-                small_mm_text(gap_mm),
+                "unreachable: the wrist point (the centre of the wrist, where J4 turns) is {distance} mm from the shoulder (J2's axis), {gap} mm {} the arm's reach of {min_reach_mm:.1} … {max_reach_mm:.1} mm",
                 if side > 0 { "beyond" } else { "inside" }
             )
         }
@@ -462,6 +462,18 @@ pub fn no_solution_sentence(reason: &NoSolution, lang: Lang) -> String {
         (Lang::De, NoSolution::JointOutOfLimit(limit)) => {
             format!("außerhalb des Bereichs: {}", limit_sentence(limit, lang))
         }
+    }
+}
+
+/// The wrist point's distance and its gap to the reach, as a message writes them: a tenth of a
+/// millimetre, like the reach itself, when the gap shows at that resolution; four decimals (and
+/// a gap of nanometres in scientific notation) when it would not ("470.0 mm" beside a reach of
+/// 470.0 mm would read as no gap at all).
+fn reach_texts(wrist_distance_mm: f64, gap_mm: f64) -> (String, String) {
+    if gap_mm >= 0.1 {
+        (format!("{wrist_distance_mm:.1}"), format!("{gap_mm:.1}"))
+    } else {
+        (format!("{wrist_distance_mm:.4}"), small_mm_text(gap_mm))
     }
 }
 
@@ -594,16 +606,16 @@ impl Refusal {
             }
             Self::Unreachable { wrist_distance_mm, min_reach_mm, max_reach_mm } => {
                 let (gap_mm, side) = reach_gap_mm(*wrist_distance_mm, *min_reach_mm, *max_reach_mm);
-                let gap = small_mm_text(gap_mm);
+                let (distance, gap) = reach_texts(*wrist_distance_mm, gap_mm);
                 if de {
                     let side = if side > 0 { "über der Reichweite" } else { "innerhalb der Mindestreichweite" };
                     format!(
-                        "Abgelehnt: nicht erreichbar — der Handpunkt wäre {wrist_distance_mm:.4} mm von der Schulter entfernt, {gap} mm {side} (der Arm reicht {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
+                        "Abgelehnt: nicht erreichbar — der Handpunkt (die Mitte des Handgelenks, wo J4 dreht) wäre {distance} mm von der Schulter (der Achse von J2) entfernt, {gap} mm {side} (der Arm reicht {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
                     )
                 } else {
                     let side = if side > 0 { "beyond the arm's reach" } else { "inside its minimum reach" };
                     format!(
-                        "Refused: unreachable — the wrist point would be {wrist_distance_mm:.4} mm from the shoulder, {gap} mm {side} (the arm reaches {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
+                        "Refused: unreachable — the wrist point (the centre of the wrist, where J4 turns) would be {distance} mm from the shoulder (J2's axis), {gap} mm {side} (the arm reaches {min_reach_mm:.1} … {max_reach_mm:.1} mm)"
                     )
                 }
             }
@@ -1260,13 +1272,58 @@ mod tests {
         };
         let de = refusal.message(Lang::De);
         let en = refusal.message(Lang::En);
+        // (512.25 and 42.25 are exact in binary: a tenth rounds them half to even.)
         assert!(
-            de.contains("512,2500 mm") && de.contains("40,5 … 470,0 mm"),
+            de.contains("512,2 mm")
+                && de.contains("42,2 mm über")
+                && de.contains("40,5 … 470,0 mm"),
             "{de}"
         );
         assert!(
-            en.contains("512.2500 mm") && en.contains("40.5 … 470.0 mm"),
+            en.contains("512.2 mm")
+                && en.contains("42.2 mm beyond")
+                && en.contains("40.5 … 470.0 mm"),
             "{en}"
+        );
+    }
+
+    #[test]
+    fn a_reach_gap_too_small_for_a_tenth_is_written_finer() {
+        let message = |wrist_distance_mm: f64| {
+            Refusal::Unreachable {
+                wrist_distance_mm,
+                min_reach_mm: 60.0,
+                max_reach_mm: 380.0,
+            }
+            .message(Lang::En)
+        };
+        assert!(
+            message(380.1).contains("380.1 mm from the shoulder (J2's axis), 0.1 mm beyond"),
+            "{}",
+            message(380.1)
+        );
+        assert!(
+            message(380.04).contains("380.0400 mm from the shoulder (J2's axis), 0.0400 mm beyond"),
+            "{}",
+            message(380.04)
+        );
+        assert!(
+            message(380.000_000_02)
+                .contains("380.0000 mm from the shoulder (J2's axis), 2.0e-8 mm beyond"),
+            "{}",
+            message(380.000_000_02)
+        );
+        assert!(
+            message(59.95).contains("59.9500 mm from the shoulder (J2's axis), 0.0500 mm inside"),
+            "{}",
+            message(59.95)
+        );
+        assert!(
+            message(12.0).contains(
+                "12.0 mm from the shoulder (J2's axis), 48.0 mm inside its minimum reach"
+            ),
+            "{}",
+            message(12.0)
         );
     }
 }

@@ -254,7 +254,7 @@ fn unreachable_xyz_jog_is_refused_with_the_reach() {
     // Stretched along x, 1 mm further puts the wrist 1 mm beyond a2 + a3 = 380 mm.
     assert!(
         err.to_string()
-            .contains("381.0000 mm from the shoulder, 1.0000 mm beyond"),
+            .contains("381.0 mm from the shoulder (J2's axis), 1.0 mm beyond"),
         "{err}"
     );
     assert_eq!(tb.joints(), Joints::ZERO);

@@ -546,6 +546,7 @@ class Readouts {
     this.plot = new JointPlot($as('#plot', HTMLCanvasElement));
     this.plotMode = $as('#plot-mode', HTMLSelectElement);
     this.deltaLabel = $('#delta-label');
+    this.insetLabel = $('#inset-label');
     /** @type {{ width: number, height: number } | null} the label's size for its text (deltaOverlay) */
     this.deltaLabelSize = null;
     /** @type {string | null} the stopped plan whose stop message is shown */
@@ -581,6 +582,7 @@ class Readouts {
     this.pose(state);
     this.correction(state);
     this.deltaOverlay(state);
+    this.insetCaption(state);
     this.ik(state);
     this.motion(state);
     this.plotView(state);
@@ -823,6 +825,23 @@ class Readouts {
       const bottom = Math.max(height * 1.3 + margin, this.canvas.clientHeight + height * 0.3 - margin);
       this.deltaLabel.style.top = `${Math.round(Math.min(Math.max(y, height * 1.3 + margin), bottom))}px`;
     }
+  }
+
+  /**
+   * Names the top-view inset (the small view from above that the renderer draws in a corner):
+   * the caption sits on its top edge while it is drawn.
+   * @param {PageState} state
+   */
+  insetCaption(state) {
+    const rect = state.view_lost ? null : state.overlay?.inset_px ?? null;
+    const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
+    const at = rect ? rect.map((v) => Math.round(v * scale)) : null;
+    if (!this.changed('inset-label', at ? at.join(',') : 'hidden')) return;
+    this.insetLabel.hidden = at === null;
+    if (!at) return;
+    this.insetLabel.style.left = `${at[0]}px`;
+    this.insetLabel.style.top = `${at[1]}px`;
+    this.insetLabel.style.maxWidth = `${at[2]}px`;
   }
 
   /** @param {PageState} state */

@@ -219,7 +219,11 @@ gripper_opening: number,
  */
 undo_depth: number, redo_depth: number, };
 
-export type Overlay = { delta_label_px: [number, number] | null, tcp_px: [number, number] | null, };
+export type Overlay = { delta_label_px: [number, number] | null, tcp_px: [number, number] | null, 
+/**
+ * The top-view inset (x, y, width, height; `None` when there is none), for its caption.
+ */
+inset_px: [number, number, number, number] | null, };
 
 export type Backend = "webgpu" | "webgl2";
 

@@ -735,7 +735,7 @@ fn refused_pose_jogs_name_the_joint_that_limits() {
         // p = −150° is far out of reach with the TCP held.
         (
             &[home, "--axis=p", "--delta-deg=-90"],
-            &["unreachable", "574.68"],
+            &["unreachable", "574.7 mm", "194.7 mm beyond"],
         ),
         // A pitch that needs θ4 a full turn round.
         (&[home, "--axis=p", "--delta-deg=-355"], &["J4"]),

@@ -284,9 +284,14 @@ impl Inner {
             ui.error = Some(error.clone());
             ui.message = Some(error);
         }
+        let inset_px = self
+            .gpu
+            .inset_rect_px(&scene_input(snapshot), self.camera.camera())
+            .map(|rect| rect.map(f64::from));
         let overlay = Overlay {
             delta_label_px: delta_label_mm.and_then(|mm| self.camera.project_px(mm, size_px)),
             tcp_px: self.camera.project_px(tcp_mm, size_px),
+            inset_px,
         };
         PageState {
             ui,
