@@ -61,6 +61,9 @@ pub struct PageState {
     /// The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
     /// drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
     pub view_lost: bool,
+    /// The recovery of a lost view stopped after repeated failures (`view_lost` stays true):
+    /// the page says so once, and that a reload tries again.
+    pub view_gave_up: bool,
     pub overlay: Overlay,
     /// Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
     pub time_scale: f64,

@@ -3051,6 +3051,15 @@ async function main() {
     readouts.update(state);
     // While the GPU is being re-created nothing is drawn: say so (the arm goes on).
     if (viewLost.hidden === state.view_lost) viewLost.hidden = !state.view_lost;
+    // After repeated failures the recovery stops: the note says so for good, and what to try.
+    const gaveUp = state.view_gave_up === true;
+    if (viewLost.classList.contains('gave-up') !== gaveUp) {
+      viewLost.classList.toggle('gave-up', gaveUp);
+      // (data-i18n too, so that a language switch writes the same note in the other language.)
+      const key = gaveUp ? 'view_gave_up' : 'view_lost';
+      viewLost.dataset.i18n = key;
+      viewLost.textContent = t(lang, key);
+    }
     // Everything the page did this frame, counted in frameStats().page_*.
     handle.recordPageFrame(performance.now() - started);
     requestAnimationFrame(loop);

@@ -137,6 +137,53 @@ async function main() {
     }
   }]);
 
+  tests.push(['a_gpu_that_never_comes_back_ends_the_recovery_with_one_note', async () => {
+    // A GPU that is gone for good (here: every adapter request answers null after a loss): the
+    // page tries a bounded number of times, then says so for good and what to try — no endless
+    // "re-creating …", no console error every two seconds — and the pendant goes on working.
+    const page = await openPage(browser, `${url}?lang=de&backend=webgpu`);
+    try {
+      const failures = [];
+      page.on('console', (message) => {
+        if (/GPU re-creation failed/.test(message.text())) failures.push(message.text());
+      });
+      const lost = await page.evaluate(() => {
+        const none = async () => null;
+        GPU.prototype.requestAdapter = none;
+        if (navigator.gpu) navigator.gpu.requestAdapter = none;
+        return window.teachbox.loseDeviceForTest();
+      });
+      check(lost === null, `loseDeviceForTest said ${lost}`);
+      await page.waitForFunction(() => window.teachbox.state().view_gave_up === true, null, { timeout: 60_000, polling: 'raf' })
+        .catch(() => { throw new Error(`the recovery did not give up within 60 s (${failures.length} failed attempts)`); });
+      const attempts = failures.length;
+      check(attempts === 5, `5 failed attempts before giving up, saw ${attempts}: ${failures.join(' | ')}`);
+      check(/5 of 5 in a row; giving up/.test(failures.at(-1) ?? ''), `the last failure says it gives up: ${failures.at(-1)}`);
+      const note = await page.evaluate(() => {
+        const box = document.querySelector('#view-lost');
+        return { shown: box instanceof HTMLElement && !box.hidden, text: box?.textContent ?? '', gaveUp: box?.classList.contains('gave-up') };
+      });
+      check(note.shown && note.gaveUp, `the final note is shown: ${JSON.stringify(note)}`);
+      check(/nach 5 Versuchen/.test(note.text) && /neu laden/.test(note.text) && /backend=webgl2/.test(note.text), `the note says what happened and what to try: ${note.text}`);
+      // No more tries: the count stays where it stopped.
+      await page.waitForTimeout(5000);
+      check(failures.length === attempts, `it kept trying after giving up: ${failures.length} attempts`);
+      // The pendant goes on without its view.
+      await page.evaluate(() => window.teachbox.moveToJoints([20, 60, -60, -60, 0]));
+      const end = await waitIdle(page, 60_000);
+      check(Math.abs(end.joints_deg[0] - 20) < 1e-9, `the arm moved on without its view: ${end.joints_deg}`);
+      check(end.view_lost === true && end.view_gave_up === true, 'still lost, still given up');
+      // The note follows the language.
+      await page.click('[data-lang-set="en"]');
+      const english = await page.locator('#view-lost').innerText();
+      check(/after 5 attempts/.test(english) && /reload/.test(english), `the note in English: ${english}`);
+      page.problems = page.problems.filter((p) => !/GPU re-creation failed|device.*lost|destroyed/i.test(p));
+      assertNoProblems(page);
+    } finally {
+      await page.close();
+    }
+  }]);
+
   tests.push(['a_wasm_bundle_that_cannot_be_fetched_says_what_to_try', async () => {
     const page = await browser.newPage();
     const errors = [];

@@ -6,7 +6,12 @@ export type PageState = { backend: Backend,
  * The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
  * drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
  */
-view_lost: boolean, overlay: Overlay, 
+view_lost: boolean, 
+/**
+ * The recovery of a lost view stopped after repeated failures (`view_lost` stays true):
+ * the page says so once, and that a reload tries again.
+ */
+view_gave_up: boolean, overlay: Overlay, 
 /**
  * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
  */
@@ -87,7 +92,12 @@ program_changed: boolean, backend: Backend,
  * The 3D view's GPU device (or WebGL2 context) is lost and being re-created: nothing is
  * drawn meanwhile; the pendant and the arm go on (the page says so while it lasts).
  */
-view_lost: boolean, overlay: Overlay, 
+view_lost: boolean, 
+/**
+ * The recovery of a lost view stopped after repeated failures (`view_lost` stays true):
+ * the page says so once, and that a reload tries again.
+ */
+view_gave_up: boolean, overlay: Overlay, 
 /**
  * Slow motion: simulated seconds per real second (1 = real time; `setTimeScale`).
  */

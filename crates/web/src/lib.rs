@@ -18,13 +18,15 @@
 mod camera;
 mod context_loss;
 mod gpu;
+mod recovery;
 mod stats;
 mod view;
 
 pub use camera::{CameraInput, ORBIT_RAD_PER_CANVAS_HEIGHT};
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
 pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
-pub use view::{GpuView, RECOVERY_RETRY_MS, View};
+pub use recovery::{RECOVERY_ATTEMPTS_MAX, RECOVERY_RETRY_MS, UNSTABLE_VIEW_MS};
+pub use view::{GpuView, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
 use rm501_teachbox::correction::CorrectionPolicy;
@@ -111,6 +113,8 @@ struct Inner {
     stats: FrameStatsSet,
     /// Slow motion: simulated seconds per real second (`setTimeScale`).
     time_scale: f64,
+    /// Where the last frame drew the top-view inset (canvas pixels), for `overlay.inset_px`.
+    inset_px: Option<[f64; 4]>,
     /// What the last `frameState()` sent of the large parts (kept to tell a change by
     /// `Arc::ptr_eq`: holding them, no later list can reuse their address).
     sent: SentParts,
@@ -215,6 +219,10 @@ impl Inner {
         self.teachbox.step(dt_secs * self.time_scale);
         self.snapshot = None;
         let scene = scene_input(self.snapshot());
+        self.inset_px = self
+            .gpu
+            .inset_rect_px(&scene, self.camera.camera())
+            .map(|rect| rect.map(f64::from));
         let updated_ms = self.clock.now_ms();
         self.stats.update.push(updated_ms - start_ms);
         let outcome = self.gpu.frame(&scene, self.camera.camera(), start_ms);
@@ -276,6 +284,7 @@ impl Inner {
         let size_px = self.gpu.size_px();
         let backend = self.gpu.backend().page();
         let adapter_error = self.adapter_error.clone();
+        let inset_px = self.inset_px;
         let snapshot = self.snapshot();
         let mut ui = snapshot.ui_state_with(parts);
         let delta_label_mm = correction_overlay(snapshot).map(|o| o.delta_label_mm());
@@ -284,10 +293,6 @@ impl Inner {
             ui.error = Some(error.clone());
             ui.message = Some(error);
         }
-        let inset_px = self
-            .gpu
-            .inset_rect_px(&scene_input(snapshot), self.camera.camera())
-            .map(|rect| rect.map(f64::from));
         let overlay = Overlay {
             delta_label_px: delta_label_mm.and_then(|mm| self.camera.project_px(mm, size_px)),
             tcp_px: self.camera.project_px(tcp_mm, size_px),
@@ -298,6 +303,7 @@ impl Inner {
             time_scale: self.time_scale,
             backend,
             view_lost: self.gpu.is_lost(),
+            view_gave_up: self.gpu.gave_up(),
             overlay,
         }
     }
@@ -1089,6 +1095,7 @@ impl TeachboxHandle {
             },
             stats: FrameStatsSet::default(),
             time_scale: 1.0,
+            inset_px: None,
             sent: SentParts::default(),
         };
         Ok(TeachboxHandle {

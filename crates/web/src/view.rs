@@ -4,14 +4,13 @@
 
 use crate::context_loss::{self, ContextLossWatch};
 use crate::gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
+use crate::recovery::{RECOVERY_ATTEMPTS_MAX, RECOVERY_RETRY_MS, RecoveryBudget};
 use rm501_render::{OrbitCamera, Renderer, SceneInput, TopInset};
 use std::sync::atomic::Ordering;
 use web_sys::HtmlCanvasElement;
 
 /// How long `loseDeviceForTest` keeps a WebGL2 context lost, milliseconds.
 const SIMULATED_CONTEXT_LOSS_MS: i32 = 100;
-/// Wait after a failed GPU re-creation before the next try, milliseconds.
-pub const RECOVERY_RETRY_MS: f64 = 2000.0;
 
 /// What the renderer draws into: the GPU, its canvas surface and configuration, the renderer.
 pub struct View {
@@ -134,6 +133,8 @@ enum Recovery {
     RetryAt(f64),
     /// The WebGL2 context is lost: wait for the browser's `webglcontextrestored`.
     WaitForContext,
+    /// Too many failed attempts in a row ([`RecoveryBudget`]): no more tries.
+    GaveUp,
 }
 
 /// What a frame did with the GPU.
@@ -155,6 +156,7 @@ pub struct GpuView {
     view: Option<View>,
     recovery: Recovery,
     recoveries: u32,
+    budget: RecoveryBudget,
     /// WebGL2 only: the canvas' context-loss events.
     context_loss: Option<ContextLossWatch>,
     /// The canvas' drawing-buffer size, physical pixels (clamped to the device limit).
@@ -194,6 +196,7 @@ impl GpuView {
             view: Some(view),
             recovery: Recovery::Idle,
             recoveries: 0,
+            budget: RecoveryBudget::default(),
             context_loss,
             size_px,
             max_texture_px,
@@ -232,12 +235,13 @@ impl GpuView {
             .is_some_and(ContextLossWatch::is_lost);
         if self.view.is_some() && context_lost {
             self.view = None;
-            self.recovery = Recovery::WaitForContext;
+            self.recovery = self.after_loss(Recovery::WaitForContext, now_ms);
         } else if self.view.as_ref().is_some_and(|v| v.gpu.is_lost()) {
             self.view = None;
-            self.recovery = Recovery::Idle;
+            self.recovery = self.after_loss(Recovery::Idle, now_ms);
         }
         if let Some(view) = &mut self.view {
+            self.budget.view_working(now_ms);
             // wgpu-core backends (WebGL2) run callbacks and notice a destroyed device here;
             // on WebGPU this is a no-op.
             let _ = view.gpu.device.poll(wgpu::PollType::Poll);
@@ -251,7 +255,7 @@ impl GpuView {
         }
         let due = match self.recovery {
             Recovery::Idle => true,
-            Recovery::Running => false,
+            Recovery::Running | Recovery::GaveUp => false,
             Recovery::RetryAt(at_ms) => now_ms >= at_ms,
             Recovery::WaitForContext => self
                 .context_loss
@@ -314,12 +318,23 @@ impl GpuView {
                 self.view = Some(view);
                 self.recovery = Recovery::Idle;
                 self.recoveries += 1;
+                self.budget.recreated(now_ms);
                 web_sys::console::info_1(&"rm501: GPU re-created after a device loss".into());
             }
             Err(error) => {
-                self.recovery = Recovery::RetryAt(now_ms + RECOVERY_RETRY_MS);
+                let retry = self.budget.failed();
+                self.recovery = if retry {
+                    Recovery::RetryAt(now_ms + RECOVERY_RETRY_MS)
+                } else {
+                    Recovery::GaveUp
+                };
                 web_sys::console::error_1(
-                    &format!("rm501: GPU re-creation failed: {error}").into(),
+                    &format!(
+                        "rm501: GPU re-creation failed ({} of {RECOVERY_ATTEMPTS_MAX} in a row{}): {error}",
+                        self.budget.failed_in_a_row(),
+                        if retry { "" } else { "; giving up" }
+                    )
+                    .into(),
                 );
             }
         }
@@ -327,20 +342,44 @@ impl GpuView {
 
     /// Loses the GPU as a browser would (tests): WebGPU destroys the device; WebGL2 loses the
     /// context and restores it 100 ms later. `Err` says why nothing was lost.
-    pub fn lose_for_test(&self) -> Result<(), &'static str> {
+    /// The loss is the test's, not the GPU's: it does not count toward giving up.
+    pub fn lose_for_test(&mut self) -> Result<(), &'static str> {
         match (self.backend, &self.view) {
             (_, None) => Err("no GPU to lose: a recovery is under way"),
             (WebBackend::WebGpu, Some(view)) => {
                 view.gpu.device.destroy();
+                self.budget.expect_test_loss();
                 Ok(())
             }
             (WebBackend::WebGl2, Some(_)) => {
                 if context_loss::simulate_loss(&self.canvas, SIMULATED_CONTEXT_LOSS_MS) {
+                    self.budget.expect_test_loss();
                     Ok(())
                 } else {
                     Err("WEBGL_lose_context is not available")
                 }
             }
+        }
+    }
+
+    /// The recovery stopped after [`RECOVERY_ATTEMPTS_MAX`] failed attempts in a row: the view
+    /// stays empty until the page is reloaded.
+    pub fn gave_up(&self) -> bool {
+        self.budget.gave_up()
+    }
+
+    /// What follows a loss noticed at `now_ms`: `next`, unless the budget is spent.
+    fn after_loss(&mut self, next: Recovery, now_ms: f64) -> Recovery {
+        if self.budget.lost(now_ms) {
+            next
+        } else {
+            web_sys::console::error_1(
+                &format!(
+                    "rm501: the GPU was lost again within seconds of its re-creation, {RECOVERY_ATTEMPTS_MAX} times in a row; giving up"
+                )
+                .into(),
+            );
+            Recovery::GaveUp
         }
     }
 
