@@ -33,6 +33,26 @@ fn n(x: f64) -> String {
     format!("{x:.4}")
 }
 
+/// A setting, not a result (a joint's speed or acceleration limit, the override): as it was set,
+/// "60.0", "100" or "37.5", without the four decimals that a hand calculation checks.
+fn setting(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
+    }
+}
+
+/// The German text names the new position as the task does, p_neu (p_y,neu, p⁰_neu), where the
+/// English one writes p_new.
+fn german_symbols(text: String, de: bool) -> String {
+    if de && text.contains("new") {
+        text.replace("_new", "_neu").replace(",new", ",neu")
+    } else {
+        text
+    }
+}
+
 /// A factor of a product: negative ones in parentheses ("0.9986·(−0.1692)", never "− −0.1").
 fn f(x: f64) -> String {
     let text = n(x);
@@ -411,16 +431,16 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
                         "J{}: |Δθ| = {}°, v_max = {}°/s, a_max = {}°/s² → {} s{star}",
                         i + 1,
                         n(d.to_degrees()),
-                        n(limits.max_speed_rad_s[i].to_degrees()),
-                        n(limits.max_accel_rad_s2[i].to_degrees()),
+                        setting(limits.max_speed_rad_s[i].to_degrees()),
+                        setting(limits.max_accel_rad_s2[i].to_degrees()),
                         n(own)
                     )
                 })
                 .collect();
             lines.push(match plan.leading_joint() {
                 Some(j) => t(
-                    &format!("★ führende Achse J{j}; alle Gelenke starten und enden zusammen: Dauer T = {} s (Override {} %)", n(plan.duration_secs()), n(snapshot.override_percent)),
-                    &format!("★ leading joint J{j}; all joints start and stop together: duration T = {} s (override {} %)", n(plan.duration_secs()), n(snapshot.override_percent)),
+                    &format!("★ führende Achse J{j}; alle Gelenke starten und enden zusammen: Dauer T = {} s (Override {} %)", n(plan.duration_secs()), setting(snapshot.override_percent)),
+                    &format!("★ leading joint J{j}; all joints start and stop together: duration T = {} s (override {} %)", n(plan.duration_secs()), setting(snapshot.override_percent)),
                 ),
                 None => t("keine Bewegung", "no motion"),
             });
@@ -435,9 +455,9 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
     }
 
     for step in &mut steps {
-        step.title = number_notation(&step.title, snapshot.lang);
+        step.title = german_symbols(number_notation(&step.title, snapshot.lang), de);
         for line in &mut step.lines {
-            *line = number_notation(line, snapshot.lang);
+            *line = german_symbols(number_notation(line, snapshot.lang), de);
         }
     }
     let mut markdown = String::from(if de {
@@ -496,5 +516,33 @@ mod tests {
             "{six:?}"
         );
         assert_eq!(six.len(), 7);
+        // Settings as set, results to four decimals.
+        assert!(text.contains("(override 100 %)"), "{text}");
+        assert!(!text.contains("v_max = 60.0000"), "{text}");
+        // German: the task's p_neu, its decimal commas, no English symbol left.
+        tb.handle(Command::SetLanguage(crate::refusal::Lang::De))
+            .unwrap();
+        let german = computation(&tb.snapshot()).unwrap().markdown;
+        for needle in [
+            "p_neu = (377,5000; 20,0000; 254,3301) mm",
+            "ATAN2(p_y,neu, p_x,neu) = ATAN2(20,0000; 377,5000) = 3,0327°",
+            "S' = [Rz(Δ)·RS | p_neu]",
+            "(Override 100 %)",
+        ] {
+            assert!(german.contains(needle), "{needle} not in\n{german}");
+        }
+        assert!(!german.contains("new"), "{german}");
+    }
+
+    #[test]
+    fn a_setting_is_written_as_it_was_set() {
+        assert_eq!(setting(60.0), "60");
+        assert_eq!(setting(37.5), "37.5");
+        assert_eq!(setting(33.333), "33.3");
+        assert_eq!(setting(-0.0), "-0");
+        // Beyond 1e15 a whole number is still written out, with its tenth.
+        let huge = setting(1e300);
+        assert!(huge.len() == 303 && huge.ends_with(".0"), "{huge}");
+        assert_eq!(setting(f64::NAN), "NaN");
     }
 }

@@ -692,7 +692,7 @@ class Readouts {
         ...j.map((value, i) => el('tr', {},
           el('th', { text: `θ${i + 1}` }),
           el('td', { text: `${fmt(value, 3)}°` }),
-          el('td', { class: 'limit', text: `${Math.round(state.limits_deg[i][0])}…${Math.round(state.limits_deg[i][1])}` }))),
+          el('td', { class: 'limit', text: `${fmt(state.limits_deg[i][0], 0)}…${fmt(state.limits_deg[i][1], 0)}` }))),
       );
       for (const output of $$('[data-joint-angle]')) output.textContent = `${fmt(j[Number(output.dataset.jointAngle)], 2)}°`;
     }
@@ -1344,7 +1344,22 @@ class ProgramEditor {
       if (!(input instanceof HTMLInputElement) || index === null) return;
       if (event.key === 'Enter') {
         event.preventDefault();
-        this.commit(index, input.value.trim());
+        const command = input.value.trim();
+        this.commit(index, command);
+        // As in a text editor, Enter goes on to a new line below (or to the empty one there).
+        // A line with an error keeps the focus, to be mended.
+        if (command === '' || event.shiftKey || event.ctrlKey || event.metaKey || event.altKey) return;
+        const row = this.draft[index];
+        if (!row || this.handle.checkLine(`${row.number} ${command}`) !== null) return;
+        const next = this.draft[index + 1];
+        if (next && next.command.trim() === '') {
+          const below = this.list.querySelector(`[data-index="${index + 1}"] input`);
+          if (below instanceof HTMLInputElement) below.focus();
+          return;
+        }
+        const { draft, index: added } = this.withLine(index, '');
+        this.selected = added;
+        this.edit(draft, { focus: added });
       } else if ((event.key === 'ArrowUp' || event.key === 'ArrowDown') && !event.altKey) {
         const next = index + (event.key === 'ArrowUp' ? -1 : 1);
         const target = this.list.querySelector(`[data-index="${next}"] input`);

@@ -237,6 +237,18 @@ async function main() {
       await page.keyboard.press('Enter');
       s = await state(page);
       check(s.program.lines.some((l) => l.text === '25 GT 30'), `inserted as 25: ${s.program.lines.map((l) => l.text)}`);
+      // Enter went on to a new, empty line below (as in a text editor); it is not a program line.
+      await waitDom(page, () => {
+        const input = document.activeElement;
+        const row = input?.closest('.pline');
+        return input instanceof HTMLInputElement && input.value === '' && row && Number(row.getAttribute('data-line')) > 25;
+      });
+      check(s.program.lines.length === before.program.lines.length + 1, `the empty line is not sent: ${s.program.lines.map((l) => l.text)}`);
+      check(await page.locator('#program-draft').isHidden(), 'an empty line waiting for its command is not an edit left untaken');
+      // It is the selected one: "delete" drops it again.
+      await page.click('[data-edit="delete"]');
+      await waitDom(page, (n) => document.querySelectorAll('#program-lines .pline').length === n, s.program.lines.length);
+      await lineInput(page, 25).click();
       await page.click('[data-edit="up"]');
       s = await state(page);
       const texts = s.program.lines.map((l) => l.text);

@@ -24,8 +24,8 @@ mod view;
 
 pub use camera::{CameraInput, ORBIT_RAD_PER_CANVAS_HEIGHT};
 pub use gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
-pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use recovery::{RECOVERY_ATTEMPTS_MAX, RECOVERY_RETRY_MS, UNSTABLE_VIEW_MS};
+pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use view::{GpuView, View};
 
 use rm501_render::{ViewPreset, correction_overlay, scene_input};
