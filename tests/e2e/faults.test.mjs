@@ -159,6 +159,9 @@ async function main() {
       const attempts = failures.length;
       check(attempts === 5, `5 failed attempts before giving up, saw ${attempts}: ${failures.join(' | ')}`);
       check(/5 of 5 in a row; giving up/.test(failures.at(-1) ?? ''), `the last failure says it gives up: ${failures.at(-1)}`);
+      // (The page writes the note in its next frame.)
+      await page.waitForFunction(() => document.querySelector('#view-lost')?.classList.contains('gave-up'), null, { timeout: 10_000, polling: 'raf' })
+        .catch(() => {});
       const note = await page.evaluate(() => {
         const box = document.querySelector('#view-lost');
         return { shown: box instanceof HTMLElement && !box.hidden, text: box?.textContent ?? '', gaveUp: box?.classList.contains('gave-up') };
