@@ -1346,13 +1346,12 @@ class ProgramEditor {
         event.preventDefault();
         const command = input.value.trim();
         this.commit(index, command);
-        // As in a text editor, Enter goes on to a new line below (or to the empty one there).
-        // A line with an error keeps the focus, to be mended.
+        // Enter goes on to the line below, and after the last one to a new line: a program is
+        // typed line after line. A line with an error keeps the focus, to be mended.
         if (command === '' || event.shiftKey || event.ctrlKey || event.metaKey || event.altKey) return;
         const row = this.draft[index];
         if (!row || this.handle.checkLine(`${row.number} ${command}`) !== null) return;
-        const next = this.draft[index + 1];
-        if (next && next.command.trim() === '') {
+        if (index + 1 < this.draft.length) {
           const below = this.list.querySelector(`[data-index="${index + 1}"] input`);
           if (below instanceof HTMLInputElement) below.focus();
           return;

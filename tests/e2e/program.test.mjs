@@ -237,13 +237,18 @@ async function main() {
       await page.keyboard.press('Enter');
       s = await state(page);
       check(s.program.lines.some((l) => l.text === '25 GT 30'), `inserted as 25: ${s.program.lines.map((l) => l.text)}`);
-      // Enter went on to a new, empty line below (as in a text editor); it is not a program line.
-      await waitDom(page, () => {
+      // Enter went on to the line below.
+      await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="30"] input') === document.activeElement);
+      // After the last line, Enter goes on to a new, empty line, which is not a program line.
+      const last = s.program.lines.at(-1).line;
+      await lineInput(page, last).click();
+      await lineInput(page, last).press('Enter');
+      await waitDom(page, (n) => {
         const input = document.activeElement;
         const row = input?.closest('.pline');
-        return input instanceof HTMLInputElement && input.value === '' && row && Number(row.getAttribute('data-line')) > 25;
-      });
-      check(s.program.lines.length === before.program.lines.length + 1, `the empty line is not sent: ${s.program.lines.map((l) => l.text)}`);
+        return input instanceof HTMLInputElement && input.value === '' && row && Number(row.getAttribute('data-line')) > n;
+      }, last);
+      check((await state(page)).program.lines.length === s.program.lines.length, 'the empty line is not sent');
       check(await page.locator('#program-draft').isHidden(), 'an empty line waiting for its command is not an edit left untaken');
       // It is the selected one: "delete" drops it again.
       await page.click('[data-edit="delete"]');
