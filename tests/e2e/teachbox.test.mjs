@@ -428,6 +428,47 @@ function backendTests(browser, backend) {
       await tablet.close();
     }],
 
+    [`${tag}_a_tall_pose_stays_in_view_until_the_user_zooms`, async () => {
+      // The arm stretched straight up (J2 at its maximum, J4 up): the camera backs off until
+      // the TCP and the whole arm are in the view; a zoom by hand is the user's and stays.
+      const fresh = await openPage(browser, backend.url, { viewport: { width: 1280, height: 640 } });
+      try {
+        const size = await fresh.evaluate(() => {
+          const canvas = document.querySelector('#scene');
+          return [canvas.width, canvas.height];
+        });
+        const inView = (px) => px && px[0] >= 0 && px[1] >= 0 && px[0] <= size[0] && px[1] <= size[1];
+        const home = await state(fresh);
+        await fresh.evaluate(() => window.teachbox.moveToJoints([0, 100, 0, 90, 0]));
+        await waitIdle(fresh);
+        await fresh.waitForFunction(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve(true)))));
+        const tall = await state(fresh);
+        check(inView(tall.overlay.tcp_px), `the TCP of the tall pose is in view: ${tall.overlay.tcp_px} in ${size}`);
+        check(tall.overlay.tcp_px[1] >= 0.04 * size[1], `with a margin at the top: ${tall.overlay.tcp_px}`);
+        // Back home the camera eases back to the preset's distance: the TCP where it was at load.
+        await fresh.evaluate(() => window.teachbox.home());
+        await waitIdle(fresh);
+        await fresh.waitForFunction((expected) => {
+          const px = window.teachbox.state().overlay.tcp_px;
+          return px && Math.abs(px[0] - expected[0]) < 1 && Math.abs(px[1] - expected[1]) < 1;
+        }, home.overlay.tcp_px, { timeout: 20_000, polling: 'raf' })
+          .catch(() => { throw new Error(`the camera did not come back: TCP at ${home.overlay.tcp_px} at load`); });
+        // Zoomed in by hand: the camera stays where the user put it, and the tall arm leaves it.
+        const box = await fresh.locator('#scene').boundingBox();
+        await fresh.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+        for (let i = 0; i < 6; i += 1) await fresh.mouse.wheel(0, -400);
+        await fresh.waitForTimeout(300);
+        await fresh.evaluate(() => window.teachbox.moveToJoints([0, 100, 0, 90, 0]));
+        await waitIdle(fresh);
+        await fresh.waitForFunction(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve(true)))));
+        const after = (await state(fresh)).overlay.tcp_px;
+        check(!inView(after), `after a zoom by hand the camera did not back off: TCP at ${after} in ${size}`);
+        assertNoProblems(fresh);
+      } finally {
+        await fresh.close();
+      }
+    }],
+
     [`${tag}_frame_times_while_jogging`, async () => {
       const fresh = await openPage(browser, backend.url, { viewport: LAPTOP });
       await fresh.evaluate(() => window.teachbox.setOverride(30));

@@ -199,6 +199,36 @@ impl OrbitCamera {
         (-self.backward_dir()).cross(self.up_dir())
     }
 
+    /// The smallest eye–target distance at which every point (BKS, mm) lies within `fill` of the
+    /// view's half-height and half-width (0 < `fill` ≤ 1; 0.9 leaves a tenth as margin) for
+    /// `aspect` = width / height, with the direction, target and field of view as they are. A
+    /// point at depth z beside the view axis at (x, y) needs the distance d with
+    /// |y| ≤ tan(fov/2)·fill·(d + z) and |x| ≤ the same · aspect. Non-finite points are
+    /// skipped; the result is clamped to [`MIN_DISTANCE_MM`] … [`MAX_DISTANCE_MM`].
+    pub fn distance_to_show(&self, points_mm: &[Vec3], aspect: f32, fill: f32) -> f32 {
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
+        let fill = if fill.is_finite() && fill > 0.0 {
+            fill.min(1.0)
+        } else {
+            1.0
+        };
+        let half_height = (self.fov_y_rad * 0.5).tan() * fill;
+        let (right, up, forward) = (self.right_dir(), self.up_dir(), -self.backward_dir());
+        let mut needed = MIN_DISTANCE_MM;
+        for point in points_mm.iter().filter(|p| p.is_finite()) {
+            let offset = *point - self.target_mm;
+            let (x, y, z) = (offset.dot(right), offset.dot(up), offset.dot(forward));
+            let across = (y.abs() / half_height).max(x.abs() / (half_height * aspect));
+            // In front of the near plane too: a point just beside the eye needs NEAR_MM.
+            needed = needed.max(across - z).max(NEAR_MM - z);
+        }
+        needed.min(MAX_DISTANCE_MM)
+    }
+
     /// Eye position, mm in BKS.
     pub fn eye_mm(&self) -> Vec3 {
         self.target_mm + self.backward_dir() * self.distance_mm
@@ -246,6 +276,57 @@ mod tests {
     use wasm_bindgen_test::wasm_bindgen_test;
 
     const SIZE_PX: (u32, u32) = (256, 192);
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn distance_to_show_puts_every_point_inside_and_no_farther_than_needed() {
+        let aspect = SIZE_PX.0 as f32 / SIZE_PX.1 as f32;
+        // A tall arm (straight up), a point behind the target, one off to the side, one below.
+        let points = [
+            Vec3::new(0.0, 0.0, 900.0),
+            Vec3::new(-300.0, 200.0, 250.0),
+            Vec3::new(500.0, -400.0, 0.0),
+            Vec3::new(100.0, 0.0, -50.0),
+        ];
+        for preset in [
+            ViewPreset::Perspective,
+            ViewPreset::Top,
+            ViewPreset::Front,
+            ViewPreset::Side,
+        ] {
+            let mut camera = OrbitCamera::from_preset(preset);
+            let d = camera.distance_to_show(&points, aspect, 0.9);
+            camera.distance_mm = d;
+            for p in points {
+                let px = camera.project_to_px(p.as_dvec3(), SIZE_PX);
+                assert!(px.is_some_and(inside), "{preset:?}: {p} at {px:?}, d = {d}");
+            }
+            // Tight: a little closer, some point leaves the 90 % box.
+            camera.distance_mm = d * 0.97;
+            let box_ok = |px: Vec2| {
+                let (cx, cy) = (SIZE_PX.0 as f32 / 2.0, SIZE_PX.1 as f32 / 2.0);
+                (px.x - cx).abs() <= 0.9 * cx + 0.01 && (px.y - cy).abs() <= 0.9 * cy + 0.01
+            };
+            assert!(
+                points.iter().any(|p| !camera
+                    .project_to_px(p.as_dvec3(), SIZE_PX)
+                    .is_some_and(box_ok)),
+                "{preset:?}: d = {d} is farther than needed"
+            );
+        }
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn distance_to_show_takes_bad_input_calmly() {
+        let camera = OrbitCamera::default();
+        assert_eq!(camera.distance_to_show(&[], 1.5, 0.9), MIN_DISTANCE_MM);
+        let far = camera.distance_to_show(&[Vec3::new(1e9, 0.0, 0.0)], 1.5, 0.9);
+        assert_eq!(far, MAX_DISTANCE_MM);
+        let nan =
+            camera.distance_to_show(&[Vec3::NAN, Vec3::new(0.0, 0.0, 900.0)], f32::NAN, f32::NAN);
+        assert!(nan.is_finite() && nan > MIN_DISTANCE_MM, "{nan}");
+    }
 
     fn inside(p: Vec2) -> bool {
         p.x >= 0.0 && p.y >= 0.0 && p.x < SIZE_PX.0 as f32 && p.y < SIZE_PX.1 as f32

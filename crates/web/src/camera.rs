@@ -3,17 +3,40 @@
 //! overlay (Δ label, TCP). The wheel zooms toward a focus point (the TCP: it comes closer and
 //! towards the middle of the canvas), not toward the view centre.
 
-use glam::DVec3;
-use rm501_render::{OrbitCamera, ViewPreset};
+use glam::{DVec3, Vec3};
+use rm501_render::{OrbitCamera, SceneInput, ViewPreset};
+use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 
 /// Orbit speed: radians per physical pixel of drag, times the canvas height (a drag over the
 /// full height turns the view by half a turn).
 pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
 
-/// The page's camera.
-#[derive(Debug, Clone, Default)]
+/// How much of the view's half-height (and half-width) the arm may fill when the camera keeps
+/// it in view: a tenth stays as margin.
+pub const KEEP_IN_VIEW_FILL: f32 = 0.9;
+/// Per frame, the share of the way back to the preset's distance once the arm fits again.
+const EASE_BACK: f32 = 0.15;
+
+/// The page's camera. While it is a preset's own — not zoomed or panned by hand since —
+/// it keeps the arm in view ([`CameraInput::keep_in_view`]).
+#[derive(Debug, Clone)]
 pub struct CameraInput {
     camera: OrbitCamera,
+    /// The distance the last preset set (the camera never comes closer on its own).
+    preset_distance_mm: f32,
+    /// Whether the camera keeps the arm in view (false once the user zooms or pans).
+    follows: bool,
+}
+
+impl Default for CameraInput {
+    fn default() -> Self {
+        let camera = OrbitCamera::default();
+        Self {
+            camera,
+            preset_distance_mm: camera.distance_mm,
+            follows: true,
+        }
+    }
 }
 
 impl CameraInput {
@@ -21,8 +44,35 @@ impl CameraInput {
         &self.camera
     }
 
+    /// A preset view; the camera keeps the arm in view again.
     pub fn preset(&mut self, preset: ViewPreset) {
         self.camera.preset(preset);
+        self.preset_distance_mm = self.camera.distance_mm;
+        self.follows = true;
+    }
+
+    /// Whether the camera keeps the arm in view (a preset's own camera, not zoomed or panned).
+    pub fn follows(&self) -> bool {
+        self.follows
+    }
+
+    /// Moves back just far enough that every point lies inside the view (with
+    /// [`KEEP_IN_VIEW_FILL`]), at once; when they fit again it eases back toward the preset's
+    /// distance, never closer. Only while [`Self::follows`]: the user's own zoom or pan stays.
+    pub fn keep_in_view(&mut self, points_mm: &[Vec3], aspect: f32) {
+        if !self.follows {
+            return;
+        }
+        let goal_mm = self
+            .camera
+            .distance_to_show(points_mm, aspect, KEEP_IN_VIEW_FILL)
+            .max(self.preset_distance_mm);
+        let now_mm = self.camera.distance_mm;
+        self.camera.distance_mm = if goal_mm >= now_mm || now_mm - goal_mm < 0.5 {
+            goal_mm
+        } else {
+            now_mm + (goal_mm - now_mm) * EASE_BACK
+        };
     }
 
     /// A drag of (dx, dy) physical pixels on a canvas `size_px` big: right turns the scene
@@ -35,6 +85,7 @@ impl CameraInput {
 
     /// Factor > 1 brings the camera closer (toward the view centre).
     pub fn zoom(&mut self, factor: f64) {
+        self.follows = false;
         self.camera.zoom(factor as f32);
     }
 
@@ -42,11 +93,13 @@ impl CameraInput {
     /// the middle of the canvas ([`OrbitCamera::zoom_toward`]); the inverse factor zooms back out
     /// the same way.
     pub fn zoom_toward(&mut self, factor: f64, focus_mm: DVec3) {
+        self.follows = false;
         self.camera.zoom_toward(factor as f32, focus_mm.as_vec3());
     }
 
     /// A drag of (dx, dy) physical pixels: the scene follows the pointer.
     pub fn pan(&mut self, dx_px: f64, dy_px: f64, size_px: (u32, u32)) {
+        self.follows = false;
         self.camera.pan(dx_px as f32, dy_px as f32, size_px);
     }
 
@@ -58,4 +111,35 @@ impl CameraInput {
             .filter(|p| p.is_finite())
             .map(|p| [f64::from(p.x), f64::from(p.y)])
     }
+}
+
+/// What the camera keeps in view: the arm's joints and TCP, the TCP's floor point (p⁰ and the
+/// Δ construction lie on the floor), and the same of the ghost (a move's target) and of the
+/// comparison arm.
+pub fn arm_points(scene: &SceneInput) -> Vec<Vec3> {
+    let mut points = Vec::with_capacity(24);
+    let arms = [
+        Some(scene.joints),
+        scene.ghost_joints,
+        scene.comparison_joints,
+    ];
+    for joints in arms.into_iter().flatten() {
+        push_arm(&mut points, &scene.geometry, &joints);
+    }
+    points
+}
+
+fn push_arm(points: &mut Vec<Vec3>, geometry: &Geometry, joints: &Joints) {
+    let frames = link_frames(geometry, joints);
+    for frame in [
+        frames.shoulder,
+        frames.elbow,
+        frames.wrist,
+        frames.flange,
+        frames.tool,
+    ] {
+        points.push(frame.translation.as_vec3());
+    }
+    let tcp = frames.tool.translation.as_vec3();
+    points.push(Vec3::new(tcp.x, tcp.y, 0.0));
 }

@@ -219,6 +219,10 @@ impl Inner {
         self.teachbox.step(dt_secs * self.time_scale);
         self.snapshot = None;
         let scene = scene_input(self.snapshot());
+        let (width_px, height_px) = self.gpu.size_px();
+        let aspect = width_px as f32 / height_px.max(1) as f32;
+        self.camera
+            .keep_in_view(&camera::arm_points(&scene), aspect);
         self.inset_px = self
             .gpu
             .inset_rect_px(&scene, self.camera.camera())
