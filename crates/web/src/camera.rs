@@ -12,8 +12,9 @@ use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
 
 /// How much of the view's half-height (and half-width) the arm may fill when the camera keeps
-/// it in view: a tenth stays as margin.
-pub const KEEP_IN_VIEW_FILL: f32 = 0.9;
+/// it in view: a tenth of the view stays free at each edge (the points are joint centres; the
+/// links and housings around them are tens of millimetres thick).
+pub const KEEP_IN_VIEW_FILL: f32 = 0.8;
 /// Per frame, the share of the way back to the preset's distance once the arm fits again.
 const EASE_BACK: f32 = 0.15;
 
