@@ -445,7 +445,7 @@ function backendTests(browser, backend) {
         const tall = await state(fresh);
         check(inView(tall.overlay.tcp_px), `the TCP of the tall pose is in view: ${tall.overlay.tcp_px} in ${size}`);
         check(tall.overlay.tcp_px[1] >= 0.04 * size[1], `with a margin at the top: ${tall.overlay.tcp_px}`);
-        // Back home the camera eases back to the preset's distance: the TCP where it was at load.
+        // Back home the camera comes back to the preset's distance: the TCP where it was at load.
         await fresh.evaluate(() => window.teachbox.home());
         await waitIdle(fresh);
         await fresh.waitForFunction((expected) => {

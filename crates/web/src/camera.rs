@@ -15,8 +15,6 @@ pub const ORBIT_RAD_PER_CANVAS_HEIGHT: f32 = std::f32::consts::PI;
 /// it in view: a tenth of the view stays free at each edge (the points are joint centres; the
 /// links and housings around them are tens of millimetres thick).
 pub const KEEP_IN_VIEW_FILL: f32 = 0.8;
-/// Per frame, the share of the way back to the preset's distance once the arm fits again.
-const EASE_BACK: f32 = 0.15;
 
 /// The page's camera. While it is a preset's own — not zoomed or panned by hand since —
 /// it keeps the arm in view ([`CameraInput::keep_in_view`]).
@@ -57,23 +55,19 @@ impl CameraInput {
         self.follows
     }
 
-    /// Moves back just far enough that every point lies inside the view (with
-    /// [`KEEP_IN_VIEW_FILL`]), at once; when they fit again it eases back toward the preset's
-    /// distance, never closer. Only while [`Self::follows`]: the user's own zoom or pan stays.
+    /// Sets the distance to the preset's, or farther just as far as needed for every point to
+    /// lie inside the view (with [`KEEP_IN_VIEW_FILL`]). A function of the scene alone, not of
+    /// the frames drawn (so the overlay's positions are the same on every machine); it changes
+    /// smoothly because the arm moves smoothly. Only while [`Self::follows`]: the user's own zoom
+    /// or pan stays.
     pub fn keep_in_view(&mut self, points_mm: &[Vec3], aspect: f32) {
         if !self.follows {
             return;
         }
-        let goal_mm = self
+        self.camera.distance_mm = self
             .camera
             .distance_to_show(points_mm, aspect, KEEP_IN_VIEW_FILL)
             .max(self.preset_distance_mm);
-        let now_mm = self.camera.distance_mm;
-        self.camera.distance_mm = if goal_mm >= now_mm || now_mm - goal_mm < 0.5 {
-            goal_mm
-        } else {
-            now_mm + (goal_mm - now_mm) * EASE_BACK
-        };
     }
 
     /// A drag of (dx, dy) physical pixels on a canvas `size_px` big: right turns the scene
