@@ -36,10 +36,12 @@ fn n(x: f64) -> String {
 /// A setting, not a result (a joint's speed or acceleration limit, the override): as it was set,
 /// "60.0", "100" or "37.5", without the four decimals that a hand calculation checks.
 fn setting(x: f64) -> String {
-    if x.fract() == 0.0 && x.abs() < 1e15 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.1}")
+    // (A limit of 60°/s comes back from radians as 59.99999999999999: a tenth decides.)
+    let text = format!("{x:.1}");
+    match text.strip_suffix(".0") {
+        Some(whole) if whole != "-0" => whole.to_string(),
+        Some(_) => "0".to_string(),
+        None => text,
     }
 }
 
@@ -518,7 +520,8 @@ mod tests {
         assert_eq!(six.len(), 7);
         // Settings as set, results to four decimals.
         assert!(text.contains("(override 100 %)"), "{text}");
-        assert!(!text.contains("v_max = 60.0000"), "{text}");
+        assert!(!text.contains("v_max = 60.0"), "{text}");
+        assert!(!text.contains(".0°/s"), "{text}");
         // German: the task's p_neu, its decimal commas, no English symbol left.
         tb.handle(Command::SetLanguage(crate::refusal::Lang::De))
             .unwrap();
@@ -539,10 +542,12 @@ mod tests {
         assert_eq!(setting(60.0), "60");
         assert_eq!(setting(37.5), "37.5");
         assert_eq!(setting(33.333), "33.3");
-        assert_eq!(setting(-0.0), "-0");
-        // Beyond 1e15 a whole number is still written out, with its tenth.
+        assert_eq!(setting(-0.0), "0");
+        assert_eq!(setting(59.999_999_999_999_99), "60");
+        assert_eq!(setting(240.000_000_000_000_03), "240");
+        assert_eq!(setting(-12.04), "-12");
         let huge = setting(1e300);
-        assert!(huge.len() == 303 && huge.ends_with(".0"), "{huge}");
+        assert!(huge.len() == 301 && huge.starts_with('1'), "{huge}");
         assert_eq!(setting(f64::NAN), "NaN");
     }
 }

@@ -1359,6 +1359,9 @@ class ProgramEditor {
         const { draft, index: added } = this.withLine(index, '');
         this.selected = added;
         this.edit(draft, { focus: added });
+        // At once, not at the next frame: what is typed next goes into the new line.
+        this.stale = false;
+        this.rebuild();
       } else if ((event.key === 'ArrowUp' || event.key === 'ArrowDown') && !event.altKey) {
         const next = index + (event.key === 'ArrowUp' ? -1 : 1);
         const target = this.list.querySelector(`[data-index="${next}"] input`);

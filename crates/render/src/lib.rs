@@ -78,7 +78,7 @@ pub use renderer::{
 };
 pub use scene::{
     A0_ARROW_MM_PER_UNIT, GRIPPER_CLOSED_GAP_MM, GRIPPER_OPEN_GAP_MM, SceneInstances,
-    finger_tips_mm, gripper_gap_mm, palette,
+    TOOL_ARROW_MM, finger_tips_mm, gripper_gap_mm, palette,
 };
 pub use snapshot::{comparison, correction_overlay, gripper_opening, scene_input};
 

@@ -4,7 +4,7 @@
 //! towards the middle of the canvas), not toward the view centre.
 
 use glam::{DVec3, Vec3};
-use rm501_render::{OrbitCamera, SceneInput, ViewPreset};
+use rm501_render::{OrbitCamera, SceneInput, TOOL_ARROW_MM, ViewPreset};
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 
 /// Orbit speed: radians per physical pixel of drag, times the canvas height (a drag over the
@@ -108,7 +108,7 @@ impl CameraInput {
     }
 }
 
-/// What the camera keeps in view: the arm's joints and TCP, the TCP's floor point (p⁰ and the
+/// What the camera keeps in view: the arm's joints and TCP, the tool frame's arrow tips, the TCP's floor point (p⁰ and the
 /// Δ construction lie on the floor), and the same of the ghost (a move's target) and of the
 /// comparison arm.
 pub fn arm_points(scene: &SceneInput) -> Vec<Vec3> {
@@ -137,4 +137,9 @@ fn push_arm(points: &mut Vec<Vec3>, geometry: &Geometry, joints: &Joints) {
     }
     let tcp = frames.tool.translation.as_vec3();
     points.push(Vec3::new(tcp.x, tcp.y, 0.0));
+    // The tool frame's arrows n, o, a at the TCP.
+    let rotation = frames.tool.matrix3.as_mat3();
+    for axis in [rotation.x_axis, rotation.y_axis, rotation.z_axis] {
+        points.push(tcp + axis * TOOL_ARROW_MM);
+    }
 }
