@@ -1,26 +1,31 @@
 //! The static file server for `dist/` (used by `serve` and by the e2e suite of `test`):
-//! tiny_http, a few worker threads, GET and HEAD, correct MIME types, nothing outside the root.
+//! a thread per connection, one request each, GET and HEAD, correct MIME types, nothing outside the root.
 //! Content-hashed files are cached forever (`public, max-age=31536000, immutable`), everything
 //! else is revalidated (`no-cache`); a `.br` or `.gz` copy beside a file is sent with its
 //! `Content-Encoding` when the request accepts it (docs/DEPLOY.md).
 
 use std::fs::File;
-use std::net::{SocketAddr, ToSocketAddrs};
+use std::io::{BufRead, BufReader, Write};
+use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs};
 use std::path::{Component, Path, PathBuf};
-use std::sync::Arc;
+use std::time::Duration;
 
 use percent_encoding::percent_decode_str;
-use tiny_http::{Header, Method, Request, Response, Server, StatusCode};
 
 use crate::Result;
 use crate::assets::has_content_hash;
 
-/// Threads answering requests (the page loads a handful of files at once).
-const WORKERS: usize = 4;
+/// How long a connection may take to send its request head, or to take a response.
+const IO_TIMEOUT: Duration = Duration::from_secs(30);
+/// The longest request head read (request line and headers).
+const MAX_HEAD_BYTES: usize = 16 * 1024;
 
-/// A bound server for one folder.
+/// A bound server for one folder: a thread per connection, one request per connection
+/// (`Connection: close`). Chosen over tiny_http 0.12, whose connection pool could leave a new
+/// connection queued behind a browser's idle keep-alive one for minutes: the e2e suite saw a
+/// page's module scripts never answered (tests/e2e/lib/harness.mjs names such open requests).
 pub struct Site {
-    server: Arc<Server>,
+    listener: TcpListener,
     root: PathBuf,
 }
 
@@ -30,33 +35,23 @@ impl Site {
     /// # Errors
     /// When the address cannot be bound.
     pub fn bind(address: impl ToSocketAddrs, root: PathBuf) -> Result<Site> {
-        let server = Server::http(address).map_err(|error| error.to_string())?;
-        Ok(Site {
-            server: Arc::new(server),
-            root,
-        })
+        let listener = TcpListener::bind(address).map_err(|error| error.to_string())?;
+        Ok(Site { listener, root })
     }
 
     /// The address it listens on (the real port when bound to port 0).
     pub fn address(&self) -> SocketAddr {
-        self.server
-            .server_addr()
-            .to_ip()
-            .unwrap_or_else(|| SocketAddr::from(([127, 0, 0, 1], 0)))
+        self.listener
+            .local_addr()
+            .unwrap_or_else(|_| SocketAddr::from(([127, 0, 0, 1], 0)))
     }
 
-    /// Answers requests forever.
+    /// Answers requests forever, each connection on a thread of its own.
     pub fn run(self) {
-        let workers: Vec<_> = (1..WORKERS)
-            .map(|_| {
-                let server = Arc::clone(&self.server);
-                let root = self.root.clone();
-                std::thread::spawn(move || answer_all(&server, &root))
-            })
-            .collect();
-        answer_all(&self.server, &self.root);
-        for worker in workers {
-            let _ = worker.join();
+        for stream in self.listener.incoming() {
+            let Ok(stream) = stream else { continue };
+            let root = self.root.clone();
+            std::thread::spawn(move || serve_connection(stream, &root));
         }
     }
 }
@@ -72,9 +67,109 @@ pub fn spawn(root: PathBuf) -> Result<SocketAddr> {
     Ok(address)
 }
 
-fn answer_all(server: &Server, root: &Path) {
-    for request in server.incoming_requests() {
-        answer(request, root);
+/// A request as far as the site reads it.
+struct RequestHead {
+    method: String,
+    target: String,
+    accept_encoding: String,
+}
+
+/// Reads the request line and headers; `None` for a connection that sends nothing readable.
+fn read_head(stream: &TcpStream) -> Option<RequestHead> {
+    let mut reader = BufReader::new(stream);
+    let mut line = String::new();
+    let mut read = 0;
+    let mut next_line = |line: &mut String| -> Option<()> {
+        line.clear();
+        let n = reader.read_line(line).ok()?;
+        read += n;
+        (n > 0 && read <= MAX_HEAD_BYTES).then_some(())
+    };
+    next_line(&mut line)?;
+    let mut parts = line.split_whitespace();
+    let method = parts.next()?.to_owned();
+    let target = parts.next()?.to_owned();
+    let mut accept_encoding = String::new();
+    loop {
+        next_line(&mut line)?;
+        let field = line.trim_end_matches(['\r', '\n']);
+        if field.is_empty() {
+            break;
+        }
+        if let Some((name, value)) = field.split_once(':')
+            && name.trim().eq_ignore_ascii_case("Accept-Encoding")
+        {
+            accept_encoding = value.trim().to_owned();
+        }
+    }
+    Some(RequestHead {
+        method,
+        target,
+        accept_encoding,
+    })
+}
+
+fn serve_connection(mut stream: TcpStream, root: &Path) {
+    let _ = stream.set_read_timeout(Some(IO_TIMEOUT));
+    let _ = stream.set_write_timeout(Some(IO_TIMEOUT));
+    let Some(head) = read_head(&stream) else {
+        return;
+    };
+    let response = answer(&head, root);
+    let _ = response.write_to(&mut stream, head.method == "HEAD");
+    let _ = stream.flush();
+    let _ = stream.shutdown(std::net::Shutdown::Both);
+}
+
+/// A response: status, headers, and a body from a file or from memory.
+struct Response {
+    status: u16,
+    headers: Vec<(&'static str, String)>,
+    body: Body,
+}
+
+enum Body {
+    File(File, u64),
+    Text(Vec<u8>),
+}
+
+impl Response {
+    fn with_header(mut self, name: &'static str, value: &str) -> Self {
+        self.headers.push((name, value.to_owned()));
+        self
+    }
+
+    /// Writes the head, and the body unless `head_only` (HEAD: the head says the length).
+    fn write_to(self, stream: &mut TcpStream, head_only: bool) -> std::io::Result<()> {
+        let length = match &self.body {
+            Body::File(_, length) => *length,
+            Body::Text(bytes) => bytes.len() as u64,
+        };
+        let mut head = format!("HTTP/1.1 {} {}\r\n", self.status, reason(self.status));
+        for (name, value) in &self.headers {
+            head.push_str(&format!("{name}: {value}\r\n"));
+        }
+        head.push_str(&format!(
+            "Content-Length: {length}\r\nConnection: close\r\n\r\n"
+        ));
+        stream.write_all(head.as_bytes())?;
+        if head_only {
+            return Ok(());
+        }
+        match self.body {
+            Body::File(mut file, _) => std::io::copy(&mut file, stream).map(|_| ()),
+            Body::Text(bytes) => stream.write_all(&bytes),
+        }
+    }
+}
+
+fn reason(status: u16) -> &'static str {
+    match status {
+        200 => "OK",
+        400 => "Bad Request",
+        404 => "Not Found",
+        405 => "Method Not Allowed",
+        _ => "Error",
     }
 }
 
@@ -160,58 +255,51 @@ pub fn precompressed(path: &Path, accept_encoding: &str) -> Option<(PathBuf, &'s
         })
 }
 
-fn header(name: &str, value: &str) -> Header {
-    Header::from_bytes(name, value).expect("an ASCII header")
-}
-
-fn answer(request: Request, root: &Path) {
-    if !matches!(request.method(), Method::Get | Method::Head) {
-        let response = text(405).with_header(header("Allow", "GET, HEAD"));
-        let _ = request.respond(response);
-        return;
+fn answer(request: &RequestHead, root: &Path) -> Response {
+    if request.method != "GET" && request.method != "HEAD" {
+        return text(405).with_header("Allow", "GET, HEAD");
     }
-    let Some(path) = resolve(root, request.url()) else {
-        let _ = request.respond(text(400));
-        return;
+    let Some(path) = resolve(root, &request.target) else {
+        return text(400);
     };
     if !path.is_file() {
-        let _ = request.respond(text(404));
-        return;
+        return text(404);
     }
-    let accept_encoding = request
-        .headers()
-        .iter()
-        .find(|field| field.field.equiv("Accept-Encoding"))
-        .map(|field| field.value.as_str().to_owned())
-        .unwrap_or_default();
-    let (sent, encoding) = match precompressed(&path, &accept_encoding) {
+    let (sent, encoding) = match precompressed(&path, &request.accept_encoding) {
         Some((file, encoding)) => (file, Some(encoding)),
         None => (path.clone(), None),
     };
-    let Some(file) = File::open(&sent).ok() else {
-        let _ = request.respond(text(404));
-        return;
+    let Some((file, length)) = File::open(&sent)
+        .ok()
+        .and_then(|file| Some((file.metadata().ok()?.len(), file)))
+        .map(|(length, file)| (file, length))
+    else {
+        return text(404);
     };
-    // HEAD: tiny_http sends the head only. A Content-Length always (no chunked encoding).
-    let mut response = Response::from_file(file)
-        .with_header(header("Content-Type", mime_type(&path)))
-        .with_header(header("Cache-Control", cache_control(&path)))
-        .with_header(header("X-Content-Type-Options", "nosniff"))
-        .with_header(header("Vary", "Accept-Encoding"))
-        .with_chunked_threshold(usize::MAX);
-    if let Some(encoding) = encoding {
-        response = response.with_header(header("Content-Encoding", encoding));
+    let mut response = Response {
+        status: 200,
+        headers: Vec::new(),
+        body: Body::File(file, length),
     }
-    let _ = request.respond(response);
+    .with_header("Content-Type", mime_type(&path))
+    .with_header("Cache-Control", cache_control(&path))
+    .with_header("X-Content-Type-Options", "nosniff")
+    .with_header("Vary", "Accept-Encoding");
+    if let Some(encoding) = encoding {
+        response = response.with_header("Content-Encoding", encoding);
+    }
+    response
 }
 
 /// A plain-text response naming its status, e.g. `404 Not Found`.
-fn text(code: u16) -> Response<std::io::Cursor<Vec<u8>>> {
-    let status = StatusCode(code);
-    Response::from_string(format!("{code} {}\n", status.default_reason_phrase()))
-        .with_status_code(status)
-        .with_header(header("Content-Type", "text/plain; charset=utf-8"))
-        .with_header(header("Cache-Control", "no-cache"))
+fn text(code: u16) -> Response {
+    Response {
+        status: code,
+        headers: Vec::new(),
+        body: Body::Text(format!("{code} {}\n", reason(code)).into_bytes()),
+    }
+    .with_header("Content-Type", "text/plain; charset=utf-8")
+    .with_header("Cache-Control", "no-cache")
 }
 
 #[cfg(test)]

@@ -11,8 +11,8 @@
 //!
 //! A few small crates do the generic parts (clap: arguments; cargo_metadata: the locked
 //! wasm-bindgen version and the target directory; serde_json: package.json and sizes.json;
-//! tiny_http: the static server; sha2, flate2, brotli: the content-hashed names and the
-//! precompressed copies of `dist/`); processes are std's.
+//! sha2, flate2, brotli: the content-hashed names and the
+//! precompressed copies of `dist/`); processes and the static server (http.rs) are std's.
 
 mod assets;
 mod dist;
