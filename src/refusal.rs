@@ -1297,33 +1297,30 @@ mod tests {
             }
             .message(Lang::En)
         };
-        assert!(
-            message(380.1).contains("380.1 mm from the shoulder (J2's axis), 0.1 mm beyond"),
-            "{}",
-            message(380.1)
-        );
-        assert!(
-            message(380.04).contains("380.0400 mm from the shoulder (J2's axis), 0.0400 mm beyond"),
-            "{}",
-            message(380.04)
-        );
-        assert!(
-            message(380.000_000_02)
-                .contains("380.0000 mm from the shoulder (J2's axis), 2.0e-8 mm beyond"),
-            "{}",
-            message(380.000_000_02)
-        );
-        assert!(
-            message(59.95).contains("59.9500 mm from the shoulder (J2's axis), 0.0500 mm inside"),
-            "{}",
-            message(59.95)
-        );
-        assert!(
-            message(12.0).contains(
-                "12.0 mm from the shoulder (J2's axis), 48.0 mm inside its minimum reach"
+        for (wrist_distance_mm, expected) in [
+            (
+                380.1,
+                "380.1 mm from the shoulder (J2's axis), 0.1 mm beyond",
             ),
-            "{}",
-            message(12.0)
-        );
+            (
+                380.04,
+                "380.0400 mm from the shoulder (J2's axis), 0.0400 mm beyond",
+            ),
+            (
+                380.000_000_02,
+                "380.0000 mm from the shoulder (J2's axis), 2.0e-8 mm beyond",
+            ),
+            (
+                59.95,
+                "59.9500 mm from the shoulder (J2's axis), 0.0500 mm inside",
+            ),
+            (
+                12.0,
+                "12.0 mm from the shoulder (J2's axis), 48.0 mm inside its minimum reach",
+            ),
+        ] {
+            let text = message(wrist_distance_mm);
+            assert!(text.contains(expected), "{wrist_distance_mm}: {text}");
+        }
     }
 }
