@@ -103,6 +103,20 @@ function frames(page) {
 }
 
 /**
+ * Waits until the page's CSS transitions (0.12 s colour fades of buttons) have ended, at most 2 s:
+ * axe measures the colours of the moment, and a button caught half-way between pressed and not
+ * (CI: #e1e1e2 on #3c74c7, 3.55:1) is no contrast the page ever rests at.
+ */
+function transitionsDone(page) {
+  return page.evaluate(() => Promise.race([
+    Promise.all(document.getAnimations()
+      .filter((a) => typeof CSSTransition === 'function' && a instanceof CSSTransition)
+      .map((a) => a.finished.catch(() => undefined))),
+    new Promise((resolve) => setTimeout(resolve, 2000)),
+  ]).then(() => undefined));
+}
+
+/**
  * At rest where the arm is, joint mode, step 10, full speed, no comparison, no message. (No move
  * home: on a slow machine every move costs seconds of wall time, as frames are slow.)
  */
@@ -130,6 +144,7 @@ async function reset(page) {
 async function audit(page, label) {
   if (!(await page.evaluate(() => typeof window.axe === 'object'))) await page.evaluate(AXE_SOURCE);
   await frames(page);
+  await transitionsDone(page);
   const t0 = Date.now();
   const result = await page.evaluate((tags) => window.axe.run(document, {
     runOnly: { type: 'tag', values: tags },
