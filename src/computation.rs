@@ -237,7 +237,12 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
             literal,
             format!(
                 "{} = {}   ({}: {}, {})",
-                t("Δ angewandt", "Δ applied"),
+                // A refused jog applied nothing: its Δ is the one it would have applied.
+                if snapshot.correction_refusal.is_some() {
+                    t("Δ (wäre angewandt worden)", "Δ (would have been applied)")
+                } else {
+                    t("Δ angewandt", "Δ applied")
+                },
                 deg(c.delta_rad),
                 t("Fall", "case"),
                 case_name(c.case, de),
@@ -319,7 +324,10 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
     let mut lines = Vec::new();
     let chosen = match &ik {
         Err(refusal) => {
-            lines.push(refusal.message(snapshot.lang));
+            lines.push(t(
+                "keine Rückwärtsrechnung möglich (Grund: 9.)",
+                "no inverse kinematics possible (why: 9.)",
+            ));
             Err(refusal.clone())
         }
         Ok(ik) => {
@@ -381,7 +389,11 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
             };
             match &chosen {
                 Ok(j) => lines.push(format!("{why}: θ = {}", joints_text(j))),
-                Err(refusal) => lines.push(refusal.message(snapshot.lang)),
+                // Why none can be chosen is step 9's one line (not said twice in a row).
+                Err(_) => lines.push(t(
+                    "gewählt: keine — keine Lösung erfüllt diese Regel (Grund: 9.)",
+                    "chosen: none — no solution meets this rule (why: 9.)",
+                )),
             }
             chosen
         }
@@ -396,7 +408,7 @@ pub fn computation(snapshot: &Snapshot) -> Option<ComputationReport> {
         (_, Some(refusal)) | (Err(refusal), None) => {
             steps.push(ComputationStep {
                 title: t("9. Abgelehnt", "9. Refused"),
-                lines: vec![refusal.message(snapshot.lang)],
+                lines: vec![refusal.reason(snapshot.lang)],
             });
         }
         (Ok(&target), None) => {

@@ -2207,15 +2207,6 @@ fn name_problem_text(problem: NameProblem, lang: Lang) -> String {
     }
 }
 
-/// "Refused: …" without its lead (the position is named before it).
-fn refusal_text(refusal: &Refusal, lang: Lang) -> String {
-    let text = refusal.message(lang);
-    ["Refused: ", "Abgelehnt: "]
-        .iter()
-        .find_map(|lead| text.strip_prefix(lead))
-        .map_or(text.clone(), str::to_owned)
-}
-
 impl Place {
     /// Where, as a phrase: `positions[2].joints_deg[1] (JSON line 14, column 38)`, `line 30,
     /// column 7`, `row 4, column 1`.
@@ -2480,7 +2471,7 @@ impl DocumentErrorKind {
                 }
             }
             Self::PositionRefused { number, refusal } => {
-                let why = refusal_text(refusal, lang);
+                let why = refusal.reason(lang);
                 if de {
                     format!("PD {number} lässt sich nicht einlernen: {why}")
                 } else {

@@ -48,6 +48,10 @@ pub struct Overlay {
     pub tcp_px: Option<[f64; 2]>,
     /// The top-view inset (x, y, width, height; `None` when there is none), for its caption.
     pub inset_px: Option<[f64; 4]>,
+    /// Where the base's +x and +y point in that inset: unit vectors in screen pixels (x right,
+    /// y down), for the compass the page draws in its corner (the inset is a close-up around p⁰
+    /// without the base's own axes).
+    pub inset_axes: Option<[[f64; 2]; 2]>,
 }
 
 /// `state()`: the pendant state plus what only the adapter knows.

@@ -587,6 +587,21 @@ impl Refusal {
         number_notation(&self.message_ascii(lang), lang)
     }
 
+    /// [`Refusal::message`] without its lead ("Abgelehnt: ", "Refused: "), for a place whose
+    /// heading already says it was refused (the correction's band, the Rechenweg's step 9, a
+    /// program's panel, a position named before it).
+    pub fn reason(&self, lang: Lang) -> String {
+        let text = self.message(lang);
+        let lead = match lang {
+            Lang::De => DE_LEAD,
+            Lang::En => EN_LEAD,
+        };
+        match text.strip_prefix(lead) {
+            Some(reason) => reason.to_owned(),
+            None => text,
+        }
+    }
+
     fn message_ascii(&self, lang: Lang) -> String {
         let de = lang == Lang::De;
         match self {
@@ -884,12 +899,10 @@ impl Refusal {
                 }
             }
             Self::AtLine { line, refusal } => {
-                let inner = refusal.message(lang);
+                let why = refusal.reason(lang);
                 if de {
-                    let why = inner.strip_prefix(DE_LEAD).unwrap_or(&inner);
                     format!("{DE_LEAD}Programm in Zeile {line} gestoppt: {why}")
                 } else {
-                    let why = inner.strip_prefix(EN_LEAD).unwrap_or(&inner);
                     format!("{EN_LEAD}program stopped at line {line}: {why}")
                 }
             }

@@ -1820,6 +1820,10 @@ impl Snapshot {
                 }
                 .message(self.lang)
             }),
+            error_reason: view
+                .error
+                .as_ref()
+                .map(|(_, refusal)| refusal.reason(self.lang)),
             error_line: view.error.as_ref().map(|(line, _)| *line),
             output: view.output.clone(),
             output_total: view.output_total,
@@ -1873,6 +1877,10 @@ impl Snapshot {
                     .correction_refusal
                     .as_ref()
                     .map(|r| r.message(self.lang)),
+                reason: self
+                    .correction_refusal
+                    .as_ref()
+                    .map(|r| r.reason(self.lang)),
                 explanation: crate::refusal::case_sentence(c, self.lang),
             }),
             correction_policy: self.correction_policy,
@@ -1885,6 +1893,7 @@ impl Snapshot {
                     report: k.report(),
                     refused: c.refusal.is_some(),
                     refusal: c.refusal.as_ref().map(|r| r.message(self.lang)),
+                    reason: c.refusal.as_ref().map(|r| r.reason(self.lang)),
                     explanation: crate::refusal::case_sentence(k, self.lang),
                 }),
                 refusal: c.refusal.as_ref().map(|r| r.message(self.lang)),
@@ -1938,6 +1947,8 @@ pub struct CorrectionState {
     pub refused: bool,
     /// Why it was refused (the status message of then).
     pub refusal: Option<String>,
+    /// `refusal` without its lead ("Abgelehnt: "), for a place whose heading says "refused".
+    pub reason: Option<String>,
     /// What the case did, with the numbers (in the page's language).
     pub explanation: String,
 }
@@ -2178,6 +2189,10 @@ pub struct ProgramReport {
     pub status: ProgramStatus,
     /// Why the program stopped at `error_line`, in the state's language.
     pub error: Option<String>,
+    /// Why the line `error_line` could not be carried out, without a lead or the line (the
+    /// program panel writes it at that line): `error` is "Abgelehnt: Programm in Zeile 30
+    /// gestoppt: " + this.
+    pub error_reason: Option<String>,
     pub error_line: Option<u32>,
     /// What `WH` reported: the last 100 reports of the run (`output_total` counts them all).
     pub output: Vec<WhereReport>,

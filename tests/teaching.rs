@@ -294,9 +294,63 @@ fn the_computation_uses_the_numbers_of_the_state() {
         })
         .is_err()
     );
-    let report = computation(&tb.snapshot()).unwrap();
+    let snap = tb.snapshot();
+    let report = computation(&snap).unwrap();
     assert!(report.steps.last().unwrap().title.contains("Abgelehnt"));
     assert!(report.markdown.contains("Rückwärtsrechnung"));
+    // The reason is said once (step 9), without the lead its title already says; step 8
+    // points there, and step 4's Δ is the one the jog would have applied.
+    let ui = snap.ui_state();
+    let c = ui.correction.expect("the would-be correction");
+    let reason = c.reason.expect("a refused jog's reason");
+    assert_eq!(
+        Some(format!("Abgelehnt: {reason}")),
+        c.refusal,
+        "reason = the refusal without its lead"
+    );
+    assert!(reason.contains("nicht erreichbar"), "{reason}");
+    assert_eq!(
+        report.markdown.matches(reason.as_str()).count(),
+        1,
+        "the reason once: {}",
+        report.markdown
+    );
+    assert!(
+        !report.markdown.contains("Abgelehnt: "),
+        "{}",
+        report.markdown
+    );
+    let last = report.steps.last().unwrap();
+    assert_eq!(last.lines, vec![reason.clone()]);
+    let ik_step = report
+        .steps
+        .iter()
+        .find(|s| s.title.starts_with("8."))
+        .unwrap();
+    assert!(
+        ik_step.lines.iter().any(|l| l.contains("(Grund: 9.)")),
+        "{:?}",
+        ik_step.lines
+    );
+    let delta_step = report
+        .steps
+        .iter()
+        .find(|s| s.title.starts_with("4."))
+        .unwrap();
+    assert!(
+        delta_step
+            .lines
+            .iter()
+            .any(|l| l.starts_with("Δ (wäre angewandt worden) = ")),
+        "{:?}",
+        delta_step.lines
+    );
+    assert!(
+        !delta_step
+            .lines
+            .iter()
+            .any(|l| l.starts_with("Δ angewandt"))
+    );
 }
 
 #[test]

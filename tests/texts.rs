@@ -506,3 +506,18 @@ fn the_checker_catches_mixed_texts() {
         assert!(!failures.is_empty(), "not caught: {text}");
     }
 }
+
+#[test]
+fn every_refusal_has_a_reason_that_is_its_message_without_the_lead() {
+    for refusal in refusals() {
+        for (lang, lead) in [(Lang::De, "Abgelehnt: "), (Lang::En, "Refused: ")] {
+            let message = refusal.message(lang);
+            let reason = refusal.reason(lang);
+            assert_eq!(message, format!("{lead}{reason}"), "{refusal:?}");
+            assert!(
+                !reason.is_empty() && !reason.starts_with(lead),
+                "{refusal:?}: {reason}"
+            );
+        }
+    }
+}

@@ -35,6 +35,7 @@ import { createHandle, errorText } from './loader.js';
 import { compressDocument, decompressDocument, formatFragment, parseFragment } from './link.js';
 import { registerOffline } from './offline.js';
 import { JogPress } from './jog_press.js';
+import { formatNumber } from './format.js';
 
 /** Wheel zoom per pixel of wheel delta. */
 const WHEEL_ZOOM_PER_PX = 0.0015;
@@ -154,14 +155,15 @@ function parseDecimal(text, language) {
 }
 
 /**
- * A number for an input field in the page language (ASCII minus, at most `digits` decimals).
+ * A number for an input field in the page language: at most `digits` decimals and the readouts'
+ * typographic minus ("−60", as beside it; `parseDecimal` reads it back, and a typed "-" too).
  * @param {number} value
  * @param {number} [digits]
  */
 function fieldText(value, digits = 3) {
   const factor = 10 ** digits;
   const rounded = Math.round(value * factor) / factor;
-  const text = String(Object.is(rounded, -0) ? 0 : rounded);
+  const text = String(Object.is(rounded, -0) ? 0 : rounded).replace('-', '\u2212');
   return lang === 'de' ? text.replace('.', ',') : text;
 }
 
@@ -269,30 +271,49 @@ function createPageHandle() {
  * @returns {string}
  */
 function fmt(value, digits) {
-  if (value === null || value === undefined || Number.isNaN(value)) return '—';
-  const rounded = Math.abs(value) < 0.5 * 10 ** -digits ? 0 : value;
-  const text = rounded.toFixed(digits).replace('-', '−');
-  return lang === 'de' ? text.replace('.', ',') : text;
+  return formatNumber(lang, value, digits);
 }
 
 /**
- * A refusal without its lead ("Abgelehnt: ", "Refused: ") where a heading already says it.
- * @param {string} text
+ * The inset's compass: arrows along the base's +x and +y as the inset shows them (`axes`: unit
+ * vectors in screen pixels, y down), on a dark disc, 56 × 56 px with the origin in the middle.
+ * @param {[[number, number], [number, number]]} axes
+ * @returns {SVGSVGElement}
  */
-function withoutRefusedLead(text) {
-  return text.replace(/^(Abgelehnt|Refused): /, '');
+function compassSvg(axes) {
+  const ns = 'http://www.w3.org/2000/svg';
+  /** @type {(tag: string, attrs: Record<string, string | number>, text?: string) => SVGElement} */
+  const svgEl = (tag, attrs, text) => {
+    const node = document.createElementNS(ns, tag);
+    for (const [key, value] of Object.entries(attrs)) node.setAttribute(key, String(value));
+    if (text !== undefined) node.textContent = text;
+    return node;
+  };
+  const svg = /** @type {SVGSVGElement} */ (svgEl('svg', { viewBox: '-28 -28 56 56' }));
+  svg.append(svgEl('circle', { class: 'disc', r: 27 }));
+  const round = (/** @type {number} */ v) => Math.round(v * 10) / 10;
+  axes.forEach(([dx, dy], i) => {
+    const name = i === 0 ? 'x' : 'y';
+    const [tipX, tipY] = [dx * 15, dy * 15];
+    // The arrowhead: a triangle at the tip, 6 px long, 7 px wide.
+    const [baseX, baseY] = [dx * 9, dy * 9];
+    const [nx, ny] = [-dy * 3.5, dx * 3.5];
+    svg.append(
+      svgEl('line', { class: name, x1: 0, y1: 0, x2: round(baseX), y2: round(baseY) }),
+      svgEl('polygon', { class: name, points: [[tipX, tipY], [baseX + nx, baseY + ny], [baseX - nx, baseY - ny]].map((p) => p.map(round).join(',')).join(' ') }),
+      svgEl('text', { class: name, x: round(dx * 21), y: round(dy * 21) }, name));
+  });
+  return svg;
 }
 
 /**
- * A program's error for its panel: "Fehler in Zeile 10: …" unless the message names its line
- * itself (a stop while running: "Programm in Zeile 10 gestoppt: …").
- * @param {import('./types/teachbox').ProgramReport} program
+ * The IK's own reason under the refusal band, unless the band says it already (a reach or
+ * limit refusal is the IK's reason itself: one sentence, not two in a row).
+ * @param {string | null} reason
+ * @param {string} band
  */
-function programErrorText(program) {
-  const line = program.error_line;
-  const text = withoutRefusedLead(program.error ?? '');
-  if (line === null || new RegExp(`(Zeile|line) ${line}\\b`).test(text)) return text;
-  return `${tf('error_at', { n: line })}: ${text}`;
+function reasonUnlessSaid(reason, band) {
+  return reason && !band.includes(reason) ? el('div', { class: 'reason', text: reason }) : null;
 }
 
 /** The step buttons' numbers in the page's language ("0,1" in German); `data-step` stays as JS writes it. */
@@ -547,6 +568,7 @@ class Readouts {
     this.plotMode = $as('#plot-mode', HTMLSelectElement);
     this.deltaLabel = $('#delta-label');
     this.insetLabel = $('#inset-label');
+    this.insetCompass = $('#inset-compass');
     /** @type {{ width: number, height: number } | null} the label's size for its text (deltaOverlay) */
     this.deltaLabelSize = null;
     /** @type {string | null} the stopped plan whose stop message is shown */
@@ -740,16 +762,16 @@ class Readouts {
       : '';
     const refusedBand = $('#correction-refused');
     refusedBand.hidden = !refused;
-    refusedBand.replaceChildren(...(refused ? [el('b', { text: t(lang, 'refused_band') }), ' ', withoutRefusedLead(c?.refusal ?? state.error ?? '')] : []));
+    refusedBand.replaceChildren(...(refused ? [el('b', { text: t(lang, 'refused_band') }), ' ', c?.reason ?? ''] : []));
     const failure = $('#correction-ik-failure');
     failure.hidden = !refused || !ik;
     if (refused && ik) {
       const violated = ik.violations.filter((v) => v !== null);
       const joints = [...new Set(violated.map((v) => /^J\d/.exec(v ?? '')?.[0]).filter(Boolean))];
       failure.replaceChildren(...nodes(
-        el('span', {}, tf('ik_failure', { kind: `${ik.kind_task} – ${t(lang, 'ik_kinds')[ik.kind] ?? ik.kind}` })),
+        el('span', {}, tf('ik_failure', { kind: `${t(lang, 'ik_kinds')[ik.kind] ?? ik.kind} (${t(lang, 'task_constant')}: ${ik.kind_task})` })),
         joints.length ? el('span', { text: ` · ${tf('ik_failure_joint', { joint: joints.join(', ') })}` }) : null,
-        ik.reason ? el('div', { class: 'reason', text: ik.reason }) : violated[0] ? el('div', { class: 'reason', text: violated[0] }) : null));
+        reasonUnlessSaid(ik.reason ?? violated[0] ?? null, c?.reason ?? '')));
     }
     if (!c) return;
     const [title, explanation] = t(lang, 'cases')[c.case] ?? [c.case, ''];
@@ -836,12 +858,20 @@ class Readouts {
     const rect = state.view_lost ? null : state.overlay?.inset_px ?? null;
     const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
     const at = rect ? rect.map((v) => Math.round(v * scale)) : null;
-    if (!this.changed('inset-label', at ? at.join(',') : 'hidden')) return;
+    const axes = at ? state.overlay?.inset_axes ?? null : null;
+    if (!this.changed('inset-label', at ? `${at.join(',')}|${axes ? axes.flat().map((v) => v.toFixed(3)).join(',') : ''}` : 'hidden')) return;
     this.insetLabel.hidden = at === null;
+    // The compass needs room: not in an inset under 120 CSS px.
+    this.insetCompass.hidden = !at || !axes || at[2] < 120;
     if (!at) return;
     this.insetLabel.style.left = `${at[0]}px`;
     this.insetLabel.style.top = `${at[1]}px`;
     this.insetLabel.style.maxWidth = `${at[2]}px`;
+    if (this.insetCompass.hidden || !axes) return;
+    const size = 56;
+    this.insetCompass.style.left = `${at[0] + 4}px`;
+    this.insetCompass.style.top = `${at[1] + at[3] - size - 4}px`;
+    this.insetCompass.replaceChildren(compassSvg(axes));
   }
 
   /** @param {PageState} state */
@@ -882,9 +912,12 @@ class Readouts {
         hidden ? el('div', { class: 'violation', text: violation }) : null);
     });
     box.replaceChildren(...[
+      // The kind in words first; the task's constant (EINE_LOESUNG …) after it, named as such.
       el('div', { class: `kind ${ik.kind}` },
-        el('code', { class: 'kind-task', text: ik.kind_task ?? '' }),
-        ` – ${t(lang, 'ik_kinds')[ik.kind] ?? ik.kind}`),
+        el('strong', { text: t(lang, 'ik_kinds')[ik.kind] ?? ik.kind }),
+        ik.kind_task ? ` (${t(lang, 'task_constant')}: ` : null,
+        ik.kind_task ? el('code', { class: 'kind-task', text: ik.kind_task }) : null,
+        ik.kind_task ? ')' : null),
       ik.kind === 'reduction' ? el('p', { class: 'note', text: t(lang, 'ik_reduction_note') }) : null,
       ik.reason ? el('div', { class: 'reason', text: ik.reason }) : null,
       items.length ? el('ol', {}, ...items) : null,
@@ -1547,7 +1580,10 @@ class ProgramEditor {
       const failed = status === 'failed' && program.error_line === line;
       row.classList.toggle('failed', failed);
       const marker = row.querySelector('.pline-marker');
-      if (marker) marker.textContent = failed ? '✗' : current && active ? '▶' : '';
+      if (marker instanceof HTMLElement) {
+        marker.textContent = failed ? '✗' : current && active ? '▶' : '';
+        marker.title = failed ? t(lang, 'marker_failed') : current && active ? t(lang, 'marker_running') : '';
+      }
       const badge = row.querySelector('.pline-badge');
       if (badge instanceof HTMLElement) {
         const parts = [];
@@ -1560,11 +1596,12 @@ class ProgramEditor {
       const runtime = row.querySelector('.pline-runtime');
       if (runtime instanceof HTMLElement) {
         runtime.hidden = !failed;
-        runtime.textContent = failed ? program.error ?? '' : '';
+        runtime.textContent = failed ? program.error_reason ?? '' : '';
       }
     }
-    // The line running now, kept in view inside the list (not the whole page).
-    const current = this.list.querySelector('.pline.current');
+    // The line running now (or the one the program stopped at), kept in view inside the list
+    // (not the whole page).
+    const current = this.list.querySelector('.pline.current, .pline.failed');
     if (current instanceof HTMLElement) {
       const top = current.offsetTop;
       if (top < this.list.scrollTop || top + current.offsetHeight > this.list.scrollTop + this.list.clientHeight) {
@@ -1572,15 +1609,20 @@ class ProgramEditor {
       }
     }
     const info = [];
-    if (program.current_line !== null && status !== 'idle') info.push(tf('current_line', { n: program.current_line }));
+    // While it runs, the current line is not done yet: "▶ Zeile 20 läuft · Schritt 2 dieses
+    // Laufs" (`executed` counts the lines begun); afterwards "Zeile 20 · 2 Zeilen ausgeführt".
+    const lineKey = status === 'running' ? 'current_running' : status === 'paused' ? 'current_paused' : 'current_line';
+    if (program.current_line !== null && status !== 'idle') info.push(tf(lineKey, { n: program.current_line }));
     for (const loop of program.loops) info.push(`RC ${loop.line}: ${tf('loop_remaining', { n: loop.remaining })}`);
     if (program.timer_secs !== null && active) info.push(tf('timer_left', { s: fmt(program.timer_secs, 1) }));
-    if (status !== 'idle') info.push(tf(program.executed === 1 ? 'executed_one' : 'executed', { n: program.executed }));
+    if (active) info.push(tf('executed_active', { n: program.executed }));
+    else if (status !== 'idle') info.push(tf(program.executed === 1 ? 'executed_one' : 'executed', { n: program.executed }));
     const infoBox = $('#program-info');
     infoBox.replaceChildren(
       ...(info.length ? [el('span', { text: info.join(' · ') })] : []),
-      ...(status === 'failed' && program.error
-        ? [el('div', { class: 'program-error', text: programErrorText(program) })]
+      // The reason is written at the line (✗); here only where, so it is not read twice.
+      ...(status === 'failed' && program.error_line !== null
+        ? [el('div', { class: 'program-error', text: tf('stopped_at', { n: program.error_line }) })]
         : []));
     /** @type {(name: string, enabled: boolean, title?: string) => void} */
     const enable = (name, enabled, title) => {
@@ -1877,7 +1919,7 @@ class TargetFields {
       if (!this.edited[i]) return;
       const value = parseDecimal(input.value, from);
       if (value === null) return;
-      const text = String(value);
+      const text = String(value).replace('-', '\u2212');
       input.value = to === 'de' ? text.replace('.', ',') : text;
     });
     this.signature = '';
@@ -2053,7 +2095,11 @@ function confirmDialog(title, text) {
     /** @param {SubmitEvent} event */
     const onSubmit = (event) => answer(event.submitter instanceof HTMLButtonElement && event.submitter.value === 'ok');
     const onCancel = () => answer(false);
-    const onClose = () => answer(dialog.returnValue === 'ok');
+    // A `close` that arrives while the dialog is open again is the previous question's late
+    // task (CI: it came after this question was asked and answered it "no" before the user did).
+    const onClose = () => {
+      if (!dialog.open) answer(dialog.returnValue === 'ok');
+    };
     dialog.returnValue = '';
     form?.addEventListener('submit', onSubmit);
     dialog.addEventListener('cancel', onCancel);
@@ -2159,6 +2205,8 @@ function wireTeaching(handle, readouts) {
     computation = hasComputation && typeof x.computation === 'function' ? x.computation.call(handle) ?? null : null;
     const none = $('#computation-none');
     none.hidden = computation !== null;
+    // (The steps' box has a fixed height: hidden while there is nothing in it.)
+    steps.hidden = computation === null;
     none.textContent = hasComputation ? t(lang, 'computation_none') : t(lang, 'computation_unavailable');
     $as('[data-action="copy-computation"]', HTMLButtonElement).disabled = computation === null;
     steps.replaceChildren(...(computation?.steps ?? []).map((step) => el('li', {},

@@ -15,6 +15,7 @@ import { createHandle, errorText, freshCanvas } from './loader.js';
 import { JointPlot } from './plot.js';
 import { registerOffline } from './offline.js';
 import { JogPress } from './jog_press.js';
+import { formatNumber } from './format.js';
 
 /** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
 /** @typedef {import('./types/handle').Refusal} Refusal */
@@ -139,16 +140,6 @@ function fill(lang, key, values = {}) {
   return TEXTS[lang][key].replace(/\{(\w+)\}/g, (whole, name) => (name in values ? String(values[name]) : whole));
 }
 
-/**
- * `value` with `digits` decimals in the language's notation (decimal comma in German).
- * @param {Lang} lang
- * @param {number} value
- * @param {number} digits
- */
-function fmt(lang, value, digits) {
-  const text = (Object.is(value, -0) ? 0 : value).toFixed(digits);
-  return lang === 'de' ? text.replace('.', ',') : text;
-}
 
 /**
  * The five joint angles of a `joints` attribute, or null when it is not five finite numbers.
@@ -732,7 +723,7 @@ export class Rm501Teachbox extends HTMLElement {
       const steps = el('div', { class: 'row', role: 'group', 'aria-label': fill(lang, 'step_label') }, [
         el('span', { class: 'label', text: fill(lang, 'step_label') }),
         ...config.step_choices.map((step) => {
-          const button = el('button', { type: 'button', 'data-step': String(step), 'aria-pressed': 'false', text: fmt(lang, step, step % 1 === 0 ? 0 : 1) });
+          const button = el('button', { type: 'button', 'data-step': String(step), 'aria-pressed': 'false', text: formatNumber(lang, step, step % 1 === 0 ? 0 : 1) });
           button.addEventListener('click', () => this.setStep(step));
           return button;
         }),
@@ -860,8 +851,8 @@ export class Rm501Teachbox extends HTMLElement {
       return;
     }
     const mode = frame.mode === 'joint' ? 'joint' : 'xyz';
-    const j = frame.joints_deg.map((v) => fmt(lang, v, 1));
-    const p = frame.tcp_mm.map((v) => fmt(lang, v, 1));
+    const j = frame.joints_deg.map((v) => formatNumber(lang, v, 1));
+    const p = frame.tcp_mm.map((v) => formatNumber(lang, v, 1));
     const pose = fill(lang, 'pose', { arm: fill(lang, 'arm'), mode: fill(lang, mode === 'joint' ? 'mode_name_joint' : 'mode_name_xyz'),
       j1: j[0], j2: j[1], j3: j[2], j4: j[3], j5: j[4], x: p[0], y: p[1], z: p[2] });
     if (!frame.moving && this.changed('pose', pose)) this.canvas.setAttribute('aria-label', pose);
@@ -902,14 +893,14 @@ export class Rm501Teachbox extends HTMLElement {
   renderReadouts(frame, joints, tcp) {
     const lang = this.language;
     const c = frame.correction;
-    const pair = (/** @type {[number, number]} */ v) => `${fmt(lang, v[0], 1)}; ${fmt(lang, v[1], 1)}`;
-    const unit = (/** @type {[number, number]} */ v) => `${fmt(lang, v[0], 4)}; ${fmt(lang, v[1], 4)}`;
+    const pair = (/** @type {[number, number]} */ v) => `${formatNumber(lang, v[0], 1)}; ${formatNumber(lang, v[1], 1)}`;
+    const unit = (/** @type {[number, number]} */ v) => `${formatNumber(lang, v[0], 4)}; ${formatNumber(lang, v[1], 4)}`;
     const rows = [
       [fill(lang, 'joints'), joints.map((v) => `${v}°`).join('  ')],
       [fill(lang, 'tcp'), `${tcp.join(' | ')} mm`],
       [fill(lang, 'projection_p'), c ? `${pair(c.p0_new_mm)} mm` : fill(lang, 'none')],
       [fill(lang, 'projection_a'), c ? `${unit(c.a0_uncorrected)} → ${unit(c.a0_corrected)}` : fill(lang, 'none')],
-      [fill(lang, 'delta'), c ? `${fmt(lang, c.delta_deg, 4)}°` : fill(lang, 'none')],
+      [fill(lang, 'delta'), c ? `${formatNumber(lang, c.delta_deg, 4)}°` : fill(lang, 'none')],
     ];
     if (!this.changed('readouts', JSON.stringify(rows))) return;
     const list = this.readoutsPanel.querySelector('dl');

@@ -212,7 +212,7 @@ const tests = [
       check(types.join() === 'rm501-move-start,rm501-move-end', `#${id} fired ${types.join()}`);
     }
     const delta = await page.evaluate(() => document.getElementById('corrected').shadowRoot.querySelector('[data-readout="delta"]').textContent);
-    check(delta === `${b.correction.delta_deg.toFixed(4)}°`, `Δ readout ${delta} vs ${b.correction.delta_deg}`);
+    check(delta === `${b.correction.delta_deg.toFixed(4).replace('-', '\u2212')}°`, `Δ readout ${delta} vs ${b.correction.delta_deg}`);
     // One element alone: the other stays.
     const jogJ1 = (id) => page.evaluate((id) => {
       const e = document.getElementById(id);

@@ -230,7 +230,7 @@ function teachingTests(browser) {
       await page.fill('#target-j3', '-10');
       await waitDom(page, () => !document.querySelector('#target-diff').hidden);
       await page.click('[data-action="take-current"]');
-      await waitDom(page, () => document.querySelector('#target-diff').hidden && document.querySelector('#target-j3').value === '-60');
+      await waitDom(page, () => document.querySelector('#target-diff').hidden && document.querySelector('#target-j3').value === '\u221260');
       assertNoProblems(page);
     }],
 

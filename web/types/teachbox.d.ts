@@ -233,7 +233,13 @@ export type Overlay = { delta_label_px: [number, number] | null, tcp_px: [number
 /**
  * The top-view inset (x, y, width, height; `None` when there is none), for its caption.
  */
-inset_px: [number, number, number, number] | null, };
+inset_px: [number, number, number, number] | null, 
+/**
+ * Where the base's +x and +y point in that inset: unit vectors in screen pixels (x right,
+ * y down), for the compass the page draws in its corner (the inset is a close-up around p⁰
+ * without the base's own axes).
+ */
+inset_axes: [[number, number], [number, number]] | null, };
 
 export type Backend = "webgpu" | "webgl2";
 
@@ -413,7 +419,13 @@ current_line: number | null, status: ProgramStatus,
 /**
  * Why the program stopped at `error_line`, in the state's language.
  */
-error: string | null, error_line: number | null, 
+error: string | null, 
+/**
+ * Why the line `error_line` could not be carried out, without a lead or the line (the
+ * program panel writes it at that line): `error` is "Abgelehnt: Programm in Zeile 30
+ * gestoppt: " + this.
+ */
+error_reason: string | null, error_line: number | null, 
 /**
  * What `WH` reported: the last 100 reports of the run (`output_total` counts them all).
  */
@@ -468,6 +480,10 @@ refused: boolean,
  * Why it was refused (the status message of then).
  */
 refusal: string | null, 
+/**
+ * `refusal` without its lead ("Abgelehnt: "), for a place whose heading says "refused".
+ */
+reason: string | null, 
 /**
  * What the case did, with the numbers (in the page's language).
  */

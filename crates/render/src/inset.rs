@@ -8,7 +8,7 @@
 //! and the frame size.
 
 use crate::{COMPARISON_ARC_RADIUS_FRACTION, DELTA_ARC_RADIUS_MM, OrbitCamera, SceneInput};
-use glam::{DVec2, Vec3};
+use glam::{DVec2, DVec3, Vec3};
 
 /// The inset's side as a fraction of the frame's shorter side.
 pub const INSET_SIDE_FRACTION: f32 = 0.44;
@@ -66,6 +66,21 @@ impl InsetView {
         let border = self.border_px as f32;
         (left - border..left + width + border).contains(&x)
             && (top - border..top + height + border).contains(&y)
+    }
+
+    /// Where the base frame's +x and +y axes point in the inset: unit vectors in screen pixels
+    /// (x right, y down). The inset is a close-up around p⁰ without the base's own axes, so the
+    /// page draws these as a small compass in its corner. `None` for a degenerate camera.
+    pub fn axes_on_screen(&self) -> Option<[[f32; 2]; 2]> {
+        let size = (self.rect_px[2], self.rect_px[3]);
+        let centre = self.camera.target_mm.as_dvec3();
+        let at = |offset_mm: DVec3| self.camera.project_to_px(centre + offset_mm, size);
+        let origin = at(DVec3::ZERO)?;
+        let direction = |axis: DVec3| {
+            let along = at(axis * 100.0)? - origin;
+            (along.is_finite() && along.length() > 1e-3).then(|| along.normalize().to_array())
+        };
+        Some([direction(DVec3::X)?, direction(DVec3::Y)?])
     }
 }
 
@@ -231,5 +246,33 @@ mod tests {
                 - px.iter().map(|p| p.x).fold(f32::MAX, f32::min);
             assert!(spread > 0.8 * w as f32, "{size:?}: spread {spread} of {w}");
         }
+    }
+
+    #[test]
+    #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+    fn the_compass_points_where_the_base_axes_run_in_the_inset() {
+        let scene = worked_example();
+        let inset = TopInset::default()
+            .view(&scene, &OrbitCamera::default(), (1280, 800))
+            .expect("an inset");
+        let [x, y] = inset.axes_on_screen().expect("axes");
+        for v in [x, y] {
+            assert!((v[0].hypot(v[1]) - 1.0).abs() < 1e-4, "unit: {v:?}");
+        }
+        assert!(
+            (x[0] * y[0] + x[1] * y[1]).abs() < 1e-3,
+            "perpendicular: {x:?} {y:?}"
+        );
+        // Seen from above, +y is +x turned counter-clockwise: on a screen with y down, that is
+        // the cross product x × y < 0 (not a mirror image).
+        assert!(x[0] * y[1] - x[1] * y[0] < 0.0, "not mirrored: {x:?} {y:?}");
+        // And it agrees with the construction: p⁰_new (377.5, 20) lies right of or above its
+        // x-axis foot, in the direction the y arrow gives.
+        let size = (inset.rect_px[2], inset.rect_px[3]);
+        let project = |p: DVec3| inset.camera.project_to_px(p, size).expect("in view");
+        let foot = project(DVec3::new(377.5, 0.0, 0.0));
+        let p0 = project(DVec3::new(377.5, 20.0, 0.0));
+        let along = (p0 - foot).normalize();
+        assert!(along.x * y[0] + along.y * y[1] > 0.999, "{along} vs {y:?}");
     }
 }

@@ -115,6 +115,8 @@ struct Inner {
     time_scale: f64,
     /// Where the last frame drew the top-view inset (canvas pixels), for `overlay.inset_px`.
     inset_px: Option<[f64; 4]>,
+    /// The base's +x and +y in that inset (screen unit vectors), for `overlay.inset_axes`.
+    inset_axes: Option<[[f64; 2]; 2]>,
     /// What the last `frameState()` sent of the large parts (kept to tell a change by
     /// `Arc::ptr_eq`: holding them, no later list can reuse their address).
     sent: SentParts,
@@ -223,10 +225,11 @@ impl Inner {
         let aspect = width_px as f32 / height_px.max(1) as f32;
         self.camera
             .keep_in_view(&camera::arm_points(&scene), aspect);
-        self.inset_px = self
-            .gpu
-            .inset_rect_px(&scene, self.camera.camera())
-            .map(|rect| rect.map(f64::from));
+        let inset = self.gpu.inset_view(&scene, self.camera.camera());
+        self.inset_px = inset.map(|view| view.rect_px.map(f64::from));
+        self.inset_axes = inset
+            .and_then(|view| view.axes_on_screen())
+            .map(|axes| axes.map(|v| v.map(f64::from)));
         let updated_ms = self.clock.now_ms();
         self.stats.update.push(updated_ms - start_ms);
         let outcome = self.gpu.frame(&scene, self.camera.camera(), start_ms);
@@ -288,7 +291,7 @@ impl Inner {
         let size_px = self.gpu.size_px();
         let backend = self.gpu.backend().page();
         let adapter_error = self.adapter_error.clone();
-        let inset_px = self.inset_px;
+        let (inset_px, inset_axes) = (self.inset_px, self.inset_axes);
         let snapshot = self.snapshot();
         let mut ui = snapshot.ui_state_with(parts);
         let delta_label_mm = correction_overlay(snapshot).map(|o| o.delta_label_mm());
@@ -301,6 +304,7 @@ impl Inner {
             delta_label_px: delta_label_mm.and_then(|mm| self.camera.project_px(mm, size_px)),
             tcp_px: self.camera.project_px(tcp_mm, size_px),
             inset_px,
+            inset_axes,
         };
         PageState {
             ui,
@@ -1100,6 +1104,7 @@ impl TeachboxHandle {
             stats: FrameStatsSet::default(),
             time_scale: 1.0,
             inset_px: None,
+            inset_axes: None,
             sent: SentParts::default(),
         };
         Ok(TeachboxHandle {

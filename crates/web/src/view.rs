@@ -5,7 +5,7 @@
 use crate::context_loss::{self, ContextLossWatch};
 use crate::gpu::{GpuContext, GpuError, SurfaceSetup, WebBackend, clamp_size};
 use crate::recovery::{RECOVERY_ATTEMPTS_MAX, RECOVERY_RETRY_MS, RecoveryBudget};
-use rm501_render::{OrbitCamera, Renderer, SceneInput, TopInset};
+use rm501_render::{InsetView, OrbitCamera, Renderer, SceneInput, TopInset};
 use std::sync::atomic::Ordering;
 use web_sys::HtmlCanvasElement;
 
@@ -393,12 +393,11 @@ impl GpuView {
         }
     }
 
-    /// Where the inset is drawn for `scene` and `camera` (x, y, width, height in the canvas'
-    /// physical pixels), for a caption beside it; `None` when there is none.
-    pub fn inset_rect_px(&self, scene: &SceneInput, camera: &OrbitCamera) -> Option<[u32; 4]> {
+    /// The inset drawn for `scene` and `camera` (its rectangle in the canvas' physical pixels
+    /// and its camera), for the page's caption and compass; `None` when there is none.
+    pub fn inset_view(&self, scene: &SceneInput, camera: &OrbitCamera) -> Option<InsetView> {
         self.inset
             .and_then(|inset| inset.view(scene, camera, self.size_px))
-            .map(|inset| inset.rect_px)
     }
 
     /// Uncaptured wgpu errors of the present device.
