@@ -216,6 +216,40 @@ impl PageConfig {
     }
 }
 
+/// One error of a program the core would refuse (`programErrors(lines)`), for the program panel
+/// to write at its line: every error, not only the three a refusal's sentence names.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(all(test, not(target_arch = "wasm32")), derive(ts_rs::TS))]
+pub struct ProgramErrorReport {
+    /// The program's own line number, when the row has one that reads.
+    pub line: Option<u32>,
+    /// 0-based row of the lines given.
+    pub row: usize,
+    /// 1-based column, in characters of the row.
+    pub column: usize,
+    /// The whole message in the page's language ("Zeile 30, Spalte 4: …").
+    pub message: String,
+}
+
+impl ProgramErrorReport {
+    /// Every error of `lines` as a program (line and structure errors, in row order, at most
+    /// [`crate::program::MAX_LINE_ERRORS`]); empty when the core would take it.
+    pub fn of_lines<S: AsRef<str>>(lines: &[S], lang: Lang) -> Vec<Self> {
+        match crate::program::Program::from_lines(lines) {
+            Ok(_) => Vec::new(),
+            Err(errors) => errors
+                .iter()
+                .map(|error| Self {
+                    line: error.line,
+                    row: error.row,
+                    column: error.column,
+                    message: error.message(lang),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// `frameStats()`: CPU time per frame over the last 600 frames, milliseconds: the whole `frame()`
 /// call (`median_ms`, `p99_ms`, `max_ms`), its core share (`update_*`: step, snapshot, scene
 /// input) and its GPU share (`draw_*`: instances, encode, submit, present); the handle's time in
@@ -248,6 +282,43 @@ pub struct FrameStatsReport {
     pub skipped_frames: u64,
     /// GPU re-creations after a device or context loss.
     pub recoveries: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn program_errors_name_every_line_with_its_place() {
+        assert!(ProgramErrorReport::of_lines(&["10 NT", "20 MO 1", "30 ED"], Lang::En).is_empty());
+        let errors = ProgramErrorReport::of_lines(
+            &[
+                "10 MO x",
+                "20 GT 999",
+                "30 XX",
+                "40 MO 1",
+                "50 MJ 1,2",
+                "60 ED",
+            ],
+            Lang::De,
+        );
+        let places: Vec<_> = errors.iter().map(|e| (e.line, e.row)).collect();
+        assert_eq!(
+            places,
+            [(Some(10), 0), (Some(20), 1), (Some(30), 2), (Some(50), 4)],
+            "{errors:?}"
+        );
+        assert_eq!(errors[0].column, 7);
+        assert!(
+            errors[0].message.starts_with("Zeile 10, Spalte 7: "),
+            "{errors:?}"
+        );
+        assert!(errors[1].message.contains("999"), "{errors:?}");
+        // More than the three a refusal's sentence names.
+        assert!(errors.len() > 3);
+    }
 }
 
 /// The TypeScript declarations of the page edge, generated from the types above.
@@ -312,6 +383,7 @@ mod typescript {
             SituationInfo::decl(&cfg),
             crate::computation::ComputationReport::decl(&cfg),
             crate::computation::ComputationStep::decl(&cfg),
+            ProgramErrorReport::decl(&cfg),
         ];
         let mut out = String::from(
             "// Generated from the Rust types of the page edge (rm501_teachbox::page, ts-rs) by\n\

@@ -102,7 +102,7 @@ function oneOf(list, value) {
  * @typedef {{ policy: string, joints_deg: number[], correction: CorrectionExtras | null, refusal: string | null }} ComparisonState
  * @typedef {{ situation?: SituationState | null, correction_policy?: string, comparison?: ComparisonState | null,
  *   table_clearance_mm?: number, time_scale?: number }} StateExtras
- * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null, explanation?: string }} CorrectionExtras
+ * @typedef {import('./types/teachbox').CorrectionReport & { refused?: boolean, refusal?: string | null, reason?: string | null, explanation?: string }} CorrectionExtras
  */
 
 /** @type {Map<string, SituationInfo>} the situations' titles by name (filled once the handle is there) */
@@ -1143,23 +1143,20 @@ function errorColumn(message) {
 }
 
 /**
- * The errors of a refused `setProgram` by line number: its text lists them as
- * `line 30, column 4: …; line 40, column 1: …` (`Zeile …, Spalte …` in German).
- * @param {string} refusal
+ * The errors of a refused program by line number, from the core (`programErrors`: every error
+ * with its line, not only the three the refusal's sentence names).
+ * @param {TeachboxHandle} handle
+ * @param {string[]} texts
  * @returns {Map<number, string>}
  */
-function programErrors(refusal) {
+function programErrorsByLine(handle, texts) {
   /** @type {Map<number, string>} */
   const errors = new Map();
-  const place = /(?:line|Zeile) (\d+), (?:column|Spalte) \d+: /g;
-  const found = [...refusal.matchAll(place)];
-  found.forEach((match, i) => {
-    const start = match.index ?? 0;
-    const end = i + 1 < found.length ? (found[i + 1].index ?? refusal.length) : refusal.length;
-    const text = refusal.slice(start, end).replace(/[;\s]+$/, '');
-    const line = Number(match[1]);
-    if (!errors.has(line)) errors.set(line, text);
-  });
+  const found = handle.programErrors(texts);
+  if (!Array.isArray(found)) return errors;
+  for (const error of found) {
+    if (error.line !== null && !errors.has(error.line)) errors.set(error.line, error.message);
+  }
   return errors;
 }
 
@@ -1243,7 +1240,7 @@ class ProgramEditor {
     const refused = this.handle.setProgram(texts);
     if (refused !== null) {
       this.refusal = refused;
-      this.structureErrors = programErrors(refused);
+      this.structureErrors = programErrorsByLine(this.handle, texts);
       return false;
     }
     // Taken: the draft is the core's program now (its lines as the core keeps them).
@@ -1622,7 +1619,7 @@ class ProgramEditor {
       ...(info.length ? [el('span', { text: info.join(' · ') })] : []),
       // The reason is written at the line (✗); here only where, so it is not read twice.
       ...(status === 'failed' && program.error_line !== null
-        ? [el('div', { class: 'program-error', text: tf('stopped_at', { n: program.error_line }) })]
+        ? [el('div', { class: 'program-error', text: tf('program_stopped_at', { n: program.error_line }) })]
         : []));
     /** @type {(name: string, enabled: boolean, title?: string) => void} */
     const enable = (name, enabled, title) => {
@@ -2867,7 +2864,7 @@ function showLinkNote(text, kind, field = null) {
 /** The handle's intent methods a cross-origin embedding page may call through postMessage. */
 const BRIDGE_METHODS = new Set(['setMode', 'setStep', 'setOverride', 'setLanguage', 'setTool', 'jog', 'holdStart', 'holdStop', 'stop',
   'home', 'moveToJoints', 'placeAt', 'store', 'definePosition', 'goTo', 'delete', 'storeAt', 'renamePosition', 'definePositionAt', 'gripper',
-  'setProgram', 'checkLine', 'loadDocument', 'documentJson', 'listing', 'run', 'stepLine', 'pause', 'resume', 'stopProgram', 'undo', 'redo',
+  'setProgram', 'checkLine', 'programErrors', 'loadDocument', 'documentJson', 'listing', 'run', 'stepLine', 'pause', 'resume', 'stopProgram', 'undo', 'redo',
   'setCorrection', 'setComparison', 'setTableClearance', 'setTimeScale', 'situations', 'situation', 'computation', 'clearMessage', 'setView',
   'config', 'state', 'link']);
 

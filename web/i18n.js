@@ -288,7 +288,7 @@ const TEXT = {
     executed_active: 'Schritt {n} dieses Laufs',
     marker_running: 'Diese Zeile läuft gerade',
     marker_failed: 'Hier hat das Programm gestoppt',
-    stopped_at: '✗ Programm in Zeile {n} gestoppt – der Grund steht an der Zeile.',
+    program_stopped_at: '✗ Programm in Zeile {n} gestoppt – der Grund steht an der Zeile.',
     origin_program: 'Programm, Zeile',
     origin_position: 'Nr.',
     // Issue 9: situations, decimal input, free step, slow motion, stop, overwrite, comparison, computation
@@ -662,7 +662,7 @@ const TEXT = {
     executed_active: 'step {n} of this run',
     marker_running: 'This line is running now',
     marker_failed: 'The program stopped here',
-    stopped_at: '✗ Program stopped at line {n} – the reason is shown at the line.',
+    program_stopped_at: '✗ Program stopped at line {n} – the reason is shown at the line.',
     origin_program: 'Program, line',
     origin_position: 'no.',
     // Issue 9: situations, decimal input, free step, slow motion, stop, overwrite, comparison, computation

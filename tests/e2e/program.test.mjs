@@ -424,6 +424,13 @@ async function main() {
       const garbage = await api('loadDocument', 'PD 1,367.7,0.0,271.8,-60.0,0.0\n10 MOVE 1\n');
       check(typeof garbage === 'string' && garbage.includes('line 10'), `a listing that does not parse is refused at its line: ${garbage}`);
       check(documentOf(await state(page)) === documentOf(before), 'a bad listing changed the document');
+      // programErrors: every error of a program at its line (setProgram's sentence names three),
+      // and nothing changes.
+      const errors = await api('programErrors', ['10 MO x', '20 GT 999', '30 XX', '40 MO 1', '50 MJ 1,2', '60 ED']);
+      check(Array.isArray(errors) && errors.map((e) => e.line).join(',') === '10,20,30,50', `every error at its line: ${JSON.stringify(errors)}`);
+      check(errors[0].column === 7 && /^line 10, column 7: /.test(errors[0].message), `the place in the message: ${errors[0].message}`);
+      check(await api('programErrors', ['10 NT', '20 ED']) === null, 'a program that reads has none');
+      check(documentOf(await state(page)) === documentOf(before), 'programErrors changed the document');
       // A listing that reads: slow joint moves to step, pause, resume and stop in.
       const listing = 'PD 1,367.7,0.0,271.8,-60.0,0.0\n10 SP 3\n20 MJ 20,0,0,0,0\n30 MJ -20,0,0,0,0\n40 MJ 20,0,0,0,0\n50 MO 1\n60 ED\n';
       check(await api('loadDocument', listing) === null, 'the listing loads');

@@ -8,7 +8,7 @@
 // throws. After a Rust panic (`hasPanicked()`) every method is a no-op that returns the panic
 // sentence, `state()` and `config()` included: check `hasPanicked()` before reading them.
 
-import type { Backend, ComputationReport, CorrectionPolicy, FrameState, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, SituationInfo, SituationName, View } from './teachbox';
+import type { Backend, ComputationReport, CorrectionPolicy, FrameState, FrameStatsReport, Gripper, Lang, Mode, PageConfig, PageState, ProgramErrorReport, SituationInfo, SituationName, View } from './teachbox';
 
 /** `null`: done; a string: refused (the robot stays where it was), or why nothing was done. */
 export type Refusal = string | null;
@@ -67,6 +67,8 @@ export interface TeachboxHandle {
   setProgram(lines: readonly string[] | string): Refusal;
   /** Checks one program line as it is typed (line, column, what was expected); changes nothing. */
   checkLine(text: string): Refusal;
+  /** Every error of these lines as a program, at its line (null: the core would take them); changes nothing. */
+  programErrors(lines: readonly string[] | string): ProgramErrorReport[] | string | null;
   /** Loads a document (JSON or Movemaster listing, told apart by content); nothing changes on error. */
   loadDocument(text: string): Refusal;
   /** The document (tool length, positions, program) as JSON. */

@@ -514,3 +514,21 @@ export type SituationInfo = { name: SituationName, title_de: string, title_en: s
 export type ComputationReport = { steps: Array<ComputationStep>, markdown: string, };
 
 export type ComputationStep = { title: string, lines: Array<string>, };
+
+export type ProgramErrorReport = { 
+/**
+ * The program's own line number, when the row has one that reads.
+ */
+line: number | null, 
+/**
+ * 0-based row of the lines given.
+ */
+row: number, 
+/**
+ * 1-based column, in characters of the row.
+ */
+column: number, 
+/**
+ * The whole message in the page's language ("Zeile 30, Spalte 4: …").
+ */
+message: string, };

@@ -35,7 +35,8 @@ use rm501_teachbox::kinematics::JOINT_COUNT;
 use rm501_teachbox::movemaster::StoredPosition;
 use rm501_teachbox::movemaster::{Gripper, MAX_POSITION, MIN_POSITION};
 use rm501_teachbox::page::{
-    FrameState, MIN_TIME_SCALE, Overlay, PageConfig, PageState, SituationInfo, View as ViewName,
+    FrameState, MIN_TIME_SCALE, Overlay, PageConfig, PageState, ProgramErrorReport, SituationInfo,
+    View as ViewName,
 };
 use rm501_teachbox::program::{Program, parse_line};
 use rm501_teachbox::refusal::{Choice, JointAnglesFor, Lang, Quantity, Refusal, TextFor};
@@ -703,6 +704,31 @@ impl TeachboxHandle {
                 &Refusal::NotText {
                     what: TextFor::Program,
                     given: describe(&text),
+                }
+                .message(inner.lang()),
+            ),
+        })
+    }
+
+    /// Every error of these lines as a program (an array of texts like `"20 MO 1"`): `null` when
+    /// the core would take them, else `[{ line, row, column, message }]` for each error in row
+    /// order — the line and structure errors (ascending numbers, RC … NX, GT targets) that
+    /// `setProgram` names only the first three of. Changes nothing.
+    #[wasm_bindgen(js_name = programErrors)]
+    pub fn program_errors(&self, lines: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match text_lines(&lines) {
+            Some(lines) => {
+                let errors = ProgramErrorReport::of_lines(&lines, inner.lang());
+                if errors.is_empty() {
+                    JsValue::NULL
+                } else {
+                    to_js(&errors).unwrap_or_else(|error| JsValue::from_str(&error))
+                }
+            }
+            None => JsValue::from_str(
+                &Refusal::NotText {
+                    what: TextFor::Program,
+                    given: describe(&lines),
                 }
                 .message(inner.lang()),
             ),
