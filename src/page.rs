@@ -229,6 +229,9 @@ pub struct ProgramErrorReport {
     pub column: usize,
     /// The whole message in the page's language ("Zeile 30, Spalte 4: …").
     pub message: String,
+    /// What is wrong, without the place ("unbekannter Befehl „MOV“ …"): for a page that writes
+    /// the place itself (its field holds the command without the line number).
+    pub reason: String,
 }
 
 impl ProgramErrorReport {
@@ -237,15 +240,25 @@ impl ProgramErrorReport {
     pub fn of_lines<S: AsRef<str>>(lines: &[S], lang: Lang) -> Vec<Self> {
         match crate::program::Program::from_lines(lines) {
             Ok(_) => Vec::new(),
-            Err(errors) => errors
-                .iter()
-                .map(|error| Self {
-                    line: error.line,
-                    row: error.row,
-                    column: error.column,
-                    message: error.message(lang),
-                })
-                .collect(),
+            Err(errors) => errors.iter().map(|error| Self::of(error, lang)).collect(),
+        }
+    }
+
+    /// The error of one line as it is typed (its commands and arguments; the program's
+    /// structure is not checked), or `None` when it reads.
+    pub fn of_line(text: &str, lang: Lang) -> Option<Self> {
+        crate::program::parse_line(text)
+            .err()
+            .map(|error| Self::of(&error, lang))
+    }
+
+    fn of(error: &crate::program::LineError, lang: Lang) -> Self {
+        Self {
+            line: error.line,
+            row: error.row,
+            column: error.column,
+            message: error.message(lang),
+            reason: error.kind.sentence(lang),
         }
     }
 }
@@ -318,6 +331,17 @@ mod tests {
         assert!(errors[1].message.contains("999"), "{errors:?}");
         // More than the three a refusal's sentence names.
         assert!(errors.len() > 3);
+        for error in &errors {
+            assert!(
+                error.message.ends_with(&format!(": {}", error.reason)),
+                "{error:?}"
+            );
+        }
+        // One line as typed: its own error, and no structure check (a GT alone is fine).
+        let typed = ProgramErrorReport::of_line("35 MOV 3", Lang::De).expect("an error");
+        assert_eq!((typed.line, typed.column), (Some(35), 4));
+        assert!(typed.reason.contains("MOV"), "{typed:?}");
+        assert_eq!(ProgramErrorReport::of_line("20 GT 999", Lang::En), None);
     }
 }
 

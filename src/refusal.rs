@@ -969,7 +969,7 @@ pub fn case_sentence(c: &crate::correction::Correction, lang: Lang) -> String {
         CorrectionCase::Antiparallel => {
             let lit = d(c.delta_literal_rad.unwrap_or(c.delta_rad));
             match (de, literal) {
-                (true, false) => format!("Antiparallel: das Werkzeug zeigt zur Achse zurück. Das wörtliche Δ = α − α' = {lit} ist größer als 90° und würde die Hand so weit drehen; angewandt wird Δ modulo 180° = {delta}, p und r bleiben."),
+                (true, false) => format!("Antiparallel: das Werkzeug zeigt zur Achse zurück. Das wörtliche Δ = α − α' = {lit} ist dem Betrag nach größer als 90° und würde die Hand so weit drehen; angewandt wird Δ modulo 180° = {delta}, p und r bleiben."),
                 (false, false) => format!("Antiparallel: the tool points back towards the axis. The literal Δ = α − α' = {lit} is more than 90° in size and would turn the wrist that far; Δ modulo 180° = {delta} is applied, p and r are kept."),
                 (true, true) => format!("Antiparallel, wörtlich gerechnet: Δ = α − α' = {lit} wird so angewandt — die Hand schlägt um (korrigiert wäre Δ = {lit} ± 180° in (−90°, 90°])."),
                 (false, true) => format!("Antiparallel, computed literally: Δ = α − α' = {lit} is applied as it is — the wrist flips (corrected, Δ would be {lit} ± 180° into (−90°, 90°])."),
@@ -1063,10 +1063,31 @@ pub fn typographic_minus(text: &str) -> String {
         let starts_number = c == '-'
             && chars.peek().is_some_and(|n| n.is_ascii_digit())
             && previous.is_none_or(|p| matches!(p, ' ' | '(' | '[' | '=' | ',' | '…' | '/'));
+        if starts_number && rounds_to_zero(chars.clone()) {
+            // "-0.0000" (a value a hair below zero, or −0.0, written to four decimals) is 0:
+            // "= −0,0000°" would read as a sign that means something.
+            previous = Some(c);
+            continue;
+        }
         out.push(if starts_number { '−' } else { c });
         previous = Some(c);
     }
     out
+}
+
+/// Whether the number these characters begin with (digits and at most one point) has no digit
+/// but 0: `0`, `0.0000`.
+fn rounds_to_zero(chars: impl Iterator<Item = char>) -> bool {
+    let mut points = 0;
+    for c in chars {
+        match c {
+            '0' => {}
+            '.' if points == 0 => points += 1,
+            c if c.is_ascii_digit() => return false,
+            _ => break,
+        }
+    }
+    true
 }
 
 impl Status {
@@ -1234,6 +1255,11 @@ mod tests {
                 "J2 steht auf 150,0° (Bereich −30,0° … 100,0°)",
             ),
             ("(367.7, 133.8, -271.8)", "(367,7; 133,8; −271,8)"),
+            (
+                "Δ = 0.0000° - 0.0000° = -0.0000°",
+                "Δ = 0,0000° - 0,0000° = 0,0000°",
+            ),
+            ("[ -0.0000 -0.0001 -0 -0.5 ]", "[ 0,0000 −0,0001 0 −0,5 ]"),
             ("(10.0°, -20.5°)", "(10,0°; −20,5°)"),
             ("ATAN2(0, 0) = 0", "ATAN2(0; 0) = 0"),
             ("Zeile 20, Spalte 5", "Zeile 20, Spalte 5"),

@@ -111,8 +111,8 @@ pub static SITUATIONS: [Situation; 7] = [
         step: StepRule::Mm(20.0),
         title_de: "Rechenbeispiel der Aufgabe (+20 mm in y)",
         title_en: "The task's worked example (+20 mm in y)",
-        explanation_de: "Der TCP steht bei (377,5; 0; 254,3) mm, das Werkzeug zeigt 60° nach unten. Ein Schritt von +20 mm in y dreht p⁰ um α = 3,0327°; damit a⁰ parallel zu p⁰ bleibt, wird die Orientierung mit Rz(Δ) um die z-Achse gedreht, Δ = α − α' = 3,0327°. Drei Schritte nacheinander geben Δ = 3,0327°, 3,0158°, 2,9826° — Δ wird kleiner, weil p⁰ länger wird.",
-        explanation_en: "The TCP is at (377.5, 0, 254.3) mm, the tool points 60° down. A +20 mm step in y turns p⁰ by α = 3.0327°; to keep a⁰ parallel to p⁰ the orientation is turned about z by Δ = α − α' = 3.0327°. Three steps in a row give Δ = 3.0327°, 3.0158°, 2.9826° — Δ shrinks as p⁰ grows longer.",
+        explanation_de: "Der TCP steht bei (377,5; 0; 254,3) mm, das Werkzeug zeigt 60° nach unten und ist um θ5 = 15° um seine Achse gedreht (die Stellung der Aufgabe). Ein Schritt von +20 mm in y dreht p⁰ um α = 3,0327°; damit a⁰ parallel zu p⁰ bleibt, wird die Orientierung mit Rz(Δ) um die z-Achse gedreht, Δ = α − α' = 3,0327°. Drei Schritte nacheinander geben Δ = 3,0327°, 3,0158°, 2,9826° — Δ wird kleiner, weil p⁰ länger wird.",
+        explanation_en: "The TCP is at (377.5, 0, 254.3) mm, the tool points 60° down and is rolled by θ5 = 15° about its axis (the task's pose). A +20 mm step in y turns p⁰ by α = 3.0327°; to keep a⁰ parallel to p⁰ the orientation is turned about z by Δ = α − α' = 3.0327°. Three steps in a row give Δ = 3.0327°, 3.0158°, 2.9826° — Δ shrinks as p⁰ grows longer.",
     },
     Situation {
         name: SituationName::Antiparallel,

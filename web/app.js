@@ -12,6 +12,7 @@
 /** @typedef {import('./types/handle').TeachboxHandle} TeachboxHandle */
 /** @typedef {import('./types/handle').TeachboxModule} TeachboxModule */
 /** @typedef {import('./types/teachbox').PageState} PageState */
+/** @typedef {import('./types/teachbox').ProgramErrorReport} ProgramErrorReport */
 /** @typedef {import('./types/teachbox').PageConfig} PageConfig */
 /** @typedef {import('./types/teachbox').Backend} Backend */
 /** @typedef {import('./types/teachbox').View} View */
@@ -666,13 +667,21 @@ class Readouts {
     // field that is no number (cleared by the next action); never a copy of an older message.
     const stopped = this.stopShown(state);
     const text = pageError ?? state.error ?? state.message ?? null;
-    if (this.changed('status', `${lang}|${pageError}|${state.error}|${state.message}|${stopped}`)) {
+    const program = state.program;
+    // Without a message, a running (or paused) program is what the pendant is doing: said so,
+    // not "ready" (a TI wait or a gripper line moves no joint).
+    const fallback = program.status === 'running' && program.current_line !== null
+      ? tf('status_program_running', { n: program.current_line })
+      : program.status === 'paused' && program.current_line !== null
+        ? tf('status_program_paused', { n: program.current_line })
+        : t(lang, 'ready');
+    if (this.changed('status', `${lang}|${pageError}|${state.error}|${state.message}|${stopped}|${fallback}`)) {
       const box = $('#status');
       const error = pageError !== null || Boolean(state.error);
       box.classList.toggle('error', error);
       box.classList.toggle('estop-shown', stopped && !error);
       box.classList.toggle('note', !error && !stopped && Boolean(state.message));
-      $('#status-text').textContent = text ?? t(lang, 'ready');
+      $('#status-text').textContent = text ?? fallback;
       $('#status-clear').hidden = !text;
       $('#stop-badge').hidden = !stopped;
       // A page note of a failed file stays only until the next command's outcome.
@@ -683,10 +692,11 @@ class Readouts {
     // The core's motion phase (a released hold brakes within the joints' acceleration limits
     // before it is at rest: "braking").
     const motionKey = MOTION_TEXT[state.motion_phase] ?? 'moving';
-    if (this.changed('motion-flag', `${lang}|${motionKey}|${state.waiting}`)) {
+    const running = program.status === 'running';
+    if (this.changed('motion-flag', `${lang}|${motionKey}|${state.waiting}|${running}`)) {
       const flag = $('#status-motion');
-      flag.textContent = `● ${t(lang, motionKey)}${state.waiting ? ` · ${t(lang, 'waiting')}` : ''}`;
-      flag.classList.toggle('moving', motionKey !== 'at_rest');
+      flag.textContent = `● ${t(lang, motionKey)}${state.waiting ? ` · ${t(lang, 'waiting')}` : ''}${running ? ` · ${t(lang, 'flag_program')}` : ''}`;
+      flag.classList.toggle('moving', motionKey !== 'at_rest' || running);
     }
   }
 
@@ -965,7 +975,7 @@ class Readouts {
       // 1-based, as the plot's columns θ1…θ5 of `plan.samples` rows [t_secs, θ1…θ5].
       leadingJoint: plan?.leading_joint ?? null,
       decimal: lang === 'de' ? ',' : '.',
-      texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved'), stopped: t(lang, 'plot_stopped') },
+      texts: { empty: t(lang, 'plot_empty'), unmoved: t(lang, 'plot_unmoved'), stopped: t(lang, 'plot_stopped'), still: t(lang, 'plot_still') },
     });
     const st = $('#plot-st');
     st.setAttribute('aria-pressed', String(mode === 'normalised'));
@@ -1133,31 +1143,32 @@ function renumber(rows) {
 }
 
 /**
- * The column a line error names (`… column 7: …` / `… Spalte 7: …`), 1-based.
- * @param {string} message
- * @returns {number | null}
- */
-function errorColumn(message) {
-  const found = /(?:column|Spalte) (\d+)/.exec(message);
-  return found ? Number(found[1]) : null;
-}
-
-/**
  * The errors of a refused program by line number, from the core (`programErrors`: every error
  * with its line, not only the three the refusal's sentence names).
  * @param {TeachboxHandle} handle
  * @param {string[]} texts
- * @returns {Map<number, string>}
+ * @returns {Map<number, ProgramErrorReport>}
  */
 function programErrorsByLine(handle, texts) {
-  /** @type {Map<number, string>} */
+  /** @type {Map<number, ProgramErrorReport>} */
   const errors = new Map();
   const found = handle.programErrors(texts);
   if (!Array.isArray(found)) return errors;
   for (const error of found) {
-    if (error.line !== null && !errors.has(error.line)) errors.set(error.line, error.message);
+    if (error.line !== null && !errors.has(error.line)) errors.set(error.line, error);
   }
   return errors;
+}
+
+/**
+ * The typed error of one line as typed (`lineError`), or `null` when it reads.
+ * @param {TeachboxHandle} handle
+ * @param {string} text the whole line, its number first
+ * @returns {ProgramErrorReport | null}
+ */
+function typedLineError(handle, text) {
+  const found = handle.lineError(text);
+  return found !== null && typeof found === 'object' ? found : null;
 }
 
 /**
@@ -1187,7 +1198,7 @@ class ProgramEditor {
     this.coreLines = null;
     /** @type {number | null} index of the selected draft line */
     this.selected = null;
-    /** @type {Map<number, string>} structure errors of the last refused draft, by line number */
+    /** @type {Map<number, ProgramErrorReport>} structure errors of the last refused draft, by line number */
     this.structureErrors = new Map();
     /** @type {string | null} the core's refusal of the draft */
     this.refusal = null;
@@ -1213,13 +1224,13 @@ class ProgramEditor {
   }
 
   /**
-   * The error of one draft line: as typed (`checkLine`), else from the core's refusal.
+   * The error of one draft line: as typed (`lineError`), else from the core's refusal.
    * @param {DraftLine} row
-   * @returns {string | null}
+   * @returns {ProgramErrorReport | null}
    */
   lineError(row) {
     if (row.command.trim() === '') return null;
-    return this.handle.checkLine(lineText(row)) ?? this.structureErrors.get(row.number) ?? null;
+    return typedLineError(this.handle, lineText(row)) ?? this.structureErrors.get(row.number) ?? null;
   }
 
   /**
@@ -1360,8 +1371,8 @@ class ProgramEditor {
       if (!(input instanceof HTMLInputElement) || index === null) return;
       const row = this.draft[index];
       // Check as you type: the error at the line, with its column; nothing is taken yet.
-      this.showError(index, input.value.trim() === '' ? null : this.handle.checkLine(`${row.number} ${input.value.trim()}`),
-        `${row.number} ${input.value.trim()}`);
+      const text = `${row.number} ${input.value.trim()}`;
+      this.showError(index, input.value.trim() === '' ? null : typedLineError(this.handle, text), text, input.value.trim());
     });
     this.list.addEventListener('change', (event) => {
       const input = event.target;
@@ -1447,11 +1458,15 @@ class ProgramEditor {
   }
 
   /**
+   * The error under a line, placed in the field's own text: the field holds the command without
+   * the line number, so the column is counted from the command ("Zeile 35, Spalte 1" for "MOV 3"
+   * in line 35, not the core's 4 of "35 MOV 3"), and the command is shown with it marked.
    * @param {number} index
-   * @param {string | null} error
-   * @param {string} text the line as checked
+   * @param {ProgramErrorReport | null} error
+   * @param {string} text the line as checked (its number first)
+   * @param {string} command the command as the field shows it
    */
-  showError(index, error, text) {
+  showError(index, error, text, command) {
     const row = this.list.querySelector(`[data-index="${index}"]`);
     const box = row?.querySelector('.pline-error');
     if (!row || !(box instanceof HTMLElement)) return;
@@ -1459,7 +1474,15 @@ class ProgramEditor {
     const input = row.querySelector('input');
     input?.setAttribute('aria-invalid', String(error !== null));
     box.hidden = error === null;
-    box.replaceChildren(...(error === null ? [] : [markedLine(text, errorColumn(error)), ' ', el('span', { text: error })]));
+    if (error === null) {
+      box.replaceChildren();
+      return;
+    }
+    const prefix = text.endsWith(command) ? text.length - command.length : 0;
+    const column = error.column > prefix ? error.column - prefix : null;
+    const line = error.line ?? Number(row.getAttribute('data-line'));
+    const place = column === null ? tf('line_place', { n: line }) : tf('line_column_place', { n: line, c: column });
+    box.replaceChildren(markedLine(command, column), ' ', el('span', { text: `${place}: ${error.reason}` }));
   }
 
   /** Rebuilds the rows from the draft, keeping the focus and the caret of a line being typed. */
@@ -1483,7 +1506,7 @@ class ProgramEditor {
         el('div', { class: 'pline-error' }),
         el('div', { class: 'pline-runtime' }));
     }));
-    this.draft.forEach((row, i) => this.showError(i, this.lineError(row), lineText(row)));
+    this.draft.forEach((row, i) => this.showError(i, this.lineError(row), lineText(row), row.command.trim()));
     const target = this.focusIndex ?? focused;
     this.focusIndex = null;
     if (target !== null) {
@@ -1578,8 +1601,10 @@ class ProgramEditor {
       row.classList.toggle('failed', failed);
       const marker = row.querySelector('.pline-marker');
       if (marker instanceof HTMLElement) {
-        marker.textContent = failed ? '✗' : current && active ? '▶' : '';
-        marker.title = failed ? t(lang, 'marker_failed') : current && active ? t(lang, 'marker_running') : '';
+        // ▶ the line running now; ‖ the line a pause (or a single step) came after.
+        const paused = current && status === 'paused';
+        marker.textContent = failed ? '✗' : paused ? '‖' : current && active ? '▶' : '';
+        marker.title = failed ? t(lang, 'marker_failed') : paused ? t(lang, 'marker_paused') : current && active ? t(lang, 'marker_running') : '';
       }
       const badge = row.querySelector('.pline-badge');
       if (badge instanceof HTMLElement) {
@@ -2059,7 +2084,7 @@ function wireTimeScale(handle, readouts) {
     const badge = $('#slow-badge');
     badge.hidden = !(scale < 1);
     const label = /** @type {Record<string, string>} */ (TIME_SCALE_TEXT)[String(scale)] ?? `${fmt(scale, 2)}×`;
-    badge.textContent = `⏱ ${tf('slow_badge', { x: label })}`;
+    badge.textContent = `${tf('slow_badge', { x: label })}`;
   });
 }
 

@@ -76,7 +76,7 @@ export class JointPlot {
    * Draws `plan.samples`: rows `[t_secs, θ1, θ2, θ3, θ4, θ5]` (degrees), so column `i` (1…5) is
    * joint `i` — the same 1-based numbering as `leadingJoint` (`plan.leading_joint`).
    * @param {PlanReport | null} plan `state().plan`
-   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string, stopped?: string }, leadingJoint: number | null,
+   * @param {{ mode: PlotMode, texts: { empty: string, unmoved: string, stopped?: string, still?: string }, leadingJoint: number | null,
    *   decimal?: string }} options `decimal`: the tick labels' decimal separator ("," in German)
    *   `leadingJoint`: 1-based joint number (`plan.leading_joint`), drawn thicker and starred. After an
    *   emergency stop (`plan.stopped`) the time after the stop is greyed and crossed out, and any
@@ -101,6 +101,13 @@ export class JointPlot {
     const end = samples[samples.length - 1];
     const spans = [1, 2, 3, 4, 5].map((i) => end[i] - start[i]);
     const moved = spans.map((d) => Math.abs(d) > 1e-9);
+    // A move of no length (a target the arm is at, e.g. NT at home): no curves to draw, and axes
+    // of "2e-7 s" and "−0,04°" would only puzzle. Said in words instead.
+    if (!moved.some(Boolean) && plan.duration_secs < 1e-3) {
+      g.fillStyle = '#5d6670';
+      g.fillText(texts.still ?? texts.empty, PAD.left, h / 2);
+      return;
+    }
     /** @type {(row: readonly number[], i: number) => number} */
     const value = (row, i) => {
       if (normalised) return (row[i] - start[i]) / spans[i - 1];

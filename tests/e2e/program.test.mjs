@@ -198,7 +198,8 @@ async function main() {
       check(JSON.stringify(after.program.lines) === JSON.stringify(before.program.lines), 'a line with an error is not taken');
       check(after.undo_depth === before.undo_depth, `nothing to undo was added: ${before.undo_depth} → ${after.undo_depth}`);
       const shown = await page.locator('#program-lines .pline[data-line="50"] .pline-error').innerText();
-      check(shown.includes('line 50, column 7'), `error at the line with its column: ${shown}`);
+      // The column of the field's own text ("MO x": x is its 4th character), not of "50 MO x".
+      check(shown.includes('line 50, column 4'), `error at the line with its column in the field: ${shown}`);
       await waitDom(page, () => !document.querySelector('#program-draft')?.hidden);
       check(await page.locator('#program-draft').isVisible(), 'the draft says it is not taken');
       check(await page.locator('[data-program="run"]').isDisabled(), 'Run waits for a correct program');

@@ -67,6 +67,8 @@ export interface TeachboxHandle {
   setProgram(lines: readonly string[] | string): Refusal;
   /** Checks one program line as it is typed (line, column, what was expected); changes nothing. */
   checkLine(text: string): Refusal;
+  /** One program line as typed, like `checkLine` but with its place as numbers (null: it reads); changes nothing. */
+  lineError(text: string): ProgramErrorReport | string | null;
   /** Every error of these lines as a program, at its line (null: the core would take them); changes nothing. */
   programErrors(lines: readonly string[] | string): ProgramErrorReport[] | string | null;
   /** Loads a document (JSON or Movemaster listing, told apart by content); nothing changes on error. */

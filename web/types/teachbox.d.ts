@@ -531,4 +531,9 @@ column: number,
 /**
  * The whole message in the page's language ("Zeile 30, Spalte 4: …").
  */
-message: string, };
+message: string, 
+/**
+ * What is wrong, without the place ("unbekannter Befehl „MOV“ …"): for a page that writes
+ * the place itself (its field holds the command without the line number).
+ */
+reason: string, };

@@ -4,7 +4,10 @@
 //! towards the middle of the canvas), not toward the view centre.
 
 use glam::{DVec3, Vec3};
-use rm501_render::{OrbitCamera, SceneInput, TOOL_ARROW_MM, ViewPreset};
+use rm501_render::{
+    COMPARISON_ARC_RADIUS_FRACTION, DELTA_ARC_RADIUS_MM, OrbitCamera, SceneInput, TOOL_ARROW_MM,
+    ViewPreset,
+};
 use rm501_teachbox::kinematics::{Geometry, Joints, link_frames};
 
 /// Orbit speed: radians per physical pixel of drag, times the canvas height (a drag over the
@@ -108,11 +111,13 @@ impl CameraInput {
     }
 }
 
-/// What the camera keeps in view: the arm's joints and TCP, the tool frame's arrow tips, the TCP's floor point (p⁰ and the
-/// Δ construction lie on the floor), and the same of the ghost (a move's target) and of the
-/// comparison arm.
+/// What the camera keeps in view: the arm's joints and TCP, the tool frame's arrow tips, the
+/// TCP's floor point, and the same of the ghost (a move's target) and of the comparison arm;
+/// and the Δ construction on the floor (p⁰'s end, both a⁰ arrows, the arc, where the Δ label
+/// hangs), which reaches beyond the TCP (a student walk found the a⁰ arrows and the label
+/// leaving the view at 1180×820).
 pub fn arm_points(scene: &SceneInput) -> Vec<Vec3> {
-    let mut points = Vec::with_capacity(24);
+    let mut points = Vec::with_capacity(40);
     let arms = [
         Some(scene.joints),
         scene.ghost_joints,
@@ -120,6 +125,23 @@ pub fn arm_points(scene: &SceneInput) -> Vec<Vec3> {
     ];
     for joints in arms.into_iter().flatten() {
         push_arm(&mut points, &scene.geometry, &joints);
+    }
+    let constructions = [
+        (scene.correction.as_ref(), DELTA_ARC_RADIUS_MM),
+        (
+            scene.comparison_correction.as_ref(),
+            DELTA_ARC_RADIUS_MM * COMPARISON_ARC_RADIUS_FRACTION,
+        ),
+    ];
+    for (overlay, radius_mm) in constructions {
+        let Some(overlay) = overlay else { continue };
+        points.extend(
+            overlay
+                .extent_points_mm(radius_mm)
+                .into_iter()
+                .map(|p| Vec3::new(p.x as f32, p.y as f32, 0.0)),
+        );
+        points.push(overlay.delta_label_mm().as_vec3());
     }
     points
 }

@@ -735,6 +735,26 @@ impl TeachboxHandle {
         })
     }
 
+    /// One program line as it is typed, like `checkLine`, but typed: `null`, or `{ line, row,
+    /// column, message, reason }` (the column counts from the start of `text`, the line number
+    /// included); a text when `text` is no text. Changes nothing.
+    #[wasm_bindgen(js_name = lineError)]
+    pub fn line_error(&self, text: JsValue) -> JsValue {
+        with_inner(&self.inner, |inner| match string_arg(&text) {
+            Some(text) => match ProgramErrorReport::of_line(&text, inner.lang()) {
+                None => JsValue::NULL,
+                Some(error) => to_js(&error).unwrap_or_else(|error| JsValue::from_str(&error)),
+            },
+            None => JsValue::from_str(
+                &Refusal::NotText {
+                    what: TextFor::Program,
+                    given: describe(&text),
+                }
+                .message(inner.lang()),
+            ),
+        })
+    }
+
     /// Load a document (JSON or a Movemaster listing, told apart by content): `null`, or why it
     /// was not loaded (nothing changed then).
     #[wasm_bindgen(js_name = loadDocument)]
