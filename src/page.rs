@@ -52,6 +52,9 @@ pub struct Overlay {
     /// y down), for the compass the page draws in its corner (the inset is a close-up around p⁰
     /// without the base's own axes).
     pub inset_axes: Option<[[f64; 2]; 2]>,
+    /// Where the tips of the BKS axes x, y, z are drawn (each `None` when behind the camera),
+    /// for their letters: in the top view the tool's n, o, a arrows share the axes' colours.
+    pub base_axes_px: [Option<[f64; 2]>; 3],
 }
 
 /// `state()`: the pendant state plus what only the adapter knows.

@@ -606,6 +606,7 @@ class Readouts {
     this.correction(state);
     this.deltaOverlay(state);
     this.insetCaption(state);
+    this.axisLabels(state);
     this.ik(state);
     this.motion(state);
     this.plotView(state);
@@ -856,6 +857,36 @@ class Readouts {
       const height = this.deltaLabelSize.height;
       const bottom = Math.max(height * 1.3 + margin, this.canvas.clientHeight + height * 0.3 - margin);
       this.deltaLabel.style.top = `${Math.round(Math.min(Math.max(y, height * 1.3 + margin), bottom))}px`;
+    }
+  }
+
+  /**
+   * The BKS axes' letters x, y, z just past their drawn tips (the tool's n, o, a arrows share
+   * their colours: in the top view a student could not tell which is which). Hidden off the
+   * view and under the inset.
+   * @param {PageState} state
+   */
+  axisLabels(state) {
+    const tips = state.view_lost ? null : state.overlay?.base_axes_px ?? null;
+    const scale = this.canvas.width > 0 ? this.canvas.clientWidth / this.canvas.width : 1;
+    const width = this.canvas.clientWidth;
+    const height = this.canvas.clientHeight;
+    const inset = state.overlay?.inset_px?.map((v) => v * scale) ?? null;
+    const at = (tips ?? [null, null, null]).map((px) => {
+      if (!px) return null;
+      // Just past the tip: a little up and to the right of it.
+      const [x, y] = [px[0] * scale + 9, px[1] * scale - 9];
+      const inside = x >= 8 && y >= 8 && x <= width - 8 && y <= height - 8;
+      const underInset = inset !== null && x >= inset[0] && x <= inset[0] + inset[2] && y >= inset[1] && y <= inset[1] + inset[3];
+      return inside && !underInset ? [Math.round(x), Math.round(y)] : null;
+    });
+    if (!this.changed('axis-labels', JSON.stringify(at))) return;
+    for (const label of $$('[data-axis-label]')) {
+      const where = at[Number(label.dataset.axisLabel)] ?? null;
+      label.hidden = where === null;
+      if (!(label instanceof HTMLElement) || where === null) continue;
+      label.style.left = `${where[0]}px`;
+      label.style.top = `${where[1]}px`;
     }
   }
 
@@ -3142,10 +3173,20 @@ async function main() {
     const gaveUp = state.view_gave_up === true;
     if (viewLost.classList.contains('gave-up') !== gaveUp) {
       viewLost.classList.toggle('gave-up', gaveUp);
-      // (data-i18n too, so that a language switch writes the same note in the other language.)
+      // (data-i18n on the text, so that a language switch writes the same note in the other
+      // language and leaves the button.) On WebGPU the note offers the WebGL2 path at once: a
+      // reload with ?backend=webgl2 (the document is in localStorage; nothing is lost).
       const key = gaveUp ? 'view_gave_up' : 'view_lost';
-      viewLost.dataset.i18n = key;
-      viewLost.textContent = t(lang, key);
+      delete viewLost.dataset.i18n;
+      const retry = gaveUp && state.backend === 'webgpu'
+        ? el('button', { type: 'button', class: 'view-retry', 'data-i18n': 'view_retry_webgl2', text: t(lang, 'view_retry_webgl2') })
+        : null;
+      retry?.addEventListener('click', () => {
+        const target = new URL(location.href);
+        target.searchParams.set('backend', 'webgl2');
+        location.assign(target.toString());
+      });
+      viewLost.replaceChildren(...nodes(el('span', { 'data-i18n': key, text: t(lang, key) }), retry));
     }
     // Everything the page did this frame, counted in frameStats().page_*.
     handle.recordPageFrame(performance.now() - started);

@@ -131,6 +131,7 @@ const TEXT = {
     load_failed_text:
       'Die Programmdatei (WebAssembly) kam nicht an. Bitte die Netzwerkverbindung prüfen und die Seite neu laden; hilft das nicht, den Browser-Cache leeren oder die Seite vom Server neu ausliefern lassen (der Ordner pkg/ muss mit index.html zusammen bereitstehen).',
     view_lost: '3D-Ansicht verloren – wird neu aufgebaut … (der Roboter bewegt sich weiter)',
+    view_retry_webgl2: 'Mit WebGL2 neu laden',
     view_gave_up: 'Die 3D-Ansicht ließ sich nach 5 Versuchen nicht wieder aufbauen. Das Pendant arbeitet weiter (Werte, Matrizen, Programme). Zum erneuten Versuch die Seite neu laden – hilft das nicht, die Seite mit ?backend=webgl2 öffnen oder einen anderen Browser nehmen.',
     backend: 'Grafik',
     origin_jog: 'Schritt',
@@ -512,6 +513,7 @@ const TEXT = {
     load_failed_text:
       'The program file (WebAssembly) did not arrive. Please check the network connection and reload the page; if that does not help, clear the browser cache or have the server deliver the site again (the pkg/ folder must be served together with index.html).',
     view_lost: '3D view lost – re-creating it … (the robot keeps moving)',
+    view_retry_webgl2: 'Reload with WebGL2',
     view_gave_up: 'The 3D view could not be re-created after 5 attempts. The pendant keeps working (values, matrices, programs). To try again, reload the page – if that does not help, open it with ?backend=webgl2 or use another browser.',
     backend: 'Graphics',
     origin_jog: 'Jog',

@@ -985,7 +985,7 @@ function a11yTests(browser) {
           }
           return Math.min(ratio(fg, over(bg, [0, 0, 0, 1])), ratio(fg, over(bg, [255, 255, 255, 1])));
         };
-        return ['.view-buttons button', '.view-hint span', '#backend-badge', '#slow-badge', '#delta-label']
+        return ['.view-buttons button', '.view-hint span', '#backend-badge', '#slow-badge', '#delta-label', '.axis-label']
           .flatMap((s) => [...document.querySelectorAll(s)].filter((e) => e.getClientRects().length).map((e) => ({ s, ratio: Math.round(worst(e) * 100) / 100 })));
       });
       await page.evaluate(() => window.teachbox.setTimeScale(1));

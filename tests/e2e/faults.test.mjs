@@ -180,6 +180,12 @@ async function main() {
       await page.click('[data-lang-set="en"]');
       const english = await page.locator('#view-lost').innerText();
       check(/after 5 attempts/.test(english) && /reload/.test(english), `the note in English: ${english}`);
+      // It offers the WebGL2 path: a reload with ?backend=webgl2 that keeps the rest of the URL.
+      const retry = page.locator('#view-lost .view-retry');
+      check(await retry.innerText() === 'Reload with WebGL2', `the retry button follows the language: ${await retry.innerText()}`);
+      await Promise.all([page.waitForURL(/backend=webgl2/, { timeout: 30_000 }), retry.click()]);
+      const reloaded = new URL(page.url());
+      check(reloaded.searchParams.get('backend') === 'webgl2' && reloaded.searchParams.get('lang') === 'de', `reloaded as ${page.url()}`);
       page.problems = page.problems.filter((p) => !/GPU re-creation failed|device.*lost|destroyed/i.test(p));
       assertNoProblems(page);
     } finally {

@@ -239,7 +239,12 @@ inset_px: [number, number, number, number] | null,
  * y down), for the compass the page draws in its corner (the inset is a close-up around p⁰
  * without the base's own axes).
  */
-inset_axes: [[number, number], [number, number]] | null, };
+inset_axes: [[number, number], [number, number]] | null, 
+/**
+ * Where the tips of the BKS axes x, y, z are drawn (each `None` when behind the camera),
+ * for their letters: in the top view the tool's n, o, a arrows share the axes' colours.
+ */
+base_axes_px: [[number, number] | null, [number, number] | null, [number, number] | null], };
 
 export type Backend = "webgpu" | "webgl2";
 

@@ -179,6 +179,10 @@ pub struct CorrectionOverlay {
 /// is drawn on top of the scene whatever its height; the heights only stack its parts (the arc
 /// above the a⁰ arrows, the a⁰ arrows above p⁰) and keep it on the table in an oblique view.
 pub const DELTA_ARC_LIFT_MM: f64 = 14.0;
+/// The tips of the drawn BKS axes x, y, z, mm (x and y 4 mm above the table top): where the
+/// page writes the axes' letters.
+pub const BASE_AXIS_TIPS_MM: [[f32; 3]; 3] =
+    [[330.0, 0.0, 4.0], [0.0, 330.0, 4.0], [0.0, 0.0, 430.0]];
 /// Radius of the Δ arc, mm, whatever Δ and |a⁰| are: large, so that a small Δ opens visibly
 /// (3° → 21 mm of arc, about 15 px in a 1280×800 top view); the rays of both a⁰ run out to it.
 pub const DELTA_ARC_RADIUS_MM: f64 = 400.0;

@@ -545,9 +545,10 @@ impl SceneInstances {
             opaque(palette::TABLE),
         );
         let lift = Vec3::new(0.0, 0.0, 4.0);
-        self.see_through_arrow(lift, lift + Vec3::X * 330.0, 4.0, palette::AXIS_X);
-        self.see_through_arrow(lift, lift + Vec3::Y * 330.0, 4.0, palette::AXIS_Y);
-        self.see_through_arrow(Vec3::ZERO, Vec3::Z * 430.0, 4.0, palette::AXIS_Z);
+        let [x, y, z] = crate::BASE_AXIS_TIPS_MM.map(Vec3::from);
+        self.see_through_arrow(lift, x, 4.0, palette::AXIS_X);
+        self.see_through_arrow(lift, y, 4.0, palette::AXIS_Y);
+        self.see_through_arrow(Vec3::ZERO, z, 4.0, palette::AXIS_Z);
     }
 
     /// The RM-501 (opaque), its ghost (translucent, without the fixed base) or the comparison

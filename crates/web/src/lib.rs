@@ -28,7 +28,7 @@ pub use recovery::{RECOVERY_ATTEMPTS_MAX, RECOVERY_RETRY_MS, UNSTABLE_VIEW_MS};
 pub use stats::{FRAME_HISTORY, FrameStats, FrameStatsSet, FrameTimes};
 pub use view::{GpuView, View};
 
-use rm501_render::{ViewPreset, correction_overlay, scene_input};
+use rm501_render::{BASE_AXIS_TIPS_MM, ViewPreset, correction_overlay, scene_input};
 use rm501_teachbox::correction::CorrectionPolicy;
 use rm501_teachbox::document::Document;
 use rm501_teachbox::kinematics::JOINT_COUNT;
@@ -306,6 +306,10 @@ impl Inner {
             tcp_px: self.camera.project_px(tcp_mm, size_px),
             inset_px,
             inset_axes,
+            base_axes_px: BASE_AXIS_TIPS_MM.map(|tip| {
+                self.camera
+                    .project_px(glam::Vec3::from(tip).as_dvec3(), size_px)
+            }),
         };
         PageState {
             ui,
