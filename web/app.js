@@ -1459,6 +1459,8 @@ class ProgramEditor {
     /** @type {Record<string, () => unknown>} */
     const run = {
       run: () => this.handle.run(),
+      // The pendant's ▶: run, or resume a paused run.
+      go: () => (this.handle.state().program.status === 'paused' ? this.handle.resume() : this.handle.run()),
       step: () => this.handle.stepLine(),
       pause: () => this.handle.pause(),
       resume: () => this.handle.resume(),
@@ -1679,10 +1681,12 @@ class ProgramEditor {
         : []));
     /** @type {(name: string, enabled: boolean, title?: string) => void} */
     const enable = (name, enabled, title) => {
-      const button = document.querySelector(`[data-program="${name}"]`);
-      if (!(button instanceof HTMLButtonElement)) return;
-      button.disabled = !enabled;
-      if (title !== undefined) button.title = title;
+      // (The panel's keys, and the pendant's beside the view.)
+      for (const button of $$(`[data-program="${name}"]`)) {
+        if (!(button instanceof HTMLButtonElement)) continue;
+        button.disabled = !enabled;
+        if (title !== undefined) button.title = title;
+      }
     };
     const hasLines = program.lines.length > 0;
     const startable = hasLines && !dirty && status !== 'running';
@@ -1692,6 +1696,8 @@ class ProgramEditor {
     enable('pause', status === 'running');
     enable('resume', status === 'paused');
     enable('stop', active);
+    enable('go', startable || status === 'paused', blocked ?? t(lang, status === 'paused' ? 'resume_title' : 'run_title'));
+    $('#pendant-program').hidden = !hasLines;
     const output = program.output;
     $('#program-output-box').hidden = output.length === 0;
     $('#program-output').replaceChildren(...output.map((where) => el('li', {},

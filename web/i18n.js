@@ -244,6 +244,8 @@ const TEXT = {
     home_row: 'Grundstellung (fest, ohne Nummer)',
     // Program panel
     program: 'Programm',
+    program_controls: 'Programm steuern',
+    run_or_resume: 'Programm starten oder fortsetzen',
     program_run: 'Programmablauf',
     run: 'Start',
     run_title: 'Programm von der ersten Zeile an ausführen',
@@ -626,6 +628,8 @@ const TEXT = {
     home_row: 'home position (built in, no number)',
     // Program panel
     program: 'Program',
+    program_controls: 'Program controls',
+    run_or_resume: 'Run or resume the program',
     program_run: 'Program run',
     run: 'Run',
     run_title: 'Run the program from its first line',

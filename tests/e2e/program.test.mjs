@@ -149,11 +149,11 @@ async function main() {
       const pick = loaded.positions.find((p) => p.number === 2);
       check(rows[1].includes(pick.pose.x_mm.toFixed(1)), `x of position 2 with one decimal in ${rows[1]}`);
       // Run it: the current line is highlighted while it runs, then it finishes.
-      await page.click('[data-program="run"]');
+      await page.click('#program-panel [data-program="run"]');
       await waitState(page, (s) => s.program.status === 'running');
       await waitDom(page, () => document.querySelector('#program-lines .pline.current') !== null, null, 20_000);
-      check(await page.locator('[data-program="pause"]').isEnabled(), 'Pause is enabled while running');
-      check(await page.locator('[data-program="run"]').isDisabled(), 'Run is disabled while running');
+      check(await page.locator('#program-panel [data-program="pause"]').isEnabled(), 'Pause is enabled while running');
+      check(await page.locator('#program-panel [data-program="run"]').isDisabled(), 'Run is disabled while running');
       check(await page.locator('[data-action="undo"]').isDisabled(), 'Undo is disabled while running');
       // The loop counter of RC 40 shows while the loop runs.
       await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="40"] .pline-badge')?.textContent?.includes('more'), null, 60_000);
@@ -202,7 +202,7 @@ async function main() {
       check(shown.includes('line 50, column 4'), `error at the line with its column in the field: ${shown}`);
       await waitDom(page, () => !document.querySelector('#program-draft')?.hidden);
       check(await page.locator('#program-draft').isVisible(), 'the draft says it is not taken');
-      check(await page.locator('[data-program="run"]').isDisabled(), 'Run waits for a correct program');
+      check(await page.locator('#program-panel [data-program="run"]').isDisabled(), 'Run waits for a correct program');
       await page.click('[data-edit="discard"]');
       await waitDom(page, () => document.querySelector('#program-lines .pline[data-line="50"] input')?.value === 'MO 2');
       // A structure error (a GT to a missing line): the core refuses the program, nothing changes.
@@ -482,23 +482,27 @@ async function main() {
       // The page's buttons: Step, Resume, Pause, Stop.
       check(await api('home') === null, 'home');
       await waitIdle(page);
-      await page.click('[data-program="step"]');
+      await page.click('#program-panel [data-program="step"]');
       await waitState(page, (t) => t.program.status === 'paused' && t.program.current_line === 10 && !t.moving);
-      check(await page.locator('[data-program="resume"]').isEnabled() && await page.locator('[data-program="pause"]').isDisabled(), 'paused: Resume on, Pause off');
-      await page.click('[data-program="step"]');
+      check(await page.locator('#program-panel [data-program="resume"]').isEnabled() && await page.locator('#program-panel [data-program="pause"]').isDisabled(), 'paused: Resume on, Pause off');
+      await page.click('#program-panel [data-program="step"]');
       await waitState(page, (t) => t.program.status === 'paused' && t.program.current_line === 20 && !t.moving, null, 20_000);
       assertClose((await state(page)).joints_deg[0], 20, 'the Step button ran line 20: θ1', 1e-9);
-      await page.click('[data-program="resume"]');
+      // The pendant's own keys beside the view: its ▶ resumes a paused run.
+      check(await page.locator('#pendant-program').isVisible(), 'the pendant shows the run keys with a program');
+      check(await page.locator('#pendant-program [data-program="pause"]').isDisabled(), 'the pendant\'s Pause is off while paused');
+      await page.click('#pendant-program [data-program="go"]');
       await waitState(page, (t) => t.program.status === 'running' && t.program.current_line === 30 && t.moving, null, 20_000);
-      await waitDom(page, () => !document.querySelector('[data-program="pause"]')?.disabled);
-      await page.click('[data-program="pause"]');
+      check(await page.locator('#pendant-program [data-program="pause"]').isEnabled(), 'the pendant\'s Pause is on while running');
+      await waitDom(page, () => !document.querySelector('#program-panel [data-program="pause"]')?.disabled);
+      await page.click('#program-panel [data-program="pause"]');
       await waitState(page, (t) => t.program.status === 'paused' && !t.moving, null, 20_000);
       check((await state(page)).program.current_line === 30, 'the Pause button paused after line 30');
-      await waitDom(page, () => !document.querySelector('[data-program="stop"]')?.disabled);
-      await page.click('[data-program="stop"]');
+      await waitDom(page, () => !document.querySelector('#program-panel [data-program="stop"]')?.disabled);
+      await page.click('#program-panel [data-program="stop"]');
       s = await waitState(page, (t) => t.program.status === 'stopped').then(() => waitIdle(page));
       check(s.program.current_line === 30, `the Stop button ended the run at line 30: ${s.program.current_line}`);
-      await waitDom(page, () => document.querySelector('[data-program="stop"]')?.disabled && document.querySelector('[data-program="resume"]')?.disabled);
+      await waitDom(page, () => document.querySelector('#program-panel [data-program="stop"]')?.disabled && document.querySelector('#program-panel [data-program="resume"]')?.disabled);
       await api('setMode', 'joint');
       await api('clearMessage');
       assertNoProblems(page);
@@ -568,9 +572,9 @@ async function main() {
           await view.setInputFiles('#file-input', FIXTURE);
           await waitState(view, (s, n) => s.program.lines.length === n, FIXTURE_DOC.program.length);
           // Mid-run at line 50 … so the current line, a loop counter and WH output show.
-          await view.click('[data-program="run"]');
+          await view.click('#program-panel [data-program="run"]');
           await waitState(view, (s) => s.program.output.length >= 1 || s.program.status === 'finished', null, 120_000);
-          await view.click('[data-program="pause"]');
+          await view.click('#program-panel [data-program="pause"]');
           await waitIdle(view);
           // The XYZ pad with the pose keys (P, R, TOOL) for the pendant's picture.
           await view.click('[data-mode="xyz"]');
