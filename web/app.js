@@ -1621,8 +1621,10 @@ class ProgramEditor {
     const active = status === 'running' || status === 'paused';
     const states = t(lang, 'program_states');
     const chip = $('#program-status');
-    chip.textContent = states[status] ?? status;
-    chip.dataset.status = status;
+    // A draft the core has not taken (an error, or an edit not yet committed) is what Start
+    // waits for: the chip says so rather than "ready".
+    chip.textContent = dirty && !active ? t(lang, 'draft_chip') : states[status] ?? status;
+    chip.dataset.status = dirty && !active ? 'draft' : status;
     /** @type {Map<number, number>} */
     const loops = new Map(program.loops.map((loop) => [loop.line, loop.remaining]));
     for (const row of this.list.children) {

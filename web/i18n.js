@@ -245,6 +245,7 @@ const TEXT = {
     // Program panel
     program: 'Programm',
     program_controls: 'Programm steuern',
+    draft_chip: 'Entwurf – nicht übernommen',
     run_or_resume: 'Programm starten oder fortsetzen',
     program_run: 'Programmablauf',
     run: 'Start',
@@ -629,6 +630,7 @@ const TEXT = {
     // Program panel
     program: 'Program',
     program_controls: 'Program controls',
+    draft_chip: 'draft – not taken',
     run_or_resume: 'Run or resume the program',
     program_run: 'Program run',
     run: 'Run',
