@@ -671,11 +671,16 @@ class Readouts {
     const program = state.program;
     // Without a message, a running (or paused) program is what the pendant is doing: said so,
     // not "ready" (a TI wait or a gripper line moves no joint).
-    const fallback = program.status === 'running' && program.current_line !== null
-      ? tf('status_program_running', { n: program.current_line })
-      : program.status === 'paused' && program.current_line !== null
-        ? tf('status_program_paused', { n: program.current_line })
-        : t(lang, 'ready');
+    /** @type {Partial<Record<string, 'status_program_running' | 'status_program_pausing' | 'status_program_paused' | 'status_program_finished' | 'status_program_stopped'>>} */
+    const programKeys = {
+      running: 'status_program_running',
+      // (A pause lets the line's move finish: "hält … an" until the arm is at rest.)
+      paused: state.moving ? 'status_program_pausing' : 'status_program_paused',
+      finished: 'status_program_finished',
+      stopped: 'status_program_stopped',
+    };
+    const programKey = program.current_line !== null ? programKeys[program.status] : undefined;
+    const fallback = programKey ? tf(programKey, { n: program.current_line ?? 0 }) : t(lang, 'ready');
     if (this.changed('status', `${lang}|${pageError}|${state.error}|${state.message}|${stopped}|${fallback}`)) {
       const box = $('#status');
       const error = pageError !== null || Boolean(state.error);
@@ -1229,6 +1234,8 @@ class ProgramEditor {
     this.coreLines = null;
     /** @type {number | null} index of the selected draft line */
     this.selected = null;
+    /** @type {{ index: number, value: string } | null} a line typed and not yet committed */
+    this.typed = null;
     /** @type {Map<number, ProgramErrorReport>} structure errors of the last refused draft, by line number */
     this.structureErrors = new Map();
     /** @type {string | null} the core's refusal of the draft */
@@ -1246,7 +1253,17 @@ class ProgramEditor {
 
   /** Whether the draft differs from the core's program (edits not taken). */
   dirty() {
-    return JSON.stringify(this.sendable().map(lineText)) !== this.coreTexts;
+    // A line being typed counts too: Start must not run the old program while the field shows
+    // another line (a student walk pressed Start with "MOV 3" in red on screen).
+    const typed = this.typed;
+    const typing = typed !== null && this.draft[typed.index] !== undefined && this.draft[typed.index].command !== typed.value;
+    return typing || JSON.stringify(this.sendable().map(lineText)) !== this.coreTexts;
+  }
+
+  /** The "not taken" note above the lines, while the draft is not the core's program. */
+  draftNote() {
+    $('#program-draft').hidden = !this.dirty();
+    $('#program-draft-text').textContent = this.refusal ? tf('draft_refused', { error: this.refusal }) : t(lang, 'draft_errors');
   }
 
   /** The draft lines with a command (an empty line is pending). */
@@ -1271,6 +1288,7 @@ class ProgramEditor {
    */
   edit(draft, { focus = null } = {}) {
     this.draft = draft;
+    this.typed = null;
     this.structureErrors = new Map();
     this.refusal = null;
     this.focusIndex = focus;
@@ -1404,6 +1422,9 @@ class ProgramEditor {
       // Check as you type: the error at the line, with its column; nothing is taken yet.
       const text = `${row.number} ${input.value.trim()}`;
       this.showError(index, input.value.trim() === '' ? null : typedLineError(this.handle, text), text, input.value.trim());
+      this.typed = { index, value: input.value.trim() };
+      this.draftNote();
+      this.decorSignature = '';
     });
     this.list.addEventListener('change', (event) => {
       const input = event.target;
@@ -1554,9 +1575,7 @@ class ProgramEditor {
       }
     }
     $('#program-empty').hidden = this.draft.length > 0;
-    const dirty = this.dirty();
-    $('#program-draft').hidden = !dirty;
-    $('#program-draft-text').textContent = this.refusal ? tf('draft_refused', { error: this.refusal }) : t(lang, 'draft_errors');
+    this.draftNote();
     this.decorSignature = '';
     this.editButtons();
   }
@@ -1585,6 +1604,7 @@ class ProgramEditor {
     if (texts !== this.coreTexts) {
       // The core's program changed by itself (undo, redo, a file, the first frame): take it.
       this.coreTexts = texts;
+      this.typed = null;
       this.draft = program.lines.map((line) => ({ number: line.line, command: commandOf(line.text), text: line.text }));
       this.structureErrors = new Map();
       this.refusal = null;

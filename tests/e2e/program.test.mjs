@@ -193,6 +193,11 @@ async function main() {
         const box = document.querySelector('#program-lines .pline[data-line="50"] .pline-error');
         return box && !box.hidden && /column \d+/.test(box.textContent ?? '') && box.querySelector('mark')?.textContent === 'x';
       });
+      // While the wrong line is only typed (not committed), Start already waits: it must not run
+      // the old program with another line on screen; the note says it is not taken.
+      await waitDom(page, () => document.querySelector('#program-panel [data-program="run"]')?.disabled === true
+        && !document.querySelector('#program-draft')?.hidden);
+      check(await page.locator('#pendant-program [data-program="go"]').isDisabled(), 'the pendant\'s ▶ waits too');
       await input.press('Enter');
       let after = await state(page);
       check(JSON.stringify(after.program.lines) === JSON.stringify(before.program.lines), 'a line with an error is not taken');
