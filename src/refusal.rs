@@ -477,6 +477,9 @@ fn reach_texts(wrist_distance_mm: f64, gap_mm: f64) -> (String, String) {
     }
 }
 
+/// Above this |Δ| (degrees) the normal case's sentence says why Δ is so large.
+pub const LARGE_DELTA_DEG: f64 = 45.0;
+
 /// The lead of every refusal.
 const EN_LEAD: &str = "Refused: ";
 const DE_LEAD: &str = "Abgelehnt: ";
@@ -960,10 +963,14 @@ pub fn case_sentence(c: &crate::correction::Correction, lang: Lang) -> String {
     let text = match c.case {
         CorrectionCase::Normal => {
             let (al, alp) = (d(c.alpha_rad.unwrap_or(0.0)), d(c.alpha_prime_rad.unwrap_or(0.0)));
-            if de {
-                format!("Normalfall: Δ = α − α' = {al} − {alp} = {delta}.")
-            } else {
-                format!("Normal case: Δ = α − α' = {al} − {alp} = {delta}.")
+            // A large Δ in the normal case is no other case: p⁰ is short, so the step turns its
+            // direction a lot (a student walk read "Normalfall" beside −72.6° as a contradiction).
+            let large = c.delta_rad.abs() > LARGE_DELTA_DEG.to_radians();
+            match (de, large) {
+                (true, false) => format!("Normalfall: Δ = α − α' = {al} − {alp} = {delta}."),
+                (false, false) => format!("Normal case: Δ = α − α' = {al} − {alp} = {delta}."),
+                (true, true) => format!("Normalfall: Δ = α − α' = {al} − {alp} = {delta}. So groß, weil p⁰ kurz ist: der TCP steht nahe der Drehachse von J1, und ein kleiner Schritt dreht die Richtung von p⁰ stark."),
+                (false, true) => format!("Normal case: Δ = α − α' = {al} − {alp} = {delta}. This large because p⁰ is short: the TCP is near J1's axis, and a small step turns p⁰'s direction a lot."),
             }
         }
         CorrectionCase::Antiparallel => {

@@ -406,3 +406,51 @@ fn moves_below_the_table_are_refused_and_the_arm_stays() {
 fn d(j: &Joints) -> [f64; JOINT_COUNT] {
     j.deg()
 }
+
+#[test]
+fn a_large_normal_case_delta_says_why_it_is_large() {
+    use rm501_teachbox::refusal::Lang;
+    use rm501_teachbox::situations::SituationName;
+    for (name, large) in [
+        (SituationName::JointLimit, true),
+        (SituationName::WorkedExample, false),
+    ] {
+        for lang in [Lang::De, Lang::En] {
+            let mut tb = Teachbox::default();
+            tb.handle(Command::SetLanguage(lang)).unwrap();
+            tb.handle(Command::Situation(name)).unwrap();
+            settle(&mut tb);
+            let key = tb.snapshot().ui_state().situation.expect("armed").jog;
+            let (axis, sign) = key.split_at(1);
+            let axis = match axis {
+                "x" => Axis::X,
+                "y" => Axis::Y,
+                _ => Axis::Z,
+            };
+            let sign = if sign == "+" { 1.0 } else { -1.0 };
+            let _ = tb.handle(Command::Jog {
+                key: JogKey::Axis(axis),
+                sign,
+            });
+            settle(&mut tb);
+            let c = tb.snapshot().ui_state().correction.expect("a correction");
+            assert_eq!(
+                c.report.case,
+                rm501_teachbox::correction::CorrectionCase::Normal
+            );
+            let explained = c.explanation.contains(match lang {
+                Lang::De => "So groß, weil p⁰ kurz ist",
+                Lang::En => "This large because p⁰ is short",
+            });
+            assert_eq!(
+                explained, large,
+                "{name:?} {lang:?}: Δ {}°: {}",
+                c.report.delta_deg, c.explanation
+            );
+            assert_eq!(
+                c.report.delta_deg.abs() > rm501_teachbox::refusal::LARGE_DELTA_DEG,
+                large
+            );
+        }
+    }
+}

@@ -841,7 +841,8 @@ class Readouts {
     const x = show ? Math.round(at[0] * scale) : 0;
     const y = show ? Math.round(at[1] * scale) : 0;
     const refused = Boolean(correctionOf(state)?.refused);
-    if (!this.changed('delta-label', show ? `${lang}|${x},${y},${c.delta_deg}|${c.case}|${refused}` : 'hidden')) return;
+    const inset = state.overlay?.inset_px?.map((v) => v * scale) ?? null;
+    if (!this.changed('delta-label', show ? `${lang}|${x},${y},${c.delta_deg}|${c.case}|${refused}|${inset}` : 'hidden')) return;
     this.deltaLabel.hidden = !show;
     if (show) {
       const [title] = t(lang, 'cases')[c.case] ?? [c.case];
@@ -857,11 +858,20 @@ class Readouts {
       const margin = 4;
       const half = this.deltaLabelSize.width / 2;
       const right = Math.max(half + margin, this.canvas.clientWidth - half - margin);
-      this.deltaLabel.style.left = `${Math.round(Math.min(Math.max(x, half + margin), right))}px`;
       // The label sits above its anchor (CSS translate −130 %): keep its top and bottom in view.
       const height = this.deltaLabelSize.height;
       const bottom = Math.max(height * 1.3 + margin, this.canvas.clientHeight + height * 0.3 - margin);
-      this.deltaLabel.style.top = `${Math.round(Math.min(Math.max(y, height * 1.3 + margin), bottom))}px`;
+      const left = Math.min(Math.max(x, half + margin), right);
+      let top = Math.min(Math.max(y, height * 1.3 + margin), bottom);
+      // Not over the top-view inset (a student walk found it covering the inset's picture):
+      // below it, at the same x.
+      if (inset) {
+        const overlaps = left + half > inset[0] && left - half < inset[0] + inset[2]
+          && top - 0.3 * height > inset[1] && top - 1.3 * height < inset[1] + inset[3];
+        if (overlaps) top = Math.min(inset[1] + inset[3] + 1.3 * height + margin, bottom);
+      }
+      this.deltaLabel.style.left = `${Math.round(left)}px`;
+      this.deltaLabel.style.top = `${Math.round(top)}px`;
     }
   }
 
