@@ -1400,7 +1400,8 @@ class ProgramEditor {
     if (this.handle.storeAt(number, null) !== null) return;
     const { draft, index } = this.withLine(this.insertAfter(), `MO ${number}`);
     this.selected = index;
-    this.edit(draft);
+    // The program's edit replaces the core's "stored" status: the card says what teaching did.
+    if (this.edit(draft)) pageNote(tf('taught', { n: number, line: draft[index]?.number ?? '' }), 'ok');
   }
 
   /**
