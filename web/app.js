@@ -675,7 +675,7 @@ class Readouts {
     const programKeys = {
       running: 'status_program_running',
       // (A pause lets the line's move finish: "hält … an" until the arm is at rest.)
-      paused: state.moving ? 'status_program_pausing' : 'status_program_paused',
+      paused: state.moving && state.plan?.origin.kind === 'program' ? 'status_program_pausing' : 'status_program_paused',
       finished: 'status_program_finished',
       stopped: 'status_program_stopped',
     };
@@ -1270,10 +1270,23 @@ class ProgramEditor {
     return typing || JSON.stringify(this.sendable().map(lineText)) !== this.coreTexts;
   }
 
+  /**
+   * Whether the draft has an error (a line that does not read, typed or not, or the core's
+   * refusal); a draft can also only be not committed yet (a line typed, Enter not pressed).
+   */
+  draftHasErrors() {
+    if (this.refusal !== null) return true;
+    const typed = this.typed;
+    if (typed !== null && this.draft[typed.index] !== undefined && typed.value !== ''
+      && typedLineError(this.handle, `${this.draft[typed.index].number} ${typed.value}`) !== null) return true;
+    return this.draft.some((row) => this.lineError(row) !== null);
+  }
+
   /** The "not taken" note above the lines, while the draft is not the core's program. */
   draftNote() {
     $('#program-draft').hidden = !this.dirty();
-    $('#program-draft-text').textContent = this.refusal ? tf('draft_refused', { error: this.refusal }) : t(lang, 'draft_errors');
+    $('#program-draft-text').textContent = this.refusal ? tf('draft_refused', { error: this.refusal })
+      : this.draftHasErrors() ? t(lang, 'draft_errors') : t(lang, 'draft_pending');
   }
 
   /** The draft lines with a command (an empty line is pending). */
@@ -1571,7 +1584,16 @@ class ProgramEditor {
         el('div', { class: 'pline-error' }),
         el('div', { class: 'pline-runtime' }));
     }));
-    this.draft.forEach((row, i) => this.showError(i, this.lineError(row), lineText(row), row.command.trim()));
+    this.draft.forEach((row, i) => {
+      // A line being typed keeps the error of what is typed (a redraw, e.g. a language switch).
+      const typedHere = this.typed !== null && this.typed.index === i && this.typed.value !== row.command ? this.typed.value : null;
+      if (typedHere === null) {
+        this.showError(i, this.lineError(row), lineText(row), row.command.trim());
+      } else {
+        const text = `${row.number} ${typedHere}`;
+        this.showError(i, typedHere === '' ? null : typedLineError(this.handle, text), text, typedHere);
+      }
+    });
     const target = this.focusIndex ?? focused;
     this.focusIndex = null;
     if (target !== null) {
@@ -1723,13 +1745,14 @@ class ProgramEditor {
     };
     const hasLines = program.lines.length > 0;
     const startable = hasLines && !dirty && status !== 'running';
-    const blocked = dirty ? t(lang, 'run_blocked_draft') : undefined;
+    const blocked = dirty ? t(lang, this.draftHasErrors() ? 'run_blocked_draft' : 'run_blocked_pending') : undefined;
     enable('run', startable && status !== 'paused', blocked ?? t(lang, 'run_title'));
     enable('step', startable, blocked ?? t(lang, 'step_title'));
     enable('pause', status === 'running');
-    enable('resume', status === 'paused');
+    // (Resuming runs the old program too: it waits for the draft like Start.)
+    enable('resume', status === 'paused' && !dirty, blocked ?? t(lang, 'resume_title'));
     enable('stop', active);
-    enable('go', startable || status === 'paused', blocked ?? t(lang, status === 'paused' ? 'resume_title' : 'run_title'));
+    enable('go', startable, blocked ?? t(lang, status === 'paused' ? 'resume_title' : 'run_title'));
     $('#pendant-program').hidden = !hasLines;
     const output = program.output;
     $('#program-output-box').hidden = output.length === 0;
