@@ -188,6 +188,10 @@ async function main() {
       // A syntax error, checked as it is typed: the error at the line, with its column.
       const input = lineInput(page, 50);
       await input.click();
+      // A correct line only typed is "not taken yet", not "errors"; Start waits for it too.
+      await input.fill('MO 3');
+      await waitDom(page, () => /^Not taken yet/.test(document.querySelector('#program-draft-text')?.textContent ?? '')
+        && document.querySelector('#program-panel [data-program="run"]')?.disabled === true);
       await input.fill('MO x');
       await waitDom(page, () => {
         const box = document.querySelector('#program-lines .pline[data-line="50"] .pline-error');
