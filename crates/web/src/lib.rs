@@ -328,6 +328,18 @@ fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, String> {
     js_sys::JSON::parse(&text).map_err(|e| format!("{e:?}"))
 }
 
+/// The answer of the program checks (`checkLine`, `lineError`, `programErrors`) to an argument
+/// that is no text: the refusal's sentence.
+fn not_program_text(value: &JsValue, lang: Lang) -> JsValue {
+    JsValue::from_str(
+        &Refusal::NotText {
+            what: TextFor::Program,
+            given: describe(value),
+        }
+        .message(lang),
+    )
+}
+
 /// The page's handle on the teachbox and its 3D view (JS name `Teachbox`).
 #[wasm_bindgen(js_name = Teachbox)]
 pub struct TeachboxHandle {
@@ -704,18 +716,12 @@ impl TeachboxHandle {
                 Ok(_) => JsValue::NULL,
                 Err(error) => JsValue::from_str(&error.message(inner.lang())),
             },
-            None => JsValue::from_str(
-                &Refusal::NotText {
-                    what: TextFor::Program,
-                    given: describe(&text),
-                }
-                .message(inner.lang()),
-            ),
+            None => not_program_text(&text, inner.lang()),
         })
     }
 
     /// Every error of these lines as a program (an array of texts like `"20 MO 1"`): `null` when
-    /// the core would take them, else `[{ line, row, column, message }]` for each error in row
+    /// the core would take them, else `[{ line, row, column, message, reason }]` for each error in row
     /// order — the line and structure errors (ascending numbers, RC … NX, GT targets) that
     /// `setProgram` names only the first three of. Changes nothing.
     #[wasm_bindgen(js_name = programErrors)]
@@ -729,13 +735,7 @@ impl TeachboxHandle {
                     to_js(&errors).unwrap_or_else(|error| JsValue::from_str(&error))
                 }
             }
-            None => JsValue::from_str(
-                &Refusal::NotText {
-                    what: TextFor::Program,
-                    given: describe(&lines),
-                }
-                .message(inner.lang()),
-            ),
+            None => not_program_text(&lines, inner.lang()),
         })
     }
 
@@ -749,13 +749,7 @@ impl TeachboxHandle {
                 None => JsValue::NULL,
                 Some(error) => to_js(&error).unwrap_or_else(|error| JsValue::from_str(&error)),
             },
-            None => JsValue::from_str(
-                &Refusal::NotText {
-                    what: TextFor::Program,
-                    given: describe(&text),
-                }
-                .message(inner.lang()),
-            ),
+            None => not_program_text(&text, inner.lang()),
         })
     }
 
